@@ -1,0 +1,15 @@
+# apps: the `asmc` command (thin subcommand files, one per subcommand, self-registering)
+# and asmc_app_support (TOML validation, atomic output directories, gnuplot figures).
+file(GLOB ASMC_APP_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/src/*.cpp)
+add_library(asmc_app_support STATIC ${ASMC_APP_SUPPORT_SOURCES})
+target_include_directories(asmc_app_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support/include)
+target_link_libraries(asmc_app_support PUBLIC asmc::model tomlplusplus::tomlplusplus
+                      nlohmann_json::nlohmann_json CLI11::CLI11)
+asmc_project_flags(asmc_app_support)
+add_library(asmc::app_support ALIAS asmc_app_support)
+
+file(GLOB ASMC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(asmc ${ASMC_APP_SOURCES})
+target_link_libraries(asmc PRIVATE asmc::app_support asmc::sim asmc::lyapunov asmc::filippov
+                      asmc::singularity asmc::control asmc::model Threads::Threads)
+asmc_project_flags(asmc)

@@ -1,0 +1,289 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "asmc/app/toml_reader.hpp"
+
+#include <cmath>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "asmc/common/errors.hpp"
+
+namespace asmc::app {
+
+struct TomlState {
+  toml::table root;
+  std::string file;
+  std::filesystem::path path;
+  std::set<std::string> read;
+};
+
+namespace {
+
+std::string join(const std::string& prefix, const std::string& key) {
+  return prefix.empty() ? key : prefix + "." + key;
+}
+
+const toml::table* as_table(const void* p) { return static_cast<const toml::table*>(p); }
+
+std::string type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a number";
+    case toml::node_type::boolean: return "a boolean";
+    default: return "a date/time";
+  }
+}
+
+double finite_number(const TomlSection& s, const std::string& key, const toml::node& n) {
+  if (!n.is_number()) s.fail(key, "expected a number, got " + type_name(n));
+  const double v = n.value<double>().value();
+  if (!std::isfinite(v)) s.fail(key, "must be finite (got " + std::to_string(v) + ")");
+  return v;
+}
+
+void apply_override(toml::table& root, const std::string& file, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError(file, "--set '" + assignment + "': expected key=value");
+  const std::string path = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + text);
+  } catch (const toml::parse_error&) {
+    parsed = toml::table{{"v", text}};  // a bare word is a string
+  }
+  toml::table* t = &root;
+  std::stringstream ss(path);
+  std::string part;
+  std::vector<std::string> parts;
+  while (std::getline(ss, part, '.')) parts.push_back(part);
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    toml::node* child = t->get(parts[i]);
+    if (child == nullptr) {
+      t->insert(parts[i], toml::table{});
+      child = t->get(parts[i]);
+    }
+    if (!child->is_table()) throw InputError(file, "--set " + path + ": " + parts[i] + " is not a table");
+    t = child->as_table();
+  }
+  t->insert_or_assign(parts.back(), *parsed.get("v"));
+}
+
+void collect_leaves(const toml::table& t, const std::string& prefix, std::vector<std::string>& out) {
+  for (const auto& [k, v] : t) {
+    const std::string key = join(prefix, std::string(k.str()));
+    if (v.is_table()) {
+      collect_leaves(*v.as_table(), key, out);
+    } else if (v.is_array_of_tables()) {
+      const auto& arr = *v.as_array();
+      for (std::size_t i = 0; i < arr.size(); ++i)
+        collect_leaves(*arr[i].as_table(), key + "[" + std::to_string(i) + "]", out);
+    } else {
+      out.push_back(key);
+    }
+  }
+}
+
+
+}  // namespace
+
+TomlSection::TomlSection(std::shared_ptr<TomlState> state, std::string prefix, const void* table)
+    : state_(std::move(state)), prefix_(std::move(prefix)), table_(table) {}
+
+std::string TomlSection::where(const std::string& key) const {
+  return state_->file + ": " + join(prefix_, key);
+}
+void TomlSection::fail(const std::string& key, const std::string& message) const {
+  throw InputError(where(key), message);
+}
+bool TomlSection::has(const std::string& key) const { return as_table(table_)->contains(key); }
+std::vector<std::string> TomlSection::keys() const {
+  std::vector<std::string> out;
+  for (const auto& [k, v] : *as_table(table_)) out.emplace_back(k.str());
+  return out;
+}
+const void* TomlSection::node(const std::string& key) const {
+  const toml::node* n = as_table(table_)->get(key);
+  if (n != nullptr) state_->read.insert(join(prefix_, key));
+  return n;
+}
+
+#define ASMC_NODE(key) static_cast<const toml::node*>(node(key))
+
+double TomlSection::number(const std::string& key) const {
+  const auto* n = ASMC_NODE(key);
+  if (n == nullptr) fail(key, "missing (a number is required)");
+  return finite_number(*this, key, *n);
+}
+double TomlSection::number(const std::string& key, double fallback) const {
+  return has(key) ? number(key) : fallback;
+}
+double TomlSection::positive(const std::string& key) const {
+  const double v = number(key);
+  if (!(v > 0)) fail(key, "must be positive (got " + std::to_string(v) + ")");
+  return v;
+}
+double TomlSection::positive(const std::string& key, double fallback) const {
+  return has(key) ? positive(key) : fallback;
+}
+double TomlSection::nonnegative(const std::string& key, double fallback) const {
+  const double v = number(key, fallback);
+  if (v < 0) fail(key, "must be >= 0 (got " + std::to_string(v) + ")");
+  return v;
+}
+long long TomlSection::integer(const std::string& key, long long fallback) const {
+  const auto* n = ASMC_NODE(key);
+  if (n == nullptr) return fallback;
+  if (!n->is_integer()) fail(key, "expected an integer, got " + type_name(*n));
+  return n->value<long long>().value();
+}
+long long TomlSection::positive_integer(const std::string& key, long long fallback) const {
+  const long long v = integer(key, fallback);
+  if (v <= 0) fail(key, "must be a positive integer (got " + std::to_string(v) + ")");
+  return v;
+}
+bool TomlSection::boolean(const std::string& key, bool fallback) const {
+  const auto* n = ASMC_NODE(key);
+  if (n == nullptr) return fallback;
+  if (!n->is_boolean()) fail(key, "expected true or false, got " + type_name(*n));
+  return n->value<bool>().value();
+}
+std::string TomlSection::string(const std::string& key) const {
+  const auto* n = ASMC_NODE(key);
+  if (n == nullptr) fail(key, "missing (a string is required)");
+  if (!n->is_string()) fail(key, "expected a string, got " + type_name(*n));
+  return n->value<std::string>().value();
+}
+std::string TomlSection::string(const std::string& key, const std::string& fallback) const {
+  return has(key) ? string(key) : fallback;
+}
+std::string TomlSection::choice(const std::string& key, const std::vector<std::string>& choices,
+                                const std::string& fallback) const {
+  const std::string v = string(key, fallback);
+  for (const auto& c : choices)
+    if (c == v) return v;
+  std::string list;
+  for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
+  fail(key, "'" + v + "' is not one of: " + list);
+}
+Eigen::VectorXd TomlSection::vector(const std::string& key, int size) const {
+  const auto* n = ASMC_NODE(key);
+  if (n == nullptr) fail(key, "missing (an array of numbers is required)");
+  const toml::array* a = n->as_array();
+  if (a == nullptr) fail(key, "expected an array of numbers, got " + type_name(*n));
+  if (size >= 0 && static_cast<int>(a->size()) != size)
+    fail(key, "expected " + std::to_string(size) + " numbers, got " + std::to_string(a->size()));
+  Eigen::VectorXd v(static_cast<Eigen::Index>(a->size()));
+  for (std::size_t i = 0; i < a->size(); ++i)
+    v(static_cast<Eigen::Index>(i)) = finite_number(*this, key + "[" + std::to_string(i) + "]", (*a)[i]);
+  return v;
+}
+Eigen::VectorXd TomlSection::vector(const std::string& key, const Eigen::VectorXd& fallback) const {
+  return has(key) ? vector(key, static_cast<int>(fallback.size())) : fallback;
+}
+Eigen::MatrixXd TomlSection::matrix(const std::string& key, int cols) const {
+  const auto* n = ASMC_NODE(key);
+  if (n == nullptr) fail(key, "missing (an array of rows is required)");
+  const toml::array* a = n->as_array();
+  if (a == nullptr || a->empty()) fail(key, "expected a non-empty array of rows");
+  Eigen::MatrixXd m;
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const std::string rk = key + "[" + std::to_string(i) + "]";
+    const toml::array* row = (*a)[i].as_array();
+    if (row == nullptr) fail(rk, "expected an array of numbers");
+    const int c = cols >= 0 ? cols : static_cast<int>(row->size());
+    if (static_cast<int>(row->size()) != c)
+      fail(rk, "expected " + std::to_string(c) + " numbers, got " + std::to_string(row->size()));
+    if (i == 0) m.resize(static_cast<Eigen::Index>(a->size()), c);
+    for (int j = 0; j < c; ++j)
+      m(static_cast<Eigen::Index>(i), j) = finite_number(*this, rk, (*row)[static_cast<std::size_t>(j)]);
+  }
+  return m;
+}
+std::vector<std::string> TomlSection::strings(const std::string& key) const {
+  const auto* n = ASMC_NODE(key);
+  if (n == nullptr) fail(key, "missing (an array of strings is required)");
+  const toml::array* a = n->as_array();
+  if (a == nullptr) fail(key, "expected an array of strings, got " + type_name(*n));
+  std::vector<std::string> out;
+  for (const auto& e : *a) {
+    if (!e.is_string()) fail(key, "expected strings only");
+    out.push_back(e.value<std::string>().value());
+  }
+  return out;
+}
+TomlSection TomlSection::section(const std::string& key) const {
+  auto s = optional_section(key);
+  if (!s) fail(key, "missing (a table [" + join(prefix_, key) + "] is required)");
+  return *s;
+}
+std::optional<TomlSection> TomlSection::optional_section(const std::string& key) const {
+  const auto* n = ASMC_NODE(key);
+  if (n == nullptr) return std::nullopt;
+  if (!n->is_table()) fail(key, "expected a table, got " + type_name(*n));
+  return TomlSection(state_, join(prefix_, key), n->as_table());
+}
+std::vector<TomlSection> TomlSection::sections(const std::string& key) const {
+  std::vector<TomlSection> out;
+  const auto* n = ASMC_NODE(key);
+  if (n == nullptr) return out;
+  if (!n->is_array_of_tables()) fail(key, "expected an array of tables [[" + key + "]]");
+  const auto& a = *n->as_array();
+  for (std::size_t i = 0; i < a.size(); ++i)
+    out.push_back(TomlSection(state_, join(prefix_, key) + "[" + std::to_string(i) + "]", a[i].as_table()));
+  return out;
+}
+#undef ASMC_NODE
+
+TomlDocument TomlDocument::load(const std::filesystem::path& path,
+                                const std::vector<std::string>& overrides) {
+  auto st = std::make_shared<TomlState>();
+  st->file = path.string();
+  st->path = path;
+  if (!std::filesystem::is_regular_file(path)) throw InputError(st->file, "no such file");
+  try {
+    st->root = toml::parse_file(path.string());
+  } catch (const toml::parse_error& e) {
+    throw InputError(st->file + ":" + std::to_string(e.source().begin.line) + ":" +
+                         std::to_string(e.source().begin.column),
+                     std::string(e.description()));
+  }
+  for (const auto& o : overrides) apply_override(st->root, st->file, o);
+  TomlDocument doc;
+  doc.state_ = st;
+  return doc;
+}
+
+TomlDocument TomlDocument::parse(const std::string& text, const std::string& name,
+                                 const std::vector<std::string>& overrides) {
+  auto st = std::make_shared<TomlState>();
+  st->file = name;
+  st->path = name;
+  try {
+    st->root = toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    throw InputError(name + ":" + std::to_string(e.source().begin.line) + ":" +
+                         std::to_string(e.source().begin.column),
+                     std::string(e.description()));
+  }
+  for (const auto& o : overrides) apply_override(st->root, st->file, o);
+  TomlDocument doc;
+  doc.state_ = st;
+  return doc;
+}
+
+TomlSection TomlDocument::root() const { return TomlSection(state_, "", &state_->root); }
+const std::filesystem::path& TomlDocument::path() const { return state_->path; }
+
+void TomlDocument::finish() const {
+  std::vector<std::string> leaves;
+  collect_leaves(state_->root, "", leaves);
+  for (const auto& key : leaves)
+    if (state_->read.count(key) == 0)
+      throw InputError(state_->file + ": " + key, "unknown key (see docs/scenarios.md)");
+}
+
+}  // namespace asmc::app

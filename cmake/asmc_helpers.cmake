@@ -1,0 +1,53 @@
+# Helpers shared by every module: warnings, sanitizers, library and test registration.
+
+# Flags for project code only (third-party headers come in as SYSTEM).
+function(asmc_project_flags target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
+  # Interval arithmetic needs the compiler to honour the rounding mode (SPEC 6).
+  target_compile_options(${target} PRIVATE -frounding-math)
+  if(ASMC_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+endfunction()
+
+# asmc_add_module(name SOURCES ... DEPENDS ...): library asmc_<name>, alias asmc::<name>.
+function(asmc_add_module name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
+  if(ARG_SOURCES)
+    add_library(asmc_${name} STATIC ${ARG_SOURCES})
+    target_include_directories(asmc_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_link_libraries(asmc_${name} PUBLIC ${ARG_DEPENDS} PRIVATE ${ARG_PRIVATE_DEPENDS})
+    asmc_project_flags(asmc_${name})
+    if(ASMC_SANITIZE)
+      target_link_options(asmc_${name} PUBLIC -fsanitize=address,undefined)
+    endif()
+  else()
+    add_library(asmc_${name} INTERFACE)
+    target_include_directories(asmc_${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_link_libraries(asmc_${name} INTERFACE ${ARG_DEPENDS})
+  endif()
+  add_library(asmc::${name} ALIAS asmc_${name})
+endfunction()
+
+# asmc_add_test(name SOURCES ... DEPENDS ...): a Catch2 executable registered with ctest.
+# Every test executable links the shared Catch main (proofs_tests/catch_main.cpp).
+function(asmc_add_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPENDS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE asmc_catch_main ${ARG_DEPENDS})
+  asmc_project_flags(${name})
+  add_test(NAME ${name} COMMAND ${name} --order rand --rng-seed 20261214)
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 600)
+  endif()
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+endfunction()
+
+# asmc_add_bench(name SOURCES ... DEPENDS ...): a Google Benchmark program.
+function(asmc_add_bench name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE benchmark::benchmark ${ARG_DEPENDS})
+  asmc_project_flags(${name})
+endfunction()

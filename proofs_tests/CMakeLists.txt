@@ -1,0 +1,23 @@
+# proofs_tests: Catch2 v2 + RapidCheck suites, one executable per module, run by ctest.
+# Each test_<module> collects every proofs_tests/<module>/*.cpp.
+add_library(asmc_catch_main STATIC catch_main.cpp)
+target_link_libraries(asmc_catch_main PUBLIC rapidcheck Eigen3::Eigen)
+target_include_directories(asmc_catch_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_definitions(asmc_catch_main PUBLIC
+  ASMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ASMC_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
+foreach(module model control filippov singularity sim lyapunov apps)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
+  if(sources)
+    if(module STREQUAL "apps")
+      set(deps asmc::app_support asmc::sim asmc::lyapunov)
+    else()
+      set(deps asmc::${module})
+    endif()
+    asmc_add_test(test_${module} SOURCES ${sources} DEPENDS ${deps})
+  endif()
+endforeach()
+if(TARGET test_apps)
+  add_dependencies(test_apps asmc)
+  target_compile_definitions(test_apps PRIVATE ASMC_EXE="$<TARGET_FILE:asmc>")
+endif()

@@ -1,0 +1,26 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// Shared test helpers: RapidCheck generators of bounded doubles and Eigen vectors.
+#include <Eigen/Dense>
+#include <catch2/catch.hpp>
+#include <rapidcheck.h>
+#include <rapidcheck/catch.h>
+
+namespace asmc_test {
+
+/// A double uniform in [lo, hi], drawn from a 2^32-step integer grid (shrinks towards lo).
+inline rc::Gen<double> in_range(double lo, double hi) {
+  return rc::gen::map(rc::gen::inRange<std::uint32_t>(0, 0xFFFFFFFFu), [lo, hi](std::uint32_t k) {
+    return lo + (hi - lo) * (static_cast<double>(k) / 4294967295.0);
+  });
+}
+
+/// An n-vector with components uniform in [lo, hi].
+inline rc::Gen<Eigen::VectorXd> vector_in(int n, double lo, double hi) {
+  return rc::gen::map(rc::gen::container<std::vector<double>>(n, in_range(lo, hi)),
+                      [](const std::vector<double>& v) {
+                        return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), v.size()));
+                      });
+}
+
+}  // namespace asmc_test
