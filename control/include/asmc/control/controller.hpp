@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// \file
+/// `Controller`: the double-valued interface the simulator drives. Concrete controllers
+/// wrap the pure, scalar-templated laws of this module. Every adaptive gain, filter and
+/// observer quantity is the internal state z (SPEC 2, "State, not side effects"):
+///
+/// - continuous mode: `evaluate` gives u and dz/dt; z is integrated with the plant.
+/// - sampled mode: `sample` is called at t_k = k h with the measurement; it returns u_k
+///   (held over [t_k, t_k + h)) and advances z to z_{k+1}. The default is explicit Euler of
+///   `evaluate`; a controller may override it (e.g. an implicit discretization).
+#include <Eigen/Dense>
+#include <string>
+#include <vector>
+
+namespace asmc {
+
+/// What the controller sees at time t. `x` is the measured full state (x1, x2) with any
+/// measurement noise added; observer-based controllers read only its first half (y = x1).
+struct Measurement {
+  double t = 0;
+  Eigen::VectorXd x;
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  virtual std::string name() const = 0;
+  /// Size of u (= plant dof).
+  virtual int dof() const = 0;
+  /// z(0); empty for a static law.
+  virtual Eigen::VectorXd initial_state() const { return {}; }
+  virtual std::vector<std::string> state_names() const { return {}; }
+
+  /// Continuous-time law: u(t) and dz/dt.
+  virtual void evaluate(const Measurement& m, const Eigen::VectorXd& z, Eigen::VectorXd& u,
+                        Eigen::VectorXd& dz) const = 0;
+
+  /// Digital law at a sampling instant: u_k and z <- z_{k+1} (period h).
+  virtual void sample(const Measurement& m, double h, Eigen::VectorXd& z,
+                      Eigen::VectorXd& u) const {
+    Eigen::VectorXd dz;
+    evaluate(m, z, u, dz);
+    if (z.size() > 0) z += h * dz;
+  }
+
+  /// Recorded signals (sigma_i, gains, estimates...), evaluated with the same inputs.
+  virtual std::vector<std::string> signal_names() const { return {}; }
+  virtual Eigen::VectorXd signals(const Measurement&, const Eigen::VectorXd&) const {
+    return {};
+  }
+};
+
+/// u = 0: the open-loop "controller".
+class ZeroController final : public Controller {
+ public:
+  explicit ZeroController(int dof) : dof_(dof) {}
+  std::string name() const override { return "open_loop"; }
+  int dof() const override { return dof_; }
+  void evaluate(const Measurement&, const Eigen::VectorXd&, Eigen::VectorXd& u,
+                Eigen::VectorXd& dz) const override {
+    u = Eigen::VectorXd::Zero(dof_);
+    dz.resize(0);
+  }
+
+ private:
+  int dof_;
+};
+
+}  // namespace asmc
