@@ -3,6 +3,10 @@
 # Flags for project code only (third-party headers come in as SYSTEM).
 function(asmc_project_flags target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
+  # GCC 12 reports false -Wrestrict on std::string concatenation at -O2/-O3 (GCC bug 105329).
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(${target} PRIVATE -Wno-restrict)
+  endif()
   # Interval arithmetic needs the compiler to honour the rounding mode (SPEC 6).
   target_compile_options(${target} PRIVATE -frounding-math)
   if(ASMC_SANITIZE)
