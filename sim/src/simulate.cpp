@@ -17,12 +17,17 @@ namespace odeint = boost::numeric::odeint;
 
 namespace asmc {
 
-std::string to_string(SimMode m) { return m == SimMode::Sampled ? "sampled" : "continuous"; }
+std::string to_string(SimMode m) {
+  return m == SimMode::Sampled ? "sampled" : "continuous";
+}
 std::string to_string(Stepper s) {
   switch (s) {
-    case Stepper::Rk4: return "rk4";
-    case Stepper::Dopri5: return "dopri5";
-    default: return "rosenbrock4";
+    case Stepper::Rk4:
+      return "rk4";
+    case Stepper::Dopri5:
+      return "dopri5";
+    default:
+      return "rosenbrock4";
   }
 }
 
@@ -39,7 +44,9 @@ using Dopri5 =
 class ExplicitEngine final : public detail::StepperEngine {
  public:
   ExplicitEngine(const SimSettings& s, Rhs rhs, SimCounters& c)
-      : s_(s), rhs_(std::move(rhs)), counters_(c),
+      : s_(s),
+        rhs_(std::move(rhs)),
+        counters_(c),
         dopri_(odeint::make_controlled(s.abs_tol, s.rel_tol, Dopri5())) {}
 
   void advance(State& x, double t0, double t1, int fixed_steps) override {
@@ -64,8 +71,7 @@ class ExplicitEngine final : public detail::StepperEngine {
   double dt_ = 0;
 };
 
-std::unique_ptr<detail::StepperEngine> make_engine(const SimSettings& s, Rhs rhs,
-                                                   SimCounters& c) {
+std::unique_ptr<detail::StepperEngine> make_engine(const SimSettings& s, Rhs rhs, SimCounters& c) {
   if (s.stepper == Stepper::Rosenbrock4)
     return detail::make_rosenbrock_engine({s.abs_tol, s.rel_tol, s.h, &c.steps}, std::move(rhs));
   return std::make_unique<ExplicitEngine>(s, std::move(rhs), c);
@@ -160,10 +166,13 @@ SimResult simulate(const SimProblem& p, const SimSettings& s) {
   double t = 0;
   try {
     if (s.mode == SimMode::Sampled) {
-      auto integ = make_engine(s, [&](const State& xs, State& dx, double tt) {
-        ++result.counters.rhs_calls;
-        plant_derivative(p, xs, u, tt, dx);
-      }, result.counters);
+      auto integ = make_engine(
+          s,
+          [&](const State& xs, State& dx, double tt) {
+            ++result.counters.rhs_calls;
+            plant_derivative(p, xs, u, tt, dx);
+          },
+          result.counters);
       for (long long k = 0; k < n_samples; ++k) {
         t = k * s.h;
         const Eigen::VectorXd z_before = z;
@@ -183,16 +192,19 @@ SimResult simulate(const SimProblem& p, const SimSettings& s) {
     } else {
       State sx(2 * n + nz);
       sx << x, z;
-      auto integ = make_engine(s, [&](const State& xs, State& dx, double tt) {
-        ++result.counters.rhs_calls;
-        Eigen::VectorXd uu, dz;
-        const Eigen::VectorXd zz = xs.tail(nz);
-        ctrl.evaluate(measure(tt, xs.head(2 * n)), zz, uu, dz);
-        State dplant;
-        plant_derivative(p, xs.head(2 * n), uu, tt, dplant);
-        dx.resize(xs.size());
-        dx << dplant, (nz ? dz : Eigen::VectorXd());
-      }, result.counters);
+      auto integ = make_engine(
+          s,
+          [&](const State& xs, State& dx, double tt) {
+            ++result.counters.rhs_calls;
+            Eigen::VectorXd uu, dz;
+            const Eigen::VectorXd zz = xs.tail(nz);
+            ctrl.evaluate(measure(tt, xs.head(2 * n)), zz, uu, dz);
+            State dplant;
+            plant_derivative(p, xs.head(2 * n), uu, tt, dplant);
+            dx.resize(xs.size());
+            dx << dplant, (nz ? dz : Eigen::VectorXd());
+          },
+          result.counters);
       for (long long k = 0; k < n_samples; ++k) {
         t = k * s.h;
         if (k % s.record_every == 0) {
@@ -214,7 +226,8 @@ SimResult simulate(const SimProblem& p, const SimSettings& s) {
     }
   } catch (const std::runtime_error& e) {
     result.diverged = true;
-    result.message = std::string("integration failed at t = ") + std::to_string(t) + ": " + e.what();
+    result.message =
+        std::string("integration failed at t = ") + std::to_string(t) + ": " + e.what();
   }
   if (!result.diverged) {
     Eigen::VectorXd uu = u, dz;

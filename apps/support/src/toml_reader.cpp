@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "asmc/app/toml_reader.hpp"
 
+#include <toml++/toml.h>
 #include <cmath>
 #include <set>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "asmc/common/errors.hpp"
 
@@ -20,20 +20,30 @@ struct TomlState {
 namespace {
 
 std::string join(const std::string& prefix, const std::string& key) {
+  if (key.empty()) return prefix;
   return prefix.empty() ? key : prefix + "." + key;
 }
 
-const toml::table* as_table(const void* p) { return static_cast<const toml::table*>(p); }
+const toml::table* as_table(const void* p) {
+  return static_cast<const toml::table*>(p);
+}
 
 std::string type_name(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
-    default: return "a date/time";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    default:
+      return "a date/time";
   }
 }
 
@@ -66,13 +76,15 @@ void apply_override(toml::table& root, const std::string& file, const std::strin
       t->insert(parts[i], toml::table{});
       child = t->get(parts[i]);
     }
-    if (!child->is_table()) throw InputError(file, "--set " + path + ": " + parts[i] + " is not a table");
+    if (!child->is_table())
+      throw InputError(file, "--set " + path + ": " + parts[i] + " is not a table");
     t = child->as_table();
   }
   t->insert_or_assign(parts.back(), *parsed.get("v"));
 }
 
-void collect_leaves(const toml::table& t, const std::string& prefix, std::vector<std::string>& out) {
+void collect_leaves(const toml::table& t, const std::string& prefix,
+                    std::vector<std::string>& out) {
   for (const auto& [k, v] : t) {
     const std::string key = join(prefix, std::string(k.str()));
     if (v.is_table()) {
@@ -87,7 +99,6 @@ void collect_leaves(const toml::table& t, const std::string& prefix, std::vector
   }
 }
 
-
 }  // namespace
 
 TomlSection::TomlSection(std::shared_ptr<TomlState> state, std::string prefix, const void* table)
@@ -99,7 +110,9 @@ std::string TomlSection::where(const std::string& key) const {
 void TomlSection::fail(const std::string& key, const std::string& message) const {
   throw InputError(where(key), message);
 }
-bool TomlSection::has(const std::string& key) const { return as_table(table_)->contains(key); }
+bool TomlSection::has(const std::string& key) const {
+  return as_table(table_)->contains(key);
+}
 std::vector<std::string> TomlSection::keys() const {
   std::vector<std::string> out;
   for (const auto& [k, v] : *as_table(table_)) out.emplace_back(k.str());
@@ -178,7 +191,8 @@ Eigen::VectorXd TomlSection::vector(const std::string& key, int size) const {
     fail(key, "expected " + std::to_string(size) + " numbers, got " + std::to_string(a->size()));
   Eigen::VectorXd v(static_cast<Eigen::Index>(a->size()));
   for (std::size_t i = 0; i < a->size(); ++i)
-    v(static_cast<Eigen::Index>(i)) = finite_number(*this, key + "[" + std::to_string(i) + "]", (*a)[i]);
+    v(static_cast<Eigen::Index>(i)) =
+        finite_number(*this, key + "[" + std::to_string(i) + "]", (*a)[i]);
   return v;
 }
 Eigen::VectorXd TomlSection::vector(const std::string& key, const Eigen::VectorXd& fallback) const {
@@ -199,7 +213,8 @@ Eigen::MatrixXd TomlSection::matrix(const std::string& key, int cols) const {
       fail(rk, "expected " + std::to_string(c) + " numbers, got " + std::to_string(row->size()));
     if (i == 0) m.resize(static_cast<Eigen::Index>(a->size()), c);
     for (int j = 0; j < c; ++j)
-      m(static_cast<Eigen::Index>(i), j) = finite_number(*this, rk, (*row)[static_cast<std::size_t>(j)]);
+      m(static_cast<Eigen::Index>(i), j) =
+          finite_number(*this, rk, (*row)[static_cast<std::size_t>(j)]);
   }
   return m;
 }
@@ -233,7 +248,8 @@ std::vector<TomlSection> TomlSection::sections(const std::string& key) const {
   if (!n->is_array_of_tables()) fail(key, "expected an array of tables [[" + key + "]]");
   const auto& a = *n->as_array();
   for (std::size_t i = 0; i < a.size(); ++i)
-    out.push_back(TomlSection(state_, join(prefix_, key) + "[" + std::to_string(i) + "]", a[i].as_table()));
+    out.push_back(
+        TomlSection(state_, join(prefix_, key) + "[" + std::to_string(i) + "]", a[i].as_table()));
   return out;
 }
 #undef ASMC_NODE
@@ -275,8 +291,12 @@ TomlDocument TomlDocument::parse(const std::string& text, const std::string& nam
   return doc;
 }
 
-TomlSection TomlDocument::root() const { return TomlSection(state_, "", &state_->root); }
-const std::filesystem::path& TomlDocument::path() const { return state_->path; }
+TomlSection TomlDocument::root() const {
+  return TomlSection(state_, "", &state_->root);
+}
+const std::filesystem::path& TomlDocument::path() const {
+  return state_->path;
+}
 
 void TomlDocument::finish() const {
   std::vector<std::string> leaves;

@@ -43,11 +43,11 @@ struct SimSettings {
   SimMode mode = SimMode::Sampled;
   Stepper stepper = Stepper::Dopri5;
   double t_end = 10.0;
-  double h = 1e-3;            // sampling period (sampled) or fixed step (continuous)
-  int substeps = 4;           // rk4 steps per sample in sampled mode
-  double abs_tol = 1e-10;     // controlled steppers
+  double h = 1e-3;         // sampling period (sampled) or fixed step (continuous)
+  int substeps = 4;        // rk4 steps per sample in sampled mode
+  double abs_tol = 1e-10;  // controlled steppers
   double rel_tol = 1e-10;
-  int record_every = 1;       // record one sample in record_every
+  int record_every = 1;  // record one sample in record_every
   double divergence_bound = 1e8;
 };
 
@@ -62,7 +62,7 @@ struct SimResult {
   SimCounters counters;
   double wall_time_s = 0;
   bool diverged = false;
-  std::string message;   // why the run stopped early, if it did
+  std::string message;  // why the run stopped early, if it did
   double t_final = 0;
   Eigen::VectorXd x_final;  // plant state (x1, x2)
   double max_abs_u = 0;
