@@ -25,6 +25,8 @@ std::vector<CommandSpec> registered_commands() {
   return commands;
 }
 
-bool show_progress() { return isatty(STDERR_FILENO) != 0; }
+bool show_progress() {
+  return isatty(STDERR_FILENO) != 0;
+}
 
 }  // namespace asmc::app
