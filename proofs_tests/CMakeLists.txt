@@ -21,3 +21,7 @@ if(TARGET test_apps)
   add_dependencies(test_apps asmc)
   target_compile_definitions(test_apps PRIVATE ASMC_EXE="$<TARGET_FILE:asmc>")
 endif()
+# The TSS Euler-Lagrange test differentiates the Lagrangian symbolically (GiNaC).
+if(TARGET test_model)
+  target_link_libraries(test_model PRIVATE PkgConfig::GINAC)
+endif()
