@@ -1,0 +1,296 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "asmc/filippov/constructions.hpp"
+
+#include <bit>
+#include <boost/math/tools/roots.hpp>
+#include <boost/math/tools/toms748_solve.hpp>
+#include <cmath>
+#include <limits>
+
+#include "asmc/common/errors.hpp"
+#include "asmc/filippov/predicates.hpp"
+
+namespace asmc::filippov {
+
+std::string to_string(SurfaceRegion r) {
+  switch (r) {
+    case SurfaceRegion::CrossingToPlus:
+      return "crossing_to_plus";
+    case SurfaceRegion::CrossingToMinus:
+      return "crossing_to_minus";
+    case SurfaceRegion::AttractingSliding:
+      return "attracting_sliding";
+    case SurfaceRegion::RepellingSliding:
+      return "repelling_sliding";
+    case SurfaceRegion::Tangent:
+      return "tangent";
+  }
+  return "?";
+}
+
+std::string to_string(Construction c) {
+  return c == Construction::Filippov ? "filippov" : "utkin";
+}
+
+std::string to_string(RootStatus s) {
+  switch (s) {
+    case RootStatus::Unique:
+      return "unique";
+    case RootStatus::None:
+      return "none";
+    case RootStatus::Multiple:
+      return "multiple";
+  }
+  return "?";
+}
+
+double compute_filippov_weight(const Vec& grad, const Vec& f1, const Vec& f2) {
+  const double den = grad.dot(f1 - f2);
+  if (den == 0.0) return std::numeric_limits<double>::quiet_NaN();
+  return grad.dot(f1) / den;
+}
+
+namespace {
+
+/// The residual r(lambda) = G_S F(lambda) and its Jacobian for one construction.
+class SlidingEquation {
+ public:
+  SlidingEquation(const DiscontinuousSystem& sys, Construction c, double t, const Vec& x,
+                  unsigned pattern, unsigned sliding)
+      : sys_(sys), c_(c), t_(t), x_(x), pattern_(pattern) {
+    k_ = sys.surface_count();
+    for (int j = 0; j < k_; ++j)
+      if ((sliding >> j) & 1u) idx_.push_back(j);
+    m_ = static_cast<int>(idx_.size());
+    Mat G;
+    sys.surface_gradients(x, G);
+    GS_.resize(m_, sys.dimension());
+    for (int a = 0; a < m_; ++a) GS_.row(a) = G.row(idx_[a]);
+    if (c == Construction::Filippov) {
+      corners_.resize(std::size_t{1} << m_);
+      for (unsigned cidx = 0; cidx < corners_.size(); ++cidx)
+        sys.field(t, x, corner_pattern(cidx), corners_[cidx]);
+      scale_ = 0.0;
+      for (const auto& f : corners_) scale_ = std::max(scale_, (GS_ * f).cwiseAbs().maxCoeff());
+    } else {
+      if (!sys.has_inputs())
+        throw InputError("", "Utkin's construction (2.35) needs a system with inputs f(x, u)");
+      scale_ = 0.0;
+      for (unsigned cidx = 0; cidx < (1u << m_); ++cidx) {
+        Vec f;
+        sys.field(t, x, corner_pattern(cidx), f);
+        scale_ = std::max(scale_, (GS_ * f).cwiseAbs().maxCoeff());
+      }
+    }
+  }
+  int m() const { return m_; }
+  double scale() const { return scale_; }
+  const Mat& GS() const { return GS_; }
+  const std::vector<int>& idx() const { return idx_; }
+
+  unsigned corner_pattern(unsigned cidx) const {
+    unsigned p = pattern_;
+    for (int a = 0; a < m_; ++a) {
+      const unsigned bit = 1u << idx_[a];
+      p = ((cidx >> a) & 1u) ? (p | bit) : (p & ~bit);
+    }
+    return p;
+  }
+  /// F(lambda) and, if J, dF/dlambda (n x m).
+  Vec field(const Vec& lambda, Mat* J) const {
+    const int n = sys_.dimension();
+    if (c_ == Construction::Filippov) {
+      Vec F = Vec::Zero(n);
+      if (J) J->setZero(n, m_);
+      for (unsigned cidx = 0; cidx < corners_.size(); ++cidx) {
+        double w = 1.0;
+        for (int a = 0; a < m_; ++a) w *= ((cidx >> a) & 1u) ? lambda(a) : 1.0 - lambda(a);
+        F += w * corners_[cidx];
+        if (J)
+          for (int b = 0; b < m_; ++b) {
+            double wb = 1.0;
+            for (int a = 0; a < m_; ++a)
+              if (a != b) wb *= ((cidx >> a) & 1u) ? lambda(a) : 1.0 - lambda(a);
+            J->col(b) += (((cidx >> b) & 1u) ? wb : -wb) * corners_[cidx];
+          }
+      }
+      return F;
+    }
+    Vec full(k_);
+    for (int j = 0; j < k_; ++j) full(j) = ((pattern_ >> j) & 1u) ? 1.0 : 0.0;
+    for (int a = 0; a < m_; ++a) full(idx_[a]) = lambda(a);
+    Vec F;
+    Mat dfdl;
+    sys_.blended_field(t_, x_, full, F, J ? &dfdl : nullptr);
+    if (J) {
+      J->resize(n, m_);
+      for (int a = 0; a < m_; ++a) J->col(a) = dfdl.col(idx_[a]);
+    }
+    return F;
+  }
+  Vec residual(const Vec& lambda, Mat* Jr) const {
+    Mat J;
+    Vec F = field(lambda, Jr ? &J : nullptr);
+    if (Jr) *Jr = GS_ * J;
+    return GS_ * F;
+  }
+
+ private:
+  const DiscontinuousSystem& sys_;
+  Construction c_;
+  double t_;
+  const Vec& x_;
+  unsigned pattern_;
+  int k_ = 0, m_ = 0;
+  std::vector<int> idx_;
+  Mat GS_;
+  std::vector<Vec> corners_;
+  double scale_ = 0.0;
+};
+
+/// Every root of a scalar function on [a, b]: scan, then TOMS 748 on each sign change.
+template <class F>
+std::vector<double> scalar_roots(F&& phi, double a, double b, int pieces) {
+  std::vector<double> roots;
+  double x0 = a, f0 = phi(a);
+  if (f0 == 0.0) roots.push_back(a);
+  for (int i = 1; i <= pieces; ++i) {
+    const double x1 = a + (b - a) * i / pieces, f1 = phi(x1);
+    if (f1 == 0.0) {
+      roots.push_back(x1);
+    } else if (f0 != 0.0 && std::signbit(f0) != std::signbit(f1)) {
+      boost::uintmax_t iters = 200;
+      auto r = boost::math::tools::toms748_solve(
+          phi, x0, x1, f0, f1, boost::math::tools::eps_tolerance<double>(52), iters);
+      roots.push_back(0.5 * (r.first + r.second));
+    }
+    x0 = x1;
+    f0 = f1;
+  }
+  return roots;
+}
+
+bool in_box(const Vec& l, double tol) {
+  for (int a = 0; a < l.size(); ++a)
+    if (!is_in_hull(l(a), tol)) return false;
+  return true;
+}
+
+}  // namespace
+
+SlidingSolution compute_sliding(const DiscontinuousSystem& sys, Construction c, double t,
+                                const Vec& x, unsigned pattern, unsigned sliding,
+                                const SlidingOptions& opt) {
+  SlidingEquation eq(sys, c, t, x, pattern, sliding);
+  const int m = eq.m();
+  SlidingSolution sol;
+  if (m == 0) {
+    sys.field(t, x, pattern, sol.field);
+    sol.status = RootStatus::Unique;
+    sol.lambda = Vec(0);
+    return sol;
+  }
+  const double lo = opt.find_all ? 0.0 : -opt.extension,
+               hi = opt.find_all ? 1.0 : 1.0 + opt.extension;
+  std::vector<Vec> cands;
+  if (c == Construction::Filippov && m == 1) {
+    // (2.31) in closed form: the residual is affine in lambda
+    const Vec g = eq.GS().row(0).transpose();
+    Vec f1 = eq.field(Vec::Zero(1), nullptr), f2 = eq.field(Vec::Ones(1), nullptr);
+    const double w = compute_filippov_weight(g, f1, f2);
+    if (std::isfinite(w) && w >= lo - opt.hull_tol && w <= hi + opt.hull_tol)
+      cands.push_back(Vec::Constant(1, w));
+  } else if (m == 1) {
+    auto phi = [&](double l) { return eq.residual(Vec::Constant(1, l), nullptr)(0); };
+    for (double r : scalar_roots(phi, lo, hi, opt.find_all ? 32 : 16))
+      cands.push_back(Vec::Constant(1, r));
+  } else {
+    // Newton from a grid of starts (and the guess), exact Jacobian
+    std::vector<Vec> starts;
+    if (opt.guess && opt.guess->size() == m) starts.push_back(*opt.guess);
+    if (opt.find_all || starts.empty()) {
+      const double g[3] = {0.15, 0.5, 0.85};
+      int total = 1;
+      for (int a = 0; a < m; ++a) total *= 3;
+      for (int s = 0; s < total; ++s) {
+        Vec l(m);
+        int r = s;
+        for (int a = 0; a < m; ++a, r /= 3) l(a) = g[r % 3];
+        starts.push_back(l);
+      }
+    }
+    const double tol = 1e-13 * (1.0 + eq.scale());
+    for (const Vec& s : starts) {
+      Vec l = s;
+      bool ok = false;
+      for (int it = 0; it < 50; ++it) {
+        Mat J;
+        const Vec r = eq.residual(l, &J);
+        if (r.cwiseAbs().maxCoeff() <= tol) {
+          ok = true;
+          break;
+        }
+        Eigen::FullPivLU<Mat> lu(J);
+        if (!lu.isInvertible()) break;
+        const Vec step = lu.solve(r);
+        l -= step;
+        if (!l.allFinite() || l.cwiseAbs().maxCoeff() > 10.0) break;
+        if (step.cwiseAbs().maxCoeff() < 1e-15) {
+          ok = eq.residual(l, nullptr).cwiseAbs().maxCoeff() <= 1e3 * tol;
+          break;
+        }
+      }
+      if (!ok) continue;
+      bool inside = true;
+      for (int a = 0; a < m; ++a)
+        inside = inside && l(a) >= lo - opt.hull_tol && l(a) <= hi + opt.hull_tol;
+      if (!inside) continue;
+      bool dup = false;
+      for (const Vec& q : cands) dup = dup || (q - l).cwiseAbs().maxCoeff() < 1e-8;
+      if (!dup) cands.push_back(l);
+    }
+  }
+  // report: roots in the hull
+  for (const Vec& l : cands)
+    if (in_box(l, opt.hull_tol)) sol.roots.push_back(l);
+  if (opt.find_all)
+    sol.status = sol.roots.empty()       ? RootStatus::None
+                 : sol.roots.size() == 1 ? RootStatus::Unique
+                                         : RootStatus::Multiple;
+  else
+    sol.status = cands.empty() ? RootStatus::None : RootStatus::Unique;
+  const auto& pool = opt.find_all ? sol.roots : cands;
+  if (pool.empty()) return sol;
+  // selection: nearest the guess, else the first
+  std::size_t best = 0;
+  if (opt.guess && opt.guess->size() == m) {
+    double bd = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < pool.size(); ++i) {
+      const double d = (pool[i] - *opt.guess).squaredNorm();
+      if (d < bd) {
+        bd = d;
+        best = i;
+      }
+    }
+  }
+  sol.lambda = pool[best];
+  sol.field = eq.field(sol.lambda, nullptr);
+  sol.residual = (eq.GS() * sol.field).cwiseAbs().maxCoeff();
+  return sol;
+}
+
+Vec compute_mode_field(const DiscontinuousSystem& sys, Construction c, double t, const Vec& x,
+                       unsigned pattern, unsigned sliding, const SlidingOptions& opt) {
+  if (sliding == 0) {
+    Vec f;
+    sys.field(t, x, pattern, f);
+    return f;
+  }
+  SlidingSolution s = compute_sliding(sys, c, t, x, pattern, sliding, opt);
+  if (s.status == RootStatus::None)
+    throw NumericalFailure("no sliding weight at t = " + std::to_string(t) + " for construction " +
+                           to_string(c));
+  return s.field;
+}
+
+}  // namespace asmc::filippov

@@ -1,0 +1,369 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Formula layer: a small recursive-descent parser that builds GiNaC expressions and knows
+// the column of every token (GiNaC's own parser reports none), symbolic derivatives, and
+// compilation of GiNaC trees to postfix programs.
+#include "asmc/filippov/formula.hpp"
+
+#include <ginac/ginac.h>
+
+#include <algorithm>
+#include <cctype>
+#include <map>
+#include <sstream>
+
+#include "asmc/common/errors.hpp"
+
+namespace asmc::filippov {
+
+// sign(x): derivative 0 off the surface (the set-valued part is the constructions' job).
+DECLARE_FUNCTION_1P(asmc_sign)
+static GiNaC::ex sign_eval(const GiNaC::ex& x) {
+  if (GiNaC::is_exactly_a<GiNaC::numeric>(x)) {
+    const auto& n = GiNaC::ex_to<GiNaC::numeric>(x);
+    if (n.is_real())
+      return n.is_zero() ? GiNaC::ex(0) : (n.is_positive() ? GiNaC::ex(1) : GiNaC::ex(-1));
+  }
+  return asmc_sign(x).hold();
+}
+static GiNaC::ex sign_deriv(const GiNaC::ex&, unsigned) {
+  return 0;
+}
+static GiNaC::ex sign_evalf(const GiNaC::ex& x) {
+  return sign_eval(x);
+}
+REGISTER_FUNCTION(asmc_sign,
+                  eval_func(sign_eval).evalf_func(sign_evalf).derivative_func(sign_deriv))
+
+struct Expression::Impl {
+  GiNaC::ex e;
+  std::vector<std::string> names;
+  std::vector<GiNaC::realsymbol> syms;
+  std::string where;
+};
+
+namespace {
+
+class Parser {
+ public:
+  Parser(const std::string& text, const Expression::Impl& ctx) : s_(text), ctx_(ctx) {}
+
+  GiNaC::ex parse() {
+    skip();
+    if (p_ >= s_.size()) fail(p_, "empty formula");
+    GiNaC::ex e = expr();
+    skip();
+    if (p_ < s_.size()) fail(p_, std::string("unexpected '") + s_[p_] + "'");
+    return e;
+  }
+
+ private:
+  [[noreturn]] void fail(std::size_t pos, const std::string& what) const {
+    throw InputError(ctx_.where,
+                     "column " + std::to_string(pos + 1) + ": " + what + " in \"" + s_ + "\"");
+  }
+  void skip() {
+    while (p_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[p_]))) ++p_;
+  }
+  bool accept(char c) {
+    skip();
+    if (p_ < s_.size() && s_[p_] == c) {
+      ++p_;
+      return true;
+    }
+    return false;
+  }
+  GiNaC::ex expr() {
+    GiNaC::ex e = term();
+    for (;;) {
+      if (accept('+'))
+        e = e + term();
+      else if (accept('-'))
+        e = e - term();
+      else
+        return e;
+    }
+  }
+  GiNaC::ex term() {
+    GiNaC::ex e = unary();
+    for (;;) {
+      if (accept('*')) {
+        e = e * unary();
+      } else if (accept('/')) {
+        skip();
+        const std::size_t at = p_;
+        GiNaC::ex d = unary();
+        if (d.is_zero()) fail(at, "division by zero");
+        e = e / d;
+      } else {
+        return e;
+      }
+    }
+  }
+  GiNaC::ex unary() {
+    if (accept('-')) return -unary();
+    if (accept('+')) return unary();
+    return power();
+  }
+  GiNaC::ex power() {
+    GiNaC::ex b = primary();
+    skip();
+    const std::size_t at = p_;
+    if (accept('^')) {
+      GiNaC::ex ex = unary();
+      if (!GiNaC::is_a<GiNaC::numeric>(ex) || !(ex * 2).info(GiNaC::info_flags::integer))
+        fail(at, "exponent must be an integer or half an integer (got " + to_string(ex) + ")");
+      if (b.is_zero() && GiNaC::ex_to<GiNaC::numeric>(ex).is_negative())
+        fail(at, "0 to a negative power");
+      return GiNaC::pow(b, ex);
+    }
+    return b;
+  }
+  static std::string to_string(const GiNaC::ex& e) {
+    std::ostringstream o;
+    o << e;
+    return o.str();
+  }
+  GiNaC::ex number() {
+    // digits [. digits] [e|E [+-] digits], read exactly as a rational
+    const std::size_t start = p_;
+    std::string digits;
+    long exp10 = 0;
+    while (p_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[p_]))) digits += s_[p_++];
+    if (p_ < s_.size() && s_[p_] == '.') {
+      ++p_;
+      while (p_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[p_]))) {
+        digits += s_[p_++];
+        --exp10;
+      }
+    }
+    if (digits.empty()) fail(start, "malformed number");
+    if (p_ < s_.size() && (s_[p_] == 'e' || s_[p_] == 'E')) {
+      std::size_t q = p_ + 1;
+      bool neg = false;
+      if (q < s_.size() && (s_[q] == '+' || s_[q] == '-')) neg = s_[q++] == '-';
+      std::string ed;
+      while (q < s_.size() && std::isdigit(static_cast<unsigned char>(s_[q]))) ed += s_[q++];
+      if (ed.empty()) fail(p_, "malformed exponent of a number");
+      if (ed.size() > 4) fail(p_, "number exponent out of range");
+      exp10 += neg ? -std::stol(ed) : std::stol(ed);
+      p_ = q;
+    }
+    GiNaC::numeric v(digits.c_str());
+    return v * GiNaC::pow(GiNaC::numeric(10), GiNaC::numeric(exp10));
+  }
+  GiNaC::ex primary() {
+    skip();
+    if (p_ >= s_.size()) fail(p_, "unexpected end of formula");
+    const char c = s_[p_];
+    if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') return number();
+    if (c == '(') {
+      ++p_;
+      GiNaC::ex e = expr();
+      skip();
+      if (!accept(')')) fail(p_, "expected ')'");
+      return e;
+    }
+    if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') {
+      const std::size_t start = p_;
+      std::string name;
+      while (p_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[p_])) || s_[p_] == '_'))
+        name += s_[p_++];
+      skip();
+      if (p_ < s_.size() && s_[p_] == '(') {
+        static const std::vector<std::string> fns = {"sin", "cos", "exp", "sqrt", "abs", "sign"};
+        if (std::find(fns.begin(), fns.end(), name) == fns.end())
+          fail(start, "unknown function '" + name + "' (known: sin cos exp sqrt abs sign)");
+        ++p_;
+        GiNaC::ex a = expr();
+        skip();
+        if (!accept(')')) fail(p_, "expected ')' closing " + name + "(");
+        if (name == "sin") return GiNaC::sin(a);
+        if (name == "cos") return GiNaC::cos(a);
+        if (name == "exp") return GiNaC::exp(a);
+        if (name == "sqrt") return GiNaC::sqrt(a);
+        if (name == "abs") return GiNaC::abs(a);
+        return asmc_sign(a);
+      }
+      for (std::size_t i = 0; i < ctx_.names.size(); ++i)
+        if (ctx_.names[i] == name) return ctx_.syms[i];
+      std::string known;
+      for (const auto& n : ctx_.names) known += (known.empty() ? "" : ", ") + n;
+      fail(start, "unknown symbol '" + name + "' (known: " + known + ")");
+    }
+    fail(p_, std::string("unexpected '") + c + "'");
+  }
+
+  const std::string& s_;
+  const Expression::Impl& ctx_;
+  std::size_t p_ = 0;
+};
+
+struct Compiler {
+  const Expression::Impl& ctx;
+  std::vector<Instruction> code;
+  int depth = 0, max_depth = 0;
+
+  void push(Instruction in) {
+    using Op = Instruction::Op;
+    code.push_back(in);
+    if (in.op == Op::Const || in.op == Op::Load) {
+      max_depth = std::max(max_depth, ++depth);
+    } else if (in.op == Op::Add || in.op == Op::Sub || in.op == Op::Mul || in.op == Op::Div) {
+      --depth;
+    }
+  }
+  [[noreturn]] void fail(const GiNaC::ex& e, const std::string& what) const {
+    std::ostringstream o;
+    o << e;
+    throw InputError(ctx.where, what + ": " + o.str());
+  }
+  void constant(const GiNaC::numeric& n) {
+    if (!n.is_rational()) {
+      push({Instruction::Op::Const, 0, n.to_double(), 1.0});
+      return;
+    }
+    const double num = n.numer().to_double(), den = n.denom().to_double();
+    // exact when numerator and denominator are integers below 2^53
+    if (GiNaC::numeric(num) == n.numer() && GiNaC::numeric(den) == n.denom())
+      push({Instruction::Op::Const, 0, num, den});
+    else
+      push({Instruction::Op::Const, 0, n.to_double(), 1.0});
+  }
+  void emit(const GiNaC::ex& e) {
+    using Op = Instruction::Op;
+    if (GiNaC::is_a<GiNaC::numeric>(e)) {
+      constant(GiNaC::ex_to<GiNaC::numeric>(e));
+    } else if (GiNaC::is_a<GiNaC::symbol>(e)) {
+      for (std::size_t i = 0; i < ctx.syms.size(); ++i)
+        if (e.is_equal(ctx.syms[i])) {
+          push({Op::Load, static_cast<int>(i)});
+          return;
+        }
+      fail(e, "internal: symbol without a slot");
+    } else if (GiNaC::is_a<GiNaC::add>(e)) {
+      emit(e.op(0));
+      for (std::size_t i = 1; i < e.nops(); ++i) {
+        emit(e.op(i));
+        push({Op::Add});
+      }
+    } else if (GiNaC::is_a<GiNaC::mul>(e)) {
+      emit(e.op(0));
+      for (std::size_t i = 1; i < e.nops(); ++i) {
+        emit(e.op(i));
+        push({Op::Mul});
+      }
+    } else if (GiNaC::is_a<GiNaC::power>(e)) {
+      const GiNaC::ex b = e.op(0), x = e.op(1);
+      if (!GiNaC::is_a<GiNaC::numeric>(x)) fail(e, "unsupported symbolic exponent");
+      const GiNaC::numeric k = GiNaC::ex_to<GiNaC::numeric>(x);
+      if (k.is_integer()) {
+        emit(b);
+        push({Op::PowInt, static_cast<int>(k.to_int())});
+      } else if ((k * 2).is_integer()) {
+        emit(b);
+        push({Op::Sqrt});
+        push({Op::PowInt, static_cast<int>((k * 2).to_int())});
+      } else {
+        fail(e, "exponent must be an integer or half an integer");
+      }
+    } else if (GiNaC::is_a<GiNaC::function>(e)) {
+      const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
+      if (e.nops() != 1) fail(e, "unsupported function");
+      emit(e.op(0));
+      if (name == "sin")
+        push({Op::Sin});
+      else if (name == "cos")
+        push({Op::Cos});
+      else if (name == "exp")
+        push({Op::Exp});
+      else if (name == "abs")
+        push({Op::Abs});
+      else if (name == "asmc_sign")
+        push({Op::Sign});
+      else
+        fail(e, "unsupported function '" + name + "'");
+    } else {
+      fail(e, "unsupported expression");
+    }
+  }
+};
+
+}  // namespace
+
+Expression Expression::parse(const std::string& text, const std::vector<std::string>& symbols,
+                             const std::string& where) {
+  auto impl = std::make_shared<Impl>();
+  impl->names = symbols;
+  impl->where = where;
+  for (const auto& n : symbols) {
+    if (n.empty() || !(std::isalpha(static_cast<unsigned char>(n[0])) || n[0] == '_'))
+      throw InputError(where, "invalid symbol name '" + n + "'");
+    static const std::vector<std::string> fns = {"sin", "cos", "exp", "sqrt", "abs", "sign"};
+    if (std::find(fns.begin(), fns.end(), n) != fns.end())
+      throw InputError(where, "symbol name '" + n + "' is a function name");
+    if (std::count(symbols.begin(), symbols.end(), n) > 1)
+      throw InputError(where, "symbol '" + n + "' declared twice");
+    impl->syms.emplace_back(n);
+  }
+  Parser p(text, *impl);
+  impl->e = p.parse();
+  return Expression(impl);
+}
+
+static const GiNaC::realsymbol& symbol_of(const Expression::Impl& impl, const std::string& name) {
+  for (std::size_t i = 0; i < impl.names.size(); ++i)
+    if (impl.names[i] == name) return impl.syms[i];
+  throw InputError(impl.where, "unknown symbol '" + name + "'");
+}
+
+Expression Expression::diff(const std::string& symbol, int order) const {
+  auto impl = std::make_shared<Impl>(*impl_);
+  impl->e = impl_->e.diff(symbol_of(*impl_, symbol), order);
+  return Expression(impl);
+}
+
+Expression Expression::substitute(const std::string& symbol, double value) const {
+  auto impl = std::make_shared<Impl>(*impl_);
+  impl->e = impl_->e.subs(symbol_of(*impl_, symbol) == GiNaC::numeric(value));
+  return Expression(impl);
+}
+
+bool Expression::is_zero() const {
+  return GiNaC::normal(impl_->e).is_zero();
+}
+
+bool Expression::is_affine_in(const std::string& symbol) const {
+  return GiNaC::normal(impl_->e.diff(symbol_of(*impl_, symbol), 2)).is_zero();
+}
+
+bool Expression::depends_on(const std::string& symbol) const {
+  return impl_->e.has(symbol_of(*impl_, symbol));
+}
+
+std::string Expression::str() const {
+  std::ostringstream o;
+  o << impl_->e;
+  return o.str();
+}
+
+const std::vector<std::string>& Expression::symbols() const {
+  return impl_->names;
+}
+
+Program Expression::compile() const {
+  Compiler c{*impl_, {}, 0, 0};
+  c.emit(impl_->e);
+  return Program(std::move(c.code), static_cast<int>(impl_->names.size()),
+                 std::max(1, c.max_depth));
+}
+
+bool is_jointly_affine(const std::vector<Expression>& exprs,
+                       const std::vector<std::string>& inputs) {
+  for (const auto& e : exprs)
+    for (const auto& a : inputs)
+      for (const auto& b : inputs)
+        if (!e.diff(a).diff(b).is_zero()) return false;
+  return true;
+}
+
+}  // namespace asmc::filippov

@@ -1,0 +1,214 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Event-driven sliding against closed forms derived by hand (docs/filippov.md gives the
+// derivations): event times and states to 1e-9 or better.
+#include <cmath>
+#include <numbers>
+
+#include "asmc/filippov/event_driven.hpp"
+#include "asmc/filippov/regularization.hpp"
+#include "asmc_test/rc.hpp"
+#include "systems.hpp"
+
+using namespace asmc::filippov;
+using asmc_test::input_system;
+using asmc_test::piecewise_system;
+
+namespace {
+EventDrivenOptions options(double t_end) {
+  EventDrivenOptions o;
+  o.t_end = t_end;
+  return o;
+}
+std::vector<const Event*> of_kind(const EventDrivenResult& r, EventKind k) {
+  std::vector<const Event*> v;
+  for (const auto& e : r.events)
+    if (e.kind == k) v.push_back(&e);
+  return v;
+}
+}  // namespace
+
+TEST_CASE("(2.30) scalar relay with ramp forcing: entry, sliding, exit at weight 1",
+          "[eq2.30][eq2.31][filippov]") {
+  // x' = -sign(x) + t/4, x(0) = 1. Reaches 0 at t1 = 4 - 2 sqrt(2); slides with weight
+  // (1 + t/4)/2 (2.31) until it reaches 1 at t = 4; then x = (t - 4)^2 / 8.
+  auto input = make_formula_system(
+      input_system({"x"}, {"x"}, {"u + c*t"}, {"u"}, {{"1", "-1"}}, {{"c", 0.25}}));
+  auto pieces = make_formula_system(piecewise_system({"x"}, {"x"}, {{"1 + t/4"}, {"-1 + t/4"}}));
+  const double t1 = 4 - 2 * std::sqrt(2.0);
+  for (auto* sys : {input.get(), pieces.get()}) {
+    for (Construction c : {Construction::Filippov, Construction::Utkin}) {
+      if (c == Construction::Utkin && !sys->has_inputs()) continue;
+      auto o = options(6.0);
+      o.sample_dt = 0.5;
+      const auto r = integrate_event_driven(*sys, c, Vec::Ones(1), o);
+      REQUIRE(r.status == RunStatus::Completed);
+      REQUIRE(r.events.size() == 2);
+      CHECK(r.events[0].kind == EventKind::SlidingEntry);
+      CHECK(std::abs(r.events[0].t - t1) < 1e-12);
+      CHECK(r.events[1].kind == EventKind::SlidingExit);
+      CHECK(std::abs(r.events[1].t - 4.0) < 1e-9);
+      CHECK(r.events[1].pattern == 1u);  // left to h > 0
+      CHECK(std::abs(r.x_final(0) - 0.5) < 1e-9);
+      CHECK(r.counters.entries == 1);
+      CHECK(r.counters.exits == 1);
+      CHECK(r.counters.crossings == 0);
+      // on the surface while sliding
+      for (std::size_t i = 0; i < r.t.size(); ++i)
+        if (r.t[i] > t1 + 1e-6 && r.t[i] < 4.0 - 1e-6) {
+          CHECK(std::abs(r.x[i](0)) < 1e-12);
+          CHECK(r.sliding[i] == 1u);
+        }
+    }
+  }
+}
+
+TEST_CASE("(2.30) dry friction on a belt: slip, stick (sliding), slip",
+          "[eq2.30][eq2.29][filippov]") {
+  // x'' = -x - sign(v - 1/2): from rest, x = 1 - cos t until v = sin t = 1/2 at pi/6;
+  // sticks (v = 1/2) while |x| < 1, i.e. until t2 = pi/6 + sqrt(3); slips again with
+  // x = 1 + sin(t - t2)/2, v = cos(t - t2)/2.
+  auto sys =
+      make_formula_system(input_system({"x", "v"}, {"v - vb"}, {"v", "-k*x + u"}, {"u"},
+                                       {{"mu", "-mu"}}, {{"k", 1.0}, {"mu", 1.0}, {"vb", 0.5}}));
+  CHECK(sys->affine_in_inputs());
+  const double pi = std::numbers::pi, t1 = pi / 6, t2 = pi / 6 + std::sqrt(3.0);
+  for (Construction c : {Construction::Filippov, Construction::Utkin}) {
+    const auto r = integrate_event_driven(*sys, c, Vec::Zero(2), options(t2 + pi));
+    REQUIRE(r.status == RunStatus::Completed);
+    REQUIRE(r.events.size() == 2);
+    CHECK(r.events[0].kind == EventKind::SlidingEntry);
+    CHECK(std::abs(r.events[0].t - t1) < 1e-10);
+    CHECK(std::abs(r.events[0].x(0) - (1 - std::sqrt(3.0) / 2)) < 1e-10);
+    CHECK(r.events[1].kind == EventKind::SlidingExit);
+    CHECK(std::abs(r.events[1].t - t2) < 1e-9);
+    CHECK(std::abs(r.events[1].x(0) - 1.0) < 1e-10);
+    CHECK(r.events[1].pattern == 0u);  // weight 0: slips with v < vb
+    CHECK(std::abs(r.x_final(0) - 1.0) < 1e-9);
+    CHECK(std::abs(r.x_final(1) + 0.5) < 1e-9);
+  }
+}
+
+TEST_CASE("(2.35) vs (2.33): quadratic in u, the trajectories differ as derived",
+          "[eq2.35][eq2.33][filippov]") {
+  // f = (u + 1/2, u^2 + u), x(0) = (-1, 0): reaches x1 = 0 at t = 2/3 with x2 = 4/3, then
+  // Filippov slides with x2' = 1/2, Utkin with x2' = -1/4: x2(2) = 2 and 1.
+  auto sys = make_formula_system(
+      input_system({"x1", "x2"}, {"x1"}, {"u + 1/2", "u^2 + u"}, {"u"}, {{"1", "-1"}}));
+  const Vec x0 = (Vec(2) << -1.0, 0.0).finished();
+  const auto F = integrate_event_driven(*sys, Construction::Filippov, x0, options(2.0));
+  const auto U = integrate_event_driven(*sys, Construction::Utkin, x0, options(2.0));
+  for (const auto* r : {&F, &U}) {
+    REQUIRE(r->events.size() == 1);
+    CHECK(r->events[0].kind == EventKind::SlidingEntry);
+    CHECK(std::abs(r->events[0].t - 2.0 / 3.0) < 1e-12);
+    CHECK(std::abs(r->x_final(0)) < 1e-12);
+  }
+  CHECK(std::abs(F.x_final(1) - 2.0) < 1e-10);
+  CHECK(std::abs(U.x_final(1) - 1.0) < 1e-10);
+}
+
+TEST_CASE("codim 2: partial sliding, then sliding on the intersection",
+          "[codim2][eq2.36][filippov]") {
+  // x1' = u1 + 1/2, x2' = u2 - 1/2, x3' = u1 + 2 u2, u_j = -sign(x_j), x(0) = (1, 2, 0).
+  // x2 reaches 0 first (t = 4/3, x = (1/3, 0, -4)), slides on it with u2 = 1/2 (x3' = 0);
+  // x1 reaches 0 at t = 2: sliding on both, u = (-1/2, 1/2), x3' = 1/2; x3(3) = -7/2.
+  auto sys = make_formula_system(input_system({"x1", "x2", "x3"}, {"x1", "x2"},
+                                              {"u1 + 1/2", "u2 - 1/2", "u1 + 2*u2"}, {"u1", "u2"},
+                                              {{"1", "-1"}, {"1", "-1"}}));
+  const Vec x0 = (Vec(3) << 1.0, 2.0, 0.0).finished();
+  for (Construction c : {Construction::Filippov, Construction::Utkin}) {
+    const auto r = integrate_event_driven(*sys, c, x0, options(3.0));
+    REQUIRE(r.status == RunStatus::Completed);
+    const auto entries = of_kind(r, EventKind::SlidingEntry);
+    REQUIRE(entries.size() == 2);
+    CHECK(entries[0]->surface == 1);
+    CHECK(std::abs(entries[0]->t - 4.0 / 3.0) < 1e-12);
+    CHECK(std::abs(entries[0]->x(0) - 1.0 / 3.0) < 1e-12);
+    CHECK(std::abs(entries[0]->x(2) + 4.0) < 1e-12);
+    CHECK(entries[1]->surface == 0);
+    CHECK(std::abs(entries[1]->t - 2.0) < 1e-12);
+    CHECK(entries[1]->sliding == 3u);
+    CHECK(of_kind(r, EventKind::NonUnique).empty());
+    CHECK(std::abs(r.x_final(2) + 3.5) < 1e-10);
+    CHECK(r.x_final.head(2).cwiseAbs().maxCoeff() < 1e-12);
+  }
+}
+
+TEST_CASE("Zeno: twisting x'' = -2 sign(x) - sign(x') accumulates at the closed-form time",
+          "[zeno][filippov]") {
+  // Each half-turn scales the speed by q = sqrt((a-b)/(a+b)) and lasts v (1/(a+b) + q/(a-b)):
+  // total time v0 (1/(a+b) + q/(a-b)) / (1 - q).
+  auto sys = make_formula_system(piecewise_system(
+      {"x", "v"}, {"x", "v"}, {{"v", "a + b"}, {"v", "-a + b"}, {"v", "a - b"}, {"v", "-a - b"}},
+      {{"a", 2.0}, {"b", 1.0}}));
+  const double a = 2, b = 1, q = std::sqrt((a - b) / (a + b));
+  const double t_acc = (1 / (a + b) + q / (a - b)) / (1 - q);
+  const Vec x0 = (Vec(2) << 0.0, 1.0).finished();
+  const auto r = integrate_event_driven(*sys, Construction::Filippov, x0, options(5.0));
+  REQUIRE(r.status == RunStatus::Zeno);
+  CHECK(r.events.back().kind == EventKind::Zeno);
+  CHECK(std::abs(r.zeno_time - t_acc) < 1e-9);
+  CHECK(r.t_final < t_acc);
+  CHECK(r.counters.crossings >= 24);
+  // first crossing of v = 0 at t = 1/3, of x = 0 at 1/3 + q
+  REQUIRE(r.events.size() > 2);
+  CHECK(std::abs(r.events[0].t - 1.0 / 3.0) < 1e-12);
+  CHECK(r.events[0].surface == 1);
+  CHECK(std::abs(r.events[1].t - (1.0 / 3.0 + q)) < 1e-12);
+  // the guard: with Zeno detection off, the maximum number of events stops the run
+  auto o = options(5.0);
+  o.zeno_window = 1000000;
+  o.max_events = 40;
+  const auto m = integrate_event_driven(*sys, Construction::Filippov, x0, o);
+  CHECK(m.status == RunStatus::MaxEvents);
+  CHECK(m.events.size() == 41);
+  CHECK(m.events.back().kind == EventKind::MaxEvents);
+}
+
+TEST_CASE("property (2.34)=(2.36): random affine-in-u systems, Filippov run == Utkin run",
+          "[eq2.34][filippov]") {
+  rc::prop("trajectories agree to integration tolerance", [] {
+    const Vec p = *asmc_test::vector_in(5, -1.0, 1.0);
+    const Vec x0 = *asmc_test::vector_in(2, -1.0, 1.0);
+    std::vector<std::pair<std::string, double>> params;
+    for (int i = 0; i < 5; ++i) params.push_back({"p" + std::to_string(i), p(i)});
+    params.push_back({"K", 2.0 + p(4)});
+    auto sys = make_formula_system(input_system({"x1", "x2"}, {"x2 + (3/2 + p3)*x1"},
+                                                {"x2", "p0*x1 + p1*sin(x2) + (1 + p2*cos(x1)/2)*u"},
+                                                {"u"}, {{"K", "-K"}}, params));
+    auto o = options(3.0);
+    o.sample_dt = 0.05;
+    const auto F = integrate_event_driven(*sys, Construction::Filippov, x0, o);
+    const auto U = integrate_event_driven(*sys, Construction::Utkin, x0, o);
+    RC_ASSERT(F.status == U.status);
+    RC_ASSERT(F.events.size() == U.events.size());
+    RC_ASSERT(F.t.size() == U.t.size());
+    double d = 0;
+    for (std::size_t i = 0; i < F.t.size(); ++i)
+      d = std::max(d, (F.x[i] - U.x[i]).cwiseAbs().maxCoeff());
+    RC_ASSERT(d < 1e-8);
+  });
+}
+
+TEST_CASE("regularizations: hysteresis -> Filippov, boundary layer -> Utkin",
+          "[eq2.33][eq2.35][filippov]") {
+  // the quadratic example: Filippov x2(2) = 2, Utkin x2(2) = 1
+  auto sys = make_formula_system(
+      input_system({"x1", "x2"}, {"x1"}, {"u + 1/2", "u^2 + u"}, {"u"}, {{"1", "-1"}}));
+  const Vec x0 = (Vec(2) << -1.0, 0.0).finished();
+  double last_b = 1e9;
+  for (double w : {1e-1, 1e-2, 1e-3}) {
+    const auto H = integrate_hysteresis(*sys, x0, w, 0.0, 2.0);
+    const auto B = integrate_boundary_layer(*sys, x0, w, 0.0, 2.0);
+    const double eh = std::abs(H.x_final(1) - 2.0), eb = std::abs(B.x_final(1) - 1.0);
+    // on the relay values u = +-1, x2' = u^2 + u = x1' + 1/2, so x2 = x1 + t/2 + 1 exactly
+    // and the hysteresis error is |x1(2)| <= width
+    CHECK(eh <= w * (1 + 1e-9));
+    CHECK(eb < last_b);
+    CHECK(eb < 4 * w);                          // O(width)
+    CHECK(std::abs(H.x_final(1) - 1.0) > 0.9);  // far from the other solution
+    CHECK(std::abs(B.x_final(1) - 2.0) > 0.9);
+    CHECK(H.switches > 0);
+    last_b = eb;
+  }
+}
