@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// \file
+/// Joint geometry of a 6-6 Gough-Stewart platform (seed section 4.2, eq. 4.5).
+///
+/// Frames (docs/hexapod.md): the base frame has its origin in the plane of the base joints
+/// A_i (for the generator: at their centroid), z normal to the base and pointing to the
+/// platform (z is vertical for the telescope hexapod of SPEC 10). The platform frame has its
+/// origin in the plane of the platform joints B_i (for the generator: at their centroid). Leg i
+/// joins A_i (base frame) to B_i (platform frame). At the home pose the platform frame is the base
+/// frame translated by `home_position` (no rotation). Lengths are in metres.
+#include <Eigen/Dense>
+#include <string>
+
+namespace asmc {
+
+struct HexapodGeometry {
+  /// Base joints A_i, columns, base frame [m].
+  Eigen::Matrix<double, 3, 6> base;
+  /// Platform joints B_i, columns, platform frame [m].
+  Eigen::Matrix<double, 3, 6> platform;
+  /// Platform origin at the home pose, base frame [m] (home orientation: identity).
+  Eigen::Vector3d home_position = Eigen::Vector3d::Zero();
+
+  /// The camera hexapod of the Rubin Observatory (SPEC 10): joint coordinates given in
+  /// micrometres, converted to metres; both frames keep the x-y axes of SPEC 10, the base
+  /// origin is moved down to the base-joint plane (z = -525000 um) and the platform origin
+  /// to the mover-joint plane (z = -121400 um), so all joints have z = 0 in their frame and
+  /// the home position is (0, 0, 0.4036 m).
+  static HexapodGeometry telescope();
+
+  /// Characteristic length L [m] of the mechanism: the mean distance of the platform joints
+  /// from the platform origin. Moments are divided by L wherever directions and moments are
+  /// compared (unit-consistent condition numbers, docs/singularity.md).
+  double characteristic_length() const;
+
+  /// Refuses degenerate geometry with InputError(where, ...): non-finite coordinates,
+  /// coincident base or platform joints, a zero-length leg at home, or a line matrix
+  /// (Plücker lines of the legs) that is singular at home (e.g. collinear joints, all legs
+  /// through one point, lines of a pencil). The tolerance: smallest / largest singular
+  /// value of the unit-consistent line matrix below 1e-9.
+  void validate(const std::string& where) const;
+};
+
+/// Parameters of the semi-regular 6-6 generator (angles in radians, lengths in metres).
+/// Base joints come in three pairs centred at 90, 210, 330 degrees, each pair at +-
+/// `base_half_angle` about its centre; platform joints in three pairs centred at 30, 150,
+/// 270 degrees, at +- `platform_half_angle`. Leg 2k+1 joins the first base joint of pair k
+/// (centre - base_half_angle) to the platform joint at centre - 60 deg + platform_half_angle;
+/// leg 2k+2 joins the second (centre + base_half_angle) to centre + 60 deg -
+/// platform_half_angle. With radii 0.6923 / 0.6971 m, half-angles 19.19 / 17.29 degrees and
+/// height 0.4036 m this reproduces the SPEC 10 hexapod to about a millimetre.
+struct SemiRegularHexapod {
+  double base_radius = 0.6923;
+  double platform_radius = 0.6971;
+  double base_half_angle = 0.33500;      // 19.19 deg
+  double platform_half_angle = 0.30178;  // 17.29 deg
+  double height = 0.4036;
+};
+
+/// Builds and validates a semi-regular geometry; InputError(where, ...) on bad parameters
+/// (non-positive radius or height, half-angles outside (0, 60 deg)) or degenerate geometry.
+HexapodGeometry make_semi_regular_hexapod(const SemiRegularHexapod& p, const std::string& where);
+
+}  // namespace asmc
