@@ -1,0 +1,411 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// \file
+/// Interval backend of the generic scalar (SPEC 6): `asmc::Interval` is
+/// `boost::numeric::interval<double>` with
+///
+/// - sound rounding of + - * / sqrt: Boost's hardware rounding (`rounded_arith_opp`, the
+///   FPU kept in upward mode and downward results computed by negation). The build uses
+///   `-frounding-math` (cmake/asmc_helpers.cmake) and never `-ffast-math`;
+///   `check_interval_rounding()` fails loudly when the rounding mode is not honoured.
+/// - transcendental functions with guaranteed enclosures: Boost's interval algorithms
+///   (range reduction against an enclosure of pi, monotone pieces) over point functions
+///   `exp_down/exp_up, ...` that call libm in round-to-nearest and widen the result outward
+///   by `kLibmUlps` ulps. glibc documents at most 2 ulps of error for every function used
+///   here on x86-64 (glibc manual, "Errors in Math Functions"); 4 ulps leaves a margin.
+///   Results are clamped to the known range (sin, cos in [-1, 1], exp >= 0).
+/// - the customization points of scalar.hpp: sign of an interval containing 0 is [-1, 1]
+///   (the set-valued sign of (2.4)), sat, pos, three-valued is_positive / is_negative /
+///   is_less (Tri::Unknown when the intervals overlap), if_then_else on a Tri (hull when
+///   undecided), value_of = midpoint.
+/// - raw comparison operators that never throw: `a < b` means "certainly a < b", so an
+///   overlap answers false; `a == b` means "certainly equal" (both the same point) and
+///   `a != b` is its negation ("possibly different"), because Eigen skips work when a value
+///   `== 0` (e.g. the division in its triangular solve): skipping is sound only for a
+///   certain zero. They exist only for Eigen's internals (pivot search, maxCoeff, zero
+///   tests), whose choices then affect tightness, never soundness; generic code asks
+///   is_less / certainly / possibly.
+/// - Eigen::NumTraits, so Eigen vectors and matrices of intervals (and AutoDiff over
+///   intervals, `IntervalAutoDiff`, for mean-value forms) work unchanged.
+///
+/// Empty intervals (sqrt of a negative interval, division by [0, 0]) throw
+/// `std::runtime_error` from Boost's strict checking policy; the verifier treats a throw as
+/// "undecided" for that box.
+#include <Eigen/Dense>
+#include <boost/numeric/interval.hpp>
+#include <cfenv>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <type_traits>
+#include <unsupported/Eigen/AutoDiff>
+
+#include "asmc/common/errors.hpp"
+#include "asmc/scalar/scalar.hpp"
+
+namespace asmc {
+
+/// Outward widening of libm results, in ulps (see the file comment).
+inline constexpr int kLibmUlps = 4;
+
+/// Rounding policy of asmc::Interval: Boost's sound hardware arithmetic plus transcendental
+/// point functions evaluated in round-to-nearest and widened by kLibmUlps ulps.
+struct IntervalRoundingPolicy : boost::numeric::interval_lib::rounded_arith_opp<double> {
+  static double widen_down(double r, double floor_value) {
+    if (std::isnan(r)) return -std::numeric_limits<double>::infinity();
+    for (int i = 0; i < kLibmUlps; ++i)
+      r = std::nextafter(r, -std::numeric_limits<double>::infinity());
+    return r < floor_value ? floor_value : r;
+  }
+  static double widen_up(double r, double ceil_value) {
+    if (std::isnan(r)) return std::numeric_limits<double>::infinity();
+    for (int i = 0; i < kLibmUlps; ++i)
+      r = std::nextafter(r, std::numeric_limits<double>::infinity());
+    return r > ceil_value ? ceil_value : r;
+  }
+  template <class F>
+  double nearest(F f, double x) {
+    this->to_nearest();
+    const double r = f(x);
+    this->upward();
+    return r;
+  }
+#define ASMC_INTERVAL_TRANSC(name, lo, hi)                                    \
+  double name##_down(double x) {                                              \
+    return widen_down(nearest([](double v) { return std::name(v); }, x), lo); \
+  }                                                                           \
+  double name##_up(double x) {                                                \
+    return widen_up(nearest([](double v) { return std::name(v); }, x), hi);   \
+  }
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+  /// sqrt in round-to-nearest, then one ulp outward unless the residual r*r - x is 0.
+  /// (Boost's sqrt_down/up rely on the FPU mode, but GCC folds sqrt of constants at
+  /// compile time in round-to-nearest even with -frounding-math: the self-test caught it.)
+  double sqrt_down(double x) {
+    if (x <= 0.0) return x == 0.0 ? 0.0 : std::numeric_limits<double>::quiet_NaN();
+    const double r = nearest([](double v) { return std::sqrt(v); }, x);
+    this->to_nearest();
+    const double e = std::fma(r, r, -x);
+    this->upward();
+    return e > 0.0 || e != e ? std::nextafter(r, -kInf) : r;
+  }
+  double sqrt_up(double x) {
+    if (x <= 0.0) return x == 0.0 ? 0.0 : std::numeric_limits<double>::quiet_NaN();
+    const double r = nearest([](double v) { return std::sqrt(v); }, x);
+    this->to_nearest();
+    const double e = std::fma(r, r, -x);
+    this->upward();
+    return e < 0.0 || e != e ? std::nextafter(r, kInf) : r;
+  }
+  ASMC_INTERVAL_TRANSC(exp, 0.0, kInf)
+  ASMC_INTERVAL_TRANSC(log, -kInf, kInf)
+  ASMC_INTERVAL_TRANSC(sin, -1.0, 1.0)
+  ASMC_INTERVAL_TRANSC(cos, -1.0, 1.0)
+  ASMC_INTERVAL_TRANSC(tan, -kInf, kInf)
+  ASMC_INTERVAL_TRANSC(asin, -kInf, kInf)
+  ASMC_INTERVAL_TRANSC(acos, 0.0, kInf)
+  ASMC_INTERVAL_TRANSC(atan, -kInf, kInf)
+  ASMC_INTERVAL_TRANSC(sinh, -kInf, kInf)
+  ASMC_INTERVAL_TRANSC(cosh, 1.0, kInf)
+  ASMC_INTERVAL_TRANSC(tanh, -1.0, 1.0)
+  ASMC_INTERVAL_TRANSC(asinh, -kInf, kInf)
+  ASMC_INTERVAL_TRANSC(acosh, 0.0, kInf)
+  ASMC_INTERVAL_TRANSC(atanh, -kInf, kInf)
+#undef ASMC_INTERVAL_TRANSC
+};
+
+using IntervalPolicies = boost::numeric::interval_lib::policies<
+    boost::numeric::interval_lib::save_state<IntervalRoundingPolicy>,
+    boost::numeric::interval_lib::checking_strict<double>>;
+
+/// The verified scalar: a closed interval of doubles with outward rounding.
+using Interval = boost::numeric::interval<double, IntervalPolicies>;
+
+}  // namespace asmc
+
+namespace Eigen {
+template <>
+struct NumTraits<asmc::Interval> : NumTraits<double> {
+  using Real = asmc::Interval;
+  using NonInteger = asmc::Interval;
+  using Nested = asmc::Interval;
+  using Literal = double;
+  enum {
+    IsComplex = 0,
+    IsInteger = 0,
+    IsSigned = 1,
+    RequireInitialization = 1,
+    ReadCost = 2,
+    AddCost = 4,
+    MulCost = 8
+  };
+  static inline Real epsilon() { return Real(NumTraits<double>::epsilon()); }
+  static inline Real dummy_precision() { return Real(NumTraits<double>::dummy_precision()); }
+  static inline Real highest() { return Real(NumTraits<double>::highest()); }
+  static inline Real lowest() { return Real(NumTraits<double>::lowest()); }
+  static inline int digits10() { return NumTraits<double>::digits10(); }
+};
+namespace internal {
+template <>
+struct abs2_impl<asmc::Interval> {
+  static inline asmc::Interval run(const asmc::Interval& x) { return boost::numeric::square(x); }
+};
+template <class T, bool = std::is_arithmetic_v<T>>
+struct asmc_interval_promote {};
+template <class T>
+struct asmc_interval_promote<T, true> {
+  using type = double;
+};
+/// Only arithmetic types are promoted to Interval in `expr * scalar`: Boost's interval has an
+/// unconstrained converting constructor, which would make Eigen take a matrix for a scalar.
+template <class T>
+struct promote_scalar_arg<asmc::Interval, T, false> : asmc_interval_promote<T> {};
+}  // namespace internal
+}  // namespace Eigen
+
+namespace asmc {
+
+/// Eigen vectors of intervals (boxes) and AutoDiff over intervals (gradient enclosures).
+using IntervalVector = Eigen::Matrix<Interval, Eigen::Dynamic, 1>;
+using IntervalAutoDiff = Eigen::AutoDiffScalar<IntervalVector>;
+
+// ---- construction ---------------------------------------------------------------------
+
+/// [lo, hi]; throws InputError when lo > hi or either is NaN.
+inline Interval make_interval(double lo, double hi) {
+  if (!(lo <= hi))
+    throw InputError("",
+                     "interval [" + std::to_string(lo) + ", " + std::to_string(hi) + "] is empty");
+  return Interval(lo, hi);
+}
+
+/// An interval that surely contains the real number written in decimal `text` (e.g.
+/// "0.1"): the nearest double widened by one ulp on each side (exact values stay exact
+/// only when they round-trip; the widening is always sound).
+inline Interval interval_from_decimal(const std::string& text) {
+  std::size_t used = 0;
+  double r = 0;
+  try {
+    r = std::stod(text, &used);
+  } catch (const std::exception&) {
+    throw InputError("", "not a number: '" + text + "'");
+  }
+  if (used != text.size() || !std::isfinite(r))
+    throw InputError("", "not a finite number: '" + text + "'");
+  return Interval(std::nextafter(r, -std::numeric_limits<double>::infinity()),
+                  std::nextafter(r, std::numeric_limits<double>::infinity()));
+}
+
+// ---- customization points of scalar.hpp -----------------------------------------------
+
+/// Set-valued sign: 1 or -1 when the sign is certain, [-1, 1] when the interval meets 0.
+inline Interval sign(const Interval& x) {
+  if (x.lower() > 0.0) return Interval(1.0);
+  if (x.upper() < 0.0) return Interval(-1.0);
+  return Interval(-1.0, 1.0);
+}
+/// sat is monotone: clamp both ends.
+inline Interval sat(const Interval& x) {
+  return Interval(asmc::sat(x.lower()), asmc::sat(x.upper()));
+}
+/// [z]_+ = max(z, 0), monotone.
+inline Interval pos(const Interval& x) {
+  return Interval(asmc::pos(x.lower()), asmc::pos(x.upper()));
+}
+inline Tri is_positive(const Interval& x) {
+  if (x.lower() > 0.0) return Tri::True;
+  if (x.upper() <= 0.0) return Tri::False;
+  return Tri::Unknown;
+}
+inline Tri is_negative(const Interval& x) {
+  if (x.upper() < 0.0) return Tri::True;
+  if (x.lower() >= 0.0) return Tri::False;
+  return Tri::Unknown;
+}
+inline Tri is_less(const Interval& a, const Interval& b) {
+  if (a.upper() < b.lower()) return Tri::True;
+  if (a.lower() >= b.upper()) return Tri::False;
+  return Tri::Unknown;
+}
+/// The midpoint (rounded to nearest).
+inline double value_of(const Interval& x) {
+  return boost::numeric::median(x);
+}
+/// Selection on a three-valued condition: the hull of both branches when undecided.
+inline Interval if_then_else(Tri c, const Interval& a, const Interval& b) {
+  if (c == Tri::True) return a;
+  if (c == Tri::False) return b;
+  return boost::numeric::hull(a, b);
+}
+/// x^2 as a set (tighter than x * x when x meets 0).
+inline Interval abs2(const Interval& x) {
+  return boost::numeric::square(x);
+}
+inline const Interval& conj(const Interval& x) {
+  return x;
+}
+inline const Interval& real(const Interval& x) {
+  return x;
+}
+inline Interval imag(const Interval&) {
+  return Interval(0.0);
+}
+inline bool isfinite(const Interval& x) {
+  return std::isfinite(x.lower()) && std::isfinite(x.upper());
+}
+inline bool isnan(const Interval& x) {
+  return std::isnan(x.lower()) || std::isnan(x.upper());
+}
+inline bool isinf(const Interval& x) {
+  return std::isinf(x.lower()) || std::isinf(x.upper());
+}
+
+/// Does the interval contain the point?
+inline bool contains(const Interval& x, double v) {
+  return x.lower() <= v && v <= x.upper();
+}
+
+// ---- non-throwing raw comparisons (Eigen internals only; "certainly" semantics) --------
+// Exact-match free functions beat Boost's throwing member operators in overload resolution;
+// they are found by ADL because IntervalRoundingPolicy lives in namespace asmc.
+inline bool operator<(const Interval& a, const Interval& b) {
+  return a.upper() < b.lower();
+}
+inline bool operator>(const Interval& a, const Interval& b) {
+  return a.lower() > b.upper();
+}
+inline bool operator<=(const Interval& a, const Interval& b) {
+  return a.upper() <= b.lower();
+}
+inline bool operator>=(const Interval& a, const Interval& b) {
+  return a.lower() >= b.upper();
+}
+inline bool operator==(const Interval& a, const Interval& b) {
+  return a.lower() == a.upper() && b.lower() == b.upper() && a.lower() == b.lower();
+}
+inline bool operator!=(const Interval& a, const Interval& b) {
+  return !(a == b);
+}
+inline bool operator<(const Interval& a, double b) {
+  return a.upper() < b;
+}
+inline bool operator>(const Interval& a, double b) {
+  return a.lower() > b;
+}
+inline bool operator<=(const Interval& a, double b) {
+  return a.upper() <= b;
+}
+inline bool operator>=(const Interval& a, double b) {
+  return a.lower() >= b;
+}
+inline bool operator==(const Interval& a, double b) {
+  return a.lower() == b && a.upper() == b;
+}
+inline bool operator!=(const Interval& a, double b) {
+  return !(a == b);
+}
+inline bool operator<(double a, const Interval& b) {
+  return a < b.lower();
+}
+inline bool operator>(double a, const Interval& b) {
+  return a > b.upper();
+}
+inline bool operator<=(double a, const Interval& b) {
+  return a <= b.lower();
+}
+inline bool operator>=(double a, const Interval& b) {
+  return a >= b.upper();
+}
+inline bool operator==(double a, const Interval& b) {
+  return b == a;
+}
+inline bool operator!=(double a, const Interval& b) {
+  return b != a;
+}
+
+// ---- AutoDiff over intervals ------------------------------------------------------------
+
+/// sign over an AutoDiff interval: zero derivative where the sign is certain; where the
+/// interval meets 0 the function jumps, so the derivative enclosure is the whole line
+/// (a mean-value form over such a box is then useless and the verifier drops it).
+inline IntervalAutoDiff sign(const IntervalAutoDiff& x) {
+  const Eigen::Index n = x.derivatives().size();
+  const Interval s = sign(x.value());
+  if (s.lower() == s.upper()) return IntervalAutoDiff(s, IntervalVector::Zero(n));
+  return IntervalAutoDiff(s, IntervalVector::Constant(n, Interval::whole()));
+}
+/// sat over an AutoDiff interval: derivative 1 inside (-1, 1), 0 outside, [0, 1] across.
+inline IntervalAutoDiff sat(const IntervalAutoDiff& x) {
+  const Interval v = x.value();
+  Interval slope(0.0);
+  if (v.lower() >= -1.0 && v.upper() <= 1.0)
+    slope = Interval(1.0);
+  else if (v.upper() > -1.0 && v.lower() < 1.0)
+    slope = Interval(0.0, 1.0);
+  return IntervalAutoDiff(sat(v), x.derivatives() * slope);
+}
+inline IntervalAutoDiff pos(const IntervalAutoDiff& x) {
+  const Interval v = x.value();
+  const Interval slope =
+      v.lower() >= 0.0 ? Interval(1.0) : (v.upper() <= 0.0 ? Interval(0.0) : Interval(0.0, 1.0));
+  return IntervalAutoDiff(pos(v), x.derivatives() * slope);
+}
+/// |x| with derivative sign(x) as a set (Eigen's own abs would pick one side).
+inline IntervalAutoDiff abs(const IntervalAutoDiff& x) {
+  return IntervalAutoDiff(boost::numeric::abs(x.value()), x.derivatives() * sign(x.value()));
+}
+inline Tri is_positive(const IntervalAutoDiff& x) {
+  return is_positive(x.value());
+}
+inline Tri is_negative(const IntervalAutoDiff& x) {
+  return is_negative(x.value());
+}
+inline double value_of(const IntervalAutoDiff& x) {
+  return value_of(x.value());
+}
+
+/// Seeds the box as independent variables: component i gets derivative e_i.
+inline Eigen::Matrix<IntervalAutoDiff, Eigen::Dynamic, 1> make_independent(
+    const IntervalVector& box) {
+  const Eigen::Index n = box.size();
+  Eigen::Matrix<IntervalAutoDiff, Eigen::Dynamic, 1> ad(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    IntervalVector d = IntervalVector::Zero(n);
+    d(i) = Interval(1.0);
+    ad(i) = IntervalAutoDiff(box(i), d);
+  }
+  return ad;
+}
+
+// ---- start-up self-test -----------------------------------------------------------------
+
+/// Throws NumericalFailure when directed rounding is not honoured (e.g. a build without
+/// -frounding-math folded the operations, or the FPU ignores the mode).
+inline void check_interval_rounding() {
+  volatile double one_v = 1.0, three_v = 3.0, tiny_v = 1e-300;
+  const double one = one_v, three = three_v, tiny = tiny_v;
+  const Interval third = Interval(one) / Interval(three);
+  if (!(third.lower() < third.upper()))
+    throw NumericalFailure(
+        "interval self-test: 1/3 rounded down equals 1/3 rounded up; directed rounding is not "
+        "honoured");
+  const Interval s = Interval(one) + Interval(tiny);
+  if (!(s.upper() > 1.0) || !(s.lower() == 1.0))
+    throw NumericalFailure(
+        "interval self-test: 1 + 1e-300 is not enclosed; directed rounding is not honoured");
+  const Interval d = Interval(one) - Interval(tiny);
+  if (!(d.lower() < 1.0))
+    throw NumericalFailure(
+        "interval self-test: 1 - 1e-300 is not enclosed; directed rounding is not honoured");
+  const Interval e = boost::numeric::exp(Interval(one));
+  if (!(e.lower() < 2.718281828459045 && 2.718281828459045 < e.upper()))
+    throw NumericalFailure("interval self-test: exp(1) enclosure does not contain e");
+  const Interval r = boost::numeric::sqrt(Interval(2.0));
+  if (!(r.lower() * r.lower() <= 2.0 && !(r.lower() == r.upper())))
+    throw NumericalFailure("interval self-test: sqrt(2) enclosure is wrong");
+  // The rounding mode must be back to nearest for double code after interval work.
+  if (std::fegetround() != FE_TONEAREST && std::fegetround() != FE_UPWARD)
+    throw NumericalFailure("interval self-test: unexpected rounding mode");
+}
+
+}  // namespace asmc
