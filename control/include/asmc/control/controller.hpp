@@ -46,9 +46,7 @@ class Controller {
 
   /// Recorded signals (sigma_i, gains, estimates...), evaluated with the same inputs.
   virtual std::vector<std::string> signal_names() const { return {}; }
-  virtual Eigen::VectorXd signals(const Measurement&, const Eigen::VectorXd&) const {
-    return {};
-  }
+  virtual Eigen::VectorXd signals(const Measurement&, const Eigen::VectorXd&) const { return {}; }
 };
 
 /// u = 0: the open-loop "controller".

@@ -9,8 +9,8 @@ namespace asmc {
 
 /// sigma(x) of (2.2), for any scalar.
 template <class Scalar>
-VecN<Scalar> compute_sigma(const VecN<Scalar>& x1, const VecN<Scalar>& x2,
-                           const VecN<Scalar>& c, const VecN<Scalar>& x1_target) {
+VecN<Scalar> compute_sigma(const VecN<Scalar>& x1, const VecN<Scalar>& x2, const VecN<Scalar>& c,
+                           const VecN<Scalar>& x1_target) {
   return x2 + c.cwiseProduct(x1 - x1_target);
 }
 
