@@ -8,6 +8,7 @@
 ///   J'(alpha) = 2 (I_s - I_y) sa ca,
 ///   g12(q) = omega_z cb (I_s + (I_s - I_y) cos 2alpha)   (gyroscopic coefficient).
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include "asmc/model/tss.hpp"
@@ -22,10 +23,12 @@ template <class Scalar>
 void check_parameter(const Scalar& x, const char* name, bool positive) {
   if constexpr (requires { value_of(x); }) {
     const double v = value_of(x);
-    if (!std::isfinite(v)) throw InputError(name, "must be finite, got " + std::to_string(v));
+    std::ostringstream got;
+    got << ", got " << v;
+    if (!std::isfinite(v)) throw InputError(name, "must be finite" + got.str());
     if constexpr (requires { is_positive(x); }) {
       if (positive && !certainly(is_positive(x)))
-        throw InputError(name, "must be positive, got " + std::to_string(v));
+        throw InputError(name, "must be positive" + got.str());
     }
   }
 }
