@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Singularity map rate (det + smallest singular value per pose; target >= 1e6 poses/s on
+// 2 cores) and the cost of one full analysis.
+#include <benchmark/benchmark.h>
+
+#include "asmc/singularity/analyser.hpp"
+#include "asmc/singularity/map.hpp"
+
+namespace {
+
+namespace sg = asmc::singularity;
+
+void BM_MapPoses(benchmark::State& state) {
+  const asmc::HexapodParameters p;
+  const asmc::Hexapod h(p);
+  sg::MapSpec s;
+  s.pose = asmc::VecN<double>::Zero(6);
+  s.pose(2) = 0.4036;
+  s.pose(5) = 0.35;
+  s.axes = {0, 1};
+  s.lower = {-0.3, -0.3};
+  s.upper = {0.3, 0.3};
+  s.points = {400, 400};
+  s.threads = static_cast<int>(state.range(0));
+  const double L = p.geometry.characteristic_length();
+  for (auto _ : state) {
+    auto r = sg::compute_map(h, L, s, "bench");
+    benchmark::DoNotOptimize(r.points.data());
+  }
+  state.SetItemsProcessed(state.iterations() * 400 * 400);
+}
+BENCHMARK(BM_MapPoses)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+void BM_AnalyseFast(benchmark::State& state) {
+  const asmc::HexapodParameters p;
+  const asmc::Hexapod h(p);
+  asmc::VecN<double> q(6);
+  q << 0.01, -0.02, 0.41, 0.01, 0.02, 0.3;
+  const double L = p.geometry.characteristic_length();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(q.data());
+    auto a = sg::analyse_fast(h, q, L);
+    benchmark::DoNotOptimize(a);
+  }
+}
+BENCHMARK(BM_AnalyseFast);
+
+void BM_AnalysePose(benchmark::State& state) {
+  const asmc::HexapodParameters p;
+  const asmc::Hexapod h(p);
+  asmc::VecN<double> q(6);
+  q << 0.01, -0.02, 0.41, 0.01, 0.02, 0.3;
+  const double L = p.geometry.characteristic_length();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(q.data());
+    auto a = sg::analyse_pose(h, q, L);
+    benchmark::DoNotOptimize(a.det);
+  }
+}
+BENCHMARK(BM_AnalysePose);
+
+}  // namespace
+
+BENCHMARK_MAIN();
