@@ -1,0 +1,73 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// \file
+/// Branch and bound over boxes (SPEC 6). Boxes are taken largest first (normalized width,
+/// ties by creation order), checked in batches by `threads` std::threads, and the results
+/// merged in batch order, so the outcome is the same for any thread count. Each box ends
+///   certified   the property holds on all of it;
+///   refuted     it fails on all of it;
+///   undecided   it reached `min_width` (normalized) or the budget ran out.
+/// Undecided boxes have their midpoint tried as a counterexample: rigorously (intervals on
+/// the degenerate box) and re-checked in double; the first one (in processing order) is
+/// reported. Splitting: the property's hint (sign of sigma_i), else the smear rule
+/// (largest |dm/dx_i| w_i), else the largest normalized width.
+#include <Eigen/Dense>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "asmc/lyapunov/property.hpp"
+
+namespace asmc::lyapunov {
+
+enum class SplitRule { LargestWidth, Smear };
+enum class Verdict { Certified, Refuted, Undecided };
+std::string to_string(Verdict v);
+std::string to_string(BoxVerdict v);
+std::string to_string(SplitRule r);
+std::string to_string(EnclosureForm f);
+
+struct BnbSettings {
+  long max_boxes = 200000;  ///< budget: boxes checked
+  double min_width = 1e-3;  ///< normalized (by the domain's width) side below which a box stops
+  SplitRule split = SplitRule::Smear;
+  EnclosureForm form = EnclosureForm::Best;
+  bool use_hints = true;  ///< split where the property asks (sigma_i = 0)
+  int threads = 2;
+  int batch = 64;           ///< boxes per parallel batch (fixed: determinism)
+  bool keep_leaves = true;  ///< record every final box (for pavings)
+  bool stop_at_counterexample = false;
+};
+
+struct Leaf {
+  IntervalVector box;
+  BoxVerdict verdict;
+  int depth;
+};
+
+struct Counterexample {
+  Eigen::VectorXd point;
+  double margin_double;  ///< margin_at(point): the double re-check
+  bool rechecked;        ///< the double re-check agrees (margin > 0, >= 0 for strict)
+};
+
+struct BnbResult {
+  Verdict verdict = Verdict::Undecided;
+  /// Fractions of the domain's normalized volume (variables of zero width do not count).
+  double certified_fraction = 0, refuted_fraction = 0, undecided_fraction = 0;
+  long boxes = 0;  ///< boxes checked
+  int max_depth = 0;
+  double seconds = 0;
+  long mean_value_helped = 0;  ///< boxes where the mean-value form tightened a margin
+  bool budget_exhausted = false;
+  std::optional<Counterexample> counterexample;
+  std::vector<Leaf> leaves;
+};
+
+/// Runs the search. Calls check_interval_rounding() first (throws NumericalFailure).
+BnbResult verify(const Property& property, const BnbSettings& settings = {});
+
+/// Normalized volume of `box` relative to `domain` (sides of zero domain width skipped).
+double normalized_volume(const IntervalVector& box, const IntervalVector& domain);
+
+}  // namespace asmc::lyapunov

@@ -1,0 +1,249 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// \file
+/// What the branch-and-bound verifier checks: a `Property` over a box of variables (states,
+/// parameters, disturbances). A box ends certified (the property holds at every point),
+/// refuted (it fails at every point) or undecided; a point can be checked rigorously
+/// (`violated_at`, intervals on the degenerate box) and in double (`margin_at`).
+///
+/// Most properties are *margin properties*: a functor F emits, for any scalar, a fixed list
+/// of entries (margin m_j, applicability a_j, role). The property claims m_j < 0 (strict)
+/// or m_j <= 0 wherever a_j holds. Applicability is a Tri, so the set-valued sign of (2.4)
+/// becomes a branch: entry j is "the sign pattern s of sigma holds here". Roles separate a
+/// proof's *sufficient* condition (used to certify) from the *claim itself* (used to refute):
+///
+///   Role::Both     certify and refute with this entry (the claim is the condition);
+///   Role::Certify  a sufficient condition (e.g. the seed's |s_1|+...+|s_n| >= ||s||);
+///   Role::Refute   the exact claim, only used to refute.
+///
+/// Enclosures: natural extension (F on the box) and mean-value form
+/// m(c) + grad m(B) (x - c) with the gradient enclosed by AutoDiff over intervals; both
+/// are sound, so the verifier intersects them (never looser than the tighter one).
+#include <Eigen/Dense>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "asmc/scalar/interval.hpp"
+
+namespace asmc::lyapunov {
+
+enum class BoxVerdict { Certified = 0, Refuted = 1, Undecided = 2 };
+enum class EnclosureForm { Natural, MeanValue, Best };
+enum class Role { Both, Certify, Refute };
+
+/// Conjunction of three-valued truths.
+constexpr Tri tri_and(Tri a, Tri b) {
+  if (a == Tri::False || b == Tri::False) return Tri::False;
+  if (a == Tri::True && b == Tri::True) return Tri::True;
+  return Tri::Unknown;
+}
+
+/// The entries a margin functor emits, in a fixed order and number.
+template <class Scalar>
+struct MarginSet {
+  struct Entry {
+    Scalar margin;
+    Tri applies;
+    Role role;
+  };
+  std::vector<Entry> entries;
+  /// Set by the mean-value form at the box centre: compute every branch's margin even where
+  /// it does not apply at that point (it applies somewhere in the box).
+  bool evaluate_all = false;
+  void add(const Scalar& m, Tri applies, Role role = Role::Both) {
+    entries.push_back({m, applies, role});
+  }
+};
+
+/// Where a property asks to split a box: variable `index` at `value` (e.g. sigma_i = 0).
+struct SplitHint {
+  int index = -1;
+  double value = 0.0;
+};
+
+/// The verdict on one box plus what the splitter may use.
+struct BoxCheck {
+  BoxVerdict verdict = BoxVerdict::Undecided;
+  /// Smear scores per variable (|d m / d x_i| * width_i of the worst undecided margin), or
+  /// empty when no finite gradient enclosure was available.
+  std::vector<double> smear;
+  SplitHint hint;
+  bool mean_value_helped = false;  // the mean-value form was strictly tighter somewhere
+};
+
+class Property {
+ public:
+  virtual ~Property() = default;
+  /// "(2.4)-(2.6) sliding existence", for reports.
+  virtual std::string name() const = 0;
+  virtual std::vector<std::string> variables() const = 0;
+  /// The box to verify.
+  virtual IntervalVector domain() const = 0;
+  virtual BoxCheck check(const IntervalVector& box, EnclosureForm form) const = 0;
+  /// Rigorous: true when the property certainly fails at x (intervals on [x, x]).
+  virtual bool violated_at(const Eigen::VectorXd& x) const = 0;
+  /// Double re-check: the largest applicable refuting margin at x (> 0, or >= 0 for a strict
+  /// claim, means violated); -inf when nothing applies.
+  virtual double margin_at(const Eigen::VectorXd& x) const = 0;
+  /// True when the claim is m < 0 (strict); false for m <= 0.
+  virtual bool strict() const = 0;
+};
+
+/// Degenerate box [x, x].
+inline IntervalVector point_box(const Eigen::VectorXd& x) {
+  IntervalVector b(x.size());
+  for (Eigen::Index i = 0; i < x.size(); ++i) b(i) = Interval(x(i));
+  return b;
+}
+inline Eigen::VectorXd midpoint(const IntervalVector& box) {
+  Eigen::VectorXd c(box.size());
+  for (Eigen::Index i = 0; i < box.size(); ++i) c(i) = value_of(box(i));
+  return c;
+}
+
+/// F: `template <class Scalar> void operator()(const Eigen::Matrix<Scalar, -1, 1>& v,
+///     MarginSet<Scalar>& out) const` (must emit the same number of entries for every input),
+///     plus optionally `SplitHint hint(const IntervalVector&) const`.
+template <class F>
+class MarginProperty : public Property {
+ public:
+  MarginProperty(F f, std::string name, std::vector<std::string> variables, IntervalVector domain,
+                 bool strict)
+      : f_(std::move(f)),
+        name_(std::move(name)),
+        variables_(std::move(variables)),
+        domain_(std::move(domain)),
+        strict_(strict) {}
+
+  std::string name() const override { return name_; }
+  std::vector<std::string> variables() const override { return variables_; }
+  IntervalVector domain() const override { return domain_; }
+  bool strict() const override { return strict_; }
+  const F& functor() const { return f_; }
+
+  BoxCheck check(const IntervalVector& box, EnclosureForm form) const override {
+    BoxCheck out;
+    if constexpr (requires { f_.hint(box); }) out.hint = f_.hint(box);
+    MarginSet<Interval> nat;
+    try {
+      f_(box, nat);
+    } catch (const std::exception&) {
+      return out;  // an empty interval somewhere (division by [0, 0]...): undecided
+    }
+    std::vector<Interval> m(nat.entries.size());
+    for (std::size_t j = 0; j < m.size(); ++j) m[j] = nat.entries[j].margin;
+    std::vector<IntervalVector> grads;
+    if (form != EnclosureForm::Natural) {
+      try {
+        grads = mean_value(box, m, form == EnclosureForm::MeanValue, out.mean_value_helped);
+      } catch (const std::exception&) {
+        grads.clear();
+        if (form == EnclosureForm::MeanValue) return out;
+      }
+    }
+    bool all_hold = true, one_fails = false;
+    int worst = -1;
+    double worst_upper = -std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < m.size(); ++j) {
+      const auto& e = nat.entries[j];
+      if (!possibly(e.applies)) continue;
+      if (e.role != Role::Refute) {
+        const bool holds = strict_ ? m[j].upper() < 0.0 : m[j].upper() <= 0.0;
+        if (!holds) {
+          all_hold = false;
+          if (m[j].upper() > worst_upper) worst_upper = m[j].upper(), worst = static_cast<int>(j);
+        }
+      }
+      if (e.role != Role::Certify && certainly(e.applies)) {
+        const bool fails = strict_ ? m[j].lower() >= 0.0 : m[j].lower() > 0.0;
+        if (fails) one_fails = true;
+      }
+    }
+    if (one_fails)
+      out.verdict = BoxVerdict::Refuted;
+    else if (all_hold)
+      out.verdict = BoxVerdict::Certified;
+    if (out.verdict == BoxVerdict::Undecided && worst >= 0 && !grads.empty()) {
+      out.smear.resize(box.size());
+      for (Eigen::Index i = 0; i < box.size(); ++i) {
+        const Interval& g = grads[worst](i);
+        const double mag = std::max(std::abs(g.lower()), std::abs(g.upper()));
+        out.smear[i] = std::isfinite(mag) ? mag * boost::numeric::width(box(i)) : -1.0;
+      }
+    }
+    return out;
+  }
+
+  bool violated_at(const Eigen::VectorXd& x) const override {
+    MarginSet<Interval> at;
+    try {
+      f_(point_box(x), at);
+    } catch (const std::exception&) {
+      return false;
+    }
+    for (const auto& e : at.entries) {
+      if (e.role == Role::Certify || !certainly(e.applies)) continue;
+      if (strict_ ? e.margin.lower() >= 0.0 : e.margin.lower() > 0.0) return true;
+    }
+    return false;
+  }
+
+  double margin_at(const Eigen::VectorXd& x) const override {
+    MarginSet<double> at;
+    f_(Eigen::VectorXd(x), at);
+    double worst = -std::numeric_limits<double>::infinity();
+    for (const auto& e : at.entries)
+      if (e.role != Role::Certify && certainly(e.applies)) worst = std::max(worst, e.margin);
+    return worst;
+  }
+
+ private:
+  // Mean-value enclosures of every margin, intersected into m; returns the gradients.
+  std::vector<IntervalVector> mean_value(const IntervalVector& box, std::vector<Interval>& m,
+                                         bool replace, bool& helped) const {
+    const Eigen::VectorXd c = midpoint(box);
+    MarginSet<Interval> at_center;
+    at_center.evaluate_all = true;
+    f_(point_box(c), at_center);
+    MarginSet<IntervalAutoDiff> ad;
+    f_(make_independent(box), ad);
+    std::vector<IntervalVector> grads(m.size());
+    for (std::size_t j = 0; j < m.size(); ++j) {
+      IntervalVector g = ad.entries[j].margin.derivatives();
+      if (g.size() == 0) g = IntervalVector::Zero(box.size());
+      grads[j] = g;
+      bool finite = true;
+      Interval mv = at_center.entries[j].margin;
+      for (Eigen::Index i = 0; i < box.size(); ++i) {
+        if (!isfinite(g(i))) {
+          finite = false;
+          break;
+        }
+        mv += g(i) * (box(i) - Interval(c(i)));
+      }
+      if (!finite) {
+        if (replace) m[j] = Interval::whole();
+        continue;
+      }
+      if (replace) {
+        m[j] = mv;
+      } else {
+        const double lo = std::max(m[j].lower(), mv.lower()),
+                     hi = std::min(m[j].upper(), mv.upper());
+        if (lo > m[j].lower() || hi < m[j].upper()) helped = true;
+        if (lo <= hi) m[j] = Interval(lo, hi);
+      }
+    }
+    return grads;
+  }
+
+  F f_;
+  std::string name_;
+  std::vector<std::string> variables_;
+  IntervalVector domain_;
+  bool strict_;
+};
+
+}  // namespace asmc::lyapunov

@@ -1,0 +1,215 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "asmc/lyapunov/branch_and_bound.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <queue>
+#include <thread>
+
+namespace asmc::lyapunov {
+
+std::string to_string(Verdict v) {
+  switch (v) {
+    case Verdict::Certified:
+      return "certified";
+    case Verdict::Refuted:
+      return "refuted";
+    case Verdict::Undecided:
+      break;
+  }
+  return "undecided";
+}
+std::string to_string(BoxVerdict v) {
+  switch (v) {
+    case BoxVerdict::Certified:
+      return "certified";
+    case BoxVerdict::Refuted:
+      return "refuted";
+    case BoxVerdict::Undecided:
+      break;
+  }
+  return "undecided";
+}
+std::string to_string(SplitRule r) {
+  return r == SplitRule::Smear ? "smear" : "largest";
+}
+std::string to_string(EnclosureForm f) {
+  switch (f) {
+    case EnclosureForm::Natural:
+      return "natural";
+    case EnclosureForm::MeanValue:
+      return "mean_value";
+    case EnclosureForm::Best:
+      break;
+  }
+  return "best";
+}
+
+double normalized_volume(const IntervalVector& box, const IntervalVector& domain) {
+  double v = 1.0;
+  for (Eigen::Index i = 0; i < box.size(); ++i) {
+    const double W = boost::numeric::width(domain(i));
+    if (W > 0) v *= boost::numeric::width(box(i)) / W;
+  }
+  return v;
+}
+
+namespace {
+
+struct Node {
+  IntervalVector box;
+  int depth;
+  long id;
+  double key;  // largest normalized width
+};
+struct NodeOrder {
+  bool operator()(const Node& a, const Node& b) const {
+    if (a.key != b.key) return a.key < b.key;  // larger key first
+    return a.id > b.id;                        // then older first
+  }
+};
+
+double largest_width(const IntervalVector& box, const IntervalVector& domain, int* index) {
+  double best = -1;
+  for (Eigen::Index i = 0; i < box.size(); ++i) {
+    const double W = boost::numeric::width(domain(i));
+    if (W <= 0) continue;
+    const double w = boost::numeric::width(box(i)) / W;
+    if (w > best) best = w, *index = static_cast<int>(i);
+  }
+  return best;
+}
+
+struct Outcome {
+  BoxCheck check;
+  bool tried_point = false;
+  bool point_violated = false;
+  Eigen::VectorXd point;
+  double point_margin = 0;
+};
+
+}  // namespace
+
+BnbResult verify(const Property& property, const BnbSettings& s) {
+  check_interval_rounding();
+  const auto start = std::chrono::steady_clock::now();
+  const IntervalVector domain = property.domain();
+  BnbResult r;
+  std::priority_queue<Node, std::vector<Node>, NodeOrder> queue;
+  long next_id = 0;
+  int dummy = 0;
+  queue.push({domain, 0, next_id++, largest_width(domain, domain, &dummy)});
+  const int threads = std::max(1, s.threads);
+  const int batch = std::max(1, s.batch);
+
+  auto finish = [&](const Node& n, BoxVerdict v) {
+    const double vol = normalized_volume(n.box, domain);
+    if (v == BoxVerdict::Certified) r.certified_fraction += vol;
+    if (v == BoxVerdict::Refuted) r.refuted_fraction += vol;
+    if (v == BoxVerdict::Undecided) r.undecided_fraction += vol;
+    if (s.keep_leaves) r.leaves.push_back({n.box, v, n.depth});
+  };
+
+  while (!queue.empty()) {
+    if (r.boxes >= s.max_boxes || (s.stop_at_counterexample && r.counterexample)) {
+      r.budget_exhausted = r.boxes >= s.max_boxes;
+      while (!queue.empty()) {
+        finish(queue.top(), BoxVerdict::Undecided);
+        queue.pop();
+      }
+      break;
+    }
+    std::vector<Node> work;
+    while (!queue.empty() && static_cast<int>(work.size()) < batch) {
+      work.push_back(queue.top());
+      queue.pop();
+    }
+    std::vector<Outcome> out(work.size());
+    auto run = [&](int t) {
+      for (std::size_t k = t; k < work.size(); k += threads) {
+        out[k].check = property.check(work[k].box, s.form);
+        if (out[k].check.verdict == BoxVerdict::Undecided) {
+          out[k].tried_point = true;
+          out[k].point = midpoint(work[k].box);
+          out[k].point_violated = property.violated_at(out[k].point);
+          if (out[k].point_violated) out[k].point_margin = property.margin_at(out[k].point);
+        }
+      }
+    };
+    if (threads == 1 || work.size() == 1) {
+      run(0);
+    } else {
+      std::vector<std::thread> pool;
+      for (int t = 0; t < threads; ++t) pool.emplace_back(run, t);
+      for (auto& th : pool) th.join();
+    }
+    for (std::size_t k = 0; k < work.size(); ++k) {
+      const Node& n = work[k];
+      const Outcome& o = out[k];
+      ++r.boxes;
+      r.max_depth = std::max(r.max_depth, n.depth);
+      if (o.check.mean_value_helped) ++r.mean_value_helped;
+      if (o.point_violated && !r.counterexample) {
+        const bool agrees = property.strict() ? o.point_margin >= 0.0 : o.point_margin > 0.0;
+        r.counterexample = Counterexample{o.point, o.point_margin, agrees};
+      }
+      if (o.check.verdict != BoxVerdict::Undecided) {
+        if (o.check.verdict == BoxVerdict::Refuted && !r.counterexample) {
+          const Eigen::VectorXd c = midpoint(n.box);
+          const double m = property.margin_at(c);
+          const bool agrees = property.strict() ? m >= 0.0 : m > 0.0;
+          r.counterexample = Counterexample{c, m, agrees};
+        }
+        finish(n, o.check.verdict);
+        continue;
+      }
+      // choose the split
+      int index = -1;
+      double at = 0;
+      const double widest = largest_width(n.box, domain, &index);
+      if (widest < s.min_width || index < 0) {
+        finish(n, BoxVerdict::Undecided);
+        continue;
+      }
+      bool have = false;
+      if (s.use_hints && o.check.hint.index >= 0) {
+        const Interval& xi = n.box(o.check.hint.index);
+        const double W = boost::numeric::width(domain(o.check.hint.index));
+        const double lo = xi.lower(), hi = xi.upper(), v = o.check.hint.value;
+        if (W > 0 && (hi - lo) / W >= s.min_width && v > lo + 0.1 * (hi - lo) &&
+            v < hi - 0.1 * (hi - lo)) {
+          index = o.check.hint.index, at = v, have = true;
+        }
+      }
+      if (!have && s.split == SplitRule::Smear && !o.check.smear.empty()) {
+        double best = 0;
+        int bi = -1;
+        for (Eigen::Index i = 0; i < n.box.size(); ++i) {
+          const double W = boost::numeric::width(domain(i));
+          if (W <= 0 || boost::numeric::width(n.box(i)) / W < s.min_width) continue;
+          if (o.check.smear[i] > best) best = o.check.smear[i], bi = static_cast<int>(i);
+        }
+        if (bi >= 0) index = bi;
+      }
+      if (!have) at = value_of(n.box(index));
+      Node a{n.box, n.depth + 1, next_id++, 0}, b{n.box, n.depth + 1, next_id++, 0};
+      a.box(index) = Interval(n.box(index).lower(), at);
+      b.box(index) = Interval(at, n.box(index).upper());
+      int d = 0;
+      a.key = largest_width(a.box, domain, &d);
+      b.key = largest_width(b.box, domain, &d);
+      queue.push(std::move(a));
+      queue.push(std::move(b));
+    }
+  }
+  if (r.counterexample)
+    r.verdict = Verdict::Refuted;
+  else if (r.undecided_fraction == 0.0 && r.refuted_fraction == 0.0)
+    r.verdict = Verdict::Certified;
+  else
+    r.verdict = Verdict::Undecided;
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+}  // namespace asmc::lyapunov
