@@ -25,3 +25,13 @@ endif()
 if(TARGET test_model)
   target_link_libraries(test_model PRIVATE PkgConfig::GINAC)
 endif()
+# test_filippov runs `asmc compare` on scenarios/compare (filippov engineer).
+if(TARGET test_filippov)
+  add_dependencies(test_filippov asmc)
+  target_compile_definitions(test_filippov PRIVATE ASMC_EXE="$<TARGET_FILE:asmc>")
+endif()
+# test_singularity runs the documented `asmc singularity` examples (docs/singularity.md).
+if(TARGET test_singularity AND TARGET asmc)
+  add_dependencies(test_singularity asmc)
+  target_compile_definitions(test_singularity PRIVATE ASMC_EXE="$<TARGET_FILE:asmc>")
+endif()

@@ -1,0 +1,259 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `asmc compare SCENARIO.toml --out DIR [--set key=value]...`: the Filippov (2.30) and the
+// Utkin (2.35) solution of one formula-defined discontinuous system from the same initial
+// state, event-driven (filippov/). Output schema: docs/filippov.md.
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "asmc/app/command.hpp"
+#include "asmc/app/output_dir.hpp"
+#include "asmc/app/toml_reader.hpp"
+#include "asmc/common/errors.hpp"
+#include "asmc/filippov/event_driven.hpp"
+#include "asmc/filippov/regularization.hpp"
+
+namespace {
+
+namespace fl = asmc::filippov;
+using json = nlohmann::json;
+
+struct Options {
+  std::string scenario, out;
+  std::vector<std::string> overrides;
+  bool no_figure = false;
+};
+
+struct Loaded {
+  std::string name;
+  fl::FormulaSystemSpec spec;
+  Eigen::VectorXd x0;
+  fl::EventDrivenOptions opt;
+  std::vector<double> widths;
+};
+
+std::vector<fl::FormulaText> formulas(const asmc::app::TomlSection& s, const std::string& key) {
+  std::vector<fl::FormulaText> r;
+  const auto v = s.strings(key);
+  for (std::size_t i = 0; i < v.size(); ++i)
+    r.push_back({v[i], s.where(key) + "[" + std::to_string(i) + "]"});
+  return r;
+}
+
+Loaded load(const Options& o) {
+  auto doc = asmc::app::TomlDocument::load(o.scenario, o.overrides);
+  const auto root = doc.root();
+  Loaded L;
+  L.name = root.string("name", std::filesystem::path(o.scenario).stem().string());
+  const auto sys = root.section("system");
+  L.spec.where = o.scenario;
+  L.spec.states = sys.strings("states");
+  L.spec.surfaces = formulas(sys, "surfaces");
+  if (sys.has("pieces"))
+    sys.fail(
+        "pieces",
+        "compare needs the input form (system.field and [[inputs]]): Utkin's construction (2.35) "
+        "is defined through f(x, u)");
+  L.spec.field = formulas(sys, "field");
+  if (auto p = root.optional_section("parameters"))
+    for (const auto& k : p->keys()) L.spec.parameters.push_back({k, p->number(k)});
+  for (const auto& in : root.sections("inputs")) {
+    fl::SwitchingInput s;
+    s.name = in.string("name");
+    s.surface = static_cast<int>(in.integer("surface", 0));
+    s.minus = {in.string("minus"), in.where("minus")};
+    s.plus = {in.string("plus"), in.where("plus")};
+    L.spec.inputs.push_back(s);
+  }
+  const auto run = root.section("run");
+  L.x0 = run.vector("x0", static_cast<int>(L.spec.states.size()));
+  L.opt.t0 = run.number("t0", 0.0);
+  L.opt.t_end = run.number("t_end");
+  if (!(L.opt.t_end > L.opt.t0)) run.fail("t_end", "must be greater than t0");
+  L.opt.sample_dt = run.positive("sample_dt", (L.opt.t_end - L.opt.t0) / 500.0);
+  L.opt.abs_tol = run.positive("abs_tol", 1e-12);
+  L.opt.rel_tol = run.positive("rel_tol", 1e-12);
+  L.opt.max_dt = run.positive("max_dt", (L.opt.t_end - L.opt.t0) / 100.0);
+  L.opt.max_events = run.positive_integer("max_events", 100000);
+  if (auto reg = root.optional_section("regularization")) {
+    const Eigen::VectorXd w = reg->vector("widths");
+    for (int i = 0; i < w.size(); ++i) {
+      if (!(w(i) > 0)) reg->fail("widths", "must be positive");
+      L.widths.push_back(w(i));
+    }
+    if (L.spec.surfaces.size() != 1)
+      reg->fail("widths", "the regularization experiment needs exactly one surface");
+  }
+  doc.finish();
+  return L;
+}
+
+json vec(const Eigen::VectorXd& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+json num(double v) {
+  return std::isfinite(v) ? json(v) : json(nullptr);
+}
+
+json events_json(const fl::EventDrivenResult& r) {
+  json a = json::array();
+  for (const auto& e : r.events)
+    a.push_back({{"t", e.t},
+                 {"kind", fl::to_string(e.kind)},
+                 {"surface", e.surface},
+                 {"x", vec(e.x)},
+                 {"pattern", e.pattern},
+                 {"sliding", e.sliding},
+                 {"detail", e.detail}});
+  return a;
+}
+
+json run_json(const fl::EventDrivenResult& r) {
+  const auto& c = r.counters;
+  return {{"status", fl::to_string(r.status)},
+          {"t_final", r.t_final},
+          {"x_final", vec(r.x_final)},
+          {"sliding_final", r.final_sliding},
+          {"zeno_time", num(r.zeno_time)},
+          {"max_surface_drift", r.max_drift},
+          {"counters",
+           {{"steps", c.steps},
+            {"rhs_calls", c.rhs_calls},
+            {"crossings", c.crossings},
+            {"sliding_entries", c.entries},
+            {"sliding_exits", c.exits},
+            {"grazings", c.grazings},
+            {"non_unique", c.nonunique}}}};
+}
+
+void write_csv(const std::filesystem::path& p, const std::vector<std::string>& names,
+               const fl::EventDrivenResult& r) {
+  std::ofstream f(p);
+  f << std::setprecision(17) << "t";
+  for (const auto& n : names) f << "," << n;
+  f << ",sliding\n";
+  for (std::size_t i = 0; i < r.t.size(); ++i) {
+    f << r.t[i];
+    for (int j = 0; j < r.x[i].size(); ++j) f << "," << r.x[i](j);
+    f << "," << r.sliding[i] << "\n";
+  }
+}
+
+int run(const Options& o) {
+  const Loaded L = load(o);
+  const auto sys =
+      fl::make_formula_system(L.spec);  // formula errors: InputError with file, key, column
+  const auto aff = fl::affinity_of(L.spec);
+  const auto F = fl::integrate_event_driven(*sys, fl::Construction::Filippov, L.x0, L.opt);
+  const auto U = fl::integrate_event_driven(*sys, fl::Construction::Utkin, L.x0, L.opt);
+  const auto names = sys->state_names();
+
+  asmc::app::OutputDir out(o.out);
+  write_csv(out.file("filippov.csv"), names, F);
+  write_csv(out.file("utkin.csv"), names, U);
+  // pointwise difference on the common sample grid (both runs sample the same times)
+  const std::size_t ns = std::min(F.t.size(), U.t.size());
+  double maxd = 0.0, maxd_t = L.opt.t0;
+  {
+    std::ofstream f(out.file("difference.csv"));
+    f << std::setprecision(17) << "t";
+    for (const auto& n : names) f << ",d" << n;
+    f << ",norm\n";
+    for (std::size_t i = 0; i < ns; ++i) {
+      if (F.t[i] != U.t[i]) break;  // a run stopped early (Zeno): grids diverge afterwards
+      const Eigen::VectorXd d = F.x[i] - U.x[i];
+      f << F.t[i];
+      for (int j = 0; j < d.size(); ++j) f << "," << d(j);
+      f << "," << d.norm() << "\n";
+      if (d.norm() > maxd) {
+        maxd = d.norm();
+        maxd_t = F.t[i];
+      }
+    }
+  }
+  {
+    std::ofstream f(out.file("events.json"));
+    f << json{{"filippov", events_json(F)}, {"utkin", events_json(U)}}.dump(2) << "\n";
+  }
+  json summary = {{"scenario", L.name},
+                  {"file", o.scenario},
+                  {"states", names},
+                  {"affine_in_u", aff.jointly_affine},
+                  {"nonaffine", aff.nonaffine},
+                  {"filippov", run_json(F)},
+                  {"utkin", run_json(U)},
+                  {"max_pointwise_difference", maxd},
+                  {"max_difference_at", maxd_t},
+                  {"final_difference", (F.x_final - U.x_final).norm()}};
+  if (!L.widths.empty()) {
+    json reg = json::array();
+    std::ofstream f(out.file("regularization.csv"));
+    f << std::setprecision(17)
+      << "width,hysteresis_to_filippov,hysteresis_to_utkin,boundary_layer_to_filippov,"
+      << "boundary_layer_to_utkin\n";
+    for (double w : L.widths) {
+      const auto H = fl::integrate_hysteresis(*sys, L.x0, w, L.opt.t0, L.opt.t_end);
+      const auto B = fl::integrate_boundary_layer(*sys, L.x0, w, L.opt.t0, L.opt.t_end);
+      const double hf = (H.x_final - F.x_final).norm(), hu = (H.x_final - U.x_final).norm();
+      const double bf = (B.x_final - F.x_final).norm(), bu = (B.x_final - U.x_final).norm();
+      f << w << "," << hf << "," << hu << "," << bf << "," << bu << "\n";
+      reg.push_back({{"width", w},
+                     {"hysteresis_x_final", vec(H.x_final)},
+                     {"hysteresis_switches", H.switches},
+                     {"boundary_layer_x_final", vec(B.x_final)},
+                     {"hysteresis_to_filippov", hf},
+                     {"hysteresis_to_utkin", hu},
+                     {"boundary_layer_to_filippov", bf},
+                     {"boundary_layer_to_utkin", bu}});
+    }
+    summary["regularization"] = reg;
+  }
+  {
+    std::ofstream f(out.file("summary.json"));
+    f << summary.dump(2) << "\n";
+  }
+  if (!o.no_figure) {
+    out.file("compare.png");
+    std::ostringstream gp;
+    gp << "set terminal pngcairo size 1100," << 300 * (names.size() + 1) << " font 'sans,10'\n"
+       << "set output 'compare.png'\nset datafile separator ','\nset key autotitle columnhead\n"
+       << "set multiplot layout " << names.size() + 1 << ",1 title 'Filippov vs Utkin: " << L.name
+       << "'\n"
+       << "set grid\n";
+    for (std::size_t j = 0; j < names.size(); ++j)
+      gp << "set ylabel '" << names[j] << "'\nplot 'filippov.csv' using 1:" << j + 2
+         << " with lines lw 2 title 'Filippov', 'utkin.csv' using 1:" << j + 2
+         << " with lines lw 2 dt 2 title 'Utkin'\n";
+    gp << "set xlabel 't'\nset ylabel '|x_F - x_U|'\nplot 'difference.csv' using 1:"
+       << names.size() + 2
+       << " with lines lw 2 lc rgb 'black' title 'difference (norm)'\nunset multiplot\n";
+    asmc::app::run_gnuplot(gp.str(), out.staging());
+  }
+  out.commit();
+  std::cout << "asmc compare: " << L.name << ": Filippov " << fl::to_string(F.status) << " ("
+            << F.counters.crossings << " crossings, " << F.counters.entries << " entries, "
+            << F.counters.exits << " exits), Utkin " << fl::to_string(U.status)
+            << "; affine in u: " << (aff.jointly_affine ? "yes" : "no")
+            << "; max |x_F - x_U| = " << maxd << " -> " << o.out << "\n";
+  if (F.status != fl::RunStatus::Completed || U.status != fl::RunStatus::Completed) {
+    std::cerr << "asmc compare: a run stopped before t_end (" << fl::to_string(F.status) << ", "
+              << fl::to_string(U.status) << "): results written, see summary.json\n";
+    return 3;
+  }
+  return 0;
+}
+
+const bool registered = asmc::app::register_command(
+    "compare", "Filippov vs Utkin solution of a formula-defined system",
+    [](CLI::App& sub) -> asmc::app::Action {
+      auto o = std::make_shared<Options>();
+      sub.add_option("scenario", o->scenario, "Scenario file (TOML)")->required();
+      sub.add_option("--out", o->out, "Output directory")->required();
+      sub.add_option("--set", o->overrides, "Override a scenario key: key=value (repeatable)");
+      sub.add_flag("--no-figure", o->no_figure, "Skip compare.png");
+      return [o] { return run(*o); };
+    });
+
+}  // namespace

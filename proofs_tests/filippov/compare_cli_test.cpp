@@ -1,0 +1,112 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `asmc compare` on the example scenario: the outputs of docs/filippov.md with the values
+// derived by hand (quadratic example), and bad input -> exit 2, nothing written.
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "asmc_test/rc.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+int run(const std::string& args) {
+  const std::string cmd = std::string(ASMC_EXE) + " " + args + " > /dev/null 2>&1";
+  const int st = std::system(cmd.c_str());
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+nlohmann::json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::path(ASMC_BINARY_DIR) / "test_out" / "filippov" / name;
+  fs::remove_all(d);
+  return d;
+}
+}  // namespace
+
+TEST_CASE("asmc compare: quadratic scenario, (2.33) vs (2.35) values and schema",
+          "[eq2.33][eq2.35][filippov][cli]") {
+  const fs::path out = fresh_dir("quadratic");
+  const std::string scen = std::string(ASMC_SOURCE_DIR) + "/scenarios/compare/quadratic.toml";
+  REQUIRE(run("compare " + scen + " --out " + out.string()) == 0);
+  for (const char* f : {"filippov.csv", "utkin.csv", "difference.csv", "events.json",
+                        "summary.json", "regularization.csv", "compare.png"})
+    CHECK(fs::exists(out / f));
+  const auto s = read_json(out / "summary.json");
+  CHECK(s["affine_in_u"] == false);
+  CHECK(s["nonaffine"] == nlohmann::json::array({"f[1] in u"}));
+  // x2 = 4/3 + (t - 2/3)/2 (Filippov) and 4/3 - (t - 2/3)/4 (Utkin) at t_end = 2.1
+  CHECK(std::abs(s["filippov"]["x_final"][1].get<double>() - 2.05) < 1e-9);
+  CHECK(std::abs(s["utkin"]["x_final"][1].get<double>() - 0.975) < 1e-9);
+  // the difference grows linearly after the entry at 2/3: 3/4 (t - 2/3), max 1.075 at t_end
+  CHECK(std::abs(s["max_pointwise_difference"].get<double>() - 1.075) < 1e-9);
+  CHECK(std::abs(s["max_difference_at"].get<double>() - 2.1) < 1e-12);
+  CHECK(s["filippov"]["counters"]["sliding_entries"] == 1);
+  CHECK(s["filippov"]["status"] == "completed");
+  const auto ev = read_json(out / "events.json");
+  REQUIRE(ev["utkin"].size() == 1);
+  CHECK(ev["utkin"][0]["kind"] == "sliding_entry");
+  CHECK(std::abs(ev["utkin"][0]["t"].get<double>() - 2.0 / 3.0) < 1e-12);
+  const auto reg = s["regularization"];
+  REQUIRE(reg.size() == 3);
+  for (const auto& r : reg) {
+    const double w = r["width"].get<double>();
+    // hysteresis: x2 = x1 + t/2 + 1 on the relay values, so |x - x_F| = sqrt(2)|x1(T)| <= sqrt(2) w
+    CHECK(r["hysteresis_to_filippov"].get<double>() <= std::sqrt(2.0) * w * (1 + 1e-9));
+    CHECK(r["boundary_layer_to_utkin"].get<double>() < w);
+    CHECK(r["hysteresis_to_utkin"].get<double>() > 1.0);
+    CHECK(r["boundary_layer_to_filippov"].get<double>() > 1.0);
+  }
+  CHECK(reg[2]["boundary_layer_to_utkin"].get<double>() <
+        reg[0]["boundary_layer_to_utkin"].get<double>());
+}
+
+TEST_CASE("asmc compare: belt scenario is affine, the solutions coincide",
+          "[eq2.34][filippov][cli]") {
+  const fs::path out = fresh_dir("belt");
+  const std::string scen = std::string(ASMC_SOURCE_DIR) + "/scenarios/compare/belt.toml";
+  REQUIRE(run("compare " + scen + " --out " + out.string() + " --no-figure") == 0);
+  const auto s = read_json(out / "summary.json");
+  CHECK(s["affine_in_u"] == true);
+  CHECK(s["max_pointwise_difference"].get<double>() < 1e-9);
+  CHECK(s["filippov"]["counters"]["sliding_entries"].get<int>() >= 1);
+}
+
+TEST_CASE("asmc compare: bad formula -> exit 2, file, key and column, no output",
+          "[filippov][cli][input]") {
+  const fs::path out = fresh_dir("bad");
+  const fs::path scen = fs::path(ASMC_BINARY_DIR) / "test_out" / "filippov" / "bad.toml";
+  fs::create_directories(scen.parent_path());
+  {
+    std::ofstream f(scen);
+    f << "[system]\nstates = [\"x\"]\nsurfaces = [\"x\"]\nfield = [\"u + y\"]\n"
+      << "[[inputs]]\nname = \"u\"\nminus = \"1\"\nplus = \"-1\"\n[run]\nx0 = [1.0]\nt_end = 1.0\n";
+  }
+  const std::string cmd =
+      std::string(ASMC_EXE) + " compare " + scen.string() + " --out " + out.string() + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p != nullptr);
+  std::string msg;
+  char buf[512];
+  while (fgets(buf, sizeof buf, p)) msg += buf;
+  const int st = pclose(p);
+  CHECK(WEXITSTATUS(st) == 2);
+  CHECK(msg.find("bad.toml: system.field[0]: column 5: unknown symbol 'y'") != std::string::npos);
+  CHECK(!fs::exists(out / "summary.json"));
+  // an unknown key is refused too
+  {
+    std::ofstream f(scen, std::ios::app);
+    f << "typo = 1\n";
+  }
+  fs::remove_all(out);
+  CHECK(run("compare " + scen.string() + " --out " + out.string() +
+            " --set system.field='[\"u\"]'") == 2);
+  CHECK(!fs::exists(out / "summary.json"));
+}
