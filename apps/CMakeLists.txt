@@ -13,3 +13,5 @@ add_executable(asmc ${ASMC_APP_SOURCES})
 target_link_libraries(asmc PRIVATE asmc::app_support asmc::sim asmc::lyapunov asmc::filippov
                       asmc::singularity asmc::control asmc::model Threads::Threads)
 asmc_project_flags(asmc)
+target_compile_definitions(asmc PRIVATE
+  ASMC_DEFAULT_MANIFEST="${PROJECT_SOURCE_DIR}/scenarios/chapter5/studies.toml")

@@ -1,0 +1,29 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// \file
+/// Builds a controller from a `[controller]` table of a scenario file (docs/control.md lists
+/// every key). `type` = none | smc | smc_boundary_layer | smc_equivalent_adaptive |
+/// regularized_smc | adaptive_smc_observer | pid | adaptive_pid | smc_lowpass_differentiator.
+/// Every key goes through the TomlSection getters, so a bad value names file and key; the
+/// caller's TomlDocument::finish() refuses unknown keys. The plant must outlive the result.
+#include <memory>
+
+#include "asmc/app/toml_reader.hpp"
+#include "asmc/control/controller.hpp"
+#include "asmc/control/regularized_smc.hpp"
+#include "asmc/model/plant.hpp"
+
+namespace asmc::app {
+
+/// `disturbance_bound` is the scenario's a-priori bound L of ||xi|| (the default of the laws'
+/// L / xi_plus keys). `epsilon` overrides the regularized SMC's constant eps policy when set
+/// (the singularity module's policies are wired by the caller).
+std::unique_ptr<asmc::Controller> make_controller(const TomlSection& table,
+                                                  const asmc::Plant& plant,
+                                                  double disturbance_bound,
+                                                  asmc::EpsilonPolicy epsilon = {});
+
+/// The accepted values of `type`.
+const std::vector<std::string>& controller_types();
+
+}  // namespace asmc::app

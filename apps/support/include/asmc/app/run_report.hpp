@@ -1,0 +1,30 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// \file
+/// What `asmc simulate` writes for one run (docs/simulate.md): trajectory.csv,
+/// summary.json and trajectory.png. Shared with `asmc reproduce`, which runs many.
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "asmc/app/output_dir.hpp"
+#include "asmc/app/scenario.hpp"
+
+namespace asmc::app {
+
+/// The summary.json object of a run.
+nlohmann::json summarize(const Scenario& scenario, const SimResult& result);
+
+/// Writes `<prefix>trajectory.csv`, `<prefix>summary.json`, `<prefix>trajectory.png`.
+nlohmann::json write_run(OutputDir& out, const std::string& prefix, const Scenario& scenario,
+                         const SimResult& result, bool figure = true);
+
+/// A gnuplot figure of chosen columns of a CSV file: one panel per group of columns.
+struct Panel {
+  std::string ylabel;
+  std::vector<std::string> columns;
+};
+void plot_columns(const std::filesystem::path& csv, const Recording& rec,
+                  const std::vector<Panel>& panels, const std::filesystem::path& png,
+                  const std::string& title);
+
+}  // namespace asmc::app

@@ -1,0 +1,47 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// \file
+/// A scenario file (docs/scenarios.md): plant, initial state, disturbance, measurement
+/// noise, controller and simulation settings, every key validated.
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "asmc/app/toml_reader.hpp"
+#include "asmc/control/controller.hpp"
+#include "asmc/model/plant.hpp"
+#include "asmc/sim/simulate.hpp"
+
+namespace asmc::app {
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  std::string file;
+  std::string plant_type;
+  std::unique_ptr<Plant> plant;
+  std::unique_ptr<Controller> controller;
+  std::string controller_type;
+  Disturbance disturbance = NoDisturbance{};
+  double disturbance_bound = 0;  // L of (2.1)
+  MeasurementNoise noise;
+  Eigen::VectorXd x0;         // (x1(0), x2(0))
+  Eigen::VectorXd x1_target;  // x1* (zero if the scenario has no [reference])
+  SimSettings settings;
+
+  SimProblem problem() const { return {plant.get(), controller.get(), disturbance, noise, x0}; }
+};
+
+/// Loads and validates a scenario file; `overrides` are --set key=value assignments.
+/// Throws InputError naming the file and key.
+Scenario load_scenario(const std::filesystem::path& file,
+                       const std::vector<std::string>& overrides = {});
+
+/// Reads the plant table ([plant]) alone: used by commands that need only the model.
+std::unique_ptr<Plant> make_plant(const TomlSection& plant_table, std::string* type = nullptr);
+
+/// Reads [sim] into settings.
+SimSettings read_sim_settings(const TomlSection& sim_table);
+
+}  // namespace asmc::app

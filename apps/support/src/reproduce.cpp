@@ -1,0 +1,268 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "asmc/app/reproduce.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "asmc/app/claims.hpp"
+#include "asmc/app/command.hpp"
+#include "asmc/app/run_report.hpp"
+#include "asmc/common/errors.hpp"
+
+namespace fs = std::filesystem;
+
+namespace asmc::app {
+namespace {
+
+struct RunSpec {
+  std::string name;
+  fs::path scenario;
+  std::vector<std::string> overrides;
+};
+
+struct Series {
+  std::string run, column;
+};
+
+struct FigureSpec {
+  std::string file, caption;
+  std::vector<std::vector<Series>> panels;
+  std::vector<std::string> ylabels;
+  double t_max = 0;  // 0: whole run
+};
+
+struct ClaimSpec {
+  TomlSection table;
+  std::string text, seed, measure, unit, note;
+  double lo, hi, partly_lo, partly_hi;
+};
+
+struct StudySpec {
+  std::string id, title, summary;
+  std::vector<RunSpec> runs;
+  std::vector<FigureSpec> figures;
+  std::vector<ClaimSpec> claims;
+};
+
+std::vector<Series> parse_series(const TomlSection& fig, const std::string& key,
+                                 const std::vector<std::string>& cols,
+                                 const std::string& default_run) {
+  std::vector<Series> out;
+  for (const auto& c : cols) {
+    const auto slash = c.find('/');
+    out.push_back(slash == std::string::npos ? Series{default_run, c}
+                                             : Series{c.substr(0, slash), c.substr(slash + 1)});
+    if (out.back().run.empty()) fig.fail(key, "series '" + c + "' names no run");
+  }
+  return out;
+}
+
+std::pair<double, double> range(const TomlSection& t, const std::string& key,
+                                std::pair<double, double> fallback) {
+  if (!t.has(key)) return fallback;
+  const Eigen::VectorXd v = t.vector(key, 2);
+  if (v(0) > v(1)) t.fail(key, "lower end above upper end");
+  return {v(0), v(1)};
+}
+
+StudySpec parse_study(const TomlSection& s, const fs::path& base, bool quick) {
+  StudySpec st;
+  st.id = s.string("id");
+  st.title = s.string("title");
+  st.summary = s.string("summary", "");
+  for (const auto& r : s.sections("run")) {
+    RunSpec run;
+    run.name = r.string("name");
+    run.scenario = base / r.string("scenario");
+    if (!fs::is_regular_file(run.scenario))
+      r.fail("scenario", "no such file " + run.scenario.string());
+    if (r.has("set")) run.overrides = r.strings("set");
+    if (quick) run.overrides.push_back("sim.t_end=2.0");
+    st.runs.push_back(run);
+  }
+  if (st.runs.empty()) s.fail("run", "a study needs at least one [[study.run]]");
+  auto known_run = [&](const std::string& name) {
+    return std::any_of(st.runs.begin(), st.runs.end(),
+                       [&](const auto& r) { return r.name == name; });
+  };
+  for (const auto& f : s.sections("figure")) {
+    FigureSpec fig;
+    fig.file = f.string("file");
+    fig.caption = f.string("caption", "");
+    const std::string run = f.string("run", st.runs.front().name);
+    fig.t_max = f.nonnegative("t_max", 0.0);
+    const auto panels = f.sections("panel");
+    if (panels.empty()) f.fail("panel", "a figure needs at least one [[study.figure.panel]]");
+    for (const auto& p : panels) {
+      fig.panels.push_back(parse_series(p, "series", p.strings("series"), run));
+      fig.ylabels.push_back(p.string("ylabel", ""));
+      for (const auto& se : fig.panels.back())
+        if (!known_run(se.run)) p.fail("series", "unknown run '" + se.run + "'");
+    }
+    st.figures.push_back(fig);
+  }
+  for (const auto& c : s.sections("claim")) {
+    ClaimSpec cl{c,
+                 c.string("text"),
+                 c.string("seed"),
+                 c.string("measure"),
+                 c.string("unit", ""),
+                 c.string("note", ""),
+                 0,
+                 0,
+                 0,
+                 0};
+    std::tie(cl.lo, cl.hi) = range(c, "expect", {0, 0});
+    if (!c.has("expect")) c.fail("expect", "missing (the [lo, hi] that reproduces the claim)");
+    std::tie(cl.partly_lo, cl.partly_hi) = range(c, "partly", {cl.lo, cl.hi});
+    st.claims.push_back(cl);
+  }
+  return st;
+}
+
+std::string verdict(const ClaimSpec& c, double v) {
+  if (v >= c.lo && v <= c.hi) return "reproduced";
+  if (v >= c.partly_lo && v <= c.partly_hi) return "partly";
+  return "not reproduced";
+}
+
+std::string fmt(double v) {
+  std::ostringstream os;
+  os << std::setprecision(4) << v;
+  return os.str();
+}
+
+void draw_figure(const FigureSpec& fig, const std::map<std::string, RunData>& runs,
+                 const std::string& study_dir, OutputDir& out) {
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 1000," << 250 * fig.panels.size() + 70 << " font 'sans,10'\n"
+     << "set output '" << fig.file << "'\nset datafile separator ','\nset grid\n"
+     << "set key outside right\n";
+  if (fig.t_max > 0) gp << "set xrange [0:" << fig.t_max << "]\n";
+  gp << "set multiplot layout " << fig.panels.size() << ",1 title \"" << fig.caption << "\"\n";
+  for (std::size_t p = 0; p < fig.panels.size(); ++p) {
+    gp << "set ylabel '" << fig.ylabels[p] << "'\n"
+       << (p + 1 == fig.panels.size() ? "set xlabel 't [s]'\n" : "unset xlabel\n") << "plot ";
+    for (std::size_t i = 0; i < fig.panels[p].size(); ++i) {
+      const Series& s = fig.panels[p][i];
+      const Recording& rec = runs.at(s.run).result.recording;
+      if (!rec.has(s.column))
+        throw InputError(fig.file, "run '" + s.run + "' has no column '" + s.column + "'");
+      gp << (i ? ", " : "") << "'" << study_dir << "/" << s.run
+         << "/trajectory.csv' every ::1 using 1:" << rec.index(s.column) + 1
+         << " with lines lw 1.1 title '" << s.run << ": " << s.column << "'";
+    }
+    gp << "\n";
+  }
+  gp << "unset multiplot\n";
+  out.file(fig.file);
+  run_gnuplot(gp.str(), out.staging());
+}
+
+}  // namespace
+
+int run_reproduce(const ReproduceOptions& opt) {
+  const TomlDocument doc = TomlDocument::load(opt.manifest);
+  const TomlSection root = doc.root();
+  const std::string title = root.string("title", "asmc reproduce");
+  std::vector<StudySpec> studies;
+  for (const auto& s : root.sections("study")) {
+    StudySpec st = parse_study(s, opt.manifest.parent_path(), opt.quick);
+    if (opt.only.empty() || std::find(opt.only.begin(), opt.only.end(), st.id) != opt.only.end())
+      studies.push_back(std::move(st));
+  }
+  doc.finish();
+  if (studies.empty())
+    throw InputError("--only", "no study of " + opt.manifest.string() + " matches");
+  // Validate every scenario before running anything: bad input writes nothing.
+  for (const auto& st : studies)
+    for (const auto& r : st.runs) (void)load_scenario(r.scenario, r.overrides);
+
+  OutputDir out(opt.out);
+  std::ostringstream md, claims_md;
+  int total_runs = 0, done_runs = 0, failures = 0;
+  for (const auto& st : studies) total_runs += static_cast<int>(st.runs.size());
+  struct Tally {
+    int reproduced = 0, partly = 0, not_reproduced = 0;
+  } tally;
+  claims_md << "| study | claim | the seed says | asmc measures | verdict |\n| --- | --- | --- | "
+               "--- | --- |\n";
+
+  for (const auto& st : studies) {
+    std::map<std::string, RunData> runs;
+    md << "\n## " << st.id << " " << st.title << "\n\n";
+    if (!st.summary.empty()) md << st.summary << "\n\n";
+    md << "| run | scenario | controller | mode | h [s] | stepper | steps | RHS calls | wall [s] | "
+          "final error | max abs u |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- "
+          "| --- |\n";
+    for (const auto& r : st.runs) {
+      ++done_runs;
+      if (show_progress())
+        std::cerr << "\r[" << done_runs << "/" << total_runs << "] " << st.id << " " << r.name
+                  << "                    " << std::flush;
+      RunData data{load_scenario(r.scenario, r.overrides), {}};
+      data.result = simulate(data.scenario.problem(), data.scenario.settings);
+      const std::string dir = "runs/" + st.id + "/" + r.name + "/";
+      const auto summary = write_run(out, dir, data.scenario, data.result, false);
+      if (data.result.diverged) ++failures;
+      md << "| " << r.name << " | `"
+         << fs::relative(r.scenario, opt.manifest.parent_path()).string() << "` | "
+         << data.scenario.controller_type << " | " << to_string(data.scenario.settings.mode)
+         << " | " << fmt(data.scenario.settings.h) << " | "
+         << to_string(data.scenario.settings.stepper) << " | " << data.result.counters.steps
+         << " | " << data.result.counters.rhs_calls << " | " << fmt(data.result.wall_time_s)
+         << " | " << fmt(summary["final_error"].get<double>()) << " | "
+         << fmt(data.result.max_abs_u)
+         << (data.result.diverged ? " (diverged: " + data.result.message + ")" : "") << " |\n";
+      runs.emplace(r.name, std::move(data));
+    }
+    md << "\n";
+    for (const auto& fig : st.figures) {
+      draw_figure(fig, runs, "runs/" + st.id, out);
+      md << "![" << fig.caption << "](" << fig.file << ")\n\n*" << fig.file << ": " << fig.caption
+         << "*\n\n";
+    }
+    if (!st.claims.empty()) {
+      md << "| claim | the seed says | asmc measures | verdict |\n| --- | --- | --- | --- |\n";
+      for (const auto& c : st.claims) {
+        const MeasureValue mv = evaluate_measure(c.measure, c.table, runs);
+        const std::string v = verdict(c, mv.value);
+        (v == "reproduced" ? tally.reproduced
+         : v == "partly"   ? tally.partly
+                           : tally.not_reproduced)++;
+        std::string measured = fmt(mv.value) + (c.unit.empty() ? "" : " " + c.unit) + " (" +
+                               mv.detail + "; reproduced in [" + fmt(c.lo) + ", " + fmt(c.hi) +
+                               "])";
+        std::string why = c.note.empty() ? "" : " " + c.note;
+        md << "| " << c.text << " | " << c.seed << " | " << measured << " | **" << v << "**" << why
+           << " |\n";
+        claims_md << "| " << st.id << " | " << c.text << " | " << c.seed << " | " << measured
+                  << " | **" << v << "**" << why << " |\n";
+      }
+      md << "\n";
+    }
+  }
+  if (show_progress()) std::cerr << "\n";
+  std::ofstream report(out.file("report.md"));
+  report << "# " << title << "\n\nGenerated by `asmc reproduce --out " << opt.out.string() << "`"
+         << (opt.quick ? " --quick (every horizon capped at 2 s: a smoke run, not the study)" : "")
+         << " from `" << opt.manifest.string()
+         << "`. Each run's data is under `runs/<study>/<run>/` "
+         << "(trajectory.csv, summary.json).\n\n## Claims\n\n"
+         << tally.reproduced << " reproduced, " << tally.partly << " partly, "
+         << tally.not_reproduced << " not reproduced.\n\n"
+         << claims_md.str() << md.str();
+  report.close();
+  out.commit();
+  std::cout << "asmc reproduce: " << studies.size() << " studies, " << total_runs
+            << " runs; claims: " << tally.reproduced << " reproduced, " << tally.partly
+            << " partly, " << tally.not_reproduced << " not reproduced -> "
+            << (opt.out / "report.md").string() << "\n";
+  return failures ? 3 : 0;
+}
+
+}  // namespace asmc::app

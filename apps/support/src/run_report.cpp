@@ -1,0 +1,88 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "asmc/app/run_report.hpp"
+
+#include <fstream>
+#include <sstream>
+
+namespace asmc::app {
+namespace {
+std::vector<double> to_vector(const Eigen::VectorXd& v) {
+  return {v.data(), v.data() + v.size()};
+}
+}  // namespace
+
+nlohmann::json summarize(const Scenario& sc, const SimResult& r) {
+  const SimSettings& s = sc.settings;
+  const int n = sc.plant->dof();
+  nlohmann::json j;
+  j["scenario"] = sc.name;
+  j["file"] = sc.file;
+  j["plant"] = sc.plant_type;
+  j["controller"] = sc.controller_type;
+  j["mode"] = to_string(s.mode);
+  j["stepper"] = to_string(s.stepper);
+  j["h"] = s.h;
+  j["t_end"] = s.t_end;
+  j["abs_tol"] = s.abs_tol;
+  j["rel_tol"] = s.rel_tol;
+  j["substeps"] = s.substeps;
+  j["steps"] = r.counters.steps;
+  j["rhs_calls"] = r.counters.rhs_calls;
+  j["samples"] = r.counters.samples;
+  j["wall_time_s"] = r.wall_time_s;
+  j["t_final"] = r.t_final;
+  j["x_final"] = to_vector(r.x_final);
+  j["x1_target"] = to_vector(sc.x1_target);
+  j["final_error"] = (r.x_final.head(n) - sc.x1_target).norm();
+  j["final_velocity"] = r.x_final.segment(n, n).norm();
+  j["max_abs_u"] = r.max_abs_u;
+  j["disturbance_bound"] = sc.disturbance_bound;
+  j["diverged"] = r.diverged;
+  j["partial"] = r.diverged;
+  j["message"] = r.message;
+  return j;
+}
+
+void plot_columns(const std::filesystem::path& csv, const Recording& rec,
+                  const std::vector<Panel>& panels, const std::filesystem::path& png,
+                  const std::string& title) {
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 1000," << 260 * panels.size() + 60 << " font 'sans,10'\n"
+     << "set output '" << png.filename().string() << "'\n"
+     << "set datafile separator ','\nset grid\nset key outside right\n"
+     << "set multiplot layout " << panels.size() << ",1 title '" << title << "'\n";
+  for (std::size_t p = 0; p < panels.size(); ++p) {
+    gp << "set ylabel '" << panels[p].ylabel << "'\n";
+    gp << (p + 1 == panels.size() ? "set xlabel 't [s]'\n" : "unset xlabel\n");
+    gp << "plot ";
+    for (std::size_t i = 0; i < panels[p].columns.size(); ++i) {
+      const auto col = rec.index(panels[p].columns[i]) + 1;
+      gp << (i ? ", " : "") << "'" << csv.filename().string() << "' every ::1 using 1:" << col
+         << " with lines lw 1.2 title '" << panels[p].columns[i] << "'";
+    }
+    gp << "\n";
+  }
+  gp << "unset multiplot\n";
+  run_gnuplot(gp.str(), png.parent_path());
+}
+
+nlohmann::json write_run(OutputDir& out, const std::string& prefix, const Scenario& sc,
+                         const SimResult& r, bool figure) {
+  const auto csv = out.file(prefix + "trajectory.csv");
+  r.recording.write_csv(csv);
+  nlohmann::json j = summarize(sc, r);
+  if (figure && r.recording.rows() > 1) {
+    const auto names = sc.plant->coordinate_names();
+    Panel pos{"x1", {}}, vel{"x2", {}}, u{"u", {}};
+    for (const auto& c : names) pos.columns.push_back(c);
+    for (const auto& c : names) vel.columns.push_back("d" + c);
+    for (int i = 0; i < sc.plant->dof(); ++i) u.columns.push_back("u" + std::to_string(i + 1));
+    plot_columns(csv, r.recording, {pos, vel, u}, out.file(prefix + "trajectory.png"),
+                 sc.name + " (" + sc.controller_type + ", " + to_string(sc.settings.mode) + ")");
+    j["figure"] = prefix + "trajectory.png";
+  }
+  std::ofstream(out.file(prefix + "summary.json")) << j.dump(2) << "\n";
+  return j;
+}
+
+}  // namespace asmc::app

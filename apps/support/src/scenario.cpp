@@ -1,0 +1,171 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "asmc/app/scenario.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "asmc/app/controller_factory.hpp"
+#include "asmc/common/errors.hpp"
+#include "asmc/model/hexapod.hpp"
+#include "asmc/model/tss.hpp"
+
+namespace asmc::app {
+namespace {
+
+std::unique_ptr<Plant> make_tss(const TomlSection& t) {
+  TssParameters p;
+  p.inertia_s = t.positive("I_s", p.inertia_s);
+  p.inertia_y = t.positive("I_y", p.inertia_y);
+  p.inertia_pi = t.number("I_Pi", p.inertia_pi);
+  p.omega_z = t.number("omega_z", p.omega_z);
+  p.mu = t.positive("mu", p.mu);
+  p.orbit_radius = t.positive("r", p.orbit_radius);
+  p.mass = t.positive("M", p.mass);
+  p.tether_length = t.positive("l", p.tether_length);
+  try {
+    return make_tss_plant(Tss(p));
+  } catch (const std::exception& e) {  // the model's own validation
+    t.fail("", e.what());
+  }
+}
+
+std::unique_ptr<Plant> make_hexapod(const TomlSection& t) {
+  HexapodParameters p;
+  const std::string geometry =
+      t.choice("geometry", {"telescope", "semi_regular", "custom"}, "telescope");
+  if (geometry == "semi_regular") {
+    SemiRegularHexapod g;
+    g.base_radius = t.positive("base_radius", g.base_radius);
+    g.platform_radius = t.positive("platform_radius", g.platform_radius);
+    g.base_half_angle = t.positive("base_half_angle", g.base_half_angle);
+    g.platform_half_angle = t.positive("platform_half_angle", g.platform_half_angle);
+    g.height = t.positive("height", g.height);
+    p.geometry = make_semi_regular_hexapod(g, t.where("geometry"));
+  } else if (geometry == "custom") {
+    p.geometry.base = t.matrix("base_joints", 3).transpose();
+    p.geometry.platform = t.matrix("platform_joints", 3).transpose();
+    if (p.geometry.base.cols() != 6) t.fail("base_joints", "expected 6 joints");
+    if (p.geometry.platform.cols() != 6) t.fail("platform_joints", "expected 6 joints");
+    p.geometry.home_position = t.vector("home_position", Eigen::VectorXd(Eigen::Vector3d::Zero()));
+    p.geometry.validate(t.where("geometry"));
+  }
+  p.mass = t.positive("mass", p.mass);
+  p.inertia = t.vector("inertia", Eigen::VectorXd(p.inertia));
+  p.gravity = t.vector("gravity", Eigen::VectorXd(p.gravity));
+  p.orientation = parse_hexapod_orientation(
+      t.choice("orientation", {"tait_bryan_xyz", "euler_zxz"}, "tait_bryan_xyz"),
+      t.where("orientation"));
+  p.validate(t.where(""));
+  return make_hexapod_plant(p, t.where(""));
+}
+
+std::unique_ptr<Plant> make_linear(const TomlSection& t) {
+  const int n = static_cast<int>(t.positive_integer("dof", 1));
+  if (n > 6) t.fail("dof", "at most 6 degrees of freedom");
+  auto square = [&](const std::string& key, const Eigen::MatrixXd& fallback) {
+    if (!t.has(key)) return fallback;
+    Eigen::MatrixXd m = t.matrix(key, n);
+    if (m.rows() != n) t.fail(key, "expected " + std::to_string(n) + " rows");
+    return m;
+  };
+  const Eigen::MatrixXd K = square("stiffness", Eigen::MatrixXd::Zero(n, n));
+  const Eigen::MatrixXd B = square("damping", Eigen::MatrixXd::Zero(n, n));
+  const Eigen::MatrixXd g = square("g", Eigen::MatrixXd::Identity(n, n));
+  if (std::abs(g.determinant()) < 1e-12) t.fail("g", "input matrix is singular");
+  std::vector<std::string> names;
+  for (int i = 0; i < n; ++i) names.push_back("q" + std::to_string(i + 1));
+  return std::make_unique<PlantAdapter<LinearAffinePlant>>(LinearAffinePlant(K, B, g), names);
+}
+
+Disturbance read_disturbance(const TomlSection& d, int dof, double* bound) {
+  const std::string type = d.choice("type", {"none", "sinusoid", "constant", "random"}, "none");
+  Disturbance out = NoDisturbance{};
+  if (type == "sinusoid") {
+    SinusoidDisturbance s;
+    s.amplitude = d.number("amplitude", 1.0);
+    s.frequency = d.number("frequency", 10.0);
+    s.argument = d.choice("argument", {"time", "position"}, "time") == "time"
+                     ? SinusoidArgument::Time
+                     : SinusoidArgument::Position;
+    if (d.has("phase")) s.phase = d.vector("phase", dof);
+    out = s;
+  } else if (type == "constant") {
+    out = ConstantDisturbance{d.vector("value", dof)};
+  } else if (type == "random") {
+    BoundedRandomDisturbance r;
+    r.amplitude = d.nonnegative("amplitude", 1.0);
+    r.hold_period = d.positive("hold", 0.01);
+    r.seed = static_cast<std::uint64_t>(d.positive_integer("seed", 1));
+    out = r;
+  }
+  *bound = asmc::bound(out, dof);
+  if (d.has("bound")) {  // a declared bound L must dominate the model's own
+    const double L = d.nonnegative("bound", 0.0);
+    if (L < *bound)
+      d.fail("bound", "smaller than the disturbance's own bound " + std::to_string(*bound));
+    *bound = L;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::unique_ptr<Plant> make_plant(const TomlSection& t, std::string* type_out) {
+  const std::string type = t.choice("type", {"tss", "hexapod", "linear"}, "tss");
+  if (type_out) *type_out = type;
+  if (type == "tss") return make_tss(t);
+  if (type == "linear") return make_linear(t);
+  return make_hexapod(t);
+}
+
+SimSettings read_sim_settings(const TomlSection& t) {
+  SimSettings s;
+  const std::string mode = t.choice("mode", {"sampled", "continuous"}, "sampled");
+  s.mode = mode == "sampled" ? SimMode::Sampled : SimMode::Continuous;
+  const std::string st = t.choice("stepper", {"rk4", "dopri5", "rosenbrock4"}, "dopri5");
+  s.stepper =
+      st == "rk4" ? Stepper::Rk4 : (st == "dopri5" ? Stepper::Dopri5 : Stepper::Rosenbrock4);
+  s.t_end = t.positive("t_end", s.t_end);
+  s.h = t.positive("h", s.h);
+  if (s.h > s.t_end) t.fail("h", "step larger than t_end");
+  if (s.t_end / s.h > 5e8) t.fail("h", "more than 5e8 steps; raise h or lower t_end");
+  s.substeps = static_cast<int>(t.positive_integer("substeps", s.substeps));
+  s.abs_tol = t.positive("abs_tol", s.abs_tol);
+  s.rel_tol = t.positive("rel_tol", s.rel_tol);
+  s.record_every = static_cast<int>(t.positive_integer("record_every", s.record_every));
+  s.divergence_bound = t.positive("divergence_bound", s.divergence_bound);
+  return s;
+}
+
+Scenario load_scenario(const std::filesystem::path& file,
+                       const std::vector<std::string>& overrides) {
+  const TomlDocument doc = TomlDocument::load(file, overrides);
+  const TomlSection root = doc.root();
+  Scenario sc;
+  sc.file = file.string();
+  sc.name = root.string("name", file.stem().string());
+  sc.description = root.string("description", "");
+  sc.plant = make_plant(root.section("plant"), &sc.plant_type);
+  const int n = sc.plant->dof();
+
+  const TomlSection init = root.section("initial");
+  sc.x0.resize(2 * n);
+  sc.x0 << init.vector("x1", n), init.vector("x2", Eigen::VectorXd::Zero(n));
+
+  if (auto d = root.optional_section("disturbance"))
+    sc.disturbance = read_disturbance(*d, n, &sc.disturbance_bound);
+  if (auto m = root.optional_section("measurement")) {
+    sc.noise.amplitude = m->nonnegative("noise", 0.0);
+    sc.noise.hold_period = m->positive("hold", sc.noise.hold_period);
+    sc.noise.seed = static_cast<std::uint64_t>(m->positive_integer("seed", 7));
+  }
+  const TomlSection ctrl = root.section("controller");
+  sc.controller_type = ctrl.string("type", "none");
+  sc.controller = make_controller(ctrl, *sc.plant, sc.disturbance_bound);
+  sc.x1_target = ctrl.has("x1_target") ? ctrl.vector("x1_target", n) : Eigen::VectorXd::Zero(n);
+  sc.settings = read_sim_settings(root.section("sim"));
+  doc.finish();
+  return sc;
+}
+
+}  // namespace asmc::app
