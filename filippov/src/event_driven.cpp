@@ -97,19 +97,24 @@ class Integrator {
     return s.lambda;
   }
 
-  /// Normal velocities grad h_j . F on both sides of surface j, the rest of the mode fixed.
-  std::pair<double, double> sides(const Mode& mode, int j, double t, const Vec& x) const {
+  /// Normal velocities grad h_j . F on both sides of surface j, the rest of the mode fixed,
+  /// and the scale |grad h_j| max |F| that tangency is judged against.
+  struct Sides {
+    double minus, plus, scale;
+  };
+  Sides sides(const Mode& mode, int j, double t, const Vec& x) const {
     Mat G;
     sys_.surface_gradients(x, G);
-    double s[2];
+    double s[2], fn = 0.0;
     for (int side = 0; side < 2; ++side) {
       Mode m = mode;
       m.pattern = side ? (mode.pattern | (1u << j)) : (mode.pattern & ~(1u << j));
       Vec f;
       field(m, t, x, f);
       s[side] = G.row(j).dot(f);
+      fn = std::max(fn, f.norm());
     }
-    return {s[0], s[1]};
+    return {s[0], s[1], G.row(j).norm() * fn};
   }
 
   EventDrivenResult run(const Vec& x0);
@@ -203,8 +208,8 @@ EventDrivenResult Integrator::run(const Vec& x0) {
     if (h(j) > 0) mode.pattern |= 1u << j;
   for (int j = 0; j < k_; ++j) {
     if (h(j) != 0.0) continue;
-    auto [sm, sp] = sides(mode, j, t, x);
-    const double tol = opt_.tangency_tol * std::max(std::abs(sm), std::abs(sp));
+    const auto [sm, sp, scale] = sides(mode, j, t, x);
+    const double tol = opt_.tangency_tol * scale;
     switch (classify_surface_point(sm, sp, tol)) {
       case SurfaceRegion::AttractingSliding:
         enter(r, mode, j, t, x);
@@ -350,9 +355,9 @@ EventDrivenResult Integrator::run(const Vec& x0) {
     if (best_w < k_) {
       const int j = best_w;
       const bool from_plus = bit(mode.pattern, j);
-      auto [sm, sp] = sides(mode, j, t, x);
+      const auto [sm, sp, scale] = sides(mode, j, t, x);
       const double arrive = from_plus ? sp : sm;  // < 0 from plus / > 0 from minus when arriving
-      const double tol = opt_.tangency_tol * std::max({std::abs(sm), std::abs(sp), 1e-300});
+      const double tol = opt_.tangency_tol * scale;
       const SurfaceRegion reg = classify_surface_point(sm, sp, tol);
       if (reg == SurfaceRegion::AttractingSliding) {
         enter(r, mode, j, t, x);
@@ -365,9 +370,11 @@ EventDrivenResult Integrator::run(const Vec& x0) {
         // tangential arrival where the other side pushes back: sliding boundary (lambda 0 or 1)
         enter(r, mode, j, t, x);
       } else if (std::abs(arrive) <= tol) {
+        // h_j changed sign (that is how the event was found) with zero normal velocity: an
+        // odd-order tangency, the solution passes to the other side
+        mode.pattern ^= 1u << j;
         ++r.counters.grazings;
-        emit(r, t, EventKind::Grazing, j, x, mode,
-             "tangential arrival, no sliding; stays on its side");
+        emit(r, t, EventKind::Grazing, j, x, mode, "tangential crossing (zero normal velocity)");
       } else {
         // the arrival side points away (numerically a graze): cross to the side the field points
         mode.pattern ^= 1u << j;

@@ -212,3 +212,50 @@ TEST_CASE("regularizations: hysteresis -> Filippov, boundary layer -> Utkin",
     last_b = eb;
   }
 }
+
+TEST_CASE("(2.29) repelling start: the non-uniqueness is reported, a side is taken",
+          "[eq2.29][filippov]") {
+  // x' = sign(x) from x = 0: sigma_minus = -1 < 0 < 1 = sigma_plus, both x = t and x = -t are
+  // solutions
+  auto sys = make_formula_system(piecewise_system({"x"}, {"x"}, {{"-1"}, {"1"}}));
+  const auto r = integrate_event_driven(*sys, Construction::Filippov, Vec::Zero(1), options(1.0));
+  REQUIRE(r.events.size() == 1);
+  CHECK(r.events[0].kind == EventKind::RepellingStart);
+  CHECK(std::abs(r.x_final(0) - 1.0) < 1e-12);
+}
+
+TEST_CASE("tangential crossing (zero normal velocity) is a grazing event", "[filippov]") {
+  // x1' = 1, x2' = -3 (x1 - 1)^2, x(0) = (0, 1): x2 = -(t - 1)^3 crosses x2 = 0 at t = 1 with
+  // zero speed (a triple zero: the event time is only determined to ~(1e-16)^(1/3))
+  auto sys = make_formula_system(
+      piecewise_system({"x1", "x2"}, {"x2"}, {{"1", "-3*(x1 - 1)^2"}, {"1", "-3*(x1 - 1)^2"}}));
+  const Vec x0 = (Vec(2) << 0.0, 1.0).finished();
+  const auto r = integrate_event_driven(*sys, Construction::Filippov, x0, options(2.0));
+  REQUIRE(r.status == RunStatus::Completed);
+  REQUIRE(r.events.size() == 1);
+  CHECK(r.events[0].kind == EventKind::Grazing);
+  CHECK(std::abs(r.events[0].t - 1.0) < 1e-4);
+  CHECK(r.events[0].pattern == 0u);
+  CHECK(r.counters.grazings == 1);
+  CHECK(std::abs(r.x_final(1) + 1.0) < 1e-9);
+}
+
+TEST_CASE("(2.36) Utkin entry with three equivalent controls: reported, first selected",
+          "[eq2.36][filippov]") {
+  // x1' = u^3 - u/4, x2' = u, u = 1 below x1 = 0, -1 above; x(0) = (-1, 0): entry at t = 4/3,
+  // x2 = 4/3. n.f = u (u - 1/2)(u + 1/2): u_eq in {1/2, 0, -1/2}, weights 1/4, 1/2, 3/4.
+  // Filippov: weight 1/2, x2' = 0. Utkin selects the first weight (1/4): x2' = 1/2.
+  auto sys = make_formula_system(
+      input_system({"x1", "x2"}, {"x1"}, {"u^3 - u/4", "u"}, {"u"}, {{"1", "-1"}}));
+  const Vec x0 = (Vec(2) << -1.0, 0.0).finished();
+  const auto U = integrate_event_driven(*sys, Construction::Utkin, x0, options(2.0));
+  const auto F = integrate_event_driven(*sys, Construction::Filippov, x0, options(2.0));
+  const auto nu = of_kind(U, EventKind::NonUnique);
+  REQUIRE(nu.size() == 1);
+  CHECK(nu[0]->detail.find("3 weights") != std::string::npos);
+  CHECK(std::abs(nu[0]->t - 4.0 / 3.0) < 1e-12);
+  CHECK(U.counters.nonunique == 1);
+  CHECK(of_kind(F, EventKind::NonUnique).empty());
+  CHECK(std::abs(U.x_final(1) - 5.0 / 3.0) < 1e-10);
+  CHECK(std::abs(F.x_final(1) - 4.0 / 3.0) < 1e-10);
+}

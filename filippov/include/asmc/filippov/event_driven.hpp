@@ -26,7 +26,7 @@ enum class EventKind {
   Crossing,         ///< h_j changed sign, the solution passed through
   SlidingEntry,     ///< h_j = 0 reached where (2.29) holds: j joins the sliding set
   SlidingExit,      ///< a sliding weight reached 0 or 1: j leaves the sliding set
-  Grazing,          ///< h_j = 0 reached with (nearly) zero normal velocity on the arrival side
+  Grazing,          ///< h_j changed sign with (nearly) zero normal velocity: a tangential crossing
   NonUnique,        ///< several sliding weights in the hull at an entry (codimension > 1, or Utkin)
   NoSlidingWeight,  ///< attracting by (2.29) but no weight in the hull: surfaces dropped
   RepellingStart,   ///< started on a repelling part of a surface: a side was chosen (plus)
@@ -64,7 +64,7 @@ struct EventDrivenOptions {
   /// Zeno: this many consecutive events whose spacing shrinks by the ratio below
   int zeno_window = 24;
   double zeno_ratio = 0.98;
-  /// normal velocities below this (relative to the larger one) count as zero (tangency)
+  /// normal velocities below this times |grad h_j| max(|f_1|, |f_2|) count as zero (tangency)
   double tangency_tol = 1e-9;
 };
 
