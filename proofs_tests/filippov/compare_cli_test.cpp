@@ -110,3 +110,19 @@ TEST_CASE("asmc compare: bad formula -> exit 2, file, key and column, no output"
             " --set system.field='[\"u\"]'") == 2);
   CHECK(!fs::exists(out / "summary.json"));
 }
+
+TEST_CASE("asmc compare: twisting scenario stops on Zeno, exit 3, accumulation time reported",
+          "[zeno][filippov][cli]") {
+  const fs::path out = fresh_dir("twisting");
+  const std::string scen = std::string(ASMC_SOURCE_DIR) + "/scenarios/compare/twisting.toml";
+  REQUIRE(run("compare " + scen + " --out " + out.string() + " --no-figure") == 3);
+  const auto s = read_json(out / "summary.json");
+  const double q = std::sqrt(1.0 / 3.0), t_acc = (1.0 / 3.0 + q) / (1 - q);
+  for (const char* c : {"filippov", "utkin"}) {
+    CHECK(s[c]["status"] == "zeno");
+    CHECK(std::abs(s[c]["zeno_time"].get<double>() - t_acc) < 1e-9);
+    CHECK(s[c]["counters"]["sliding_entries"] == 0);
+  }
+  const auto ev = read_json(out / "events.json");
+  CHECK(ev["filippov"].back()["kind"] == "zeno");
+}
