@@ -1,0 +1,142 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "asmc/control/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <sstream>
+#include <unsupported/Eigen/FFT>
+#include <vector>
+
+#include "asmc/common/errors.hpp"
+
+namespace asmc {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// Linear interpolation of the rows of y (at times t) at time s.
+Eigen::RowVectorXd interpolate(const Eigen::VectorXd& t, const Eigen::MatrixXd& y, double s) {
+  const auto it = std::upper_bound(t.data(), t.data() + t.size(), s);
+  Eigen::Index j = std::clamp<Eigen::Index>(it - t.data(), 1, t.size() - 1);
+  const double a = (s - t(j - 1)) / (t(j) - t(j - 1));
+  return (1 - a) * y.row(j - 1) + a * y.row(j);
+}
+
+}  // namespace
+
+PerformanceMetrics compute_metrics(const Eigen::VectorXd& t, const Eigen::MatrixXd& u,
+                                   const Eigen::MatrixXd& sigma, const MetricsOptions& o,
+                                   const Eigen::MatrixXd& error) {
+  const Eigen::Index N = t.size();
+  if (N < 3) throw InputError("metrics", "need at least 3 samples");
+  if (u.rows() != N || sigma.rows() != N || (error.size() > 0 && error.rows() != N))
+    throw InputError("metrics", "t, u, sigma (and error) must have the same number of rows");
+  if (!(o.sampling_period > 0)) throw InputError("metrics", "sampling period must be > 0");
+  for (Eigen::Index j = 1; j < N; ++j)
+    if (!(t(j) > t(j - 1))) throw InputError("metrics", "times must increase");
+
+  PerformanceMetrics m;
+  m.sampling_period = o.sampling_period;
+  m.cutoff_frequency = o.cutoff_fraction / o.sampling_period;
+
+  // reaching
+  const double s0 = sigma.row(0).norm();
+  const double tol = o.sigma_tolerance >= 0 ? o.sigma_tolerance : std::max(1e-2 * s0, 1e-12);
+  m.reaching_time = kNaN;
+  for (Eigen::Index j = 0; j < N; ++j)
+    if (sigma.row(j).norm() <= tol) {
+      m.reached = true;
+      m.reaching_time = t(j);
+      break;
+    }
+
+  // settling
+  const Eigen::MatrixXd& e = error.size() > 0 ? error : sigma;
+  const double band = o.settling_band * e.row(0).norm();
+  m.settling_time = kNaN;
+  Eigen::Index last_out = -1;
+  for (Eigen::Index j = 0; j < N; ++j)
+    if (e.row(j).norm() > band) last_out = j;
+  if (last_out < N - 1) {
+    m.settled = true;
+    m.settling_time = t(last_out + 1);
+  }
+
+  // whole run: peak and energy
+  m.peak_u = u.cwiseAbs().maxCoeff();
+  for (Eigen::Index j = 1; j < N; ++j)
+    m.energy += 0.5 * (t(j) - t(j - 1)) * (u.row(j).squaredNorm() + u.row(j - 1).squaredNorm());
+
+  // steady window
+  double w0 = o.window_start >= 0 ? o.window_start
+                                  : (m.reached ? m.reaching_time + o.window_margin : t(N - 1));
+  m.window_start = std::min(w0, t(N - 1));
+  m.window_end = t(N - 1);
+  const Eigen::Index j0 = std::lower_bound(t.data(), t.data() + N, m.window_start) - t.data();
+  const double duration = m.window_end - m.window_start;
+  if (N - j0 < 3 || !(duration > 0)) {
+    m.total_variation_per_second = m.high_frequency_rms = m.switches_per_second = m.sigma_rms =
+        kNaN;
+    return m;
+  }
+  double tv = 0, s2 = 0;
+  long switches = 0;
+  std::vector<double> last_sign(u.cols(), 0.0);
+  for (Eigen::Index j = j0; j < N; ++j) {
+    if (j > j0) tv += (u.row(j) - u.row(j - 1)).cwiseAbs().sum();
+    s2 += sigma.row(j).squaredNorm();
+    for (Eigen::Index i = 0; i < u.cols(); ++i) {
+      const double s = (u(j, i) > 0) - (u(j, i) < 0);
+      if (s != 0) {
+        if (last_sign[i] != 0 && s != last_sign[i]) ++switches;
+        last_sign[i] = s;
+      }
+    }
+  }
+  m.total_variation_per_second = tv / duration;
+  m.switches_per_second = switches / duration;
+  m.sigma_rms = std::sqrt(s2 / double(N - j0));
+
+  // high-frequency RMS by Parseval on a uniform resampling
+  std::vector<double> dts;
+  for (Eigen::Index j = j0 + 1; j < N; ++j) dts.push_back(t(j) - t(j - 1));
+  std::nth_element(dts.begin(), dts.begin() + dts.size() / 2, dts.end());
+  const double dt = dts[dts.size() / 2];
+  const auto M = static_cast<Eigen::Index>(std::floor(duration / dt)) + 1;
+  Eigen::FFT<double> fft;
+  double hf2 = 0;
+  for (Eigen::Index i = 0; i < u.cols(); ++i) {
+    const Eigen::MatrixXd column = u.col(i);
+    std::vector<double> x(M);
+    for (Eigen::Index j = 0; j < M; ++j) x[j] = interpolate(t, column, m.window_start + j * dt)(0);
+    std::vector<std::complex<double>> X;
+    fft.fwd(X, x);
+    for (Eigen::Index k = 0; k < M; ++k) {
+      const double f = std::min<double>(k, M - k) / (M * dt);  // two-sided frequency
+      if (f >= m.cutoff_frequency) hf2 += std::norm(X[k]);
+    }
+  }
+  m.high_frequency_rms = std::sqrt(hf2) / double(M);
+  return m;
+}
+
+std::string to_string(const PerformanceMetrics& m) {
+  std::ostringstream os;
+  os.precision(6);
+  os << "sampling_period " << m.sampling_period << "\n"
+     << "cutoff_frequency " << m.cutoff_frequency << "\n"
+     << "window " << m.window_start << " " << m.window_end << "\n"
+     << "reaching_time " << m.reaching_time << "\n"
+     << "settling_time " << m.settling_time << "\n"
+     << "total_variation_per_second " << m.total_variation_per_second << "\n"
+     << "high_frequency_rms " << m.high_frequency_rms << "\n"
+     << "switches_per_second " << m.switches_per_second << "\n"
+     << "sigma_rms " << m.sigma_rms << "\n"
+     << "peak_u " << m.peak_u << "\n"
+     << "energy " << m.energy << "\n";
+  return os.str();
+}
+
+}  // namespace asmc
