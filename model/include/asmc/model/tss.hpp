@@ -13,6 +13,11 @@
 ///
 /// Every function is a template on `Scalar` (double, AutoDiff, intervals, GiNaC::ex); it uses
 /// only + - * /, unqualified sin and cos, and exact integer constants.
+///
+/// AutoDiff (dynamic number of directions): seed every component of q and qdot (x1 and x2)
+/// with the same number of directions (zeros for a constant input, as make_independent
+/// does). Eigen's AutoDiffScalar cannot make an unevaluated product of two derivative-free
+/// inputs coherent with a differentiated term (it asserts in debug builds).
 #include <memory>
 
 #include "asmc/common/errors.hpp"
@@ -110,8 +115,21 @@ class TssTpl {
 
  private:
   TssParametersTpl<Scalar> p_;
-  Scalar k_alpha_;  // mu M l^2 / r^3: Pi_tether = k_alpha/2 sin^2 alpha
-  Scalar k_beta_;   // 3 mu I_Pi / r^3: Pi_station = k_beta/2 cos^2 beta
+  /// Coefficients derived from p_. Every function works on a local copy: Eigen's
+  /// AutoDiffScalar resizes derivative-free operands in place (make_coherent), which must
+  /// not touch the model (it is shared, and must accept any number of directions per call).
+  struct Coefficients {
+    Scalar is, iy, wz;  // I_s, I_y, omega_z
+    Scalar k_alpha;     // mu M l^2 / r^3: Pi_tether = k_alpha/2 sin^2 alpha
+    Scalar k_beta;      // 3 mu I_Pi / r^3: Pi_station = k_beta/2 cos^2 beta
+    // Parameter-only products kept as stored scalars: AutoDiffScalar cannot combine an
+    // unevaluated derivative-free expression with a differentiated one.
+    Scalar d_i;      // I_s - I_y
+    Scalar two_d_i;  // 2 (I_s - I_y)
+    Scalar wz2;      // omega_z^2
+    Scalar wz2_d_i;  // omega_z^2 (I_s - I_y)
+  };
+  Coefficients c_;
 };
 using Tss = TssTpl<double>;
 

@@ -46,17 +46,25 @@ TssTpl<Scalar>::TssTpl(const TssParametersTpl<Scalar>& parameters) : p_(paramete
   tss_detail::check_parameter(p_.mass, "mass", true);
   tss_detail::check_parameter(p_.tether_length, "tether_length", true);
   const Scalar r3 = p_.orbit_radius * p_.orbit_radius * p_.orbit_radius;
-  k_alpha_ = p_.mu * p_.mass * p_.tether_length * p_.tether_length / r3;
-  k_beta_ = Scalar(3) * p_.mu * p_.inertia_pi / r3;
+  c_.is = p_.inertia_s;
+  c_.iy = p_.inertia_y;
+  c_.wz = p_.omega_z;
+  c_.k_alpha = p_.mu * p_.mass * p_.tether_length * p_.tether_length / r3;
+  c_.k_beta = Scalar(3) * p_.mu * p_.inertia_pi / r3;
+  c_.d_i = p_.inertia_s - p_.inertia_y;
+  c_.two_d_i = Scalar(2) * c_.d_i;
+  c_.wz2 = p_.omega_z * p_.omega_z;
+  c_.wz2_d_i = c_.wz2 * c_.d_i;
 }
 
 template <class Scalar>
 typename TssTpl<Scalar>::Vec3 TssTpl<Scalar>::angular_velocity(const Vec2& q,
                                                                const Vec2& qdot) const {
+  const Coefficients c = c_;
   using std::cos;
   using std::sin;
   const Scalar sa = sin(q(0)), ca = cos(q(0)), sb = sin(q(1)), cb = cos(q(1));
-  const Scalar& wz = p_.omega_z;
+  const Scalar& wz = c.wz;
   Vec3 w;
   w(0) = qdot(0) + wz * sb;
   w(1) = qdot(1) * ca + wz * cb * sa;
@@ -66,19 +74,20 @@ typename TssTpl<Scalar>::Vec3 TssTpl<Scalar>::angular_velocity(const Vec2& q,
 
 template <class Scalar>
 Scalar TssTpl<Scalar>::kinetic_energy(const Vec2& q, const Vec2& qdot) const {
+  const Coefficients c = c_;
   // Straight from the definition 1/2 <omega, I omega>, I = diag(I_s, I_y, I_s): the
   // expanded form is what docs/tss-derivation.md derives and the tests compare against.
   const Vec3 w = angular_velocity(q, qdot);
-  return (p_.inertia_s * w(0) * w(0) + p_.inertia_y * w(1) * w(1) + p_.inertia_s * w(2) * w(2)) /
-         Scalar(2);
+  return (c.is * w(0) * w(0) + c.iy * w(1) * w(1) + c.is * w(2) * w(2)) / Scalar(2);
 }
 
 template <class Scalar>
 Scalar TssTpl<Scalar>::potential_energy(const Vec2& q) const {
+  const Coefficients c = c_;
   using std::cos;
   using std::sin;
   const Scalar sa = sin(q(0)), cb = cos(q(1));
-  return (k_beta_ * cb * cb + k_alpha_ * sa * sa) / Scalar(2);
+  return (c.k_beta * cb * cb + c.k_alpha * sa * sa) / Scalar(2);
 }
 
 template <class Scalar>
@@ -88,42 +97,43 @@ Scalar TssTpl<Scalar>::lagrangian(const Vec2& q, const Vec2& qdot) const {
 
 template <class Scalar>
 Scalar TssTpl<Scalar>::jacobi_integral(const Vec2& q, const Vec2& qdot) const {
+  const Coefficients c = c_;
   using std::cos;
   using std::sin;
   const Scalar sa = sin(q(0)), ca = cos(q(0)), sb = sin(q(1)), cb = cos(q(1));
-  const Scalar& Is = p_.inertia_s;
-  const Scalar& Iy = p_.inertia_y;
+  const Scalar& Is = c.is;
+  const Scalar& Iy = c.iy;
   const Scalar J = Iy * ca * ca + Is * sa * sa;
   const Scalar K = Iy * sa * sa + Is * ca * ca;
-  const Scalar wz2 = p_.omega_z * p_.omega_z;
   const Scalar t2 = (Is * qdot(0) * qdot(0) + J * qdot(1) * qdot(1)) / Scalar(2);
-  const Scalar t0 = wz2 * (Is * sb * sb + K * cb * cb) / Scalar(2);
+  const Scalar t0 = c.wz2 * (Is * sb * sb + K * cb * cb) / Scalar(2);
   return t2 - t0 + potential_energy(q);
 }
 
 template <class Scalar>
 typename TssTpl<Scalar>::Mat2 TssTpl<Scalar>::mass_matrix(const Vec2& q) const {
+  const Coefficients c = c_;
   using std::cos;
   using std::sin;
   const Scalar sa = sin(q(0)), ca = cos(q(0));
   Mat2 D;
-  D(0, 0) = p_.inertia_s;
+  D(0, 0) = c.is;
   D(0, 1) = Scalar(0);
   D(1, 0) = Scalar(0);
-  D(1, 1) = p_.inertia_y * ca * ca + p_.inertia_s * sa * sa;
+  D(1, 1) = c.iy * ca * ca + c.is * sa * sa;
   return D;
 }
 
 template <class Scalar>
 typename TssTpl<Scalar>::Mat2 TssTpl<Scalar>::velocity_matrix(const Vec2& q,
                                                               const Vec2& qdot) const {
+  const Coefficients c = c_;
   using std::cos;
   using std::sin;
   const Scalar sa = sin(q(0)), ca = cos(q(0)), cb = cos(q(1));
-  const Scalar& Is = p_.inertia_s;
-  const Scalar& Iy = p_.inertia_y;
-  const Scalar Jp = Scalar(2) * (Is - Iy) * sa * ca;
-  const Scalar g12 = p_.omega_z * cb * (Is + (Is - Iy) * (ca * ca - sa * sa));
+  const Scalar& Is = c.is;
+  const Scalar Jp = c.two_d_i * sa * ca;
+  const Scalar g12 = c.wz * cb * (Is + c.d_i * (ca * ca - sa * sa));
   Mat2 C;
   C(0, 0) = Scalar(0);
   C(0, 1) = g12 - Jp * qdot(1) / Scalar(2);
@@ -135,29 +145,28 @@ typename TssTpl<Scalar>::Mat2 TssTpl<Scalar>::velocity_matrix(const Vec2& q,
 template <class Scalar>
 typename TssTpl<Scalar>::Vec2 TssTpl<Scalar>::velocity_terms(const Vec2& q,
                                                              const Vec2& qdot) const {
+  const Coefficients c = c_;
   using std::cos;
   using std::sin;
   const Scalar sa = sin(q(0)), ca = cos(q(0)), cb = cos(q(1));
-  const Scalar& Is = p_.inertia_s;
-  const Scalar& Iy = p_.inertia_y;
-  const Scalar Jp = Scalar(2) * (Is - Iy) * sa * ca;
-  const Scalar g12 = p_.omega_z * cb * (Is + (Is - Iy) * (ca * ca - sa * sa));
-  Vec2 c;
-  c(0) = (g12 - Jp * qdot(1) / Scalar(2)) * qdot(1);
-  c(1) = (Jp * qdot(1) - g12) * qdot(0);
-  return c;
+  const Scalar& Is = c.is;
+  const Scalar Jp = c.two_d_i * sa * ca;
+  const Scalar g12 = c.wz * cb * (Is + c.d_i * (ca * ca - sa * sa));
+  Vec2 cqd;
+  cqd(0) = (g12 - Jp * qdot(1) / Scalar(2)) * qdot(1);
+  cqd(1) = (Jp * qdot(1) - g12) * qdot(0);
+  return cqd;
 }
 
 template <class Scalar>
 typename TssTpl<Scalar>::Vec2 TssTpl<Scalar>::gravity_terms(const Vec2& q) const {
+  const Coefficients c = c_;
   using std::cos;
   using std::sin;
   const Scalar sa = sin(q(0)), ca = cos(q(0)), sb = sin(q(1)), cb = cos(q(1));
-  const Scalar dI = p_.inertia_s - p_.inertia_y;
-  const Scalar wz2 = p_.omega_z * p_.omega_z;
   Vec2 G;
-  G(0) = sa * ca * (k_alpha_ + wz2 * dI * cb * cb);
-  G(1) = -sb * cb * (k_beta_ + wz2 * dI * sa * sa);
+  G(0) = sa * ca * (c.k_alpha + c.wz2_d_i * cb * cb);
+  G(1) = -sb * cb * (c.k_beta + c.wz2_d_i * sa * sa);
   return G;
 }
 
@@ -175,22 +184,21 @@ typename TssTpl<Scalar>::Vec2 TssTpl<Scalar>::acceleration(const Vec2& q, const 
 template <class Scalar>
 VecN<Scalar> TssTpl<Scalar>::drift(const VecN<Scalar>& x1, const VecN<Scalar>& x2,
                                    const Scalar&) const {
+  const Coefficients c = c_;
   using std::cos;
   using std::sin;
   eigen_assert(x1.size() == 2 && x2.size() == 2);
   // One evaluation of the four trigonometric values; the same terms as velocity_terms and
   // gravity_terms (the tests check drift against acceleration()).
   const Scalar sa = sin(x1(0)), ca = cos(x1(0)), sb = sin(x1(1)), cb = cos(x1(1));
-  const Scalar& Is = p_.inertia_s;
-  const Scalar& Iy = p_.inertia_y;
-  const Scalar dI = Is - Iy;
+  const Scalar& Is = c.is;
+  const Scalar& Iy = c.iy;
   const Scalar sa2 = sa * sa, ca2 = ca * ca, sc = sa * ca;
   const Scalar J = Iy * ca2 + Is * sa2;
-  const Scalar Jp = Scalar(2) * dI * sc;
-  const Scalar g12 = p_.omega_z * cb * (Is + dI * (ca2 - sa2));
-  const Scalar wz2 = p_.omega_z * p_.omega_z;
-  const Scalar h0 = (g12 - Jp * x2(1) / Scalar(2)) * x2(1) + sc * (k_alpha_ + wz2 * dI * cb * cb);
-  const Scalar h1 = (Jp * x2(1) - g12) * x2(0) - sb * cb * (k_beta_ + wz2 * dI * sa2);
+  const Scalar Jp = c.two_d_i * sc;
+  const Scalar g12 = c.wz * cb * (Is + c.d_i * (ca2 - sa2));
+  const Scalar h0 = (g12 - Jp * x2(1) / Scalar(2)) * x2(1) + sc * (c.k_alpha + c.wz2_d_i * cb * cb);
+  const Scalar h1 = (Jp * x2(1) - g12) * x2(0) - sb * cb * (c.k_beta + c.wz2_d_i * sa2);
   VecN<Scalar> f(2);
   f(0) = -h0 / Is;
   f(1) = -h1 / J;
@@ -199,15 +207,16 @@ VecN<Scalar> TssTpl<Scalar>::drift(const VecN<Scalar>& x1, const VecN<Scalar>& x
 
 template <class Scalar>
 MatN<Scalar> TssTpl<Scalar>::input_matrix(const VecN<Scalar>& x1, const Scalar&) const {
+  const Coefficients c = c_;
   using std::cos;
   using std::sin;
   eigen_assert(x1.size() == 2);
   const Scalar sa = sin(x1(0)), ca = cos(x1(0));
   MatN<Scalar> g(2, 2);
-  g(0, 0) = Scalar(1) / p_.inertia_s;
+  g(0, 0) = Scalar(1) / c.is;
   g(0, 1) = Scalar(0);
   g(1, 0) = Scalar(0);
-  g(1, 1) = Scalar(1) / (p_.inertia_y * ca * ca + p_.inertia_s * sa * sa);
+  g(1, 1) = Scalar(1) / (c.iy * ca * ca + c.is * sa * sa);
   return g;
 }
 
