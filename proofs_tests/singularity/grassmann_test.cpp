@@ -7,7 +7,9 @@
 #include <random>
 #include <vector>
 
+#include "asmc/common/errors.hpp"
 #include "asmc/singularity/grassmann.hpp"
+#include "asmc/singularity/grassmann_exact.hpp"
 #include "asmc/singularity/plucker.hpp"
 #include "asmc_test/rc.hpp"
 
@@ -258,4 +260,65 @@ TEST_CASE("(C.2) classification is invariant under a rigid motion", "[appC][sing
       RC_ASSERT(c0.circuits[i].lines == c1.circuits[i].lines);
     }
   });
+}
+
+TEST_CASE("(C.2) exact mode (CGAL) agrees with the numeric mode on constructed sets",
+          "[appC][singularity]") {
+  using asmc::singularity::classify_lines_exact;
+  using asmc::singularity::RationalSegment;
+  auto exact_labels = [](const std::vector<RationalSegment>& s) {
+    std::vector<std::string> r;
+    for (const auto& c : classify_lines_exact(s).circuits) r.push_back(c.label);
+    return r;
+  };
+  auto numeric_labels = [](const std::vector<RationalSegment>& s) {
+    std::vector<L6> ls;
+    for (const auto& g : s) {
+      V3 a, b;
+      for (int k = 0; k < 3; ++k) {
+        a(k) = std::stod(g.a[static_cast<std::size_t>(k)]);
+        b(k) = std::stod(g.b[static_cast<std::size_t>(k)]);
+      }
+      ls.push_back(plucker_through<double>(a, b));
+    }
+    return labels(ls, 1e-9);
+  };
+  // 3c: four lines through (1, 2, 3); 3d: four lines of the plane z = 1
+  const std::vector<RationalSegment> star{{{"1", "2", "3"}, {"2", "2", "3"}},
+                                          {{"1", "2", "3"}, {"1", "5", "3"}},
+                                          {{"1", "2", "3"}, {"1", "2", "7"}},
+                                          {{"1", "2", "3"}, {"2", "3", "4"}}};
+  const std::vector<RationalSegment> plane{{{"0", "0", "1"}, {"1", "0", "1"}},
+                                           {{"0", "1", "1"}, {"1", "3", "1"}},
+                                           {{"2", "0", "1"}, {"0", "5", "1"}},
+                                           {{"0.5", "0.25", "1"}, {"-1", "2", "1"}}};
+  // 3a: a regulus of the hyperboloid x^2 + y^2 - z^2 = 25 through rational points:
+  // (3, 4, 0) + t (-4, 3, 5), (5, 0, 0) + t (0, 5, 5), (0, -5, 0) + t (5, 0, 5), (-4, 3, 0) + t
+  // (-3, -4, 5)
+  const std::vector<RationalSegment> reg{{{"3", "4", "0"}, {"-1", "7", "5"}},
+                                         {{"5", "0", "0"}, {"5", "5", "5"}},
+                                         {{"0", "-5", "0"}, {"5", "-5", "5"}},
+                                         {{"-4", "3", "0"}, {"-7", "-1", "5"}}};
+  // 4b: five lines meeting the x axis and the line (0, t, 1)
+  const std::vector<RationalSegment> hyp{{{"0", "0", "0"}, {"0", "1", "1"}},
+                                         {{"1", "0", "0"}, {"0", "-2", "1"}},
+                                         {{"-2", "0", "0"}, {"0", "3", "1"}},
+                                         {{"3/2", "0", "0"}, {"0", "1/3", "1"}},
+                                         {{"5", "0", "0"}, {"0", "-1", "1"}}};
+  // 5b: six lines meeting the z axis
+  const std::vector<RationalSegment> sing{
+      {{"0", "0", "0"}, {"1", "2", "3"}},    {{"0", "0", "1"}, {"-2", "1", "0"}},
+      {{"0", "0", "-1"}, {"3", "1", "1"}},   {{"0", "0", "2"}, {"1", "-1", "5"}},
+      {{"0", "0", "1/2"}, {"4", "3", "-2"}}, {{"0", "0", "-3"}, {"-1", "-5", "2"}}};
+  for (const auto& set : {star, plane, reg, hyp, sing}) {
+    const auto e = exact_labels(set);
+    CHECK(e.size() == 1);
+    CHECK(e == numeric_labels(set));
+  }
+  CHECK(exact_labels(star) == std::vector<std::string>{"3c"});
+  CHECK(exact_labels(plane) == std::vector<std::string>{"3d"});
+  CHECK(exact_labels(reg) == std::vector<std::string>{"3a"});
+  CHECK(exact_labels(hyp) == std::vector<std::string>{"4b"});
+  CHECK(exact_labels(sing) == std::vector<std::string>{"5b"});
+  CHECK_THROWS_AS(classify_lines_exact({{{"1/0", "0", "0"}, {"1", "1", "1"}}}), asmc::InputError);
 }

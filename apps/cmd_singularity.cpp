@@ -1,0 +1,388 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `asmc singularity map|classify|certify SCENARIO.toml ...` (docs/singularity.md).
+// Thin: reads and validates the scenario, calls asmc::singularity, writes the outputs.
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "asmc/app/command.hpp"
+#include "asmc/app/output_dir.hpp"
+#include "asmc/app/toml_reader.hpp"
+#include "asmc/common/errors.hpp"
+#include "asmc/singularity/analyser.hpp"
+#include "asmc/singularity/certify.hpp"
+#include "asmc/singularity/grassmann.hpp"
+#include "asmc/singularity/map.hpp"
+
+namespace {
+
+namespace sg = asmc::singularity;
+using asmc::app::TomlSection;
+
+const std::vector<std::string> kCoordinates{"X", "Y", "Z", "phi1", "phi2", "phi3"};
+
+struct Job {
+  asmc::HexapodParameters params;
+  double length = 0;  // L used
+  double rank_tolerance = 1e-9;
+  double grassmann_tolerance = 1e-7;
+  sg::MapSpec map;
+  bool has_map = false;
+  asmc::VecN<double> classify_pose;
+  bool has_classify = false;
+  sg::CertifySpec certify;
+  bool has_certify = false;
+};
+
+asmc::VecN<double> pose_of(const TomlSection& t, const std::string& key) {
+  const Eigen::VectorXd v = t.vector(key, 6);
+  return asmc::VecN<double>(v);
+}
+
+/// [plant] (type = "hexapod"; the keys of docs/scenarios.md) into parameters.
+asmc::HexapodParameters read_hexapod(const TomlSection& t) {
+  asmc::HexapodParameters p;
+  t.choice("type", {"hexapod"}, "hexapod");
+  const std::string geometry =
+      t.choice("geometry", {"telescope", "semi_regular", "custom"}, "telescope");
+  if (geometry == "semi_regular") {
+    asmc::SemiRegularHexapod g;
+    g.base_radius = t.positive("base_radius", g.base_radius);
+    g.platform_radius = t.positive("platform_radius", g.platform_radius);
+    g.base_half_angle = t.positive("base_half_angle", g.base_half_angle);
+    g.platform_half_angle = t.positive("platform_half_angle", g.platform_half_angle);
+    g.height = t.positive("height", g.height);
+    p.geometry = asmc::make_semi_regular_hexapod(g, t.where("geometry"));
+  } else if (geometry == "custom") {
+    const Eigen::MatrixXd a = t.matrix("base_joints", 3), b = t.matrix("platform_joints", 3);
+    if (a.rows() != 6) t.fail("base_joints", "expected 6 joints");
+    if (b.rows() != 6) t.fail("platform_joints", "expected 6 joints");
+    p.geometry.base = a.transpose();
+    p.geometry.platform = b.transpose();
+    p.geometry.home_position = t.vector("home_position", 3);
+  }
+  p.mass = t.positive("mass", p.mass);
+  if (t.has("inertia")) p.inertia = t.vector("inertia", 3);
+  if (t.has("gravity")) p.gravity = t.vector("gravity", 3);
+  p.orientation = asmc::parse_hexapod_orientation(
+      t.choice("orientation", {"tait_bryan_xyz", "euler_zxz"}, "tait_bryan_xyz"),
+      t.where("orientation"));
+  p.validate(t.where(""));
+  return p;
+}
+
+int axis_index(const TomlSection& t, const std::string& name) {
+  for (std::size_t k = 0; k < kCoordinates.size(); ++k)
+    if (kCoordinates[k] == name) return static_cast<int>(k);
+  t.fail("axes", "unknown coordinate '" + name + "' (X, Y, Z, phi1, phi2, phi3)");
+}
+
+/// Reads the whole [singularity] table (every subcommand validates every key).
+Job read_job(const std::string& file, const std::vector<std::string>& overrides) {
+  auto doc = asmc::app::TomlDocument::load(file, overrides);
+  const TomlSection root = doc.root();
+  Job j;
+  j.params = read_hexapod(root.section("plant"));
+  const TomlSection s = root.section("singularity");
+  j.length = s.positive("length", j.params.geometry.characteristic_length());
+  j.rank_tolerance = s.positive("rank_tolerance", 1e-9);
+  if (!(j.rank_tolerance < 1)) s.fail("rank_tolerance", "must lie in (0, 1)");
+  j.grassmann_tolerance = s.positive("grassmann_tolerance", 1e-7);
+  const asmc::VecN<double> home = [&] {
+    asmc::VecN<double> q = asmc::VecN<double>::Zero(6);
+    q.head<3>() = j.params.geometry.home_position;
+    return q;
+  }();
+  if (auto m = s.optional_section("map")) {
+    j.has_map = true;
+    const auto axes = m->strings("axes");
+    if (axes.size() != 2) m->fail("axes", "two coordinate names expected");
+    j.map.axes = {axis_index(*m, axes[0]), axis_index(*m, axes[1])};
+    j.map.pose = m->has("pose") ? pose_of(*m, "pose") : home;
+    const Eigen::VectorXd u = m->vector("u_range", 2), v = m->vector("v_range", 2);
+    j.map.lower = {u(0), v(0)};
+    j.map.upper = {u(1), v(1)};
+    const Eigen::VectorXd n = m->vector("points", Eigen::VectorXd(Eigen::Vector2d(101, 101)));
+    if (n.size() != 2 || n(0) != std::floor(n(0)) || n(1) != std::floor(n(1)))
+      m->fail("points", "two integers expected");
+    j.map.points = {static_cast<int>(n(0)), static_cast<int>(n(1))};
+    j.map.threads = static_cast<int>(m->positive_integer("threads", 2));
+    j.map.length = j.length;
+    j.map.rank_tolerance = j.rank_tolerance;
+  }
+  if (auto c = s.optional_section("classify")) {
+    j.has_classify = true;
+    j.classify_pose = c->has("pose") ? pose_of(*c, "pose") : home;
+  }
+  if (auto c = s.optional_section("certify")) {
+    j.has_certify = true;
+    j.certify.lower = pose_of(*c, "lower");
+    j.certify.upper = pose_of(*c, "upper");
+    j.certify.max_boxes = c->positive_integer("max_boxes", j.certify.max_boxes);
+    j.certify.min_width = c->positive("min_width", j.certify.min_width);
+    j.certify.length = j.length;
+  }
+  doc.finish();
+  return j;
+}
+
+nlohmann::json vec(const Eigen::VectorXd& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (Eigen::Index k = 0; k < v.size(); ++k) a.push_back(v(k));
+  return a;
+}
+
+/// The classify answer for one pose (also used in map and certify summaries).
+nlohmann::json classify_json(const Job& j, const asmc::Hexapod& h, const asmc::VecN<double>& q) {
+  sg::AnalyserOptions o;
+  o.length = j.length;
+  o.rank_tolerance = j.rank_tolerance;
+  const auto a = sg::analyse_pose(h, q, j.length, o);
+  nlohmann::json r;
+  r["pose"] = vec(q);
+  r["orientation"] = asmc::to_string(j.params.orientation);
+  r["length_m"] = a.length;
+  r["det"] = a.det;
+  r["det_raw"] = a.det_raw;
+  r["singular_values"] = vec(a.singular_values);
+  r["sigma_min"] = a.sigma_min;
+  r["condition"] = std::isfinite(a.condition) ? nlohmann::json(a.condition) : nlohmann::json("inf");
+  r["rank"] = a.rank;
+  r["rank_tolerance"] = j.rank_tolerance;
+  r["rate_map_det"] = a.rate_map_det;
+  r["kind"] = sg::singularity_kind(a);
+  nlohmann::json tw;
+  tw["w"] = vec(a.null_twist.w);
+  tw["v_O"] = vec(a.null_twist.v);
+  tw["translation"] = a.null_twist.translation;
+  tw["axis_direction"] = vec(a.null_twist.direction);
+  tw["axis_point"] = vec(a.null_twist.point);
+  tw["pitch_m_per_rad"] =
+      a.null_twist.translation ? nlohmann::json("inf") : nlohmann::json(a.null_twist.pitch);
+  r["null_twist"] = tw;
+  // Grassmann circuits of the legs, with a tolerance suited to near-singular poses
+  std::vector<sg::Vec6<double>> lines;
+  for (int i = 0; i < 6; ++i) lines.push_back(a.lines.row(i).transpose());
+  const auto g = sg::classify_lines(lines, {1.0, j.grassmann_tolerance});
+  nlohmann::json cs = nlohmann::json::array();
+  for (const auto& c : g.circuits) {
+    nlohmann::json e;
+    nlohmann::json legs = nlohmann::json::array();
+    for (int i : c.lines) legs.push_back(i + 1);
+    e["legs"] = legs;
+    e["label"] = c.label;
+    e["condition"] = c.condition;
+    cs.push_back(e);
+  }
+  r["grassmann_rank"] = g.rank;
+  r["grassmann_tolerance"] = j.grassmann_tolerance;
+  r["circuits"] = cs;
+  return r;
+}
+
+struct CommonOptions {
+  std::string scenario, out;
+  std::vector<std::string> overrides;
+};
+
+int run_map(const CommonOptions& o, int threads) {
+  Job j = read_job(o.scenario, o.overrides);
+  if (!j.has_map)
+    throw asmc::InputError(o.scenario + ": singularity.map", "missing table [singularity.map]");
+  if (threads > 0) j.map.threads = threads;
+  const asmc::Hexapod h(j.params);
+  asmc::app::OutputDir out(o.out);
+  const bool tty = asmc::app::show_progress();
+  std::function<void(double)> progress;
+  if (tty)
+    progress = [](double f) {
+      std::cerr << "\rasmc singularity map: " << std::setw(3) << static_cast<int>(100 * f) << "%"
+                << std::flush;
+    };
+  const auto r = sg::compute_map(h, j.length, j.map, o.scenario + ": singularity.map", progress);
+  if (tty) std::cerr << "\n";
+  const std::string un = kCoordinates[static_cast<std::size_t>(j.map.axes[0])],
+                    vn = kCoordinates[static_cast<std::size_t>(j.map.axes[1])];
+  {
+    std::ofstream f(out.file("map.csv"));
+    f << un << "," << vn << ",det,sigma_min,condition,rank,rate_map_det\n" << std::setprecision(17);
+    for (const auto& p : r.points)
+      f << p.u << "," << p.v << "," << p.det << "," << p.sigma_min << "," << p.condition << ","
+        << p.rank << "," << p.rate_map_det << "\n";
+  }
+  {
+    std::ofstream f(out.file("locus.csv"));
+    f << un << "," << vn << "\n" << std::setprecision(17);
+    for (const auto& c : r.locus) f << c[0] << "," << c[1] << "\n";
+  }
+  // orientation-coordinate locus: cells where det E changes sign (kept apart)
+  std::size_t coord_cells = 0;
+  {
+    std::ofstream f(out.file("coordinate_locus.csv"));
+    f << un << "," << vn << "\n" << std::setprecision(17);
+    const int nu = j.map.points[0], nv = j.map.points[1];
+    for (int b = 0; b + 1 < nv; ++b)
+      for (int a = 0; a + 1 < nu; ++a) {
+        const auto& p00 = r.points[static_cast<std::size_t>(b) * nu + a];
+        const auto& p10 = r.points[static_cast<std::size_t>(b) * nu + a + 1];
+        const auto& p01 = r.points[static_cast<std::size_t>(b + 1) * nu + a];
+        const bool s = p00.rate_map_det < 0;
+        if (s != (p10.rate_map_det < 0) || s != (p01.rate_map_det < 0) || p00.rate_map_det == 0) {
+          f << 0.5 * (p00.u + p10.u) << "," << 0.5 * (p00.v + p01.v) << "\n";
+          ++coord_cells;
+        }
+      }
+  }
+  double smin = INFINITY, smax = 0;
+  for (const auto& p : r.points) {
+    smin = std::min(smin, p.sigma_min);
+    smax = std::max(smax, p.sigma_min);
+  }
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 1000,800 font 'Sans,11'\n"
+     << "set output 'map.png'\nset termoption noenhanced\nset datafile separator ','\n"
+     << "set key autotitle columnhead\n"
+     << "set key outside bottom center horizontal\n"
+     << "set xlabel '" << un << (j.map.axes[0] < 3 ? " [m]" : " [rad]") << "'\n"
+     << "set ylabel '" << vn << (j.map.axes[1] < 3 ? " [m]" : " [rad]") << "'\n"
+     << "set cblabel 'log10 sigma_min(W)  (W: unit-consistent line matrix, L = " << j.length
+     << " m)'\n"
+     << "set title 'Hexapod singularity map (" << asmc::to_string(j.params.orientation)
+     << " coordinates)'\n"
+     << "set palette rgbformulae 33,13,10\nset size ratio -1\nset size noratio\n"
+     << "set xrange [" << j.map.lower[0] << ":" << j.map.upper[0] << "]\n"
+     << "set yrange [" << j.map.lower[1] << ":" << j.map.upper[1] << "]\n"
+     << "plot 'map.csv' using 1:2:(log10($4 > 1e-16 ? $4 : 1e-16)) with image title 'log10 "
+        "sigma_min'";
+  if (!r.locus.empty())
+    gp << ", 'locus.csv' using 1:2 with points pt 7 ps 0.5 lc rgb 'black' title 'mechanism "
+          "singular (det W = 0)'";
+  if (coord_cells > 0)
+    gp << ", 'coordinate_locus.csv' using 1:2 with points pt 6 ps 0.5 lc rgb 'white' title "
+          "'orientation coordinates singular (det E = 0)'";
+  gp << "\n";
+  out.file("map.png");  // register the figure gnuplot writes into the staging folder
+  asmc::app::run_gnuplot(gp.str(), out.staging());
+  nlohmann::json summary;
+  summary["command"] = "singularity map";
+  summary["scenario"] = o.scenario;
+  summary["axes"] = {un, vn};
+  summary["points"] = {j.map.points[0], j.map.points[1]};
+  summary["threads"] = j.map.threads;
+  summary["length_m"] = j.length;
+  summary["sigma_min_range"] = {smin, smax};
+  summary["locus_cells"] = r.locus.size();
+  summary["coordinate_locus_cells"] = coord_cells;
+  summary["fixed_pose"] = vec(j.map.pose);
+  std::ofstream(out.file("summary.json")) << summary.dump(2) << "\n";
+  out.commit();
+  std::cout << "asmc singularity map: " << r.points.size() << " poses, " << r.locus.size()
+            << " singular cells, sigma_min in [" << smin << ", " << smax << "] -> " << o.out
+            << "\n";
+  return 0;
+}
+
+int run_classify(const CommonOptions& o, const std::string& pose_text) {
+  Job j = read_job(o.scenario, o.overrides);
+  asmc::VecN<double> q = asmc::VecN<double>::Zero(6);
+  if (j.has_classify)
+    q = j.classify_pose;
+  else
+    q.head<3>() = j.params.geometry.home_position;
+  if (!pose_text.empty()) {
+    std::stringstream ss(pose_text);
+    std::vector<double> v;
+    for (std::string item; std::getline(ss, item, ',');) {
+      try {
+        std::size_t used = 0;
+        v.push_back(std::stod(item, &used));
+        if (used != item.size()) throw std::invalid_argument(item);
+      } catch (const std::exception&) {
+        throw asmc::InputError("--pose", "not a number: '" + item + "'");
+      }
+    }
+    if (v.size() != 6 || !Eigen::Map<Eigen::VectorXd>(v.data(), 6).allFinite())
+      throw asmc::InputError("--pose", "six finite numbers X,Y,Z,phi1,phi2,phi3 expected");
+    q = Eigen::Map<Eigen::VectorXd>(v.data(), 6);
+  }
+  const asmc::Hexapod h(j.params);
+  const auto r = classify_json(j, h, q);
+  if (!o.out.empty()) {
+    asmc::app::OutputDir out(o.out);
+    std::ofstream(out.file("classify.json")) << r.dump(2) << "\n";
+    out.commit();
+  }
+  std::cout << r.dump(2) << "\n";
+  return 0;
+}
+
+int run_certify(const CommonOptions& o) {
+  Job j = read_job(o.scenario, o.overrides);
+  if (!j.has_certify)
+    throw asmc::InputError(o.scenario + ": singularity.certify",
+                           "missing table [singularity.certify]");
+  const asmc::Hexapod h(j.params);
+  asmc::app::OutputDir out(o.out);
+  const auto r = sg::certify_box(h, j.length, j.certify, o.scenario + ": singularity.certify");
+  nlohmann::json s;
+  s["command"] = "singularity certify";
+  s["scenario"] = o.scenario;
+  s["outcome"] = r.outcome;
+  s["lower"] = vec(j.certify.lower);
+  s["upper"] = vec(j.certify.upper);
+  s["certified_fraction"] = r.certified_fraction;
+  s["undecided_fraction"] = r.undecided_fraction;
+  s["boxes"] = r.boxes;
+  s["certified_boxes"] = r.certified_boxes;
+  s["length_m"] = r.length;
+  s["orientation_coordinates_possibly_singular"] = r.coordinates_possibly_singular;
+  if (r.singular_pose) {
+    s["singular_pose"] = vec(*r.singular_pose);
+    s["singular_det"] = r.singular_det;
+    s["singular_pose_analysis"] = classify_json(j, h, *r.singular_pose);
+  }
+  std::ofstream(out.file("certify.json")) << s.dump(2) << "\n";
+  out.commit();
+  std::cout << "asmc singularity certify: " << r.outcome << " (certified fraction "
+            << r.certified_fraction << ", undecided " << r.undecided_fraction << ", " << r.boxes
+            << " boxes) -> " << o.out << "\n";
+  return r.outcome == "certified" ? 0 : 1;
+}
+
+const bool registered = asmc::app::register_command(
+    "singularity", "Hexapod singularity maps, classification and certificates",
+    [](CLI::App& sub) -> asmc::app::Action {
+      sub.require_subcommand(1);
+      auto o = std::make_shared<CommonOptions>();
+      auto threads = std::make_shared<int>(0);
+      auto pose = std::make_shared<std::string>();
+      auto common = [o](CLI::App* c, bool out_required) {
+        c->add_option("scenario", o->scenario, "Scenario file (TOML)")->required();
+        auto* out = c->add_option("--out", o->out, "Output directory");
+        if (out_required) out->required();
+        c->add_option("--set", o->overrides, "Override a scenario key: key=value (repeatable)");
+      };
+      auto* map = sub.add_subcommand("map", "Singularity map of a 2-D pose slice (CSV + PNG)");
+      common(map, true);
+      map->add_option("--threads", *threads, "Worker threads (overrides singularity.map.threads)");
+      auto* classify = sub.add_subcommand(
+          "classify", "Rank, Grassmann variety and null twist of one pose (JSON)");
+      common(classify, false);
+      classify->add_option("--pose", *pose,
+                           "X,Y,Z,phi1,phi2,phi3 (overrides singularity.classify.pose)");
+      auto* certify =
+          sub.add_subcommand("certify", "Prove a pose box free of mechanism singularities");
+      common(certify, true);
+      return [o, threads, pose, map, classify, certify]() -> int {
+        if (*threads < 0) throw asmc::InputError("--threads", "must be positive");
+        if (map->parsed()) return run_map(*o, *threads);
+        if (classify->parsed()) return run_classify(*o, *pose);
+        if (certify->parsed()) return run_certify(*o);
+        throw asmc::InputError("singularity", "expected map, classify or certify");
+      };
+    });
+
+}  // namespace

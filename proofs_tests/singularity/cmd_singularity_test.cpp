@@ -1,0 +1,97 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The examples of docs/singularity.md, run through the built `asmc` binary.
+#ifdef ASMC_EXE
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+int run(const std::string& args) {
+  const std::string cmd = std::string(ASMC_EXE) + " " + args + " > /dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+std::string scenario(const std::string& name) {
+  return std::string(ASMC_SOURCE_DIR) + "/scenarios/singularity/" + name;
+}
+fs::path fresh(const std::string& name) {
+  const fs::path p = fs::path(ASMC_BINARY_DIR) / "test_singularity_out" / name;
+  fs::remove_all(p);
+  return p;
+}
+nlohmann::json load(const fs::path& p) {
+  std::ifstream f(p);
+  return nlohmann::json::parse(f);
+}
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+TEST_CASE("docs/singularity.md: classify examples", "[singularity][apps]") {
+  const auto out = fresh("classify_yaw");
+  REQUIRE(run("singularity classify " + scenario("semi_regular_yaw.toml") + " --out " +
+              out.string()) == 0);
+  const auto j = load(out / "classify.json");
+  CHECK(j["rank"] == 5);
+  CHECK(j["kind"] == "mechanism");
+  REQUIRE(j["circuits"].size() == 1);
+  CHECK(j["circuits"][0]["legs"].size() == 6);
+  const std::string label = j["circuits"][0]["label"];
+  CHECK((label == "5a" || label == "5b"));
+
+  const auto home = fresh("classify_home");
+  REQUIRE(run("singularity classify " + scenario("telescope_xy.toml") + " --out " +
+              home.string()) == 0);
+  CHECK(load(home / "classify.json")["kind"] == "regular");
+  const auto zxz = fresh("classify_zxz");
+  REQUIRE(run("singularity classify " + scenario("telescope_xy.toml") +
+              " --set plant.orientation=euler_zxz --out " + zxz.string()) == 0);
+  const auto jz = load(zxz / "classify.json");
+  CHECK(jz["kind"] == "orientation coordinates");
+  CHECK(jz["rank"] == 6);
+}
+
+TEST_CASE("docs/singularity.md: map example, same files for 1 and 2 threads",
+          "[singularity][apps]") {
+  const auto a = fresh("map1"), b = fresh("map2");
+  const std::string small = " --set 'singularity.map.points=[31,61]'";
+  REQUIRE(run("singularity map " + scenario("semi_regular_yaw.toml") + small +
+              " --threads 1 --out " + a.string()) == 0);
+  REQUIRE(run("singularity map " + scenario("semi_regular_yaw.toml") + small +
+              " --threads 2 --out " + b.string()) == 0);
+  for (const char* f : {"map.csv", "locus.csv", "coordinate_locus.csv"})
+    CHECK(slurp(a / f) == slurp(b / f));
+  CHECK(fs::file_size(a / "map.png") > 1000);
+  // yaw range [-2, 2] crosses -pi/2 and +pi/2: one locus cell per Z column each
+  CHECK(load(a / "summary.json")["locus_cells"] == 2 * 30);
+}
+
+TEST_CASE("docs/singularity.md: certify examples and refused input", "[singularity][apps]") {
+  const auto ok = fresh("cert_ok");
+  CHECK(run("singularity certify " + scenario("telescope_xy.toml") + " --out " + ok.string()) == 0);
+  CHECK(load(ok / "certify.json")["outcome"] == "certified");
+  const auto bad = fresh("cert_bad");
+  CHECK(run("singularity certify " + scenario("semi_regular_yaw.toml") + " --out " +
+            bad.string()) == 1);
+  CHECK(load(bad / "certify.json")["outcome"] == "singular");
+  const auto typo = fresh("typo");
+  CHECK(run("singularity map " + scenario("telescope_xy.toml") +
+            " --set singularity.map.bogus=1 --out " + typo.string()) == 2);
+  CHECK_FALSE(fs::exists(typo / "map.csv"));
+  CHECK(run("singularity map " + scenario("telescope_xy.toml") +
+            " --set singularity.map.axes=[\\\"X\\\",\\\"X\\\"] --out " + typo.string()) == 2);
+  CHECK_FALSE(fs::exists(typo / "map.csv"));
+}
+#endif
