@@ -16,6 +16,8 @@
 /// In sliding, [Sign(sigma)]_eq = h / (k lambda_1), so theta = 0 means k = ||h|| / (varrho
 /// lambda_1): the gain settles near the smallest value that keeps sliding, if varrho < 1.
 /// Per-component mode: k_i with theta_i = |v_i| - varrho (the seed's 5.1.1.1 has k1+, k2+).
+#include <concepts>
+
 #include "asmc/control/sliding_surface.hpp"
 
 namespace asmc {
@@ -53,17 +55,40 @@ Scalar compute_clamped_gain(const Scalar& k, const Scalar& k_min, const Scalar& 
   return k;
 }
 
-/// k' of (2.17) with the projection onto [mu, k_plus].
+namespace detail {
+constexpr Tri tri_not(Tri t) {
+  return t == Tri::Unknown ? t : tri(t == Tri::False);
+}
+constexpr Tri tri_and(Tri a, Tri b) {
+  if (a == Tri::False || b == Tri::False) return Tri::False;
+  return a == Tri::True && b == Tri::True ? Tri::True : Tri::Unknown;
+}
+/// a if c, b if not c; for a set-valued scalar and an undecided c, the scalar's hull.
+template <class Scalar>
+Scalar select(Tri c, const Scalar& a, const Scalar& b) {
+  if (c == Tri::True) return a;
+  if (c == Tri::False) return b;
+  if constexpr (requires {
+                  { if_then_else(c, a, b) } -> std::same_as<Scalar>;
+                })
+    return if_then_else(c, a, b);
+  else
+    return a;  // unreachable: point scalars always decide
+}
+}  // namespace detail
+
+/// k' of (2.17) with the projection onto [mu, k_plus]. For intervals the result encloses
+/// every k' of the box (hull of 0 and the free rate where the projection is undecided).
 template <class Scalar>
 Scalar compute_gain_rate(const EquivalentAdaptationParams<Scalar>& p, const Scalar& k,
                          const Scalar& theta) {
+  using detail::tri_and;
+  using detail::tri_not;
   const Scalar s = sign(theta);
   const Scalar rate = p.gamma0 * compute_clamped_gain(k, p.k_min, p.k_max) * s;
-  const bool at_top = !certainly(is_negative(k - p.k_max));     // k >= k_plus
-  const bool at_bottom = !certainly(is_positive(k - p.k_min));  // k <= mu
-  if (at_top && certainly(is_positive(s))) return Scalar(0);
-  if (at_bottom && certainly(is_negative(s))) return Scalar(0);
-  return rate;
+  const Tri blocked_up = tri_and(tri_not(is_negative(k - p.k_max)), is_positive(s));
+  const Tri blocked_down = tri_and(tri_not(is_positive(k - p.k_min)), is_negative(s));
+  return detail::select(blocked_up, Scalar(0), detail::select(blocked_down, Scalar(0), rate));
 }
 
 /// v' = (Sign(sigma) - v) / tau: the low-pass filter giving v ~ [Sign(sigma)]_eq.
