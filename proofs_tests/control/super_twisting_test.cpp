@@ -25,9 +25,9 @@ TEST_CASE("(3.15)/(3.27) observer-controller error enters the mu-zone by t_f",
     p.p1 = w(1) / w.sum();
     p.p2 = w(2) / w.sum();
     p.c = *vector_in(n, 0.5, 2);
-    p.x1_target = *vector_in(n, 20, 40);  // far away: sqrt(V(0)) well outside the zone
-    p.alpha = *in_range(1, 10);
-    p.gamma = *in_range(2, 10);
+    p.x1_target = Eigen::VectorXd::Zero(n);  // set below, once mu is known
+    p.alpha = *in_range(4, 10);  // above the e2-drift bound: the super-twisting converges
+    p.gamma = *in_range(5, 20);
     p.rho = std::sqrt(p.p0 / 2) * *in_range(1, 2);
     p.eps = *in_range(0.2, 1);
     // ||F_e|| = ||-K e1 - B e2 + xi|| <= sqrt(2 L_f)(||e1|| + ||e2||) + sqrt(2) xi+
@@ -35,10 +35,15 @@ TEST_CASE("(3.15)/(3.27) observer-controller error enters the mu-zone by t_f",
     p.L_f = lip * lip / 2;
     p.xi_plus = xi.norm() / std::sqrt(2.0);
     const Eigen::VectorXd x0 = *vector_in(2 * n, -1, 1);
-    p.e2_plus = 2.0 * std::max(1.0, x0.tail(n).norm());
+    p.e2_plus = 3.0 * std::max(1.0, x0.tail(n).norm());
     asmc::ObserverSmcConfig cfg{p, x0.head(n), Eigen::VectorXd::Zero(n)};  // x2_hat(0) = 0
+    // The target is placed so that sqrt(V(0)) >= sqrt(p0/2) ||sigma(0)|| = factor * mu: the
+    // run starts outside the zone and the claim is not vacuous.
+    const double mu = asmc::compute_mu_zone(p, n), factor = *in_range(1.2, 2);
+    const double shift = factor * mu / (std::sqrt(p.p0 / 2) * p.c.norm());
+    cfg.law.x1_target = p.x1_target = x0.head(n) - Eigen::VectorXd::Constant(n, shift);
     const asmc::ObserverSmcController ctrl(plant, cfg);
-    const double mu = ctrl.mu_zone();
+    RC_ASSERT(ctrl.mu_zone() == mu);
     auto storage = [&](const asmc_test::Trace& tr, std::size_t j) {
       const asmc::VecN<double> sig = tr.signals[j].head(n);
       const asmc::VecN<double> e1 = tr.x[j].head(n) - tr.z[j].head(n);
@@ -51,7 +56,6 @@ TEST_CASE("(3.15)/(3.27) observer-controller error enters the mu-zone by t_f",
     const double V0 = asmc::compute_storage<double>(p, sig0, asmc::VecN<double>::Zero(n),
                                                     asmc::VecN<double>(x0.tail(n)));
     const double W0 = asmc::compute_zone_distance(V0, mu);
-    RC_PRE(W0 > 0.0);
     const double tf = asmc::compute_zone_time(W0, p.gamma);
     const auto tr = asmc_test::run_continuous(
         plant, ctrl, [&](const auto&, const auto&, double) { return asmc::VecN<double>(xi); }, x0,
