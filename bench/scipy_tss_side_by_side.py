@@ -46,7 +46,7 @@ c = [{C[0]}, {C[1]}]
 x1_target = [0.0, 0.0]
 gain = "bound"
 rho = {RHO}
-boundary_layer = {PHI}
+phi = {PHI}
 [sim]
 mode = "continuous"
 stepper = "dopri5"

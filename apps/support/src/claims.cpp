@@ -55,19 +55,41 @@ double first_time_forever(const Recording& rec, const std::function<bool(std::si
   return t_settle;
 }
 
-MeasureValue settling_time(const TomlSection& c, const std::map<std::string, RunData>& runs) {
-  const RunData& r = run_of(c, runs);
-  const double tol = c.positive("tolerance", 0.02);
+double settling_of(const RunData& r, double tol) {
   const int n = r.scenario.plant->dof();
   const Recording& rec = r.result.recording;
   const double e0 =
       std::max(1e-12, (r.scenario.x0.head(n) - r.scenario.x1_target).cwiseAbs().maxCoeff());
-  const double t = first_time_forever(rec, [&](std::size_t i) {
+  return first_time_forever(rec, [&](std::size_t i) {
     for (int k = 0; k < n; ++k)
       if (std::abs(rec.at(i, 1 + k) - r.scenario.x1_target(k)) > tol * e0) return false;
     return true;
   });
-  return {t, "first t after which every |x1_i - x1*_i| <= " + fmt(tol) + " x initial error"};
+}
+
+MeasureValue settling_time(const TomlSection& c, const std::map<std::string, RunData>& runs) {
+  const double tol = c.positive("tolerance", 0.02);
+  return {settling_of(run_of(c, runs), tol),
+          "first t after which every |x1_i - x1*_i| <= " + fmt(tol) + " x initial error"};
+}
+
+MeasureValue ratio_settling_time(const TomlSection& c, const std::map<std::string, RunData>& runs) {
+  const double tol = c.positive("tolerance", 0.02);
+  const double a = settling_of(run_of(c, runs, "other"), tol),
+               b = settling_of(run_of(c, runs), tol);
+  return {a / b, "settling time (" + fmt(tol) + " of initial error) of " + c.string("other") + " " +
+                     fmt(a) + " s / of " + c.string("run") + " " + fmt(b) + " s"};
+}
+
+double final_error_of(const RunData& r) {
+  const int n = r.scenario.plant->dof();
+  return (r.result.x_final.head(n) - r.scenario.x1_target).norm();
+}
+
+MeasureValue ratio_final_error(const TomlSection& c, const std::map<std::string, RunData>& runs) {
+  const double a = final_error_of(run_of(c, runs, "other")), b = final_error_of(run_of(c, runs));
+  return {a / b, "||x1 - x1*|| at the end: " + c.string("other") + " " + fmt(a) + " / " +
+                     c.string("run") + " " + fmt(b)};
 }
 
 MeasureValue sliding_time(const TomlSection& c, const std::map<std::string, RunData>& runs) {
@@ -85,9 +107,7 @@ MeasureValue sliding_time(const TomlSection& c, const std::map<std::string, RunD
 }
 
 MeasureValue final_error(const TomlSection& c, const std::map<std::string, RunData>& runs) {
-  const RunData& r = run_of(c, runs);
-  const int n = r.scenario.plant->dof();
-  return {(r.result.x_final.head(n) - r.scenario.x1_target).norm(), "||x1(t_end) - x1*||"};
+  return {final_error_of(run_of(c, runs)), "||x1(t_end) - x1*||"};
 }
 
 double peak_u(const RunData& r, double t0, double t1) {
@@ -174,11 +194,17 @@ MeasureValue column_abs_mean(const TomlSection& c, const std::map<std::string, R
 
 const std::map<std::string, Measure>& measures() {
   static const std::map<std::string, Measure> m{
-      {"settling_time", settling_time},     {"sliding_time", sliding_time},
-      {"final_error", final_error},         {"max_abs_u", max_abs_u},
-      {"ratio_max_abs_u", ratio_max_abs_u}, {"chattering_ratio", chattering_ratio},
-      {"column_change", column_change},     {"column_mean", column_mean},
+      {"settling_time", settling_time},
+      {"sliding_time", sliding_time},
+      {"final_error", final_error},
+      {"max_abs_u", max_abs_u},
+      {"ratio_max_abs_u", ratio_max_abs_u},
+      {"chattering_ratio", chattering_ratio},
+      {"column_change", column_change},
+      {"column_mean", column_mean},
       {"column_abs_mean", column_abs_mean},
+      {"ratio_settling_time", ratio_settling_time},
+      {"ratio_final_error", ratio_final_error},
   };
   return m;
 }

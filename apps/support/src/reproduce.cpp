@@ -116,6 +116,16 @@ StudySpec parse_study(const TomlSection& s, const fs::path& base, bool quick) {
                  0,
                  0,
                  0};
+    const auto names = measure_names();
+    if (std::find(names.begin(), names.end(), cl.measure) == names.end())
+      (void)evaluate_measure(cl.measure, c, {});  // throws the list of measures
+    // Read (and type-check) every measure parameter now, so finish() knows them.
+    for (const char* key : {"run", "other", "column"})
+      if (c.has(key) && !known_run(c.string(key)) && std::string(key) != "column")
+        c.fail(key, "unknown run '" + c.string(key) + "'");
+    if (c.has("column")) (void)c.string("column");
+    for (const char* key : {"tolerance", "t_from", "t_to"})
+      if (c.has(key)) (void)c.number(key);
     std::tie(cl.lo, cl.hi) = range(c, "expect", {0, 0});
     if (!c.has("expect")) c.fail("expect", "missing (the [lo, hi] that reproduces the claim)");
     std::tie(cl.partly_lo, cl.partly_hi) = range(c, "partly", {cl.lo, cl.hi});
