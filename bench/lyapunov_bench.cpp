@@ -1,0 +1,94 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// lyapunov/: boxes per second of the branch and bound, and the time to certify 99% of a
+// known region. Problems:
+//  - "disc": r^2 - 1 < 0 over [-1.2, 1.2]^2 (formula problem; the certified region is the
+//    unit disc, pi / 5.76 = 54.5% of the box; 99% of it certified is the stopping rule);
+//  - "di_gain": double-integrator sliding existence, pure law, k in [0.5, 3] against
+//    x2 in [-1, 1] (certified region k > x2 + 1/2: known area).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "asmc/lyapunov/branch_and_bound.hpp"
+#include "asmc/lyapunov/formula_property.hpp"
+#include "asmc/lyapunov/smc_properties.hpp"
+
+using namespace asmc;
+using namespace asmc::lyapunov;
+
+namespace {
+
+struct DoubleIntegrator {
+  template <class S>
+  LinearAffinePlantTpl<S> operator()(const Eigen::Matrix<S, Eigen::Dynamic, 1>&) const {
+    MatN<S> z = MatN<S>::Zero(1, 1), g(1, 1);
+    g(0, 0) = S(1);
+    return LinearAffinePlantTpl<S>(z, z, g);
+  }
+};
+
+MarginProperty<SmcMargins<DoubleIntegrator>> di_gain() {
+  SmcMargins<DoubleIntegrator> f;
+  f.n = 1;
+  f.law.c = Eigen::VectorXd::Constant(1, 1.0);
+  f.law.x1_target = Eigen::VectorXd::Zero(1);
+  f.law.gain_from_bound = false;
+  f.law.cancel_known = false;
+  IntervalVector d(4);
+  d << Interval(0.5), Interval(-1.0, 1.0), Interval(0.5), Interval(0.5, 3.0);
+  return {f, "di_gain", smc_variable_names(1, {"k"}), d, true};
+}
+
+MarginProperty<FormulaMargins> disc() {
+  IntervalVector box(2);
+  box << Interval(-1.2, 1.2), Interval(-1.2, 1.2);
+  return make_formula_property("disc", {"x", "y"}, box, {{"x^2 + y^2 - 1", ""}}, true, "bench");
+}
+
+// Certified area of the known region, as a fraction of the box.
+constexpr double kDiscFraction = 3.14159265358979323846 / (2.4 * 2.4);
+// di_gain: on sigma = x2 + 1/2 > 0 sliding needs k > x2 + 1/2, which fails on
+// {0 <= x2 <= 1, 1/2 <= k <= x2 + 1/2} (area 1/2); on sigma < 0 it needs k > -x2 - 1/2 <= 1/2,
+// which fails only at the corner (x2, k) = (-1, 1/2). Certified fraction = (5 - 1/2) / 5.
+constexpr double kDiGainFraction = (5.0 - 0.5) / 5.0;
+
+template <class P>
+void run(benchmark::State& state, const P& prop, double known, int threads) {
+  BnbSettings s;
+  s.threads = threads;
+  s.keep_leaves = false;
+  s.min_width = 1e-4;
+  long boxes = 0;
+  double fraction = 0;
+  // find the budget that certifies 99% of the known region (doubling), then time it
+  long budget = 256;
+  for (;; budget *= 2) {
+    s.max_boxes = budget;
+    const auto r = verify(prop, s);
+    if (r.certified_fraction >= 0.99 * known || budget > (1L << 22)) break;
+  }
+  s.max_boxes = budget;
+  for (auto _ : state) {
+    const auto r = verify(prop, s);
+    boxes = r.boxes;
+    fraction = r.certified_fraction;
+    benchmark::DoNotOptimize(r.boxes);
+  }
+  state.counters["boxes"] = static_cast<double>(boxes);
+  state.counters["boxes_per_s"] = benchmark::Counter(
+      static_cast<double>(boxes) * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["certified_of_known"] = fraction / known;
+}
+
+void BM_disc_99(benchmark::State& state) {
+  run(state, disc(), kDiscFraction, static_cast<int>(state.range(0)));
+}
+void BM_di_gain_99(benchmark::State& state) {
+  run(state, di_gain(), kDiGainFraction, static_cast<int>(state.range(0)));
+}
+
+}  // namespace
+
+BENCHMARK(BM_disc_99)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_di_gain_99)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_MAIN();
