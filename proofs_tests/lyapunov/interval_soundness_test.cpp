@@ -9,6 +9,9 @@
 
 #include "asmc/control/conventional_smc.hpp"
 #include "asmc/model/disturbance.hpp"
+#include "asmc/model/tss.txx"
+// after tss.txx: TssTpl<Interval> is instantiated from the definitions
+#include "asmc/model/tss.hxx"
 #include "asmc/scalar/interval.hpp"
 #include "asmc_test/rc.hpp"
 
@@ -17,7 +20,7 @@ using asmc::IntervalVector;
 
 namespace {
 
-// 100 RapidCheck cases x 5000 points x 2 properties = 10^6 points (plus the corners).
+// 100 RapidCheck cases x 5000 points x 3 properties = 1.5 10^6 points (corners included).
 constexpr int kPointsPerBox = 5000;
 
 bool encloses(const Interval& outer, double v) {
@@ -190,6 +193,26 @@ TEST_CASE("interval soundness: (2.2) sigma and (2.4)-(2.6) conventional SMC on a
       return out;
     };
     const int misses = count_misses(cl, bp);
+    RC_ASSERT(misses == 0);
+  });
+}
+
+TEST_CASE("interval soundness: TSS (4.1)-(4.4) drift f and input matrix g with Table 1 parameters",
+          "[eq4.3][interval][lyapunov]") {
+  rc::prop("every point value lies in the box enclosure", [] {
+    const auto bp = *box_and_points(4, -1.5, 1.5, 0.5);
+    const auto tss = [](const auto& x) {
+      using S = typename std::decay_t<decltype(x)>::Scalar;
+      const asmc::TssTpl<S> model(asmc::TssParameters{}.cast<S>());
+      const asmc::VecN<S> x1 = x.head(2), x2 = x.tail(2);
+      const S t(0);
+      const asmc::VecN<S> f = model.drift(x1, x2, t);
+      const asmc::MatN<S> g = model.input_matrix(x1, t);
+      Eigen::Matrix<S, Eigen::Dynamic, 1> out(6);
+      out << f(0), f(1), g(0, 0), g(0, 1), g(1, 0), g(1, 1);
+      return out;
+    };
+    const int misses = count_misses(tss, bp);
     RC_ASSERT(misses == 0);
   });
 }
