@@ -95,6 +95,11 @@ TEST_CASE("(C.1) p.q = 0 for every Plücker vector, normalized or not", "[appC][
     const L6 n = asmc::singularity::normalized_plucker_through<double>(a, b);
     RC_ASSERT(std::abs(asmc::singularity::klein_form<double>(n)) <= 1e-13 * n.squaredNorm());
     RC_ASSERT(std::abs(n.head<3>().norm() - 1.0) < 1e-14);
+    // a line through O is a real line with q = 0 (errata 1: the condition is p != 0)
+    const L6 o = plucker_through<double>(V3(0.5 * (b - a)), V3(-(b - a)));
+    RC_ASSERT(o.tail<3>().norm() <= 1e-15 * o.head<3>().squaredNorm());
+    RC_ASSERT(o.head<3>().norm() > 0);
+    RC_ASSERT(classify_lines({o, l}).rank == 2);
     // the same line from two other points of it gives a multiple
     const L6 l2 = plucker_through<double>(V3(a + 0.5 * (b - a)), V3(a + 2.0 * (b - a)));
     RC_ASSERT((l2 - 1.5 * l).norm() <= 1e-12 * l.norm());
