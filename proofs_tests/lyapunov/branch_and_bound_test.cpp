@@ -243,3 +243,44 @@ TEST_CASE(
     RC_ASSERT((split - u).norm() <= 1e-12 * (1 + u.norm()));
   });
 }
+
+TEST_CASE(
+    "(2.23)-(2.26) regularized SMC sliding existence: k > (eps^2 c a + L (g^2 + eps^2)) / g^2",
+    "[eq2.23][eq2.26][lyapunov]") {
+  // Double integrator with input gain g: sigma' = e/(g^2+e) c x2 - g^2/(g^2+e) k s + xi,
+  // e = eps^2, so s sigma' < 0 on the box |x2| <= a, |xi| <= L exactly when
+  // k g^2 > e c a + L (g^2 + e).
+  rc::prop("certified above the threshold, refuted below", [] {
+    const double gain = *asmc_test::in_range(0.2, 2.0);
+    const double eps = *asmc_test::in_range(0.1, 1.0);
+    const double c = *asmc_test::in_range(0.5, 2.0);
+    const double a = 1.0, L = 0.5;
+    const double e = eps * eps;
+    const double threshold = (e * c * a + L * (gain * gain + e)) / (gain * gain);
+    const double delta = 0.05 * threshold;
+    auto make = [&](double k) {
+      RegularizedSmcMargins<LinearFactory> f;
+      f.n = 1;
+      f.c = Eigen::VectorXd::Constant(1, c);
+      f.x1_target = Eigen::VectorXd::Zero(1);
+      f.plant = LinearFactory{0.0, 0.0, gain};
+      IntervalVector d(5);
+      d << Interval(-1.0, 1.0), Interval(-a, a), Interval(-L, L), Interval(k), Interval(eps);
+      return MarginProperty<RegularizedSmcMargins<LinearFactory>>(
+          f, "(2.23)", smc_variable_names(1, {"k", "eps"}), d, true);
+    };
+    BnbSettings s;
+    s.max_boxes = 20000;
+    s.stop_at_counterexample = true;
+    s.keep_leaves = false;
+    const auto above = verify(make(threshold + delta), s);
+    RC_ASSERT(above.verdict == Verdict::Certified);
+    const auto below = verify(make(threshold - delta), s);
+    RC_ASSERT(below.verdict == Verdict::Refuted);
+    RC_ASSERT(below.counterexample->rechecked);
+    const Eigen::VectorXd p = below.counterexample->point;
+    const double sg = p(1) + c * p(0) > 0 ? 1.0 : -1.0;
+    // on the right side: the unregularized part of the drift plus xi beats the shrunk gain
+    RC_ASSERT(sg * (e * c * p(1) + (gain * gain + e) * p(2)) >= gain * gain * p(3) * (1 - 1e-9));
+  });
+}

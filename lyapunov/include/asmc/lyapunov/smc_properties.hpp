@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "asmc/control/conventional_smc.hpp"
+#include "asmc/control/regularized_smc.hpp"
 #include "asmc/lyapunov/property.hpp"
 
 namespace asmc::lyapunov {
@@ -140,6 +141,47 @@ struct SmcMargins {
       }
     }
     return {};
+  }
+};
+
+/// (1) Sliding existence for the regularized SMC (2.23)-(2.26):
+///   u = -g^T (g g^T + eps^2 I)^{-1} [k Sign(sigma) + C x2 + f]  (compute_regularized_smc,
+/// which takes the sign vector explicitly), sigma' = C x2 + f + g u + xi, margins
+/// s_i sigma_i'(s) < 0 per sign branch. Parameters: `gain_param` (k), `eps_param` (eps).
+template <class PlantFactory>
+struct RegularizedSmcMargins {
+  int n = 0;
+  Eigen::VectorXd c, x1_target;
+  int gain_param = 0, eps_param = 1;
+  PlantFactory plant;
+
+  template <class S>
+  void operator()(const Eigen::Matrix<S, Eigen::Dynamic, 1>& v, MarginSet<S>& out) const {
+    const VecN<S> x1 = v.segment(0, n), x2 = v.segment(n, n), xi = v.segment(2 * n, n);
+    const Eigen::Matrix<S, Eigen::Dynamic, 1> P = v.tail(v.size() - 3 * n);
+    const auto pl = plant(P);
+    const S t(0);
+    const VecN<S> cc = c.cast<S>();
+    const VecN<S> known = cc.cwiseProduct(x2) + pl.drift(x1, x2, t);
+    const MatN<S> g = pl.input_matrix(x1, t);
+    const S k = P(gain_param), e = P(eps_param) * P(eps_param);
+    const VecN<S> sigma = compute_sigma(x1, x2, cc, VecN<S>(x1_target.cast<S>()));
+    for (int m = 0; m < (1 << n); ++m) {
+      Tri applies = Tri::True;
+      VecN<S> s(n);
+      for (int j = 0; j < n; ++j) {
+        const bool plus = (m >> j) & 1;
+        s(j) = S(plus ? 1 : -1);
+        applies = tri_and(applies, plus ? is_positive(sigma(j)) : is_negative(sigma(j)));
+      }
+      if (applies == Tri::False && !out.evaluate_all) {
+        for (int i = 0; i < n; ++i) out.add(S(0), Tri::False);
+        continue;
+      }
+      const VecN<S> u = compute_regularized_smc(g, e, k, s, known);
+      const VecN<S> sigma_dot = known + g * u + xi;
+      for (int i = 0; i < n; ++i) out.add(s(i) * sigma_dot(i), applies, Role::Both);
+    }
   }
 };
 

@@ -129,7 +129,7 @@ struct NumTraits<asmc::Interval> : NumTraits<double> {
   using Real = asmc::Interval;
   using NonInteger = asmc::Interval;
   using Nested = asmc::Interval;
-  using Literal = double;
+  using Literal = asmc::Interval;  // so AutoDiff over intervals takes literals (LLT's rankUpdate)
   enum {
     IsComplex = 0,
     IsInteger = 0,
@@ -160,6 +160,15 @@ struct asmc_interval_promote<T, true> {
 /// unconstrained converting constructor, which would make Eigen take a matrix for a scalar.
 template <class T>
 struct promote_scalar_arg<asmc::Interval, T, false> : asmc_interval_promote<T> {};
+template <class T, bool = std::is_arithmetic_v<T> || std::is_same_v<T, asmc::Interval>>
+struct asmc_interval_ad_promote {};
+template <class T>
+struct asmc_interval_ad_promote<T, true> {
+  using type = asmc::Interval;
+};
+template <class T>
+struct promote_scalar_arg<Eigen::AutoDiffScalar<Eigen::Matrix<asmc::Interval, Eigen::Dynamic, 1>>, T, false>
+    : asmc_interval_ad_promote<T> {};
 }  // namespace internal
 }  // namespace Eigen
 
