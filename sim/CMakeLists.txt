@@ -6,4 +6,4 @@ asmc_add_module(sim
   PRIVATE_DEPENDS )
 # Boost 1.74's uBLAS (used by odeint's Rosenbrock stepper) does not build as C++20.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/stiff_rosenbrock.cpp
-  PROPERTIES COMPILE_OPTIONS "-std=c++17")
+  PROPERTIES COMPILE_OPTIONS "-std=c++17" SKIP_PRECOMPILE_HEADERS ON)
