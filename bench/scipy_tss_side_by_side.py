@@ -102,8 +102,18 @@ def main():
     err_scipy = np.abs(sol.y.T - ref.y.T).max()
     diff = np.abs(asmc_states - sol.y.T).max()
     print(f"asmc  : {asmc_time * 1e3:9.2f} ms  steps {summary['steps']:7d}  rhs {summary['rhs_calls']:8d}  max error vs reference {err_asmc:.2e}")
-    print(f"scipy : {scipy_time * 1e3:9.2f} ms  steps {len(sol.t):7d}  rhs {sol.nfev:8d}  max error vs reference {err_scipy:.2e}")
-    print(f"speed ratio scipy/asmc = {scipy_time / asmc_time:.0f}x   max |asmc - scipy| = {diff:.2e}")
+    print(f"scipy : {scipy_time * 1e3:9.2f} ms  rhs {sol.nfev:8d}  max error vs reference {err_scipy:.2e}  (same tolerance {TOL:g})")
+    print(f"same tolerance: speed ratio scipy/asmc = {scipy_time / asmc_time:.0f}x   max |asmc - scipy| = {diff:.2e}")
+    # Equal accuracy: tighten SciPy's tolerance until its error is no larger than asmc's.
+    for tol in (TOL / 10, TOL / 100, TOL / 1000):
+        start = time.perf_counter()
+        tight = solve_ivp(rhs, (0.0, T_END), X0, method="RK45", rtol=tol, atol=tol, t_eval=grid)
+        t_tight = time.perf_counter() - start
+        err = np.abs(tight.y.T - ref.y.T).max()
+        if err <= err_asmc or tol == TOL / 1000:
+            print(f"equal accuracy: scipy tolerance {tol:g}: {t_tight * 1e3:.1f} ms, error {err:.2e}; "
+                  f"speed ratio scipy/asmc = {t_tight / asmc_time:.0f}x")
+            break
 
 
 if __name__ == "__main__":
