@@ -140,6 +140,13 @@ std::string verdict(const ClaimSpec& c, double v) {
   return "not reproduced";
 }
 
+/// A markdown table cell: '|' would end the cell.
+std::string cell(const std::string& text) {
+  std::string out;
+  for (char ch : text) out += ch == '|' ? std::string("\\|") : std::string(1, ch);
+  return out;
+}
+
 std::string fmt(double v) {
   std::ostringstream os;
   os << std::setprecision(4) << v;
@@ -248,10 +255,10 @@ int run_reproduce(const ReproduceOptions& opt) {
                                mv.detail + "; reproduced in [" + fmt(c.lo) + ", " + fmt(c.hi) +
                                "])";
         std::string why = c.note.empty() ? "" : " " + c.note;
-        md << "| " << c.text << " | " << c.seed << " | " << measured << " | **" << v << "**" << why
-           << " |\n";
-        claims_md << "| " << st.id << " | " << c.text << " | " << c.seed << " | " << measured
-                  << " | **" << v << "**" << why << " |\n";
+        const std::string row = cell(c.text) + " | " + cell(c.seed) + " | " + cell(measured) +
+                                " | **" + v + "**" + cell(why) + " |\n";
+        md << "| " << row;
+        claims_md << "| " << st.id << " | " << row;
       }
       md << "\n";
     }
