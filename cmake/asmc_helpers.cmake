@@ -7,6 +7,12 @@ function(asmc_project_flags target)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
     target_compile_options(${target} PRIVATE -Wno-restrict)
   endif()
+  # GCC reports -Wmaybe-uninitialized inside Eigen's fixed-size storage when inlining at -O1
+  # (a known false positive of Eigen with GCC 12); uninitialized reads are caught by the
+  # sanitizer preset instead.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+  endif()
   # Interval arithmetic needs the compiler to honour the rounding mode (SPEC 6).
   target_compile_options(${target} PRIVATE -frounding-math)
   if(ASMC_SANITIZE)
