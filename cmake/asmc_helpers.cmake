@@ -3,13 +3,14 @@
 # Flags for project code only (third-party headers come in as SYSTEM).
 function(asmc_project_flags target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
-  # GCC 12 reports false -Wrestrict on std::string concatenation at -O2/-O3 (GCC bug 105329).
+  # GCC 12 reports false -Wrestrict, -Warray-bounds and -Wstringop-overflow on inlined
+  # std::string concatenation (GCC bugs 105329, 105651): kept as warnings, not errors.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-    target_compile_options(${target} PRIVATE -Wno-restrict)
+    target_compile_options(${target} PRIVATE -Wno-restrict -Wno-error=array-bounds
+                                             -Wno-error=stringop-overflow)
   endif()
   # GCC reports -Wmaybe-uninitialized inside Eigen's fixed-size storage when inlining at -O1
-  # (a known false positive of Eigen with GCC 12); uninitialized reads are caught by the
-  # sanitizer preset instead.
+  # (a known false positive of Eigen with GCC 12); valgrind memcheck finds real ones.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
   endif()

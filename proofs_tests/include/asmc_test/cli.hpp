@@ -16,7 +16,8 @@ struct CliResult {
 };
 
 inline CliResult run_asmc(const std::string& args) {
-  const std::string cmd = std::string(ASMC_EXE) + " " + args + " 2>&1";
+  std::string cmd(ASMC_EXE);
+  cmd.append(" ").append(args).append(" 2>&1");
   CliResult r;
   FILE* pipe = popen(cmd.c_str(), "r");
   if (pipe == nullptr) return r;
