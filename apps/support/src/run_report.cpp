@@ -48,7 +48,7 @@ void plot_columns(const std::filesystem::path& csv, const Recording& rec,
                   const std::string& title) {
   std::ostringstream gp;
   gp << "set terminal pngcairo size 1000," << 260 * panels.size() + 60 << " font 'sans,10'\n"
-     << "set output '" << png.filename().string() << "'\n"
+     << "set termoption noenhanced\nset output '" << png.filename().string() << "'\n"
      << "set datafile separator ','\nset grid\nset key outside right\n"
      << "set multiplot layout " << panels.size() << ",1 title '" << title << "'\n";
   for (std::size_t p = 0; p < panels.size(); ++p) {
