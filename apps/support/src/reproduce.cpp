@@ -157,7 +157,8 @@ void draw_figure(const FigureSpec& fig, const std::map<std::string, RunData>& ru
                  const std::string& study_dir, OutputDir& out) {
   std::ostringstream gp;
   gp << "set terminal pngcairo size 1000," << 250 * fig.panels.size() + 70 << " font 'sans,10'\n"
-     << "set termoption noenhanced\nset output '" << fig.file << "'\nset datafile separator ','\nset grid\n"
+     << "set termoption noenhanced\nset output '" << fig.file
+     << "'\nset datafile separator ','\nset grid\n"
      << "set key outside right\n";
   if (fig.t_max > 0) gp << "set xrange [0:" << fig.t_max << "]\n";
   gp << "set multiplot layout " << fig.panels.size() << ",1 title \"" << fig.caption << "\"\n";
