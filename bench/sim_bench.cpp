@@ -18,7 +18,10 @@ void closed_loop_tss(benchmark::State& state, asmc::Stepper stepper, int substep
   cfg.rho = 1.0;
   cfg.bound_L = std::sqrt(2.0);
   const asmc::ConventionalSmcController smc(*plant, cfg);
-  asmc::SimProblem p{plant.get(), &smc, asmc::SinusoidDisturbance{}, {},
+  asmc::SimProblem p{plant.get(),
+                     &smc,
+                     asmc::SinusoidDisturbance{},
+                     {},
                      (Eigen::VectorXd(4) << 0.5, 0.3, 0.0, 0.0).finished()};
   asmc::SimSettings s;
   s.t_end = 10.0;
@@ -40,6 +43,5 @@ void closed_loop_tss(benchmark::State& state, asmc::Stepper stepper, int substep
 
 BENCHMARK_CAPTURE(closed_loop_tss, rk4_1_substep, asmc::Stepper::Rk4, 1)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(closed_loop_tss, dopri5, asmc::Stepper::Dopri5, 1)
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(closed_loop_tss, dopri5, asmc::Stepper::Dopri5, 1)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

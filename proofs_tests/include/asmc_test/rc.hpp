@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// Shared test helpers: RapidCheck generators of bounded doubles and Eigen vectors.
-#include <Eigen/Dense>
-#include <catch2/catch.hpp>
 #include <rapidcheck.h>
 #include <rapidcheck/catch.h>
+#include <Eigen/Dense>
+#include <catch2/catch.hpp>
 
 namespace asmc_test {
 
@@ -17,10 +17,11 @@ inline rc::Gen<double> in_range(double lo, double hi) {
 
 /// An n-vector with components uniform in [lo, hi].
 inline rc::Gen<Eigen::VectorXd> vector_in(int n, double lo, double hi) {
-  return rc::gen::map(rc::gen::container<std::vector<double>>(n, in_range(lo, hi)),
-                      [](const std::vector<double>& v) {
-                        return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), v.size()));
-                      });
+  return rc::gen::map(
+      rc::gen::container<std::vector<double>>(n, in_range(lo, hi)),
+      [](const std::vector<double>& v) {
+        return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), v.size()));
+      });
 }
 
 }  // namespace asmc_test

@@ -84,11 +84,11 @@ struct NoDisturbance {
 };
 
 /// The disturbance of a double-valued simulation, chosen by the scenario.
-using Disturbance = std::variant<NoDisturbance, SinusoidDisturbance, ConstantDisturbance,
-                                 BoundedRandomDisturbance>;
+using Disturbance =
+    std::variant<NoDisturbance, SinusoidDisturbance, ConstantDisturbance, BoundedRandomDisturbance>;
 
-inline VecN<double> evaluate(const Disturbance& d, const VecN<double>& x1,
-                             const VecN<double>& x2, double t) {
+inline VecN<double> evaluate(const Disturbance& d, const VecN<double>& x1, const VecN<double>& x2,
+                             double t) {
   return std::visit([&](const auto& m) { return VecN<double>(m.evaluate(x1, x2, t)); }, d);
 }
 inline double bound(const Disturbance& d, int dof) {

@@ -167,8 +167,8 @@ struct asmc_interval_ad_promote<T, true> {
   using type = asmc::Interval;
 };
 template <class T>
-struct promote_scalar_arg<Eigen::AutoDiffScalar<Eigen::Matrix<asmc::Interval, Eigen::Dynamic, 1>>, T, false>
-    : asmc_interval_ad_promote<T> {};
+struct promote_scalar_arg<Eigen::AutoDiffScalar<Eigen::Matrix<asmc::Interval, Eigen::Dynamic, 1>>,
+                          T, false> : asmc_interval_ad_promote<T> {};
 }  // namespace internal
 }  // namespace Eigen
 

@@ -16,25 +16,47 @@ namespace asmc {
 /// Three-valued truth: the answer of a predicate on a scalar that may be a set.
 enum class Tri { False = 0, True = 1, Unknown = 2 };
 
-constexpr bool certainly(Tri t) { return t == Tri::True; }
-constexpr bool possibly(Tri t) { return t != Tri::False; }
-constexpr Tri tri(bool b) { return b ? Tri::True : Tri::False; }
+constexpr bool certainly(Tri t) {
+  return t == Tri::True;
+}
+constexpr bool possibly(Tri t) {
+  return t != Tri::False;
+}
+constexpr Tri tri(bool b) {
+  return b ? Tri::True : Tri::False;
+}
 
 // ---- double ---------------------------------------------------------------------------
 
 /// sign(z) in {-1, 0, 1}; 0 at z = 0, which is one element of the set-valued sign of (2.4).
-inline double sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
+inline double sign(double x) {
+  return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0);
+}
 /// Saturation sat(z) = clamp(z, -1, 1): the boundary-layer replacement of sign.
-inline double sat(double x) { return x > 1.0 ? 1.0 : (x < -1.0 ? -1.0 : x); }
+inline double sat(double x) {
+  return x > 1.0 ? 1.0 : (x < -1.0 ? -1.0 : x);
+}
 /// Positive part [z]_+ = max(z, 0).
-inline double pos(double x) { return x > 0.0 ? x : 0.0; }
-inline Tri is_positive(double x) { return tri(x > 0.0); }
-inline Tri is_negative(double x) { return tri(x < 0.0); }
-inline Tri is_less(double a, double b) { return tri(a < b); }
+inline double pos(double x) {
+  return x > 0.0 ? x : 0.0;
+}
+inline Tri is_positive(double x) {
+  return tri(x > 0.0);
+}
+inline Tri is_negative(double x) {
+  return tri(x < 0.0);
+}
+inline Tri is_less(double a, double b) {
+  return tri(a < b);
+}
 /// The double value of a scalar (midpoint for sets, value for AutoDiff).
-inline double value_of(double x) { return x; }
+inline double value_of(double x) {
+  return x;
+}
 /// if_then_else(c, a, b) for double conditions: plain selection.
-inline double if_then_else(bool c, double a, double b) { return c ? a : b; }
+inline double if_then_else(bool c, double a, double b) {
+  return c ? a : b;
+}
 
 /// `Scalar(p) / Scalar(q)`: an exact rational constant in generic code (STYLE D.2).
 template <class Scalar>
