@@ -10,6 +10,7 @@
 
 #include "asmc/app/command.hpp"
 #include "asmc/app/output_dir.hpp"
+#include "asmc/app/scenario.hpp"
 #include "asmc/app/toml_reader.hpp"
 #include "asmc/common/errors.hpp"
 #include "asmc/singularity/analyser.hpp"
@@ -44,34 +45,8 @@ asmc::VecN<double> pose_of(const TomlSection& t, const std::string& key) {
 
 /// [plant] (type = "hexapod"; the keys of docs/scenarios.md) into parameters.
 asmc::HexapodParameters read_hexapod(const TomlSection& t) {
-  asmc::HexapodParameters p;
   t.choice("type", {"hexapod"}, "hexapod");
-  const std::string geometry =
-      t.choice("geometry", {"telescope", "semi_regular", "custom"}, "telescope");
-  if (geometry == "semi_regular") {
-    asmc::SemiRegularHexapod g;
-    g.base_radius = t.positive("base_radius", g.base_radius);
-    g.platform_radius = t.positive("platform_radius", g.platform_radius);
-    g.base_half_angle = t.positive("base_half_angle", g.base_half_angle);
-    g.platform_half_angle = t.positive("platform_half_angle", g.platform_half_angle);
-    g.height = t.positive("height", g.height);
-    p.geometry = asmc::make_semi_regular_hexapod(g, t.where("geometry"));
-  } else if (geometry == "custom") {
-    const Eigen::MatrixXd a = t.matrix("base_joints", 3), b = t.matrix("platform_joints", 3);
-    if (a.rows() != 6) t.fail("base_joints", "expected 6 joints");
-    if (b.rows() != 6) t.fail("platform_joints", "expected 6 joints");
-    p.geometry.base = a.transpose();
-    p.geometry.platform = b.transpose();
-    p.geometry.home_position = t.vector("home_position", 3);
-  }
-  p.mass = t.positive("mass", p.mass);
-  if (t.has("inertia")) p.inertia = t.vector("inertia", 3);
-  if (t.has("gravity")) p.gravity = t.vector("gravity", 3);
-  p.orientation = asmc::parse_hexapod_orientation(
-      t.choice("orientation", {"tait_bryan_xyz", "euler_zxz"}, "tait_bryan_xyz"),
-      t.where("orientation"));
-  p.validate(t.where(""));
-  return p;
+  return asmc::app::read_hexapod_parameters(t);
 }
 
 int axis_index(const TomlSection& t, const std::string& name) {

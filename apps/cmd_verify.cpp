@@ -14,6 +14,7 @@
 
 #include "asmc/app/command.hpp"
 #include "asmc/app/output_dir.hpp"
+#include "asmc/app/scenario.hpp"
 #include "asmc/app/toml_reader.hpp"
 #include "asmc/common/errors.hpp"
 #include "asmc/lyapunov/branch_and_bound.hpp"
@@ -174,20 +175,7 @@ Problem load(const Options& o) {
     const auto plant = root.section("plant");
     const std::string model = plant.choice("model", {"linear", "tss"}, "linear");
     if (model == "tss") {
-      asmc::TssParameters p;
-      p.inertia_s = plant.positive("inertia_s", p.inertia_s);
-      p.inertia_y = plant.positive("inertia_y", p.inertia_y);
-      p.inertia_pi = plant.number("inertia_pi", p.inertia_pi);
-      p.omega_z = plant.number("omega_z", p.omega_z);
-      p.mu = plant.positive("mu", p.mu);
-      p.orbit_radius = plant.positive("orbit_radius", p.orbit_radius);
-      p.mass = plant.positive("mass", p.mass);
-      p.tether_length = plant.positive("tether_length", p.tether_length);
-      try {
-        asmc::Tss check(p);
-      } catch (const asmc::InputError& e) {
-        plant.fail("", e.what());
-      }
+      const asmc::TssParameters p = asmc::app::read_tss_parameters(plant);
       P.prop = make_smc(root, TssFactory{p}, 2, {"alpha", "beta"}, claim, P);
     } else {
       const Eigen::MatrixXd G = plant.matrix("input");

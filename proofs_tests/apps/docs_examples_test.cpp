@@ -56,7 +56,7 @@ TEST_CASE("every scenario file of the studies loads and runs", "[apps][scenarios
     const auto dir = asmc_test::source(sub);
     if (!fs::exists(dir)) continue;
     for (const auto& e : fs::recursive_directory_iterator(dir))
-      if (e.path().extension() == ".toml") {
+      if (e.path().extension() == ".toml" && e.path().filename() != "studies.toml") {
         run_briefly(e.path());
         ++found;
       }

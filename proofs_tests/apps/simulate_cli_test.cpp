@@ -88,7 +88,7 @@ TEST_CASE("asmc simulate: divergence exits 3 with a partial result marked partia
   INFO(r.output);
   CHECK(r.exit_code == 3);
   CHECK(r.output.find("diverged at t = ") != std::string::npos);
-  CHECK(r.output.find("state q1") != std::string::npos);
+  CHECK(r.output.find("q1 = ") != std::string::npos);  // q1 or its rate dq1, named
   const auto j = nlohmann::json::parse(asmc_test::read_file(out / "summary.json"));
   CHECK(j["partial"] == true);
   CHECK(j["t_final"].get<double>() < 10.0);

@@ -6,57 +6,16 @@
 
 #include "asmc/app/controller_factory.hpp"
 #include "asmc/common/errors.hpp"
-#include "asmc/model/hexapod.hpp"
-#include "asmc/model/tss.hpp"
 
 namespace asmc::app {
 namespace {
 
 std::unique_ptr<Plant> make_tss(const TomlSection& t) {
-  TssParameters p;
-  p.inertia_s = t.positive("I_s", p.inertia_s);
-  p.inertia_y = t.positive("I_y", p.inertia_y);
-  p.inertia_pi = t.number("I_Pi", p.inertia_pi);
-  p.omega_z = t.number("omega_z", p.omega_z);
-  p.mu = t.positive("mu", p.mu);
-  p.orbit_radius = t.positive("r", p.orbit_radius);
-  p.mass = t.positive("M", p.mass);
-  p.tether_length = t.positive("l", p.tether_length);
-  try {
-    return make_tss_plant(Tss(p));
-  } catch (const std::exception& e) {  // the model's own validation
-    t.fail("", e.what());
-  }
+  return make_tss_plant(Tss(read_tss_parameters(t)));
 }
 
 std::unique_ptr<Plant> make_hexapod(const TomlSection& t) {
-  HexapodParameters p;
-  const std::string geometry =
-      t.choice("geometry", {"telescope", "semi_regular", "custom"}, "telescope");
-  if (geometry == "semi_regular") {
-    SemiRegularHexapod g;
-    g.base_radius = t.positive("base_radius", g.base_radius);
-    g.platform_radius = t.positive("platform_radius", g.platform_radius);
-    g.base_half_angle = t.positive("base_half_angle", g.base_half_angle);
-    g.platform_half_angle = t.positive("platform_half_angle", g.platform_half_angle);
-    g.height = t.positive("height", g.height);
-    p.geometry = make_semi_regular_hexapod(g, t.where("geometry"));
-  } else if (geometry == "custom") {
-    p.geometry.base = t.matrix("base_joints", 3).transpose();
-    p.geometry.platform = t.matrix("platform_joints", 3).transpose();
-    if (p.geometry.base.cols() != 6) t.fail("base_joints", "expected 6 joints");
-    if (p.geometry.platform.cols() != 6) t.fail("platform_joints", "expected 6 joints");
-    p.geometry.home_position = t.vector("home_position", Eigen::VectorXd(Eigen::Vector3d::Zero()));
-    p.geometry.validate(t.where("geometry"));
-  }
-  p.mass = t.positive("mass", p.mass);
-  p.inertia = t.vector("inertia", Eigen::VectorXd(p.inertia));
-  p.gravity = t.vector("gravity", Eigen::VectorXd(p.gravity));
-  p.orientation = parse_hexapod_orientation(
-      t.choice("orientation", {"tait_bryan_xyz", "euler_zxz"}, "tait_bryan_xyz"),
-      t.where("orientation"));
-  p.validate(t.where(""));
-  return make_hexapod_plant(p, t.where(""));
+  return make_hexapod_plant(read_hexapod_parameters(t), t.where(""));
 }
 
 std::unique_ptr<Plant> make_linear(const TomlSection& t) {
@@ -109,6 +68,54 @@ Disturbance read_disturbance(const TomlSection& d, int dof, double* bound) {
 }
 
 }  // namespace
+
+TssParameters read_tss_parameters(const TomlSection& t) {
+  TssParameters p;
+  p.inertia_s = t.positive("I_s", p.inertia_s);
+  p.inertia_y = t.positive("I_y", p.inertia_y);
+  p.inertia_pi = t.number("I_Pi", p.inertia_pi);
+  p.omega_z = t.number("omega_z", p.omega_z);
+  p.mu = t.positive("mu", p.mu);
+  p.orbit_radius = t.positive("r", p.orbit_radius);
+  p.mass = t.positive("M", p.mass);
+  p.tether_length = t.positive("l", p.tether_length);
+  try {
+    (void)Tss(p);
+  } catch (const std::exception& e) {  // the model's own validation
+    t.fail("", e.what());
+  }
+  return p;
+}
+
+HexapodParameters read_hexapod_parameters(const TomlSection& t) {
+  HexapodParameters p;
+  const std::string geometry =
+      t.choice("geometry", {"telescope", "semi_regular", "custom"}, "telescope");
+  if (geometry == "semi_regular") {
+    SemiRegularHexapod g;
+    g.base_radius = t.positive("base_radius", g.base_radius);
+    g.platform_radius = t.positive("platform_radius", g.platform_radius);
+    g.base_half_angle = t.positive("base_half_angle", g.base_half_angle);
+    g.platform_half_angle = t.positive("platform_half_angle", g.platform_half_angle);
+    g.height = t.positive("height", g.height);
+    p.geometry = make_semi_regular_hexapod(g, t.where("geometry"));
+  } else if (geometry == "custom") {
+    p.geometry.base = t.matrix("base_joints", 3).transpose();
+    p.geometry.platform = t.matrix("platform_joints", 3).transpose();
+    if (p.geometry.base.cols() != 6) t.fail("base_joints", "expected 6 joints");
+    if (p.geometry.platform.cols() != 6) t.fail("platform_joints", "expected 6 joints");
+    p.geometry.home_position = t.vector("home_position", Eigen::VectorXd(Eigen::Vector3d::Zero()));
+    p.geometry.validate(t.where("geometry"));
+  }
+  p.mass = t.positive("mass", p.mass);
+  p.inertia = t.vector("inertia", Eigen::VectorXd(p.inertia));
+  p.gravity = t.vector("gravity", Eigen::VectorXd(p.gravity));
+  p.orientation = parse_hexapod_orientation(
+      t.choice("orientation", {"tait_bryan_xyz", "euler_zxz"}, "tait_bryan_xyz"),
+      t.where("orientation"));
+  p.validate(t.where(""));
+  return p;
+}
 
 std::unique_ptr<Plant> make_plant(const TomlSection& t, std::string* type_out) {
   const std::string type = t.choice("type", {"tss", "hexapod", "linear"}, "tss");

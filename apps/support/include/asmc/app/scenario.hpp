@@ -10,7 +10,9 @@
 
 #include "asmc/app/toml_reader.hpp"
 #include "asmc/control/controller.hpp"
+#include "asmc/model/hexapod.hpp"
 #include "asmc/model/plant.hpp"
+#include "asmc/model/tss.hpp"
 #include "asmc/sim/simulate.hpp"
 
 namespace asmc::app {
@@ -40,6 +42,11 @@ Scenario load_scenario(const std::filesystem::path& file,
 
 /// Reads the plant table ([plant]) alone: used by commands that need only the model.
 std::unique_ptr<Plant> make_plant(const TomlSection& plant_table, std::string* type = nullptr);
+
+/// The TSS keys of a [plant] table (docs/scenarios.md), Table 1 defaults, validated.
+TssParameters read_tss_parameters(const TomlSection& plant_table);
+/// The hexapod keys of a [plant] table (docs/scenarios.md), validated (geometry included).
+HexapodParameters read_hexapod_parameters(const TomlSection& plant_table);
 
 /// Reads [sim] into settings.
 SimSettings read_sim_settings(const TomlSection& sim_table);
