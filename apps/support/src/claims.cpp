@@ -166,7 +166,9 @@ MeasureValue column_change(const TomlSection& c, const std::map<std::string, Run
   return {v1.value - v0.value, v1.detail + " - " + v0.detail};
 }
 
-MeasureValue column_mean(const TomlSection& c, const std::map<std::string, RunData>& runs) {
+/// Mean of a column (or of its absolute value) over [t_from, t_to].
+MeasureValue column_average(const TomlSection& c, const std::map<std::string, RunData>& runs,
+                            bool absolute) {
   const RunData& r = run_of(c, runs);
   const Recording& rec = r.result.recording;
   const std::string col = c.string("column");
@@ -174,22 +176,21 @@ MeasureValue column_mean(const TomlSection& c, const std::map<std::string, RunDa
   const double t0 = c.nonnegative("t_from", 0.0), t1 = c.number("t_to", 1e300);
   const auto [a, b] = window(rec, t0, t1);
   double s = 0;
-  for (std::size_t i = a; i < b; ++i) s += rec.at(i, rec.index(col));
-  return {b > a ? s / static_cast<double>(b - a) : 0.0,
-          "mean of " + col + " over t in [" + fmt(t0) + ", end]"};
+  for (std::size_t i = a; i < b; ++i) {
+    const double v = rec.at(i, rec.index(col));
+    s += absolute ? std::abs(v) : v;
+  }
+  return {
+      b > a ? s / static_cast<double>(b - a) : 0.0,
+      (absolute ? "mean |" + col + "|" : "mean of " + col) + " over t in [" + fmt(t0) + ", end]"};
+}
+
+MeasureValue column_mean(const TomlSection& c, const std::map<std::string, RunData>& runs) {
+  return column_average(c, runs, false);
 }
 
 MeasureValue column_abs_mean(const TomlSection& c, const std::map<std::string, RunData>& runs) {
-  const RunData& r = run_of(c, runs);
-  const Recording& rec = r.result.recording;
-  const std::string col = c.string("column");
-  if (!rec.has(col)) c.fail("column", "the run records no column '" + col + "'");
-  const double t0 = c.nonnegative("t_from", 0.0), t1 = c.number("t_to", 1e300);
-  const auto [a, b] = window(rec, t0, t1);
-  double s = 0;
-  for (std::size_t i = a; i < b; ++i) s += std::abs(rec.at(i, rec.index(col)));
-  return {b > a ? s / static_cast<double>(b - a) : 0.0,
-          "mean |" + col + "| over t in [" + fmt(t0) + ", end]"};
+  return column_average(c, runs, true);
 }
 
 const std::map<std::string, Measure>& measures() {
