@@ -296,10 +296,14 @@ void RegularizedSmcController::evaluate(const Measurement& m, const Eigen::Vecto
 void RegularizedSmcController::sample(const Measurement& m, double h, Eigen::VectorXd&,
                                       Eigen::VectorXd& u) const {
   const Eval e = prepare(m);
-  // Implicit: decoupled approximation Xi ~ 0 of the closed loop sigma' = -(I - Xi) k s + ...
-  const VecN<double> s = cfg_.discretization == Discretization::Implicit
-                             ? compute_implicit_switching<double>(e.sigma, h * e.k)
-                             : compute_sign(e.sigma);
+  VecN<double> s = compute_sign(e.sigma);
+  if (cfg_.discretization == Discretization::Implicit) {
+    // Closed loop over one period: sigma+ = sigma + h Xi known - h k (I - Xi) s, (2.25).
+    const Eigen::Index n = e.sigma.size();
+    const MatN<double> Xi = compute_xi_matrix(compute_gram_spectrum(e.g), e.eps * e.eps);
+    const MatN<double> W = (h * e.k) * (MatN<double>::Identity(n, n) - Xi);
+    s = compute_implicit_switching_coupled(VecN<double>(e.sigma + h * (Xi * e.known)), W).s;
+  }
   u = compute_regularized_smc<double>(e.g, e.eps * e.eps, e.k, s, e.known);
 }
 

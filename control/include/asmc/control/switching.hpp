@@ -38,6 +38,22 @@ VecN<Scalar> compute_implicit_switching(const VecN<Scalar>& sigma_tilde, const S
                                     VecN<Scalar>(VecN<Scalar>::Constant(sigma_tilde.size(), hk)));
 }
 
+/// The implicit switching value when the switching input reaches sigma through a symmetric
+/// positive (semi)definite matrix W (sigma_{j+1} = sigma_tilde - W s_j, e.g. W = h k P with
+/// P = g g^T (g g^T + eps^2 I)^{-1} = I - Xi of the regularized law (2.23)-(2.25)): s_j in
+/// [-1, 1]^n with sigma_{j+1} in N_{[-1,1]^n}(s_j), i.e. s_j in Sign(sigma_{j+1}). It is the
+/// minimizer of s^T W s / 2 - sigma_tilde^T s over the box (unique when W is definite),
+/// found by a primal-dual active-set iteration with projected Gauss-Seidel as the fallback.
+/// Diagonal W reduces to the componentwise sat() above. Throws NumericalFailure if W has a
+/// non-positive diagonal entry or neither method meets the optimality conditions.
+struct ImplicitSwitchingResult {
+  VecN<double> s;
+  int iterations = 0;
+  bool fallback = false;  // projected Gauss-Seidel was needed
+};
+ImplicitSwitchingResult compute_implicit_switching_coupled(const VecN<double>& sigma_tilde,
+                                                           const MatN<double>& W);
+
 /// One step of the first-order sampled sigma-dynamics above (the discrete model on which the
 /// two discretizations are compared): sigma_{j+1} given s_j and the drift (known + unknown).
 template <class Scalar>
