@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "asmc/app/claims.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
 #include <sstream>
 
+#include "asmc/app/run_metrics.hpp"
 #include "asmc/common/errors.hpp"
 
 namespace asmc::app {
@@ -55,30 +57,60 @@ double first_time_forever(const Recording& rec, const std::function<bool(std::si
   return t_settle;
 }
 
-double settling_of(const RunData& r, double tol) {
-  const int n = r.scenario.plant->dof();
-  const Recording& rec = r.result.recording;
-  const double e0 =
-      std::max(1e-12, (r.scenario.x0.head(n) - r.scenario.x1_target).cwiseAbs().maxCoeff());
-  return first_time_forever(rec, [&](std::size_t i) {
-    for (int k = 0; k < n; ++k)
-      if (std::abs(rec.at(i, 1 + k) - r.scenario.x1_target(k)) > tol * e0) return false;
-    return true;
-  });
+/// control/metrics.hpp on a run: steady window from `t_from` (default: reaching time +
+/// 0.1 s), settling band `tolerance` (default 0.02) of the initial error norm.
+RunMetrics metrics_of(const RunData& r, const TomlSection& c) {
+  const double t0 = c.has("t_from") ? c.nonnegative("t_from", 0.0) : -1.0;
+  const auto m = compute_run_metrics(r.scenario, r.result, t0, c.positive("tolerance", 0.02));
+  if (!m) c.fail("run", "the run recorded fewer than 3 rows: no metrics");
+  return *m;
+}
+
+std::string window_text(const RunMetrics& m) {
+  return "window [" + fmt(m.metrics.window_start) + ", " + fmt(m.metrics.window_end) + "] s";
+}
+
+double metric_of(const RunData& r, const TomlSection& c, const std::string& name) {
+  return metric_value(metrics_of(r, c), name);
+}
+
+std::string metric_key(const TomlSection& c) {
+  const std::string name = c.string("metric");
+  const auto& names = metric_names();
+  if (std::find(names.begin(), names.end(), name) == names.end()) {
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    c.fail("metric", "unknown metric '" + name + "' (one of: " + list + ")");
+  }
+  return name;
+}
+
+MeasureValue metric(const TomlSection& c, const std::map<std::string, RunData>& runs) {
+  const std::string name = metric_key(c);
+  const RunMetrics m = metrics_of(run_of(c, runs), c);
+  return {metric_value(m, name), name + " of control/metrics.hpp, " + window_text(m)};
+}
+
+MeasureValue ratio_metric(const TomlSection& c, const std::map<std::string, RunData>& runs) {
+  const std::string name = metric_key(c);
+  const double a = metric_of(run_of(c, runs, "other"), c, name),
+               b = metric_of(run_of(c, runs), c, name);
+  return {a / b, name + " of " + c.string("other") + " " + fmt(a) + " / of " + c.string("run") +
+                     " " + fmt(b)};
 }
 
 MeasureValue settling_time(const TomlSection& c, const std::map<std::string, RunData>& runs) {
   const double tol = c.positive("tolerance", 0.02);
-  return {settling_of(run_of(c, runs), tol),
-          "first t after which every |x1_i - x1*_i| <= " + fmt(tol) + " x initial error"};
+  return {metric_of(run_of(c, runs), c, "settling_time"),
+          "first t after which ||x1 - x1*|| <= " + fmt(tol) + " x ||x1(0) - x1*||"};
 }
 
 MeasureValue ratio_settling_time(const TomlSection& c, const std::map<std::string, RunData>& runs) {
   const double tol = c.positive("tolerance", 0.02);
-  const double a = settling_of(run_of(c, runs, "other"), tol),
-               b = settling_of(run_of(c, runs), tol);
-  return {a / b, "settling time (" + fmt(tol) + " of initial error) of " + c.string("other") + " " +
-                     fmt(a) + " s / of " + c.string("run") + " " + fmt(b) + " s"};
+  const double a = metric_of(run_of(c, runs, "other"), c, "settling_time"),
+               b = metric_of(run_of(c, runs), c, "settling_time");
+  return {a / b, "settling time (" + fmt(tol) + " of initial error norm) of " + c.string("other") +
+                     " " + fmt(a) + " s / of " + c.string("run") + " " + fmt(b) + " s"};
 }
 
 double final_error_of(const RunData& r) {
@@ -119,17 +151,6 @@ double peak_u(const RunData& r, double t0, double t1) {
   return m;
 }
 
-/// Total variation of u per second over [t0, t1], summed over components.
-double variation_rate(const RunData& r, double t0, double t1) {
-  const Recording& rec = r.result.recording;
-  const auto [a, b] = window(rec, t0, t1);
-  if (b < a + 2) return 0;
-  double tv = 0;
-  for (auto j : columns_with_prefix(rec, "u"))
-    for (std::size_t i = a + 1; i < b; ++i) tv += std::abs(rec.at(i, j) - rec.at(i - 1, j));
-  return tv / (rec.at(b - 1, 0) - rec.at(a, 0));
-}
-
 MeasureValue max_abs_u(const TomlSection& c, const std::map<std::string, RunData>& runs) {
   const double t0 = c.nonnegative("t_from", 0.0), t1 = c.number("t_to", 1e300);
   return {peak_u(run_of(c, runs), t0, t1), "max |u_i| over t in [" + fmt(t0) + ", end]"};
@@ -143,11 +164,11 @@ MeasureValue ratio_max_abs_u(const TomlSection& c, const std::map<std::string, R
 }
 
 MeasureValue chattering_ratio(const TomlSection& c, const std::map<std::string, RunData>& runs) {
-  const double t0 = c.nonnegative("t_from", 0.0), t1 = c.number("t_to", 1e300);
-  const double a = variation_rate(run_of(c, runs, "other"), t0, t1);
-  const double b = variation_rate(run_of(c, runs), t0, t1);
-  return {a / b, "total variation of u per second after t = " + fmt(t0) + ": " + c.string("other") +
-                     " " + fmt(a) + " / " + c.string("run") + " " + fmt(b)};
+  const RunMetrics a = metrics_of(run_of(c, runs, "other"), c), b = metrics_of(run_of(c, runs), c);
+  const double ta = a.metrics.total_variation_per_second, tb = b.metrics.total_variation_per_second;
+  return {ta / tb, "total variation of u per second (control/metrics.hpp): " + c.string("other") +
+                       " " + fmt(ta) + " (" + window_text(a) + ") / " + c.string("run") + " " +
+                       fmt(tb) + " (" + window_text(b) + ")"};
 }
 
 MeasureValue column_at(const RunData& r, const TomlSection& c, double t) {
@@ -206,6 +227,8 @@ const std::map<std::string, Measure>& measures() {
       {"column_abs_mean", column_abs_mean},
       {"ratio_settling_time", ratio_settling_time},
       {"ratio_final_error", ratio_final_error},
+      {"metric", metric},
+      {"ratio_metric", ratio_metric},
   };
   return m;
 }

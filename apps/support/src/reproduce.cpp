@@ -124,6 +124,7 @@ StudySpec parse_study(const TomlSection& s, const fs::path& base, bool quick) {
       if (c.has(key) && !known_run(c.string(key)) && std::string(key) != "column")
         c.fail(key, "unknown run '" + c.string(key) + "'");
     if (c.has("column")) (void)c.string("column");
+    if (c.has("metric")) (void)c.string("metric");
     for (const char* key : {"tolerance", "t_from", "t_to"})
       if (c.has(key)) (void)c.number(key);
     std::tie(cl.lo, cl.hi) = range(c, "expect", {0, 0});
@@ -181,6 +182,22 @@ void draw_figure(const FigureSpec& fig, const std::map<std::string, RunData>& ru
   run_gnuplot(gp.str(), out.staging());
 }
 
+std::string metric_cell(const nlohmann::json& m, const char* key) {
+  return m.contains(key) && m[key].is_number() ? fmt(m[key].get<double>()) : "-";
+}
+
+std::string metrics_row(const std::string& run, const Scenario& sc, const nlohmann::json& summary) {
+  std::ostringstream row;
+  row << "| " << run << " | " << fmt(sc.settings.h) << " | " << to_string(sc.settings.stepper);
+  const nlohmann::json m = summary.value("metrics", nlohmann::json::object());
+  for (const char* key :
+       {"reaching_time", "settling_time", "total_variation_per_second", "high_frequency_rms",
+        "switches_per_second", "sigma_rms", "peak_u", "energy"})
+    row << " | " << metric_cell(m, key);
+  row << " |\n";
+  return row.str();
+}
+
 }  // namespace
 
 int run_reproduce(const ReproduceOptions& opt) {
@@ -217,6 +234,13 @@ int run_reproduce(const ReproduceOptions& opt) {
     md << "| run | scenario | controller | mode | h [s] | stepper | steps | RHS calls | wall [s] | "
           "final error | max abs u |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- "
           "| --- |\n";
+    std::ostringstream metrics_md;
+    metrics_md << "Chattering and performance metrics (control/metrics.hpp, docs/simulate.md): "
+                  "steady window from the reaching time + 0.1 s, high-frequency RMS above a "
+                  "tenth of the sampling rate 1/h, on the recorded samples.\n\n"
+                  "| run | h [s] | stepper | reaching [s] | settling [s] | TV(u)/s | HF RMS(u) | "
+                  "switches/s | RMS sigma | peak abs u | energy |\n"
+                  "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
     for (const auto& r : st.runs) {
       ++done_runs;
       if (show_progress())
@@ -236,9 +260,10 @@ int run_reproduce(const ReproduceOptions& opt) {
          << " | " << fmt(summary["final_error"].get<double>()) << " | "
          << fmt(data.result.max_abs_u)
          << (data.result.diverged ? " (diverged: " + data.result.message + ")" : "") << " |\n";
+      metrics_md << metrics_row(r.name, data.scenario, summary);
       runs.emplace(r.name, std::move(data));
     }
-    md << "\n";
+    md << "\n" << metrics_md.str() << "\n";
     for (const auto& fig : st.figures) {
       draw_figure(fig, runs, "runs/" + st.id, out);
       md << "![" << fig.caption << "](" << fig.file << ")\n\n*" << fig.file << ": " << fig.caption

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "asmc/app/run_report.hpp"
 
+#include "asmc/app/run_metrics.hpp"
+
 #include <fstream>
 #include <sstream>
 
@@ -40,6 +42,7 @@ nlohmann::json summarize(const Scenario& sc, const SimResult& r) {
   j["diverged"] = r.diverged;
   j["partial"] = r.diverged;
   j["message"] = r.message;
+  if (const auto m = compute_run_metrics(sc, r)) j["metrics"] = to_json(*m);
   return j;
 }
 
