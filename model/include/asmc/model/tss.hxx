@@ -33,6 +33,31 @@ void check_parameter(const Scalar& x, const char* name, bool positive) {
   }
 }
 
+/// sin and cos of alpha and beta: every term of the model is built from these four.
+template <class Scalar>
+struct Trig {
+  Scalar sa, ca, sb, cb;
+};
+template <class Scalar, class Vec>
+Trig<Scalar> trig_of(const Vec& q) {
+  using std::cos;
+  using std::sin;
+  return {sin(q(0)), cos(q(0)), sin(q(1)), cos(q(1))};
+}
+
+/// J(alpha), J'(alpha) and the gyroscopic coefficient g12(q) of the header comment.
+template <class Scalar>
+struct Inertial {
+  Scalar J, Jp, g12;
+};
+/// `c` must be the caller's local copy of the coefficients (see TssTpl::Coefficients).
+template <class Scalar, class Coefficients>
+Inertial<Scalar> inertial_of(const Coefficients& c, const Trig<Scalar>& t) {
+  const Scalar sa2 = t.sa * t.sa, ca2 = t.ca * t.ca;
+  return {c.iy * ca2 + c.is * sa2, c.two_d_i * t.sa * t.ca,
+          c.wz * t.cb * (c.is + c.d_i * (ca2 - sa2))};
+}
+
 }  // namespace tss_detail
 
 template <class Scalar>
@@ -98,29 +123,22 @@ Scalar TssTpl<Scalar>::lagrangian(const Vec2& q, const Vec2& qdot) const {
 template <class Scalar>
 Scalar TssTpl<Scalar>::jacobi_integral(const Vec2& q, const Vec2& qdot) const {
   const Coefficients c = c_;
-  using std::cos;
-  using std::sin;
-  const Scalar sa = sin(q(0)), ca = cos(q(0)), sb = sin(q(1)), cb = cos(q(1));
-  const Scalar& Is = c.is;
-  const Scalar& Iy = c.iy;
-  const Scalar J = Iy * ca * ca + Is * sa * sa;
-  const Scalar K = Iy * sa * sa + Is * ca * ca;
-  const Scalar t2 = (Is * qdot(0) * qdot(0) + J * qdot(1) * qdot(1)) / Scalar(2);
-  const Scalar t0 = c.wz2 * (Is * sb * sb + K * cb * cb) / Scalar(2);
+  const auto t = tss_detail::trig_of<Scalar>(q);
+  const Scalar J = tss_detail::inertial_of(c, t).J;
+  const Scalar K = c.iy * t.sa * t.sa + c.is * t.ca * t.ca;
+  const Scalar t2 = (c.is * qdot(0) * qdot(0) + J * qdot(1) * qdot(1)) / Scalar(2);
+  const Scalar t0 = c.wz2 * (c.is * t.sb * t.sb + K * t.cb * t.cb) / Scalar(2);
   return t2 - t0 + potential_energy(q);
 }
 
 template <class Scalar>
 typename TssTpl<Scalar>::Mat2 TssTpl<Scalar>::mass_matrix(const Vec2& q) const {
   const Coefficients c = c_;
-  using std::cos;
-  using std::sin;
-  const Scalar sa = sin(q(0)), ca = cos(q(0));
   Mat2 D;
   D(0, 0) = c.is;
   D(0, 1) = Scalar(0);
   D(1, 0) = Scalar(0);
-  D(1, 1) = c.iy * ca * ca + c.is * sa * sa;
+  D(1, 1) = tss_detail::inertial_of(c, tss_detail::trig_of<Scalar>(q)).J;
   return D;
 }
 
@@ -128,17 +146,12 @@ template <class Scalar>
 typename TssTpl<Scalar>::Mat2 TssTpl<Scalar>::velocity_matrix(const Vec2& q,
                                                               const Vec2& qdot) const {
   const Coefficients c = c_;
-  using std::cos;
-  using std::sin;
-  const Scalar sa = sin(q(0)), ca = cos(q(0)), cb = cos(q(1));
-  const Scalar& Is = c.is;
-  const Scalar Jp = c.two_d_i * sa * ca;
-  const Scalar g12 = c.wz * cb * (Is + c.d_i * (ca * ca - sa * sa));
+  const auto in = tss_detail::inertial_of(c, tss_detail::trig_of<Scalar>(q));
   Mat2 C;
   C(0, 0) = Scalar(0);
-  C(0, 1) = g12 - Jp * qdot(1) / Scalar(2);
-  C(1, 0) = Jp * qdot(1) / Scalar(2) - g12;
-  C(1, 1) = Jp * qdot(0) / Scalar(2);
+  C(0, 1) = in.g12 - in.Jp * qdot(1) / Scalar(2);
+  C(1, 0) = in.Jp * qdot(1) / Scalar(2) - in.g12;
+  C(1, 1) = in.Jp * qdot(0) / Scalar(2);
   return C;
 }
 
@@ -146,15 +159,10 @@ template <class Scalar>
 typename TssTpl<Scalar>::Vec2 TssTpl<Scalar>::velocity_terms(const Vec2& q,
                                                              const Vec2& qdot) const {
   const Coefficients c = c_;
-  using std::cos;
-  using std::sin;
-  const Scalar sa = sin(q(0)), ca = cos(q(0)), cb = cos(q(1));
-  const Scalar& Is = c.is;
-  const Scalar Jp = c.two_d_i * sa * ca;
-  const Scalar g12 = c.wz * cb * (Is + c.d_i * (ca * ca - sa * sa));
+  const auto in = tss_detail::inertial_of(c, tss_detail::trig_of<Scalar>(q));
   Vec2 cqd;
-  cqd(0) = (g12 - Jp * qdot(1) / Scalar(2)) * qdot(1);
-  cqd(1) = (Jp * qdot(1) - g12) * qdot(0);
+  cqd(0) = (in.g12 - in.Jp * qdot(1) / Scalar(2)) * qdot(1);
+  cqd(1) = (in.Jp * qdot(1) - in.g12) * qdot(0);
   return cqd;
 }
 
@@ -185,38 +193,30 @@ template <class Scalar>
 VecN<Scalar> TssTpl<Scalar>::drift(const VecN<Scalar>& x1, const VecN<Scalar>& x2,
                                    const Scalar&) const {
   const Coefficients c = c_;
-  using std::cos;
-  using std::sin;
   eigen_assert(x1.size() == 2 && x2.size() == 2);
   // One evaluation of the four trigonometric values; the same terms as velocity_terms and
   // gravity_terms (the tests check drift against acceleration()).
-  const Scalar sa = sin(x1(0)), ca = cos(x1(0)), sb = sin(x1(1)), cb = cos(x1(1));
-  const Scalar& Is = c.is;
-  const Scalar& Iy = c.iy;
-  const Scalar sa2 = sa * sa, ca2 = ca * ca, sc = sa * ca;
-  const Scalar J = Iy * ca2 + Is * sa2;
-  const Scalar Jp = c.two_d_i * sc;
-  const Scalar g12 = c.wz * cb * (Is + c.d_i * (ca2 - sa2));
-  const Scalar h0 = (g12 - Jp * x2(1) / Scalar(2)) * x2(1) + sc * (c.k_alpha + c.wz2_d_i * cb * cb);
-  const Scalar h1 = (Jp * x2(1) - g12) * x2(0) - sb * cb * (c.k_beta + c.wz2_d_i * sa2);
+  const auto t = tss_detail::trig_of<Scalar>(x1);
+  const auto in = tss_detail::inertial_of(c, t);
+  const Scalar h0 = (in.g12 - in.Jp * x2(1) / Scalar(2)) * x2(1) +
+                    t.sa * t.ca * (c.k_alpha + c.wz2_d_i * t.cb * t.cb);
+  const Scalar h1 =
+      (in.Jp * x2(1) - in.g12) * x2(0) - t.sb * t.cb * (c.k_beta + c.wz2_d_i * t.sa * t.sa);
   VecN<Scalar> f(2);
-  f(0) = -h0 / Is;
-  f(1) = -h1 / J;
+  f(0) = -h0 / c.is;
+  f(1) = -h1 / in.J;
   return f;
 }
 
 template <class Scalar>
 MatN<Scalar> TssTpl<Scalar>::input_matrix(const VecN<Scalar>& x1, const Scalar&) const {
   const Coefficients c = c_;
-  using std::cos;
-  using std::sin;
   eigen_assert(x1.size() == 2);
-  const Scalar sa = sin(x1(0)), ca = cos(x1(0));
   MatN<Scalar> g(2, 2);
   g(0, 0) = Scalar(1) / c.is;
   g(0, 1) = Scalar(0);
   g(1, 0) = Scalar(0);
-  g(1, 1) = Scalar(1) / (c.iy * ca * ca + c.is * sa * sa);
+  g(1, 1) = Scalar(1) / tss_detail::inertial_of(c, tss_detail::trig_of<Scalar>(x1)).J;
   return g;
 }
 
