@@ -3,7 +3,7 @@
 file(GLOB ASMC_APP_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/src/*.cpp)
 add_library(asmc_app_support STATIC ${ASMC_APP_SUPPORT_SOURCES})
 target_include_directories(asmc_app_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support/include)
-target_link_libraries(asmc_app_support PUBLIC asmc::sim asmc::control asmc::model tomlplusplus::tomlplusplus
+target_link_libraries(asmc_app_support PUBLIC asmc::sim asmc::lyapunov asmc::control asmc::model tomlplusplus::tomlplusplus
                       nlohmann_json::nlohmann_json CLI11::CLI11)
 asmc_project_flags(asmc_app_support)
 add_library(asmc::app_support ALIAS asmc_app_support)

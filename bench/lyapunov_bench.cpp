@@ -4,7 +4,10 @@
 //  - "disc": r^2 - 1 < 0 over [-1.2, 1.2]^2 (formula problem; the certified region is the
 //    unit disc, pi / 5.76 = 54.5% of the box; 99% of it certified is the stopping rule);
 //  - "di_gain": double-integrator sliding existence, pure law, k in [0.5, 3] against
-//    x2 in [-1, 1] (certified region k > x2 + 1/2: known area).
+//    x2 in [-1, 1] (certified region k > x2 + 1/2: known area);
+//  - "tss_sliding": TSS (4.1)-(4.4), Table 1, sliding existence (2.4)-(2.6) over the 6-D box
+//    of scenarios/verify/tss_sliding_existence.toml, a fixed budget of 4096 boxes: boxes per
+//    second with 1 and 2 threads (the per-box work is large enough for threads to pay).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -12,6 +15,9 @@
 #include "asmc/lyapunov/branch_and_bound.hpp"
 #include "asmc/lyapunov/formula_property.hpp"
 #include "asmc/lyapunov/smc_properties.hpp"
+#include "asmc/model/tss.txx"
+// after tss.txx: TssTpl for Interval and AutoDiff over Interval
+#include "asmc/model/tss.hxx"
 
 using namespace asmc;
 using namespace asmc::lyapunov;
@@ -37,6 +43,27 @@ MarginProperty<SmcMargins<DoubleIntegrator>> di_gain() {
   IntervalVector d(4);
   d << Interval(0.5), Interval(-1.0, 1.0), Interval(0.5), Interval(0.5, 3.0);
   return {f, "di_gain", smc_variable_names(1, {"k"}), d, true};
+}
+
+struct TssFactory {
+  template <class S>
+  TssTpl<S> operator()(const Eigen::Matrix<S, Eigen::Dynamic, 1>&) const {
+    return TssTpl<S>(TssParameters().template cast<S>());
+  }
+};
+
+MarginProperty<SmcMargins<TssFactory>> tss_sliding() {
+  SmcMargins<TssFactory> f;
+  f.n = 2;
+  f.law.c = Eigen::Vector2d(0.1, 6.0);
+  f.law.x1_target = Eigen::Vector2d(5.0, 0.0);
+  f.law.gain_from_bound = true;
+  f.law.gain_param = 0;
+  f.law.bound_param = 1;
+  IntervalVector d(8);
+  d << Interval(4.5, 5.5), Interval(-0.5, 0.5), Interval(-1.0, 1.0), Interval(-1.0, 1.0),
+      Interval(-10.0, 10.0), Interval(-10.0, 10.0), Interval(1.0), Interval(10.0);
+  return {f, "tss_sliding", smc_variable_names(2, {"rho", "L"}), d, true};
 }
 
 MarginProperty<FormulaMargins> disc() {
@@ -87,8 +114,26 @@ void BM_di_gain_99(benchmark::State& state) {
   run(state, di_gain(), kDiGainFraction, static_cast<int>(state.range(0)));
 }
 
+void BM_tss_sliding_4096(benchmark::State& state) {
+  const auto prop = tss_sliding();
+  BnbSettings s;
+  s.threads = static_cast<int>(state.range(0));
+  s.keep_leaves = false;
+  s.max_boxes = 4096;
+  long boxes = 0;
+  for (auto _ : state) {
+    const auto r = verify(prop, s);
+    boxes = r.boxes;
+    benchmark::DoNotOptimize(r.boxes);
+  }
+  state.counters["boxes"] = static_cast<double>(boxes);
+  state.counters["boxes_per_s"] = benchmark::Counter(
+      static_cast<double>(boxes) * state.iterations(), benchmark::Counter::kIsRate);
+}
+
 }  // namespace
 
+BENCHMARK(BM_tss_sliding_4096)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_disc_99)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_di_gain_99)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();

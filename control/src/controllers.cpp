@@ -85,8 +85,7 @@ Eigen::VectorXd ConventionalSmcController::control(const Measurement& m,
   const int n = plant_.dof();
   const VecN<double> x1 = head(m, n), x2 = tail(m, n);
   VecN<double> v = gain(m) * s;
-  if (cfg_.gain_mode != SmcGainMode::StateNorm)
-    v += plant_.drift(x1, x2, m.t) + cfg_.c.cwiseProduct(x2);
+  if (cancels_known()) v += plant_.drift(x1, x2, m.t) + cfg_.c.cwiseProduct(x2);
   return -solve(plant_.input_matrix(x1, m.t), v);
 }
 
@@ -105,7 +104,7 @@ void ConventionalSmcController::sample(const Measurement& m, double h, Eigen::Ve
   const int n = plant_.dof();
   const VecN<double> x1 = head(m, n), x2 = tail(m, n);
   VecN<double> sigma_tilde = compute_sigma<double>(x1, x2, cfg_.c, cfg_.x1_target);
-  if (cfg_.gain_mode == SmcGainMode::StateNorm)  // known drift not cancelled
+  if (!cancels_known())  // known drift not cancelled
     sigma_tilde += h * (plant_.drift(x1, x2, m.t) + cfg_.c.cwiseProduct(x2));
   u = control(m, compute_implicit_switching<double>(sigma_tilde, h * gain(m)));
 }

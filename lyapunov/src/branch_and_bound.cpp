@@ -2,7 +2,12 @@
 #include "asmc/lyapunov/branch_and_bound.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <functional>
+#include <mutex>
 #include <queue>
 #include <thread>
 
@@ -80,6 +85,89 @@ double largest_width(const IntervalVector& box, const IntervalVector& domain, in
   return best;
 }
 
+/// A persistent pool for the batches: threads - 1 workers started once per search, the
+/// caller works too. Jobs are taken from an atomic counter (load balancing); each job writes
+/// only its own slot, so results do not depend on which thread ran what.
+class BatchPool {
+ public:
+  explicit BatchPool(int threads) {
+    for (int t = 1; t < threads; ++t) workers_.emplace_back([this] { loop(); });
+  }
+  ~BatchPool() {
+    {
+      std::lock_guard<std::mutex> lk(m_);
+      stop_ = true;
+      ++generation_;
+    }
+    wake_.notify_all();
+    for (auto& w : workers_) w.join();
+  }
+  BatchPool(const BatchPool&) = delete;
+  BatchPool& operator=(const BatchPool&) = delete;
+
+  /// job(k) for every k in [0, count); returns when all are done (rethrows the first error).
+  void run(std::size_t count, const std::function<void(std::size_t)>& job) {
+    if (workers_.empty() || count <= 1) {
+      for (std::size_t k = 0; k < count; ++k) job(k);
+      return;
+    }
+    {
+      std::lock_guard<std::mutex> lk(m_);
+      job_ = &job;
+      count_ = count;
+      next_.store(0);
+      active_ = workers_.size();
+      error_ = nullptr;
+      ++generation_;
+    }
+    wake_.notify_all();
+    drain();
+    std::unique_lock<std::mutex> lk(m_);
+    done_.wait(lk, [this] { return active_ == 0; });
+    job_ = nullptr;
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  void drain() {
+    for (;;) {
+      const std::size_t k = next_.fetch_add(1);
+      if (k >= count_) return;
+      try {
+        (*job_)(k);
+      } catch (...) {
+        std::lock_guard<std::mutex> lk(m_);
+        if (!error_) error_ = std::current_exception();
+      }
+    }
+  }
+  void loop() {
+    std::uint64_t seen = 0;
+    for (;;) {
+      {
+        std::unique_lock<std::mutex> lk(m_);
+        wake_.wait(lk, [&] { return generation_ != seen; });
+        seen = generation_;
+        if (stop_) return;
+      }
+      drain();
+      std::lock_guard<std::mutex> lk(m_);
+      if (--active_ == 0) done_.notify_one();
+    }
+  }
+
+  std::vector<std::thread> workers_;
+  std::mutex m_;
+  std::condition_variable wake_, done_;
+  const std::function<void(std::size_t)>* job_ = nullptr;
+  std::size_t count_ = 0;
+  std::atomic<std::size_t> next_{0};
+  std::size_t active_ = 0;
+  std::uint64_t generation_ = 0;
+  bool stop_ = false;
+  std::exception_ptr error_;
+};
+
 struct Outcome {
   BoxCheck check;
   bool tried_point = false;
@@ -101,6 +189,7 @@ BnbResult verify(const Property& property, const BnbSettings& s) {
   queue.push({domain, 0, next_id++, largest_width(domain, domain, &dummy)});
   const int threads = std::max(1, s.threads);
   const int batch = std::max(1, s.batch);
+  BatchPool pool(threads);
 
   auto finish = [&](const Node& n, BoxVerdict v) {
     const double vol = normalized_volume(n.box, domain);
@@ -125,24 +214,15 @@ BnbResult verify(const Property& property, const BnbSettings& s) {
       queue.pop();
     }
     std::vector<Outcome> out(work.size());
-    auto run = [&](int t) {
-      for (std::size_t k = t; k < work.size(); k += threads) {
-        out[k].check = property.check(work[k].box, s.form);
-        if (out[k].check.verdict == BoxVerdict::Undecided) {
-          out[k].tried_point = true;
-          out[k].point = midpoint(work[k].box);
-          out[k].point_violated = property.violated_at(out[k].point);
-          if (out[k].point_violated) out[k].point_margin = property.margin_at(out[k].point);
-        }
+    pool.run(work.size(), [&](std::size_t k) {
+      out[k].check = property.check(work[k].box, s.form);
+      if (out[k].check.verdict == BoxVerdict::Undecided) {
+        out[k].tried_point = true;
+        out[k].point = midpoint(work[k].box);
+        out[k].point_violated = property.violated_at(out[k].point);
+        if (out[k].point_violated) out[k].point_margin = property.margin_at(out[k].point);
       }
-    };
-    if (threads == 1 || work.size() == 1) {
-      run(0);
-    } else {
-      std::vector<std::thread> pool;
-      for (int t = 0; t < threads; ++t) pool.emplace_back(run, t);
-      for (auto& th : pool) th.join();
-    }
+    });
     for (std::size_t k = 0; k < work.size(); ++k) {
       const Node& n = work[k];
       const Outcome& o = out[k];

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "asmc/lyapunov/smc_properties.hpp"
 
+#include "asmc/lyapunov/adaptive_condition.hpp"
+
 #include <algorithm>
 
 namespace asmc::lyapunov {
@@ -18,6 +20,14 @@ std::vector<std::string> smc_variable_names(int n, const std::vector<std::string
                         : "x2_" + std::to_string(i + 1));
   for (int i = 0; i < n; ++i) names.push_back("xi_" + std::to_string(i + 1));
   names.insert(names.end(), params.begin(), params.end());
+  return names;
+}
+
+std::vector<std::string> adaptive_condition_variable_names(
+    int n, const std::vector<std::string>& coordinates) {
+  std::vector<std::string> names = smc_variable_names(n, {}, coordinates);
+  for (int i = 0; i < n; ++i) names.push_back("dxi_" + std::to_string(i + 1));
+  for (const char* p : {"gamma0", "mu", "varrho"}) names.emplace_back(p);
   return names;
 }
 

@@ -71,6 +71,26 @@ const std::vector<std::string>& controller_types() {
   return types;
 }
 
+SuperTwistingParams<double> read_observer_law(const TomlSection& t, int n, double xi_plus) {
+  SuperTwistingParams<double> p;
+  p.c = per_axis_positive(t, "c", n, 1.0);
+  p.x1_target = target(t, n);
+  p.p0 = t.positive("p0", 0.2);
+  p.p1 = t.positive("p1", 0.4);
+  p.p2 = t.positive("p2", 0.4);
+  p.alpha = t.positive("alpha", 200.0);
+  p.gamma = t.positive("gamma", 90.0);
+  if (!(p.gamma > 1.0)) t.fail("gamma", "must be > 1");
+  p.rho = t.positive("rho", std::sqrt(p.p0 / 2.0));
+  if (p.rho < std::sqrt(p.p0 / 2.0)) t.fail("rho", "must be >= sqrt(p0 / 2) (proof of 3.2.2)");
+  p.eps = t.positive("eps", 1.0);
+  p.e2_plus = t.positive("e2_plus", 40.0);
+  p.L_f = t.nonnegative("L_f", 20.0);
+  p.xi_plus = t.nonnegative("xi_plus", xi_plus);
+  p.seed_gain = t.choice("gain_form", {"derived", "seed"}, "derived") == "seed";
+  return p;
+}
+
 std::unique_ptr<asmc::Controller> make_controller(const TomlSection& t, const asmc::Plant& plant,
                                                   double disturbance_bound,
                                                   asmc::EpsilonPolicy epsilon) {
@@ -85,6 +105,7 @@ std::unique_ptr<asmc::Controller> make_controller(const TomlSection& t, const as
       c.boundary_layer = t.positive("phi", 0.05);
     else
       c.discretization = discretization(t);
+    c.cancel_known = t.boolean("cancel_known", true);
     return build(t, [&] { return std::make_unique<ConventionalSmcController>(plant, c); });
   }
 
@@ -128,22 +149,7 @@ std::unique_ptr<asmc::Controller> make_controller(const TomlSection& t, const as
 
   if (type == "adaptive_smc_observer") {
     ObserverSmcConfig c;
-    auto& p = c.law;
-    p.c = per_axis_positive(t, "c", n, 1.0);
-    p.x1_target = target(t, n);
-    p.p0 = t.positive("p0", 0.2);
-    p.p1 = t.positive("p1", 0.4);
-    p.p2 = t.positive("p2", 0.4);
-    p.alpha = t.positive("alpha", 200.0);
-    p.gamma = t.positive("gamma", 90.0);
-    if (!(p.gamma > 1.0)) t.fail("gamma", "must be > 1");
-    p.rho = t.positive("rho", std::sqrt(p.p0 / 2.0));
-    if (p.rho < std::sqrt(p.p0 / 2.0)) t.fail("rho", "must be >= sqrt(p0 / 2) (proof of 3.2.2)");
-    p.eps = t.positive("eps", 1.0);
-    p.e2_plus = t.positive("e2_plus", 40.0);
-    p.L_f = t.nonnegative("L_f", 20.0);
-    p.xi_plus = t.nonnegative("xi_plus", L);
-    p.seed_gain = t.choice("gain_form", {"derived", "seed"}, "derived") == "seed";
+    c.law = read_observer_law(t, n, L);
     c.x1_hat0 = t.has("x1_hat0") ? t.vector("x1_hat0", n) : Eigen::VectorXd::Zero(n);
     c.x2_hat0 = t.has("x2_hat0") ? t.vector("x2_hat0", n) : Eigen::VectorXd::Zero(n);
     return build(t, [&] { return std::make_unique<ObserverSmcController>(plant, c); });

@@ -45,6 +45,7 @@ struct SmcConfig {
   double bound_L = 0.0;         // ||xi|| <= L
   double boundary_layer = 0.0;  // phi > 0: Sat(sigma/phi) instead of Sign (the baseline)
   Discretization discretization = Discretization::Explicit;
+  bool cancel_known = true;  // Fixed, Bound: include -g^{-1}(f + C x2); false: the pure form (2.4)
 };
 
 class ConventionalSmcController final : public Controller {
@@ -60,6 +61,9 @@ class ConventionalSmcController final : public Controller {
   Eigen::VectorXd signals(const Measurement& m, const Eigen::VectorXd& z) const override;
   /// The switching gain at this measurement.
   double gain(const Measurement& m) const;
+  bool cancels_known() const {
+    return cfg_.gain_mode != SmcGainMode::StateNorm && cfg_.cancel_known;
+  }
 
  private:
   Eigen::VectorXd control(const Measurement& m, const VecN<double>& s) const;

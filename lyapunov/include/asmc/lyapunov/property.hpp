@@ -135,7 +135,7 @@ class MarginProperty : public Property {
     std::vector<Interval> m(nat.entries.size());
     for (std::size_t j = 0; j < m.size(); ++j) m[j] = nat.entries[j].margin;
     std::vector<IntervalVector> grads;
-    if (form != EnclosureForm::Natural) {
+    if (form != EnclosureForm::Natural && has_mean_value_form) {
       try {
         grads = mean_value(box, m, form == EnclosureForm::MeanValue, out.mean_value_helped);
       } catch (const std::exception&) {
@@ -176,6 +176,15 @@ class MarginProperty : public Property {
     return out;
   }
 
+  /// A functor declaring `static constexpr bool natural_only = true` (e.g. one that
+  /// differentiates internally) is only evaluated in double and Interval.
+  static constexpr bool has_mean_value_form = [] {
+    if constexpr (requires { F::natural_only; })
+      return !F::natural_only;
+    else
+      return true;
+  }();
+
   bool violated_at(const Eigen::VectorXd& x) const override {
     MarginSet<Interval> at;
     try {
@@ -203,40 +212,45 @@ class MarginProperty : public Property {
   // Mean-value enclosures of every margin, intersected into m; returns the gradients.
   std::vector<IntervalVector> mean_value(const IntervalVector& box, std::vector<Interval>& m,
                                          bool replace, bool& helped) const {
-    const Eigen::VectorXd c = midpoint(box);
-    MarginSet<Interval> at_center;
-    at_center.evaluate_all = true;
-    f_(point_box(c), at_center);
-    MarginSet<IntervalAutoDiff> ad;
-    f_(make_independent(box), ad);
-    std::vector<IntervalVector> grads(m.size());
-    for (std::size_t j = 0; j < m.size(); ++j) {
-      IntervalVector g = ad.entries[j].margin.derivatives();
-      if (g.size() == 0) g = IntervalVector::Zero(box.size());
-      grads[j] = g;
-      bool finite = true;
-      Interval mv = at_center.entries[j].margin;
-      for (Eigen::Index i = 0; i < box.size(); ++i) {
-        if (!isfinite(g(i))) {
-          finite = false;
-          break;
+    if constexpr (!has_mean_value_form) {
+      (void)box, (void)m, (void)replace, (void)helped;
+      return {};
+    } else {
+      const Eigen::VectorXd c = midpoint(box);
+      MarginSet<Interval> at_center;
+      at_center.evaluate_all = true;
+      f_(point_box(c), at_center);
+      MarginSet<IntervalAutoDiff> ad;
+      f_(make_independent(box), ad);
+      std::vector<IntervalVector> grads(m.size());
+      for (std::size_t j = 0; j < m.size(); ++j) {
+        IntervalVector g = ad.entries[j].margin.derivatives();
+        if (g.size() == 0) g = IntervalVector::Zero(box.size());
+        grads[j] = g;
+        bool finite = true;
+        Interval mv = at_center.entries[j].margin;
+        for (Eigen::Index i = 0; i < box.size(); ++i) {
+          if (!isfinite(g(i))) {
+            finite = false;
+            break;
+          }
+          mv += g(i) * (box(i) - Interval(c(i)));
         }
-        mv += g(i) * (box(i) - Interval(c(i)));
+        if (!finite) {
+          if (replace) m[j] = Interval::whole();
+          continue;
+        }
+        if (replace) {
+          m[j] = mv;
+        } else {
+          const double lo = std::max(m[j].lower(), mv.lower()),
+                       hi = std::min(m[j].upper(), mv.upper());
+          if (lo > m[j].lower() || hi < m[j].upper()) helped = true;
+          if (lo <= hi) m[j] = Interval(lo, hi);
+        }
       }
-      if (!finite) {
-        if (replace) m[j] = Interval::whole();
-        continue;
-      }
-      if (replace) {
-        m[j] = mv;
-      } else {
-        const double lo = std::max(m[j].lower(), mv.lower()),
-                     hi = std::min(m[j].upper(), mv.upper());
-        if (lo > m[j].lower() || hi < m[j].upper()) helped = true;
-        if (lo <= hi) m[j] = Interval(lo, hi);
-      }
+      return grads;
     }
-    return grads;
   }
 
   F f_;

@@ -11,6 +11,7 @@
 #include "asmc/app/toml_reader.hpp"
 #include "asmc/control/controller.hpp"
 #include "asmc/control/regularized_smc.hpp"
+#include "asmc/control/super_twisting.hpp"
 #include "asmc/model/plant.hpp"
 
 namespace asmc::app {
@@ -22,6 +23,10 @@ std::unique_ptr<asmc::Controller> make_controller(const TomlSection& table,
                                                   const asmc::Plant& plant,
                                                   double disturbance_bound,
                                                   asmc::EpsilonPolicy epsilon = {});
+
+/// The law's keys of `adaptive_smc_observer` (c, x1_target, p0..p2, alpha, gamma, rho, eps,
+/// e2_plus, L_f, xi_plus (default `xi_plus`), gain_form); also read by `asmc verify`.
+SuperTwistingParams<double> read_observer_law(const TomlSection& table, int n, double xi_plus);
 
 /// The accepted values of `type`.
 const std::vector<std::string>& controller_types();

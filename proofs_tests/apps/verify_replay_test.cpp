@@ -1,0 +1,174 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `asmc verify`: a refuted SMC problem writes replay.toml and report.json gives the one
+// `asmc simulate` command that replays the counterexample; the adaptive law's condition of
+// section 2.3.2 for the 5.1.1.1 parameters (refuted, with the gamma0 it would need).
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "asmc_test/cli.hpp"
+
+using asmc_test::run_asmc;
+using asmc_test::scratch_dir;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  int column(const std::string& name) const {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return static_cast<int>(i);
+    FAIL("no column " << name);
+    return -1;
+  }
+};
+
+Csv read_csv(const fs::path& p) {
+  std::istringstream in(asmc_test::read_file(p));
+  Csv csv;
+  std::string line, cell;
+  std::getline(in, line);
+  std::istringstream h(line);
+  while (std::getline(h, cell, ',')) csv.header.push_back(cell);
+  while (std::getline(in, line)) {
+    std::istringstream r(line);
+    std::vector<double> row;
+    while (std::getline(r, cell, ',')) row.push_back(std::stod(cell));
+    csv.rows.push_back(row);
+  }
+  return csv;
+}
+
+// The i-th ```toml verify block of docs/verification.md.
+std::string verify_block(int i) {
+  const std::string doc = asmc_test::read_file(asmc_test::source("docs/verification.md"));
+  const std::string open = "```toml verify\n";
+  auto a = doc.find(open);
+  for (int k = 0; k < i && a != std::string::npos; ++k) a = doc.find(open, a + open.size());
+  REQUIRE(a != std::string::npos);
+  const auto b = doc.find("```", a + open.size());
+  return doc.substr(a + open.size(), b - a - open.size());
+}
+
+}  // namespace
+
+TEST_CASE("asmc verify: the counterexample of the pure law (2.4) replays in simulation",
+          "[eq2.4][eq2.3][apps][cli][lyapunov]") {
+  const auto out = scratch_dir("verify-replay");
+  auto r = run_asmc("verify " +
+                    asmc_test::source("scenarios/verify/tss_pure_law_refuted.toml").string() +
+                    " --out " + (out / "v").string());
+  INFO(r.output);
+  REQUIRE(r.exit_code == 1);
+  const auto j = nlohmann::json::parse(asmc_test::read_file(out / "v" / "report.json"));
+  REQUIRE(j["verdict"] == "refuted");
+  const std::string command = j["replay"]["command"].get<std::string>();
+  REQUIRE(command.rfind("asmc simulate ", 0) == 0);
+  CHECK(fs::exists(out / "v" / "replay.toml"));
+  r = run_asmc(command.substr(5));  // the command, with the built binary
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const Csv csv = read_csv(out / "v" / "replay" / "trajectory.csv");
+  REQUIRE(csv.rows.size() >= 2);
+  const auto& p = j["counterexample"]["point"];
+  // the run starts at the counterexample's state
+  CHECK(csv.rows[0][csv.column("alpha")] == Approx(p["alpha"].get<double>()).margin(1e-12));
+  CHECK(csv.rows[0][csv.column("dbeta")] == Approx(p["dbeta"].get<double>()).margin(1e-12));
+  // and some sigma_i moves away from 0 over the first sample: sigma_i sigma_i' >= 0 there,
+  // which a certified law would never do
+  bool grows = false;
+  for (const char* s : {"sigma1", "sigma2"}) {
+    const int c = csv.column(s);
+    grows = grows || std::abs(csv.rows[1][c]) >= std::abs(csv.rows[0][c]);
+  }
+  CHECK(grows);
+}
+
+TEST_CASE("asmc verify: the certified law's replay is absent and sigma decreases in simulation",
+          "[eq2.4][apps][cli][lyapunov]") {
+  // Control experiment for the test above: the known-f law with k = xi+ + rho is certified,
+  // so there is no counterexample and no replay.toml.
+  const auto out = scratch_dir("verify-replay-certified");
+  const auto r = run_asmc("verify " +
+                          asmc_test::source("scenarios/verify/tss_pure_law_refuted.toml").string() +
+                          " --out " + (out / "v").string() +
+                          " --set law.cancel_known=true --set search.stop_at_counterexample=false");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(asmc_test::read_file(out / "v" / "report.json"));
+  CHECK(j["replay"].is_null());
+  CHECK(!fs::exists(out / "v" / "replay.toml"));
+}
+
+TEST_CASE("asmc verify: (2.13) adaptation condition for the 5.1.1.1 parameters is refuted",
+          "[eq2.13][apps][cli][lyapunov]") {
+  const auto out = scratch_dir("verify-adaptive");
+  const auto r = run_asmc(
+      "verify " + asmc_test::source("scenarios/verify/tss_adaptive_condition.toml").string() +
+      " --out " + (out / "v").string());
+  INFO(r.output);
+  REQUIRE(r.exit_code == 1);
+  const auto j = nlohmann::json::parse(asmc_test::read_file(out / "v" / "report.json"));
+  CHECK(j["verdict"] == "refuted");
+  // by hand: k1+ |xi_1'|max / (varrho mu^2) = 10 * 10 / (0.95 * 0.04^2)
+  const double needed = 10.0 * 10.0 / (0.95 * 0.04 * 0.04);
+  const auto& ac = j["adaptive_condition"]["required_gamma0"];
+  CHECK(ac["upper"].get<double>() == Approx(needed).epsilon(1e-9));
+  CHECK(ac["attained_lower"].get<double>() <= ac["upper"].get<double>());
+  CHECK(ac["attained_lower"].get<double>() > 3.0);
+  const auto& p = j["counterexample"]["point"];
+  const double ask =
+      std::max(10 * std::abs(p["dxi_1"].get<double>()), std::abs(p["dxi_2"].get<double>())) /
+      (0.95 * 0.04 * 0.04);
+  CHECK(ask >= 3.0);
+  CHECK(j["replay"]["unavailable"].is_string());
+  // with gamma0 above the bound the same box is certified
+  const auto ok = run_asmc(
+      "verify " + asmc_test::source("scenarios/verify/tss_adaptive_condition.toml").string() +
+      " --out " + (out / "w").string() + " --set law.gamma0=66000");
+  INFO(ok.output);
+  CHECK(ok.exit_code == 0);
+}
+
+TEST_CASE("asmc verify: the documented adaptation-condition example, boundary gamma0 = 2",
+          "[eq2.13][apps][cli][docs][lyapunov]") {
+  const auto out = scratch_dir("verify-adaptive-doc");
+  const auto file = out / "adaptive.toml";
+  std::ofstream(file) << verify_block(0);
+  auto r = run_asmc("verify " + file.string() + " --out " + (out / "ok").string());
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  r = run_asmc("verify " + file.string() + " --out " + (out / "no").string() +
+               " --set law.gamma0=1.5");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 1);
+  const auto j = nlohmann::json::parse(asmc_test::read_file(out / "no" / "report.json"));
+  CHECK(j["verdict"] == "refuted");
+  CHECK(std::abs(j["counterexample"]["point"]["x2_1"].get<double>()) >= 0.75);
+  CHECK(j["adaptive_condition"]["required_gamma0"]["upper"].get<double>() ==
+        Approx(2.0).epsilon(1e-12));
+}
+
+TEST_CASE("asmc verify: (2.23) regularized SMC on the double integrator, boundary k = c a eps^2",
+          "[eq2.23][eq2.26][apps][cli][docs][lyapunov]") {
+  const auto out = scratch_dir("verify-regularized-doc");
+  const auto file = out / "regularized.toml";
+  std::ofstream(file) << verify_block(1);
+  auto r = run_asmc("verify " + file.string() + " --out " + (out / "ok").string());
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  r = run_asmc("verify " + file.string() + " --out " + (out / "no").string() + " --set law.k=0.2");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 1);
+  const auto j = nlohmann::json::parse(asmc_test::read_file(out / "no" / "report.json"));
+  CHECK(j["verdict"] == "refuted");
+  const auto& p = j["counterexample"]["point"];
+  const double x2 = p["x2_1"].get<double>(), sigma = x2 + p["x1_1"].get<double>();
+  CHECK(std::abs(x2) >= 0.8);
+  CHECK(x2 * sigma > 0);  // on the side where the uncancelled drift pushes sigma outwards
+  CHECK(j["replay"]["unavailable"].is_string());
+}
