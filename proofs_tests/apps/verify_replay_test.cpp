@@ -172,3 +172,36 @@ TEST_CASE("asmc verify: (2.23) regularized SMC on the double integrator, boundar
   CHECK(x2 * sigma > 0);  // on the side where the uncancelled drift pushes sigma outwards
   CHECK(j["replay"]["unavailable"].is_string());
 }
+
+TEST_CASE("asmc reproduce --only verify: the manifest's [[verification]] verdicts in report.md",
+          "[apps][cli][lyapunov]") {
+  const auto dir = scratch_dir("reproduce-verify");
+  const std::string verify_dir = asmc_test::source("scenarios/verify").string();
+  std::ofstream(dir / "m.toml")
+      << "title = 't'\n[[verification]]\nid = 'pure'\ntext = 'pure law'\nseed = '(2.3)'\n"
+      << "problem = '" << verify_dir << "/tss_pure_law_refuted.toml'\nexpect = 'refuted'\n"
+      << "[[verification]]\nid = 'adapt'\ntext = 'adaptation'\nseed = '2.3.2'\n"
+      << "problem = '" << verify_dir << "/tss_adaptive_condition.toml'\nexpect = 'certified'\n";
+  const auto r = run_asmc("reproduce --manifest " + (dir / "m.toml").string() +
+                          " --only verify --out " + (dir / "out").string());
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const std::string md = asmc_test::read_file(dir / "out" / "report.md");
+  CHECK(md.find("Interval verification: 1 of 2 verdicts as expected") != std::string::npos);
+  CHECK(md.find("| pure |") != std::string::npos);
+  CHECK(md.find("(**differs**)") != std::string::npos);   // adapt: expected certified, refuted
+  CHECK(md.find("asmc simulate ") != std::string::npos);  // the replay command of 'pure'
+  CHECK(fs::exists(dir / "out" / "verify" / "pure" / "report.json"));
+  CHECK(fs::exists(dir / "out" / "verify" / "pure" / "replay.toml"));
+  const auto j =
+      nlohmann::json::parse(asmc_test::read_file(dir / "out" / "verify" / "adapt" / "report.json"));
+  CHECK(j["verdict"] == "refuted");
+  // a bad problem file stops everything before anything is written
+  std::ofstream(dir / "bad.toml") << "title = 't'\n[[verification]]\nid = 'x'\ntext = 't'\n"
+                                  << "seed = 's'\nproblem = 'nope.toml'\nexpect = 'certified'\n";
+  const auto bad = run_asmc("reproduce --manifest " + (dir / "bad.toml").string() +
+                            " --only verify --out " + (dir / "bad").string());
+  CHECK(bad.exit_code == 2);
+  CHECK(bad.output.find("verification[0].problem") != std::string::npos);
+  CHECK(!fs::exists(dir / "bad" / "report.md"));
+}
