@@ -189,8 +189,10 @@ TEST_CASE("asmc reproduce --only verify: the manifest's [[verification]] verdict
   const std::string md = asmc_test::read_file(dir / "out" / "report.md");
   CHECK(md.find("Interval verification: 1 of 2 verdicts as expected") != std::string::npos);
   CHECK(md.find("| pure |") != std::string::npos);
-  CHECK(md.find("(**differs**)") != std::string::npos);   // adapt: expected certified, refuted
-  CHECK(md.find("asmc simulate ") != std::string::npos);  // the replay command of 'pure'
+  CHECK(md.find("(**differs**)") != std::string::npos);  // adapt: expected certified, refuted
+  // the replay command of pure, with its real path
+  CHECK(md.find("asmc simulate " + (dir / "out" / "verify" / "pure" / "replay.toml").string()) !=
+        std::string::npos);
   CHECK(fs::exists(dir / "out" / "verify" / "pure" / "report.json"));
   CHECK(fs::exists(dir / "out" / "verify" / "pure" / "replay.toml"));
   const auto j =

@@ -32,7 +32,7 @@ std::vector<VerificationSpec> parse_verifications(const TomlSection& root, const
     VerifyOptions o;
     o.problem = s.problem;
     o.no_figure = false;
-    o.out = out / "verify" / s.id;
+    o.out = out;  // run_verify adds verify/<id>/
     s.loaded = load_verify_problem(o);
     specs.push_back(std::move(s));
   }
