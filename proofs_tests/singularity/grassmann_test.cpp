@@ -59,6 +59,23 @@ std::vector<std::string> labels(const std::vector<L6>& ls, double tol = 1e-7) {
   for (const auto& c : classify_lines(ls, o).circuits) r.push_back(c.label);
   return r;
 }
+/// Every `size`-subset of the (direction-normalized) lines has a smallest singular value above
+/// `margin` relative to its largest: the construction is a generic member of its variety, not a
+/// random near-coincidence that the 1e-6 classification tolerance would see as a smaller circuit.
+bool generic_subsets(const std::vector<L6>& ls, int size, double margin = 1e-3) {
+  const int n = static_cast<int>(ls.size());
+  for (unsigned mask = 0; mask < (1u << n); ++mask) {
+    if (__builtin_popcount(mask) != size) continue;
+    Eigen::MatrixXd A(6, size);
+    int c = 0;
+    for (int i = 0; i < n; ++i)
+      if (mask & (1u << i)) A.col(c++) = ls[i] / ls[i].head<3>().norm();
+    const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(A).singularValues();
+    if (sv(size - 1) <= margin * sv(0)) return false;
+  }
+  return true;
+}
+
 int rank_of(const std::vector<L6>& ls) {
   return classify_lines(ls).rank;
 }
@@ -187,16 +204,19 @@ TEST_CASE("(C.2) constructed line sets get the seed's labels", "[appC][singulari
       RC_ASSERT(rank_of(reg) == 3);
       RC_ASSERT(labels(reg) == std::vector<std::string>{"3a"});
     }
-    // 4b: five lines meeting two skew lines (through random points of each)
+    // 4b: five lines meeting two skew lines, through jittered, well-separated points of each
+    // (fully random points can make four of them nearly a regulus at the 1e-6 tolerance)
     {
       const V3 P1 = O, P2 = V3(O + e3);
       std::vector<L6> hyp;
       for (int k = 0; k < 5; ++k) {
-        const double s = rng.uniform(-1, 1), t = rng.uniform(-1, 1);
+        const double s = -0.9 + 0.45 * k + rng.uniform(-0.05, 0.05),
+                     t = 0.9 - 0.45 * ((2 * k) % 5) + rng.uniform(-0.05, 0.05);
         const V3 X1 = P1 + s * e1, X2 = P2 + t * e2;
         RC_PRE((X2 - X1).norm() > 0.2);
         hyp.push_back(plucker_through<double>(X1, X2));
       }
+      RC_PRE(generic_subsets(hyp, 4));
       RC_ASSERT(rank_of(hyp) == 4);
       RC_ASSERT(labels(hyp, 1e-6) == std::vector<std::string>{"4b"});
     }
@@ -209,6 +229,7 @@ TEST_CASE("(C.2) constructed line sets get the seed's labels", "[appC][singulari
         hyp.push_back(line_in_complexes({{x, x}, {y, V3(-y)}}));      // al^2 - be^2
         par.push_back(line_in_complexes({{V3::Zero(), z}, {x, x}}));  // be^2 (meets the z axis)
       }
+      RC_PRE(generic_subsets(ell, 4) && generic_subsets(hyp, 4) && generic_subsets(par, 4));
       RC_ASSERT(rank_of(ell) == 4);
       RC_ASSERT(labels(ell, 1e-6) == std::vector<std::string>{"4a"});
       RC_ASSERT(labels(hyp, 1e-6) == std::vector<std::string>{"4b"});
@@ -230,6 +251,7 @@ TEST_CASE("(C.2) constructed line sets get the seed's labels", "[appC][singulari
         sing.push_back(line(V3(O + rng.uniform(-1, 1) * e1), direction()));
         gen.push_back(line_in_complexes({{V3(0.3, -0.5, 0.8), V3(0.9, 0.2, 0.4)}}));
       }
+      RC_PRE(generic_subsets(sing, 5) && generic_subsets(gen, 5));
       RC_ASSERT(rank_of(sing) == 5);
       const auto ls = labels(sing, 1e-6);
       RC_ASSERT(ls == std::vector<std::string>{"5b"});
