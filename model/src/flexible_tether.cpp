@@ -20,7 +20,9 @@ Eigen::VectorXd flexible_tether_initial_state(const FlexibleTether& model,
   const int n = model.segments();
   const double l0 = model.rest_length();
   const double k = p.elastic_modulus * p.cross_section / l0;
-  const double spin = p.omega_z + angles(2) + model.orbital_rate();
+  // Inertial rate of the rod's rotation: |e' + w0 z x e| = sqrt((theta' + w0)^2 cos^2 b + b'^2).
+  const double rate = (p.omega_z + angles(2) + model.orbital_rate()) * std::cos(angles(1));
+  const double spin = std::hypot(rate, angles(3));
   // Signed distances s_i of the nodes from the centre of mass along the rod, with each
   // segment stretched by the tension of the rigid spin: T_j = spin^2 sum_{i > j} m_i s_i.
   std::vector<double> length(std::size_t(n), l0), s(std::size_t(n) + 1);

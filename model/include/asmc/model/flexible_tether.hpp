@@ -180,7 +180,8 @@ using RigidTether = RigidTetherTpl<double>;
 /// Initial state of the flexible tether for the end-body angles (alpha, beta) and rates
 /// (alpha', beta') at t = 0: a straight tether through the origin (the centre of mass at
 /// rest), every node moving as the rigid rod, each segment pre-stretched to the tension of
-/// the rigid spin at rate omega_z + alpha' + omega_0 (gravity gradient neglected), so a stiff
+/// the rigid spin at the rod's inertial rate sqrt((omega_z + alpha' + omega_0)^2 cos^2 beta +
+/// beta'^2) (gravity gradient neglected), so a stiff
 /// tether starts near its relative equilibrium instead of ringing axially.
 Eigen::VectorXd flexible_tether_initial_state(const FlexibleTether& model,
                                               const Eigen::Vector4d& angles);
