@@ -72,3 +72,19 @@ TEST_CASE("asmc tether: bad input names file and key, exit 2, no output", "[apps
     CHECK_FALSE(fs::exists(out));
   }
 }
+
+TEST_CASE("asmc tether: the scenario files under scenarios/tether run", "[apps][tether]") {
+  const auto dir = asmc_test::scratch_dir("tether-scenarios");
+  int found = 0;
+  for (const auto& e : fs::directory_iterator(asmc_test::source("scenarios/tether"))) {
+    if (e.path().extension() != ".toml") continue;
+    const auto out = dir / e.path().stem();
+    const auto r = asmc_test::run_asmc("tether " + e.path().string() + " --out " + out.string() +
+                                       " --no-figure --set sim.t_end=0.05");
+    INFO(e.path().string() << "\n" << r.output);
+    CHECK(r.exit_code == 0);
+    CHECK(fs::exists(out / "summary.json"));
+    ++found;
+  }
+  CHECK(found >= 2);
+}

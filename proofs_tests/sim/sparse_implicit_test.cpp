@@ -8,6 +8,7 @@
 
 #include "asmc/model/flexible_tether.hpp"
 #include "asmc/sim/sparse_implicit.hpp"
+#include "asmc/sim/tether_run.hpp"
 #include "asmc_test/rc.hpp"
 
 namespace {
@@ -174,4 +175,31 @@ TEST_CASE("flexible tether: a slack segment lets the docking module fly freely",
   REQUIRE_FALSE(r.failed);
   CHECK(slack_samples == 40);  // slack after t = 0 to the end (the module moves 200 m of 500)
   CHECK(worst < 1e-6);
+}
+
+TEST_CASE("flexible tether: end-body angles converge to the rigid rod as E grows",
+          "[sim][sparse][tether]") {
+  // Tilted out of plane and moving out of plane, spinning at omega_z = 2 rad/s (Table 1).
+  const Eigen::Vector4d angles(0.0, 0.1, 0.0, 0.2);
+  asmc::TetherRunSettings s;
+  s.integrator.t_end = 0.5;
+  s.integrator.record_every = 0.01;
+  s.integrator.rel_tol = 1e-8;
+  std::vector<double> alpha, beta;
+  for (double e : {1e9, 1e11}) {
+    asmc::FlexibleTetherParameters p;
+    p.segments = 3;
+    p.elastic_modulus = e;
+    const auto r = asmc::run_tether(asmc::FlexibleTether(p), angles, s);
+    REQUIRE_FALSE(r.failed);
+    CHECK(r.recording.rows() == 51);
+    alpha.push_back(r.max_alpha_error);
+    beta.push_back(r.max_beta_error);
+  }
+  INFO("alpha " << alpha[0] << " -> " << alpha[1] << ", beta " << beta[0] << " -> " << beta[1]);
+  // The elastic deviation scales like the static strain, 1/E: two decades of E, at least 30x.
+  CHECK(alpha[1] < alpha[0] / 30);
+  CHECK(beta[1] < beta[0] / 30);
+  CHECK(alpha[1] < 1e-4);
+  CHECK(beta[1] < 1e-4);
 }
