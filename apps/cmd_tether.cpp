@@ -119,6 +119,7 @@ nlohmann::json summarize(const Study& s, const asmc::FlexibleTether& m,
   j["factorizations"] = r.counters.factorizations;
   j["symbolic_analyses"] = r.counters.symbolic_analyses;
   j["wall_time_s"] = r.wall_time_s;
+  j["klu_bytes"] = r.klu_bytes;
   j["t_final"] = r.t_final;
   const Eigen::VectorXd last = r.recording.last_row();
   j["angles_final"] = {last(1), last(2), last(3), last(4)};

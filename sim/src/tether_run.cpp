@@ -96,6 +96,7 @@ TetherRunResult run_tether(const FlexibleTether& model, const Eigen::Vector4d& a
   const SparseImplicitResult res =
       integrate_sparse_implicit(stepper, x0, 0.0, s.integrator, observer);
   r.counters = res.counters;
+  r.klu_bytes = stepper.factorization_bytes();
   r.failed = res.failed;
   r.message = res.message;
   r.t_final = res.t;

@@ -39,6 +39,8 @@ struct TetherRunResult {
   double tension_min = 0, tension_max = 0;
   /// Record instants at which at least one segment was slack.
   long slack_samples = 0;
+  /// Bytes KLU held at the end (symbolic and numeric factorization).
+  std::size_t klu_bytes = 0;
 };
 
 /// Runs the flexible tether from flexible_tether_initial_state(model, angles0).
