@@ -169,9 +169,11 @@ void convergence(const Study& s, asmc::app::OutputDir& out, bool figure, nlohman
   f.close();
   summary["convergence"] = rows;
   if (!figure) return;
+  const auto png = out.file("convergence.png");  // registered: commit() moves it into DIR
   std::ostringstream gp;
   gp << "set terminal pngcairo size 1000,420 font 'sans,10'\nset termoption noenhanced\n"
-     << "set output 'convergence.png'\nset datafile separator ','\nset grid\nset logscale xy\n"
+     << "set output '" << png.filename().string()
+     << "'\nset datafile separator ','\nset grid\nset logscale xy\n"
      << "set key outside right\nset xlabel 'segments N'\nset multiplot layout 1,2 title "
      << "'flexible tether vs rigid rod: max angle difference over the run'\n";
   for (const char* col : {"max_alpha_error", "max_beta_error"}) {
