@@ -6,6 +6,14 @@ target_include_directories(asmc_app_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/s
 target_link_libraries(asmc_app_support PUBLIC asmc::sim asmc::lyapunov asmc::control asmc::model tomlplusplus::tomlplusplus
                       nlohmann_json::nlohmann_json CLI11::CLI11)
 asmc_project_flags(asmc_app_support)
+# MPI (optional): `asmc check` / `asmc sweep` split their cases across ranks (docs/check.md).
+find_package(MPI QUIET COMPONENTS CXX)
+option(ASMC_WITH_MPI "Split asmc check/sweep cases across MPI ranks (OpenMPI)" ${MPI_CXX_FOUND})
+if(ASMC_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  target_link_libraries(asmc_app_support PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(asmc_app_support PRIVATE ASMC_WITH_MPI=1)
+endif()
 add_library(asmc::app_support ALIAS asmc_app_support)
 
 file(GLOB ASMC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)

@@ -4,3 +4,7 @@ foreach(src ${ASMC_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   asmc_add_bench(${name} SOURCES ${src} DEPENDS asmc::sim asmc::lyapunov asmc::singularity)
 endforeach()
+if(TARGET check_bench)  # drives asmc check / asmc sweep through the app library
+  target_link_libraries(check_bench PRIVATE asmc::app_support)
+  target_compile_definitions(check_bench PRIVATE ASMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

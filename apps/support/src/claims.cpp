@@ -235,6 +235,16 @@ const std::map<std::string, Measure>& measures() {
 
 }  // namespace
 
+double peak_abs_u(const RunData& run, double t0, double t1) {
+  return peak_u(run, t0, t1);
+}
+double final_tracking_error(const RunData& run) {
+  return final_error_of(run);
+}
+std::vector<std::size_t> recorded_columns(const Recording& rec, const std::string& prefix) {
+  return columns_with_prefix(rec, prefix);
+}
+
 std::vector<std::string> measure_names() {
   std::vector<std::string> out;
   for (const auto& [k, v] : measures()) out.push_back(k);

@@ -298,6 +298,12 @@ const std::filesystem::path& TomlDocument::path() const {
   return state_->path;
 }
 
+std::string TomlDocument::text() const {
+  std::ostringstream os;
+  os << toml::toml_formatter(state_->root);
+  return os.str() + "\n";
+}
+
 void TomlDocument::finish() const {
   std::vector<std::string> leaves;
   collect_leaves(state_->root, "", leaves);

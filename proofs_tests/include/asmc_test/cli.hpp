@@ -15,8 +15,9 @@ struct CliResult {
   std::string output;  // stdout and stderr together
 };
 
-inline CliResult run_asmc(const std::string& args) {
-  std::string cmd(ASMC_EXE);
+/// `env` ("NAME=value ...") is prepended to the command line (empty: none).
+inline CliResult run_asmc(const std::string& args, const std::string& env = "") {
+  std::string cmd = env.empty() ? std::string(ASMC_EXE) : env + " " + ASMC_EXE;
   cmd.append(" ").append(args).append(" 2>&1");
   CliResult r;
   FILE* pipe = popen(cmd.c_str(), "r");

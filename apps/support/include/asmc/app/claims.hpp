@@ -26,6 +26,12 @@ struct MeasureValue {
 MeasureValue evaluate_measure(const std::string& name, const TomlSection& claim,
                               const std::map<std::string, RunData>& runs);
 
+/// Measures shared with `asmc check` and `asmc sweep` (docs/check.md):
+/// max |u_i| over t in [t0, t1]; ||x1(t_end) - x1*||; the recording's columns named prefix*.
+double peak_abs_u(const RunData& run, double t0, double t1);
+double final_tracking_error(const RunData& run);
+std::vector<std::size_t> recorded_columns(const Recording& rec, const std::string& prefix);
+
 /// The names of every measure (for docs and errors).
 std::vector<std::string> measure_names();
 

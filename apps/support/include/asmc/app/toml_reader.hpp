@@ -79,6 +79,8 @@ class TomlDocument {
   /// Every key of the document must have been read; otherwise InputError naming it.
   void finish() const;
   const std::filesystem::path& path() const;
+  /// The document as TOML text, overrides applied (a replayable scenario file).
+  std::string text() const;
 
  private:
   std::shared_ptr<struct TomlState> state_;

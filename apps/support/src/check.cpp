@@ -1,0 +1,719 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <optional>
+#include <sstream>
+
+#include "asmc/app/check.hpp"
+#include "asmc/app/suite.hpp"
+#include "asmc/common/errors.hpp"
+#include "asmc/control/metrics.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace asmc::app {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+const double kNaN = std::nan("");
+
+const std::vector<std::string>& property_types() {
+  static const std::vector<std::string> t{"reaching_time", "sigma_zone", "max_abs_u",
+                                          "max_du_dt",     "gain_range", "observer_error",
+                                          "final_error",   "chattering"};
+  return t;
+}
+
+const std::vector<std::string>& chattering_metrics() {
+  static const std::vector<std::string> m{"total_variation_per_second", "high_frequency_rms",
+                                          "switches_per_second", "sigma_rms"};
+  return m;
+}
+
+struct Property {
+  std::string name, type, where;
+  double max = kNaN;  // upper limit (reaching_time, max_abs_u, ...) or zone
+  double lower = kNaN, upper = kNaN;
+  double factor = 1, tolerance = 1e-2, by = kNaN, t_from = 0;
+  bool bound_2_5 = false;  // reaching time bound ||sigma(0)|| / rho of (2.5)
+  std::string column, metric;
+  /// Whether a shorter horizon keeps the property's meaning (not for t_end-bound ones).
+  bool horizon_shrinkable() const {
+    if (type == "final_error" || type == "chattering") return false;
+    if (type == "observer_error") return std::isfinite(by);
+    return true;
+  }
+};
+
+struct Verdict {
+  double value = kNaN, limit = kNaN, margin = kNaN, witness = kNaN;
+  bool holds = true;
+  std::string detail;
+};
+
+struct Suite {
+  fs::path file, scenario;
+  std::string name, text;
+  std::vector<ParameterSpec> parameters;
+  std::vector<Property> properties;
+  std::vector<std::string> set;  // fixed overrides of every case
+  std::size_t cases = 0;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  int shrink_budget = 64;
+  double t_end = 0, h = 0;
+};
+
+Property read_property(const TomlSection& t) {
+  Property p;
+  p.where = t.where("");
+  p.type = t.choice("type", property_types(), "");
+  p.name = t.string("name", p.type);
+  if (p.type == "reaching_time") {
+    if (t.has("bound")) {
+      t.choice("bound", {"2.5"}, "2.5");
+      p.bound_2_5 = true;
+      p.factor = t.positive("factor", 1.0);
+      if (t.has("max")) t.fail("max", "give either max or bound = \"2.5\", not both");
+    } else {
+      p.max = t.positive("max");
+    }
+    p.tolerance = t.positive("tolerance", 1e-2);
+  } else if (p.type == "sigma_zone" || p.type == "observer_error") {
+    p.max = t.positive("zone");
+    if (t.has("by")) p.by = t.nonnegative("by", 0.0);
+    if (p.type == "sigma_zone" && !t.has("by"))
+      t.fail("by", "missing (the time from which |sigma_i| <= zone)");
+  } else if (p.type == "gain_range") {
+    p.column = t.string("column", "k");
+    p.lower = t.number("lower");
+    p.upper = t.number("upper");
+    if (!(p.lower <= p.upper)) t.fail("upper", "must be >= lower");
+  } else if (p.type == "chattering") {
+    p.metric = t.choice("metric", chattering_metrics(), "total_variation_per_second");
+    p.max = t.positive("max");
+    p.t_from = t.nonnegative("t_from", -1.0);
+  } else {
+    p.max = t.positive("max");
+    if (p.type != "final_error") p.t_from = t.nonnegative("t_from", 0.0);
+  }
+  return p;
+}
+
+/// Columns named `stem` or stem + digits (k, k1, k2; x1_hat1, ...).
+std::vector<std::size_t> numbered_columns(const Recording& rec, const std::string& stem) {
+  std::vector<std::size_t> out;
+  for (std::size_t j : recorded_columns(rec, stem)) {
+    const std::string rest = rec.columns()[j].substr(stem.size());
+    if (rest.find_first_not_of("0123456789") == std::string::npos) out.push_back(j);
+  }
+  return out;
+}
+
+Eigen::MatrixXd columns_matrix(const Recording& rec, const std::vector<std::size_t>& cols) {
+  Eigen::MatrixXd m(static_cast<Eigen::Index>(rec.rows()), static_cast<Eigen::Index>(cols.size()));
+  for (std::size_t i = 0; i < rec.rows(); ++i)
+    for (std::size_t k = 0; k < cols.size(); ++k)
+      m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = rec.at(i, cols[k]);
+  return m;
+}
+
+/// The observer's x1_hat1..x1_hat<dof> columns (first of each name); empty if absent.
+std::vector<std::size_t> observer_columns(const Recording& rec, int dof) {
+  std::vector<std::size_t> out;
+  for (int k = 1; k <= dof; ++k) {
+    const std::string name = "x1_hat" + std::to_string(k);
+    if (!rec.has(name)) return {};
+    out.push_back(rec.index(name));
+  }
+  return out;
+}
+
+/// Max of f(row) over rows with t >= t0, and the first such t with f > limit (NaN if none).
+std::pair<double, double> max_after(const Recording& rec, double t0, double limit,
+                                    const std::function<double(std::size_t)>& f) {
+  double m = -kInf, first = kNaN;
+  for (std::size_t i = 0; i < rec.rows(); ++i) {
+    if (rec.at(i, 0) < t0) continue;
+    const double v = f(i);
+    m = std::max(m, v);
+    if (v > limit && std::isnan(first)) first = rec.at(i, 0);
+  }
+  return {m, first};
+}
+
+/// Which recorded columns a property needs; InputError naming the property otherwise.
+void validate(const Property& p, const Recording& rec, int dof, double rho) {
+  auto need = [&](const std::vector<std::size_t>& cols, const std::string& what) {
+    if (cols.empty())
+      throw InputError(p.where + ".type", "the scenario's run records no " + what + " columns");
+  };
+  if (p.type == "reaching_time" || p.type == "sigma_zone" || p.type == "chattering")
+    need(recorded_columns(rec, "sigma"), "sigma");
+  if (p.type == "gain_range") need(numbered_columns(rec, p.column), "'" + p.column + "'");
+  if (p.type == "observer_error") {
+    if (observer_columns(rec, dof).empty())
+      throw InputError(p.where + ".type", "the scenario's controller records no observer (x1_hat)");
+  }
+  if (p.bound_2_5 && !(rho > 0))
+    throw InputError(p.where + ".bound", "(2.5) needs the scenario's controller.rho > 0");
+}
+
+Verdict upper_limit(double value, double limit, double witness, const std::string& detail) {
+  Verdict v;
+  v.value = value;
+  v.limit = limit;
+  v.margin = limit - value;
+  v.holds = value <= limit;
+  v.witness = v.holds ? kNaN : witness;
+  v.detail = detail;
+  return v;
+}
+
+Verdict evaluate(const Property& p, const RunData& run, double rho) {
+  const Recording& rec = run.result.recording;
+  const int n = run.scenario.plant->dof();
+  const double t_final = run.result.t_final;
+  const auto sigma_cols = recorded_columns(rec, "sigma");
+  const auto u_cols = recorded_columns(rec, "u");
+  auto metrics = [&](double sigma_tolerance, double window_start) {
+    MetricsOptions o;
+    o.sampling_period = run.scenario.settings.h;
+    o.sigma_tolerance = sigma_tolerance;
+    o.window_start = window_start;
+    Eigen::MatrixXd e(static_cast<Eigen::Index>(rec.rows()), n);
+    for (std::size_t i = 0; i < rec.rows(); ++i)
+      for (int k = 0; k < n; ++k)
+        e(static_cast<Eigen::Index>(i), k) = rec.at(i, 1 + k) - run.scenario.x1_target(k);
+    return compute_metrics(rec.column("t"), columns_matrix(rec, u_cols),
+                           columns_matrix(rec, sigma_cols), o, e);
+  };
+  if (p.type == "reaching_time") {
+    double s0 = 0;
+    for (auto j : sigma_cols) s0 += rec.at(0, j) * rec.at(0, j);
+    s0 = std::sqrt(s0);
+    const double limit = p.bound_2_5 ? p.factor * s0 / rho : p.max;
+    const PerformanceMetrics m = metrics(std::max(1e-12, p.tolerance * s0), -1);
+    if (m.reached)
+      return upper_limit(m.reaching_time, limit, limit * 1.02,
+                         "first t with ||sigma|| <= " + number_text(p.tolerance) + " ||sigma(0)||");
+    Verdict v;
+    v.limit = limit;
+    v.value = t_final;
+    v.margin = limit - t_final;
+    v.holds = t_final <= limit;  // not reached within a horizon shorter than the bound: untested
+    v.witness = v.holds ? kNaN : limit * 1.02;
+    v.detail = v.holds ? "not reached by t_end < bound (untested)" : "not reached by t_end";
+    return v;
+  }
+  if (p.type == "sigma_zone" || p.type == "max_du_dt" || p.type == "observer_error") {
+    std::function<double(std::size_t)> f;
+    double t0 = p.t_from;
+    std::string detail;
+    std::vector<std::size_t> hat;
+    if (p.type == "sigma_zone") {
+      t0 = p.by;
+      f = [&](std::size_t i) {
+        double m = 0;
+        for (auto j : sigma_cols) m = std::max(m, std::abs(rec.at(i, j)));
+        return m;
+      };
+      detail = "max |sigma_i| for t >= " + number_text(p.by);
+    } else if (p.type == "observer_error") {
+      hat = observer_columns(rec, n);
+      t0 = std::isfinite(p.by) ? p.by : t_final;
+      f = [&](std::size_t i) {
+        double m = 0;
+        for (int k = 0; k < n; ++k)
+          m = std::max(m, std::abs(rec.at(i, hat[static_cast<std::size_t>(k)]) - rec.at(i, 1 + k)));
+        return m;
+      };
+      detail = "max |x1_hat_i - x1_i| for t >= " + number_text(t0);
+    } else {
+      f = [&](std::size_t i) {
+        if (i == 0) return 0.0;
+        const double dt = rec.at(i, 0) - rec.at(i - 1, 0);
+        double m = 0;
+        for (auto j : u_cols) m = std::max(m, std::abs(rec.at(i, j) - rec.at(i - 1, j)) / dt);
+        return m;
+      };
+      detail = "max |u_i(t_j) - u_i(t_j-1)| / (t_j - t_j-1) for t >= " + number_text(t0);
+    }
+    if (t_final < t0) {
+      Verdict v;
+      v.limit = p.max;
+      v.detail = "horizon ends before t = " + number_text(t0) + " (untested)";
+      return v;
+    }
+    const auto [m, first] = max_after(rec, t0, p.max, f);
+    return upper_limit(m, p.max, first, detail);
+  }
+  if (p.type == "max_abs_u") {
+    const double peak = peak_abs_u(run, p.t_from, kInf);
+    const auto [m, first] = max_after(rec, p.t_from, p.max, [&](std::size_t i) {
+      double a = 0;
+      for (auto j : u_cols) a = std::max(a, std::abs(rec.at(i, j)));
+      return a;
+    });
+    (void)m;
+    return upper_limit(peak, p.max, first, "max |u_i| for t >= " + number_text(p.t_from));
+  }
+  if (p.type == "gain_range") {
+    const auto cols = numbered_columns(rec, p.column);
+    double lo = kInf, hi = -kInf, first = kNaN;
+    for (std::size_t i = 0; i < rec.rows(); ++i)
+      for (auto j : cols) {
+        const double k = rec.at(i, j);
+        lo = std::min(lo, k);
+        hi = std::max(hi, k);
+        if ((k < p.lower || k > p.upper) && std::isnan(first)) first = rec.at(i, 0);
+      }
+    Verdict v;
+    v.limit = p.upper;
+    v.margin = std::min(lo - p.lower, p.upper - hi);
+    v.value = lo - p.lower < p.upper - hi ? lo : hi;
+    v.holds = v.margin >= 0;
+    v.witness = first;
+    v.detail = p.column + " in [" + number_text(lo) + ", " + number_text(hi) + "], required [" +
+               number_text(p.lower) + ", " + number_text(p.upper) + "]";
+    return v;
+  }
+  if (p.type == "final_error")
+    return upper_limit(final_tracking_error(run), p.max, kNaN, "||x1(t_end) - x1*||");
+  // chattering
+  const PerformanceMetrics m = metrics(-1, p.t_from);
+  const double value = p.metric == "total_variation_per_second" ? m.total_variation_per_second
+                       : p.metric == "high_frequency_rms"       ? m.high_frequency_rms
+                       : p.metric == "switches_per_second"      ? m.switches_per_second
+                                                                : m.sigma_rms;
+  return upper_limit(value, p.max, kNaN,
+                     p.metric + " over [" + number_text(m.window_start) + ", t_end]");
+}
+
+double controller_rho(const fs::path& scenario, const std::vector<std::string>& overrides) {
+  const TomlDocument doc = TomlDocument::load(scenario, overrides);
+  const auto c = doc.root().optional_section("controller");
+  return c && c->has("rho") ? c->number("rho") : kNaN;
+}
+
+json verdict_json(const Verdict& v) {
+  return {{"value", finite_or_null(v.value)},     {"limit", finite_or_null(v.limit)},
+          {"margin", finite_or_null(v.margin)},   {"holds", v.holds},
+          {"witness", finite_or_null(v.witness)}, {"detail", v.detail}};
+}
+
+/// Simulates one case (values + optional horizon) and checks every property.
+json evaluate_case(const Suite& s, const CaseValues& values, double t_end) {
+  std::vector<std::string> extra = s.set;
+  if (t_end > 0) extra.push_back("sim.t_end=" + number_text(t_end));
+  const auto overrides = case_overrides(s.parameters, values, extra);
+  const RunData run = run_case(s.scenario, overrides);
+  const double rho = controller_rho(s.scenario, overrides);
+  json j;
+  j["values"] = values;
+  j["status"] = run.result.diverged ? "diverged" : "ok";
+  j["properties"] = json::array();
+  for (const auto& p : s.properties) {
+    Verdict v;
+    if (run.result.diverged) {
+      v.holds = false;
+      v.detail = "run diverged: " + run.result.message;
+    } else {
+      v = evaluate(p, run, rho);
+    }
+    j["properties"].push_back(verdict_json(v));
+  }
+  return j;
+}
+
+/// Index of the first property that fails in a case result (-1: all hold).
+int first_failure(const json& result) {
+  for (std::size_t k = 0; k < result["properties"].size(); ++k)
+    if (!result["properties"][k]["holds"].get<bool>()) return static_cast<int>(k);
+  return -1;
+}
+
+Suite read_suite(const SuiteRunOptions& o) {
+  const TomlDocument doc = TomlDocument::load(o.suite, o.overrides);
+  const TomlSection root = doc.root();
+  Suite s;
+  s.file = o.suite;
+  s.name = root.string("name", o.suite.stem().string());
+  s.scenario = resolve_scenario(root, "scenario", o.suite);
+  s.cases = static_cast<std::size_t>(root.positive_integer("cases", 32));
+  if (s.cases > 1000000) root.fail("cases", "at most 1e6 cases");
+  s.seed = static_cast<std::uint64_t>(root.integer("seed", 1));
+  s.threads = static_cast<int>(root.integer("threads", 0));
+  if (s.threads < 0) root.fail("threads", "must be >= 0 (0: all cores)");
+  s.shrink_budget = static_cast<int>(root.integer("shrink_budget", 64));
+  if (s.shrink_budget < 0) root.fail("shrink_budget", "must be >= 0");
+  if (root.has("set")) s.set = root.strings("set");
+  s.parameters = read_parameters(root, false);
+  for (const TomlSection& t : root.sections("property")) s.properties.push_back(read_property(t));
+  if (s.properties.empty()) root.fail("property", "missing (at least one [[property]] table)");
+  for (std::size_t i = 0; i < s.properties.size(); ++i)
+    for (std::size_t k = 0; k < i; ++k)
+      if (s.properties[i].name == s.properties[k].name)
+        throw InputError(s.properties[i].where + ".name",
+                         "two properties named '" + s.properties[i].name + "'");
+  doc.finish();
+  std::ostringstream text;
+  text << std::ifstream(o.suite).rdbuf();
+  s.text = text.str();
+  return s;
+}
+
+/// A quick look at case 0 before any output exists: bad keys, values or properties are
+/// reported (exit 2) without writing anything.
+void preflight(Suite& s, const SuiteRunOptions& o) {
+  const CaseValues v0 = sample_case(s.parameters, s.seed, 0);
+  auto overrides = case_overrides(s.parameters, v0, s.set);
+  try {
+    const Scenario base = load_scenario(s.scenario, overrides);
+    s.t_end = base.settings.t_end;
+    s.h = base.settings.h;
+    overrides.push_back("sim.t_end=" + number_text(std::min(s.t_end, 20 * s.h)));
+    const RunData run = run_case(s.scenario, overrides);
+    const double rho = controller_rho(s.scenario, overrides);
+    for (const auto& p : s.properties)
+      validate(p, run.result.recording, run.scenario.plant->dof(), rho);
+  } catch (const InputError& e) {
+    if (std::string(e.what()).rfind(o.suite.string(), 0) == 0) throw;
+    throw InputError(o.suite.string() + ": scenario/parameter",
+                     std::string("case 0 does not load: ") + e.what());
+  }
+}
+
+/// Round values that stay inside [lo, hi]: 0, then 1, 2, 3 significant digits.
+std::vector<double> rounder(double v, double lo, double hi) {
+  std::vector<double> out;
+  auto add = [&](double r) {
+    if (r >= lo && r <= hi && r != v && std::find(out.begin(), out.end(), r) == out.end())
+      out.push_back(r);
+  };
+  add(0.0);
+  if (v != 0) {
+    const double e = std::floor(std::log10(std::abs(v)));
+    for (int d = 0; d < 3; ++d) {
+      const double scale = std::pow(10.0, e - d);
+      // std::round(v / scale) * scale is not exact in binary: print and parse back
+      add(std::stod(number_text(std::round(v / scale) * scale)));
+    }
+  }
+  return out;
+}
+
+struct Shrunk {
+  CaseValues values;
+  double t_end = 0;
+  json result;
+  int evaluations = 0, accepted = 0;
+  bool interrupted = false;
+};
+
+/// RapidCheck-style greedy shrinking of a failing case: revert parameters to the scenario's
+/// own values, round them, shorten the horizon; a candidate is accepted when the same
+/// property still fails. Candidates of one pass are simulated in parallel, the first
+/// failing one (in a fixed order) wins, so the result does not depend on threads.
+Shrunk shrink(const Suite& s, const CaseValues& start, const json& start_result, int property,
+              int threads) {
+  Shrunk cur{start, s.t_end, start_result, 0, 0, false};
+  const bool horizon = s.properties[static_cast<std::size_t>(property)].horizon_shrinkable();
+  for (bool progress = true; progress && cur.evaluations < s.shrink_budget;) {
+    progress = false;
+    for (int pass = 0; pass < 3 && !progress; ++pass) {
+      std::vector<std::pair<CaseValues, double>> cand;
+      for (std::size_t i = 0; i < s.parameters.size(); ++i) {
+        if (cur.values[i].is_null()) continue;
+        const ParameterSpec& p = s.parameters[i];
+        if (pass == 0) {
+          CaseValues c = cur.values;
+          c[i] = nullptr;
+          cand.emplace_back(c, cur.t_end);
+        } else if (pass == 1 && p.values.empty()) {
+          const json& v = cur.values[i];
+          for (Eigen::Index k = 0; k < p.low.size(); ++k) {
+            const double x =
+                p.vector ? v[static_cast<std::size_t>(k)].get<double>() : v.get<double>();
+            for (double r : rounder(x, p.low(k), p.high(k))) {
+              CaseValues c = cur.values;
+              if (p.vector)
+                c[i][static_cast<std::size_t>(k)] = r;
+              else
+                c[i] = r;
+              cand.emplace_back(c, cur.t_end);
+            }
+          }
+        }
+      }
+      if (pass == 2 && horizon) {
+        const double w =
+            number_or_nan(cur.result["properties"][static_cast<std::size_t>(property)]["witness"]);
+        std::vector<double> ts;
+        if (std::isfinite(w)) ts.push_back(std::stod(number_text(std::ceil(w * 1.05 / s.h) * s.h)));
+        for (double f : {0.25, 0.5, 0.75}) ts.push_back(std::stod(number_text(f * cur.t_end)));
+        std::sort(ts.begin(), ts.end());
+        for (double t : ts)
+          if (t < cur.t_end && t >= 10 * s.h) cand.emplace_back(cur.values, t);
+      }
+      const int room = s.shrink_budget - cur.evaluations;
+      if (static_cast<int>(cand.size()) > room) cand.resize(static_cast<std::size_t>(room));
+      if (cand.empty()) continue;
+      std::vector<json> results;
+      const bool done = run_parallel(
+          cand.size(),
+          [&](std::size_t i) { return evaluate_case(s, cand[i].first, cand[i].second); }, threads,
+          results);
+      if (!done) {
+        cur.interrupted = true;
+        return cur;
+      }
+      cur.evaluations += static_cast<int>(cand.size());
+      for (std::size_t i = 0; i < cand.size(); ++i)
+        if (!results[i]["properties"][static_cast<std::size_t>(property)]["holds"].get<bool>()) {
+          cur.values = cand[i].first;
+          cur.t_end = cand[i].second;
+          cur.result = results[i];
+          ++cur.accepted;
+          progress = true;
+          break;
+        }
+    }
+  }
+  return cur;
+}
+
+json named_values(const Suite& s, const CaseValues& v) {
+  json j = json::object();
+  for (std::size_t i = 0; i < s.parameters.size(); ++i)
+    if (!v[i].is_null()) j[s.parameters[i].key] = v[i];
+  return j;
+}
+
+void write_cases_csv(const fs::path& file, const Suite& s, const std::vector<json>& results) {
+  std::ofstream f(file);
+  f << "case";
+  for (const auto& p : s.parameters) f << "," << p.key;
+  f << ",status";
+  for (const auto& p : s.properties)
+    f << "," << p.name << "," << p.name << "_margin," << p.name << "_holds";
+  f << "\n";
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const json& r = results[i];
+    if (r.is_null()) continue;
+    f << i;
+    for (const auto& v : r["values"]) f << "," << value_text(v);
+    f << "," << r["status"].get<std::string>();
+    for (const auto& v : r["properties"])
+      f << "," << value_text(v["value"]) << "," << value_text(v["margin"]) << ","
+        << (v["holds"].get<bool>() ? 1 : 0);
+    f << "\n";
+  }
+}
+
+std::string cell(const json& v) {
+  const std::string t = value_text(v);
+  return t.empty() ? "-" : t;
+}
+
+}  // namespace
+
+std::string read_text(const fs::path& file) {
+  std::ostringstream text;
+  text << std::ifstream(file).rdbuf();
+  return text.str();
+}
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += x + "\n";
+  return s;
+}
+
+int run_check(const SuiteRunOptions& o) {
+  Suite s = read_suite(o);
+  preflight(s, o);
+  const int threads = worker_threads(o.threads > 0 ? o.threads : s.threads);
+  const std::string fp = fingerprint({s.text, joined(o.overrides), read_text(s.scenario)});
+  std::vector<json> results(s.cases);
+  if (o.resume) results = load_checkpoint(o.out, fp, s.cases);
+  const Ranks ranks = mpi_ranks();
+  std::optional<OutputDir> staged;
+  if (ranks.root()) staged.emplace(o.out);  // only rank 0 writes
+  install_interrupt_handlers();
+  bool complete = run_distributed(
+      s.cases,
+      [&](std::size_t i) {
+        try {
+          return evaluate_case(s, sample_case(s.parameters, s.seed, i), 0);
+        } catch (const InputError& e) {
+          throw InputError(o.suite.string() + ": parameter",
+                           "case " + std::to_string(i) + ": " + e.what());
+        }
+      },
+      threads, results);
+  if (!ranks.root()) return 0;  // rank 0 gathered the results and writes the outputs
+  OutputDir& out = *staged;
+
+  // the first failing case (lowest index), shrunk
+  int failing_case = -1, failing_property = -1;
+  for (std::size_t i = 0; complete && i < results.size() && failing_case < 0; ++i)
+    if (const int k = first_failure(results[i]); k >= 0) {
+      failing_case = static_cast<int>(i);
+      failing_property = k;
+    }
+  Shrunk shrunk;
+  if (failing_case >= 0) {
+    const json& r = results[static_cast<std::size_t>(failing_case)];
+    shrunk = shrink(s, r["values"].get<CaseValues>(), r, failing_property, threads);
+    complete = !shrunk.interrupted;
+  }
+
+  json report;
+  report["suite"] = s.name;
+  report["scenario"] = s.scenario.filename().string();
+  report["cases"] = s.cases;
+  report["seed"] = s.seed;
+  std::size_t done = 0;
+  for (const auto& r : results) done += r.is_null() ? 0 : 1;
+  report["completed_cases"] = done;
+  report["partial"] = !complete;
+  report["parameters"] = json::array();
+  for (const auto& p : s.parameters) {
+    json j{{"key", p.key}, {"distribution", p.distribution}};
+    if (p.values.empty()) {
+      j["low"] = std::vector<double>(p.low.data(), p.low.data() + p.low.size());
+      j["high"] = std::vector<double>(p.high.data(), p.high.data() + p.high.size());
+    } else {
+      j["values"] = p.values;
+    }
+    report["parameters"].push_back(j);
+  }
+  report["properties"] = json::array();
+  for (std::size_t k = 0; k < s.properties.size(); ++k) {
+    const Property& p = s.properties[k];
+    std::size_t failures = 0;
+    double worst = kInf;
+    json worst_case, worst_value;
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      if (results[i].is_null()) continue;
+      const json& v = results[i]["properties"][k];
+      if (!v["holds"].get<bool>()) ++failures;
+      const double m = number_or_nan(v["margin"]);
+      if (std::isfinite(m) && m < worst) {
+        worst = m;
+        worst_case = i;
+        worst_value = v["value"];
+      }
+    }
+    report["properties"].push_back({{"name", p.name},
+                                    {"type", p.type},
+                                    {"failures", failures},
+                                    {"worst_margin", finite_or_null(worst)},
+                                    {"worst_case", worst_case},
+                                    {"worst_value", worst_value}});
+  }
+  const bool found = failing_case >= 0 && complete;
+  report["status"] = !complete ? "partial" : (found ? "failed" : "passed");
+  report["counterexample"] = nullptr;
+  if (found) {
+    const Property& p = s.properties[static_cast<std::size_t>(failing_property)];
+    const json& v = shrunk.result["properties"][static_cast<std::size_t>(failing_property)];
+    std::vector<std::string> extra = s.set;
+    if (shrunk.t_end != s.t_end) extra.push_back("sim.t_end=" + number_text(shrunk.t_end));
+    const auto overrides = case_overrides(s.parameters, shrunk.values, extra);
+    std::ofstream(out.file("counterexample.toml"))
+        << "# asmc check " << s.name << ": the shrunk counterexample of property '" << p.name
+        << "' (case " << failing_case << ")\n"
+        << TomlDocument::load(s.scenario, overrides).text();
+    report["counterexample"] = {
+        {"case", failing_case},
+        {"property", p.name},
+        {"original",
+         named_values(s,
+                      results[static_cast<std::size_t>(failing_case)]["values"].get<CaseValues>())},
+        {"shrunk", named_values(s, shrunk.values)},
+        {"t_end", shrunk.t_end},
+        {"value", v["value"]},
+        {"limit", v["limit"]},
+        {"margin", v["margin"]},
+        {"detail", v["detail"]},
+        {"overrides", overrides},
+        {"shrink_evaluations", shrunk.evaluations},
+        {"shrink_steps", shrunk.accepted},
+        {"file", "counterexample.toml"},
+        {"replay", "asmc simulate counterexample.toml --out replay"}};
+  }
+  std::ofstream(out.file("report.json")) << report.dump(2) << "\n";
+  write_cases_csv(out.file("cases.csv"), s, results);
+  {
+    std::ofstream md(out.file("report.md"));
+    md << "# asmc check: " << s.name << "\n\n"
+       << "Scenario `" << s.scenario.filename().string() << "`, " << s.cases << " cases, seed "
+       << s.seed << ". Status: **" << report["status"].get<std::string>() << "**";
+    if (!complete)
+      md << " (" << done << " of " << s.cases
+         << " cases done; `asmc check ... --resume` continues from checkpoint.json)";
+    md << ".\n\n| property | type | failures | worst margin | worst case | value there |\n"
+       << "|---|---|---|---|---|---|\n";
+    for (const auto& p : report["properties"])
+      md << "| " << p["name"].get<std::string>() << " | " << p["type"].get<std::string>() << " | "
+         << p["failures"] << " | " << cell(p["worst_margin"]) << " | " << cell(p["worst_case"])
+         << " | " << cell(p["worst_value"]) << " |\n";
+    if (found) {
+      const json& c = report["counterexample"];
+      md << "\n## Counterexample\n\nProperty `" << c["property"].get<std::string>()
+         << "` fails in case " << failing_case << "; shrunk in " << shrunk.accepted << " steps ("
+         << shrunk.evaluations << " simulations) to " << c["shrunk"].dump()
+         << ", t_end = " << number_text(shrunk.t_end) << " s: value " << cell(c["value"])
+         << " against limit " << cell(c["limit"]) << " (" << c["detail"].get<std::string>()
+         << ").\n\n"
+         << "Replay (in the --out folder): `asmc simulate counterexample.toml --out replay`\n";
+    }
+  }
+  if (!complete) write_checkpoint(out, fp, results);
+  out.commit();
+  if (complete) remove_checkpoint(o.out);
+
+  std::cout << "asmc check: " << s.name << ": " << done << "/" << s.cases << " cases, "
+            << report["status"].get<std::string>() << " -> " << o.out.string() << "\n";
+  if (!complete) {
+    std::cerr << "asmc check: interrupted; partial result written, continue with --resume\n";
+    return 130;
+  }
+  if (found) {
+    std::cout << "counterexample of '"
+              << s.properties[static_cast<std::size_t>(failing_property)].name
+              << "' (shrunk from case " << failing_case << "); replay with:\n  asmc simulate "
+              << (o.out / "counterexample.toml").string() << " --out "
+              << (o.out / "replay").string() << "\n";
+    return 1;
+  }
+  for (const auto& p : report["properties"])
+    std::cout << "  " << p["name"].get<std::string>() << ": worst margin "
+              << cell(p["worst_margin"]) << "\n";
+  return 0;
+}
+
+std::string check_suite_rows(const fs::path& suite, const fs::path& out, const std::string& link) {
+  SuiteRunOptions o;
+  o.suite = suite;
+  o.out = out;
+  const int rc = run_check(o);
+  if (rc == 130) throw NumericalFailure("interrupted during suite " + suite.string());
+  const json j = json::parse(read_text(out / "report.json"));
+  std::ostringstream md;
+  for (const auto& p : j["properties"]) {
+    const bool held = p["failures"].get<std::size_t>() == 0;
+    md << "| [" << j["suite"].get<std::string>() << "](" << link << "/report.md) | "
+       << p["name"].get<std::string>() << " | " << p["type"].get<std::string>() << " | "
+       << p["failures"] << "/" << j["cases"] << " | " << cell(p["worst_margin"]) << " | **"
+       << (held ? "held" : "falsified") << "** |\n";
+  }
+  return md.str();
+}
+
+}  // namespace asmc::app

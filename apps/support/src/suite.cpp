@@ -1,0 +1,304 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "asmc/app/suite.hpp"
+
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include "asmc/app/scenario.hpp"
+#include "asmc/common/errors.hpp"
+
+namespace fs = std::filesystem;
+
+namespace asmc::app {
+namespace {
+
+volatile std::sig_atomic_t g_interrupt = 0;
+
+extern "C" void on_interrupt(int sig) {
+  g_interrupt = 1;
+  std::signal(sig, SIG_DFL);  // a second signal ends the process as usual
+}
+
+/// splitmix64: a small, well-mixed, portable generator (the same draws on every platform).
+std::uint64_t mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+/// Uniform in [0, 1) from 53 random bits of the draw (seed, case, parameter, component).
+double unit(std::uint64_t seed, std::size_t index, std::size_t param, Eigen::Index comp) {
+  std::uint64_t h = mix(seed);
+  h = mix(h ^ static_cast<std::uint64_t>(index));
+  h = mix(h ^ (static_cast<std::uint64_t>(param) << 32) ^ static_cast<std::uint64_t>(comp));
+  return static_cast<double>(h >> 11) * 0x1.0p-53;
+}
+
+Eigen::VectorXd bound_vector(const TomlSection& t, const std::string& key, bool* is_vector) {
+  if (!t.has(key)) t.fail(key, "missing (a number, or an array for an array key)");
+  try {
+    const double v = t.number(key);
+    *is_vector = false;
+    return Eigen::VectorXd::Constant(1, v);
+  } catch (const InputError&) {
+    *is_vector = true;
+    return t.vector(key);
+  }
+}
+
+}  // namespace
+
+double unit_draw(std::uint64_t seed, std::size_t a, std::size_t b, std::size_t c) {
+  return unit(seed, a, b, static_cast<Eigen::Index>(c));
+}
+
+std::vector<ParameterSpec> read_parameters(const TomlSection& suite, bool sweep) {
+  std::vector<ParameterSpec> out;
+  for (const TomlSection& t : suite.sections("parameter")) {
+    ParameterSpec p;
+    p.where = t.where("");
+    p.key = t.string("key");
+    if (p.key.empty() || p.key.find('=') != std::string::npos)
+      t.fail("key", "expected a scenario key path such as disturbance.amplitude");
+    for (const auto& q : out)
+      if (q.key == p.key) t.fail("key", "parameter '" + p.key + "' is given twice");
+    if (t.has("values")) {
+      // explicit values: numbers or strings (a choice, or the points of a sweep)
+      const std::string dist = t.choice("distribution", {"choice"}, "choice");
+      p.distribution = dist;
+      try {
+        for (double v : t.vector("values")) p.values.emplace_back(v);
+      } catch (const InputError&) {
+        p.values.clear();
+        for (const auto& s : t.strings("values")) p.values.emplace_back(s);
+      }
+      if (p.values.empty()) t.fail("values", "expected at least one value");
+    } else {
+      const std::vector<std::string> dists =
+          sweep ? std::vector<std::string>{"linear", "log"}
+                : std::vector<std::string>{"uniform", "log_uniform"};
+      p.distribution = t.choice(sweep ? "scale" : "distribution", dists, dists[0]);
+      if (p.distribution == "linear") p.distribution = "uniform";
+      if (p.distribution == "log") p.distribution = "log_uniform";
+      bool vlow = false, vhigh = false;
+      p.low = bound_vector(t, "low", &vlow);
+      p.high = bound_vector(t, "high", &vhigh);
+      if (vlow != vhigh || p.low.size() != p.high.size())
+        t.fail("high", "low and high must both be numbers or arrays of one length");
+      p.vector = vlow;
+      for (Eigen::Index i = 0; i < p.low.size(); ++i) {
+        if (!(p.low(i) <= p.high(i))) t.fail("high", "must be >= low");
+        if (p.distribution == "log_uniform" && !(p.low(i) > 0))
+          t.fail("low", "a log scale needs low > 0");
+      }
+      if (sweep) {
+        p.steps = static_cast<int>(t.positive_integer("steps", 5));
+        if (p.steps > 10000) t.fail("steps", "at most 10000 points per parameter");
+      }
+    }
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+std::string number_text(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.12g", v);
+  return buf;
+}
+
+std::string value_text(const nlohmann::json& v) {
+  if (v.is_null()) return "";
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_array()) {
+    std::string s;
+    for (const auto& e : v) s += (s.empty() ? "" : ";") + value_text(e);
+    return s;
+  }
+  return number_text(v.get<double>());
+}
+
+namespace {
+/// TOML text of a value: 17 significant digits, so the case replays bit for bit.
+std::string toml_text(const nlohmann::json& v) {
+  if (v.is_string()) return nlohmann::json(v).dump();
+  if (v.is_array()) {
+    std::string s = "[";
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + toml_text(v[i]);
+    return s + "]";
+  }
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v.get<double>());
+  std::string s = buf;
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // a TOML float
+  return s;
+}
+}  // namespace
+
+std::vector<std::string> case_overrides(const std::vector<ParameterSpec>& specs,
+                                        const CaseValues& values,
+                                        const std::vector<std::string>& extra) {
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < specs.size() && i < values.size(); ++i)
+    if (!values[i].is_null()) out.push_back(specs[i].key + "=" + toml_text(values[i]));
+  out.insert(out.end(), extra.begin(), extra.end());
+  return out;
+}
+
+CaseValues sample_case(const std::vector<ParameterSpec>& specs, std::uint64_t seed,
+                       std::size_t index) {
+  CaseValues out;
+  for (std::size_t p = 0; p < specs.size(); ++p) {
+    const ParameterSpec& s = specs[p];
+    if (!s.values.empty()) {
+      const auto k = static_cast<std::size_t>(unit(seed, index, p, 0) * s.values.size());
+      out.push_back(s.values[std::min(k, s.values.size() - 1)]);
+      continue;
+    }
+    nlohmann::json v = nlohmann::json::array();
+    for (Eigen::Index i = 0; i < s.low.size(); ++i) {
+      const double u = unit(seed, index, p, i);
+      const double x =
+          s.distribution == "log_uniform"
+              ? std::exp(std::log(s.low(i)) + u * (std::log(s.high(i)) - std::log(s.low(i))))
+              : s.low(i) + u * (s.high(i) - s.low(i));
+      v.push_back(std::clamp(x, s.low(i), s.high(i)));
+    }
+    out.push_back(s.vector ? v : v[0]);
+  }
+  return out;
+}
+
+nlohmann::json finite_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+}
+double number_or_nan(const nlohmann::json& v) {
+  return v.is_number() ? v.get<double>() : std::nan("");
+}
+
+fs::path resolve_scenario(const TomlSection& suite, const std::string& key,
+                          const fs::path& suite_file) {
+  const fs::path p = suite.string(key);
+  const fs::path full = p.is_absolute() ? p : suite_file.parent_path() / p;
+  if (!fs::is_regular_file(full)) suite.fail(key, "no such scenario file: " + full.string());
+  return full.lexically_normal();
+}
+
+RunData run_case(const fs::path& scenario, const std::vector<std::string>& overrides) {
+  Scenario sc = load_scenario(scenario, overrides);
+  SimResult r = simulate(sc.problem(), sc.settings);
+  return RunData{std::move(sc), std::move(r)};
+}
+
+int worker_threads(int requested) {
+  if (requested > 0) return requested;
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+bool run_parallel(std::size_t n, const std::function<nlohmann::json(std::size_t)>& work,
+                  int threads, std::vector<nlohmann::json>& results) {
+  results.resize(n);
+  std::atomic<std::size_t> next{0}, finished{0};
+  // Test hook (docs/check.md): raise SIGINT once this many cases have finished.
+  const char* hook = std::getenv("ASMC_TEST_INTERRUPT_AFTER");
+  const long interrupt_after = hook != nullptr ? std::atol(hook) : -1;
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto worker = [&] {
+    for (;;) {
+      if (g_interrupt != 0) return;
+      {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (error) return;
+      }
+      const std::size_t i = next.fetch_add(1);
+      if (i >= n) return;
+      if (!results[i].is_null()) continue;
+      try {
+        results[i] = work(i);
+        static std::atomic<bool> fired{false};
+        if (static_cast<long>(finished.fetch_add(1) + 1) == interrupt_after &&
+            !fired.exchange(true))
+          std::raise(SIGINT);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+      }
+    }
+  };
+  const int k = std::max(1, std::min(threads, static_cast<int>(n)));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < k; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  for (const auto& r : results)
+    if (r.is_null()) return false;
+  return true;
+}
+
+void install_interrupt_handlers() {
+  g_interrupt = 0;
+  std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
+}
+
+bool interrupt_requested() {
+  return g_interrupt != 0;
+}
+
+std::string fingerprint(const std::vector<std::string>& texts) {
+  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a 64
+  for (const auto& t : texts) {
+    for (unsigned char c : t) h = (h ^ c) * 1099511628211ULL;
+    h = (h ^ 0xffu) * 1099511628211ULL;
+  }
+  char buf[20];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+void write_checkpoint(OutputDir& out, const std::string& fp,
+                      const std::vector<nlohmann::json>& results) {
+  nlohmann::json j;
+  j["fingerprint"] = fp;
+  j["results"] = results;
+  std::ofstream(out.file("checkpoint.json")) << j.dump() << "\n";
+}
+
+std::vector<nlohmann::json> load_checkpoint(const fs::path& dir, const std::string& fp,
+                                            std::size_t n) {
+  const fs::path file = dir / "checkpoint.json";
+  if (!fs::is_regular_file(file))
+    throw InputError(file.string(), "--resume: no checkpoint here (nothing to resume)");
+  nlohmann::json j;
+  try {
+    std::ifstream in(file);
+    j = nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    throw InputError(file.string(), std::string("--resume: unreadable checkpoint: ") + e.what());
+  }
+  if (!j.contains("fingerprint") || j["fingerprint"] != fp)
+    throw InputError(file.string() + ": fingerprint",
+                     "--resume: the checkpoint belongs to another suite, scenario or --set");
+  const auto& r = j["results"];
+  if (!r.is_array() || r.size() != n)
+    throw InputError(file.string() + ": results",
+                     "--resume: expected " + std::to_string(n) + " entries");
+  return r.get<std::vector<nlohmann::json>>();
+}
+
+void remove_checkpoint(const fs::path& dir) {
+  std::error_code ec;
+  fs::remove(dir / "checkpoint.json", ec);
+}
+
+}  // namespace asmc::app

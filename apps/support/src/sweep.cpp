@@ -1,0 +1,320 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <numeric>
+#include <optional>
+#include <sstream>
+
+#include "asmc/app/check.hpp"
+#include "asmc/app/suite.hpp"
+#include "asmc/common/errors.hpp"
+#include "asmc/control/metrics.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace asmc::app {
+namespace {
+
+const std::vector<std::string>& metric_names() {
+  static const std::vector<std::string> m{"reaching_time",
+                                          "settling_time",
+                                          "total_variation_per_second",
+                                          "high_frequency_rms",
+                                          "switches_per_second",
+                                          "sigma_rms",
+                                          "peak_u",
+                                          "energy",
+                                          "final_error"};
+  return m;
+}
+
+struct Series {
+  std::string label;
+  std::vector<std::string> set;
+};
+
+struct Sweep {
+  std::string name, text, method;
+  fs::path scenario;
+  std::vector<ParameterSpec> parameters;
+  std::vector<Series> series;
+  std::vector<std::string> metrics, set;
+  std::size_t samples = 0;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  std::string figure_metric;
+  bool log_y = false;
+  std::vector<CaseValues> points;  // parameter values of each point (same for every series)
+};
+
+Sweep read_sweep(const SuiteRunOptions& o) {
+  const TomlDocument doc = TomlDocument::load(o.suite, o.overrides);
+  const TomlSection root = doc.root();
+  Sweep s;
+  s.name = root.string("name", o.suite.stem().string());
+  s.scenario = resolve_scenario(root, "scenario", o.suite);
+  s.method = root.choice("method", {"grid", "lhs"}, "grid");
+  s.seed = static_cast<std::uint64_t>(root.integer("seed", 1));
+  s.threads = static_cast<int>(root.integer("threads", 0));
+  if (s.threads < 0) root.fail("threads", "must be >= 0 (0: all cores)");
+  if (root.has("set")) s.set = root.strings("set");
+  s.parameters = read_parameters(root, true);
+  if (s.parameters.empty()) root.fail("parameter", "missing (at least one [[parameter]] table)");
+  for (const auto& p : s.parameters)
+    if (p.vector) throw InputError(p.where + ".low", "a sweep parameter must be a number key");
+  if (s.method == "lhs") {
+    s.samples = static_cast<std::size_t>(root.positive_integer("samples", 16));
+    for (const auto& p : s.parameters)
+      if (!p.values.empty())
+        throw InputError(p.where + ".values", "a Latin hypercube needs low/high, not values");
+  } else if (root.has("samples")) {
+    root.fail("samples", "only for method = \"lhs\" (a grid has steps per parameter)");
+  }
+  s.metrics = root.has("metrics") ? root.strings("metrics") : metric_names();
+  for (const auto& m : s.metrics)
+    if (std::find(metric_names().begin(), metric_names().end(), m) == metric_names().end())
+      root.fail("metrics", "unknown metric '" + m + "'");
+  for (const TomlSection& t : root.sections("series")) {
+    Series x{t.string("label"), t.has("set") ? t.strings("set") : std::vector<std::string>{}};
+    for (const auto& y : s.series)
+      if (y.label == x.label) t.fail("label", "two series labelled '" + x.label + "'");
+    s.series.push_back(x);
+  }
+  if (s.series.empty()) s.series.push_back({"run", {}});
+  s.figure_metric = s.metrics.front();
+  if (auto f = root.optional_section("figure")) {
+    s.figure_metric = f->choice("metric", s.metrics, s.metrics.front());
+    s.log_y = f->boolean("log_y", false);
+  }
+  doc.finish();
+
+  // the points: a grid (cartesian product, first parameter slowest) or a Latin hypercube
+  auto at = [](const ParameterSpec& p, double u) {
+    return p.distribution == "log_uniform"
+               ? std::exp(std::log(p.low(0)) + u * (std::log(p.high(0)) - std::log(p.low(0))))
+               : p.low(0) + u * (p.high(0) - p.low(0));
+  };
+  if (s.method == "grid") {
+    std::vector<std::vector<json>> axes;
+    std::size_t total = 1;
+    for (const auto& p : s.parameters) {
+      std::vector<json> axis = p.values;
+      if (axis.empty())
+        for (int k = 0; k < p.steps; ++k)
+          axis.emplace_back(
+              std::stod(number_text(at(p, p.steps == 1 ? 0.0 : double(k) / (p.steps - 1)))));
+      total *= axis.size();
+      axes.push_back(axis);
+    }
+    if (total * s.series.size() > 1000000) root.fail("parameter", "more than 1e6 runs");
+    for (std::size_t i = 0; i < total; ++i) {
+      CaseValues v(axes.size());
+      std::size_t r = i;
+      for (std::size_t a = axes.size(); a-- > 0;) {
+        v[a] = axes[a][r % axes[a].size()];
+        r /= axes[a].size();
+      }
+      s.points.push_back(v);
+    }
+  } else {
+    const std::size_t n = s.samples;
+    s.points.assign(n, CaseValues(s.parameters.size()));
+    for (std::size_t a = 0; a < s.parameters.size(); ++a) {
+      std::vector<std::size_t> strata(n);
+      std::iota(strata.begin(), strata.end(), 0);
+      for (std::size_t i = n; i-- > 1;) {  // seeded Fisher-Yates
+        const auto j = static_cast<std::size_t>(unit_draw(s.seed, a, i, 0) * double(i + 1));
+        std::swap(strata[i], strata[std::min(j, i)]);
+      }
+      for (std::size_t i = 0; i < n; ++i) {
+        const double u = (double(strata[i]) + unit_draw(s.seed, a, i, 1)) / double(n);
+        s.points[i][a] = std::stod(number_text(at(s.parameters[a], u)));
+      }
+    }
+  }
+  std::ostringstream text;
+  text << std::ifstream(o.suite).rdbuf();
+  s.text = text.str();
+  return s;
+}
+
+std::vector<std::string> run_overrides(const Sweep& s, std::size_t run) {
+  const std::size_t point = run % s.points.size(), series = run / s.points.size();
+  std::vector<std::string> extra = s.set;
+  extra.insert(extra.end(), s.series[series].set.begin(), s.series[series].set.end());
+  return case_overrides(s.parameters, s.points[point], extra);
+}
+
+json measure(const Sweep& s, std::size_t run) {
+  const RunData r = run_case(s.scenario, run_overrides(s, run));
+  const Recording& rec = r.result.recording;
+  const int n = r.scenario.plant->dof();
+  json j;
+  j["status"] = r.result.diverged ? "diverged" : "ok";
+  const auto u_cols = recorded_columns(rec, "u"), s_cols = recorded_columns(rec, "sigma");
+  auto matrix = [&](const std::vector<std::size_t>& cols) {
+    Eigen::MatrixXd m(static_cast<Eigen::Index>(rec.rows()),
+                      static_cast<Eigen::Index>(cols.size()));
+    for (std::size_t i = 0; i < rec.rows(); ++i)
+      for (std::size_t k = 0; k < cols.size(); ++k)
+        m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = rec.at(i, cols[k]);
+    return m;
+  };
+  PerformanceMetrics m;
+  const bool usable = !r.result.diverged && rec.rows() >= 3 && !s_cols.empty();
+  if (usable) {
+    MetricsOptions o;
+    o.sampling_period = r.scenario.settings.h;
+    Eigen::MatrixXd e(static_cast<Eigen::Index>(rec.rows()), n);
+    for (std::size_t i = 0; i < rec.rows(); ++i)
+      for (int k = 0; k < n; ++k)
+        e(static_cast<Eigen::Index>(i), k) = rec.at(i, 1 + k) - r.scenario.x1_target(k);
+    m = compute_metrics(rec.column("t"), matrix(u_cols), matrix(s_cols), o, e);
+  }
+  const std::map<std::string, double> all{
+      {"reaching_time", m.reaching_time},
+      {"settling_time", m.settling_time},
+      {"total_variation_per_second", m.total_variation_per_second},
+      {"high_frequency_rms", m.high_frequency_rms},
+      {"switches_per_second", m.switches_per_second},
+      {"sigma_rms", m.sigma_rms},
+      {"peak_u", peak_abs_u(r, 0, 1e300)},
+      {"energy", m.energy},
+      {"final_error", final_tracking_error(r)}};
+  j["metrics"] = json::array();
+  for (const auto& name : s.metrics) {
+    const bool needs_sigma = name != "peak_u" && name != "final_error";
+    j["metrics"].push_back(needs_sigma && !usable ? json() : finite_or_null(all.at(name)));
+  }
+  return j;
+}
+
+void write_figure(const Sweep& s, OutputDir& out) {
+  const std::size_t k = static_cast<std::size_t>(
+      std::find(s.metrics.begin(), s.metrics.end(), s.figure_metric) - s.metrics.begin());
+  const std::size_t np = s.parameters.size(), metric_col = 4 + np + k;  // 1-based CSV column
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 900," << (np == 1 ? 560 : 420 * s.series.size() + 80)
+     << " font 'sans,10'\nset termoption noenhanced\nset output 'sweep.png'\n"
+     << "set datafile separator ','\nset datafile missing ''\nset grid\n";
+  if (s.parameters[0].distribution == "log_uniform") gp << "set logscale x\n";
+  gp << "set autoscale xfix\nset xlabel '" << s.parameters[0].key << "'\n";
+  if (np == 1) {
+    if (s.log_y) gp << "set logscale y\n";
+    gp << "set ylabel '" << s.figure_metric << "'\nset key top left\n"
+       << "set title '" << s.name << ": " << s.figure_metric << "'\nplot ";
+    for (std::size_t i = 0; i < s.series.size(); ++i)
+      gp << (i ? ", " : "") << "'metrics.csv' every ::1 using 3:(strcol(1) eq '"
+         << s.series[i].label << "' ? $" << metric_col
+         << " : NaN) with linespoints lw 1.5 pt 7 title '" << s.series[i].label << "'";
+    gp << "\n";
+  } else {
+    if (s.parameters[1].distribution == "log_uniform") gp << "set logscale y\n";
+    if (s.log_y) gp << "set logscale cb\n";
+    gp << "set ylabel '" << s.parameters[1].key << "'\nset cblabel '" << s.figure_metric << "'\n"
+       << "set multiplot layout " << s.series.size() << ",1 title '" << s.name << ": "
+       << s.figure_metric << "'\n";
+    for (const auto& x : s.series)
+      gp << "set title '" << x.label << "'\nplot 'metrics.csv' every ::1 using 3:4:(strcol(1) eq '"
+         << x.label << "' ? $" << metric_col << " : NaN) with points pt 5 ps 2.5 palette notitle\n";
+    gp << "unset multiplot\n";
+  }
+  out.file("sweep.png");
+  run_gnuplot(gp.str(), out.staging());
+}
+
+}  // namespace
+
+int run_sweep(const SuiteRunOptions& o) {
+  const Sweep s = read_sweep(o);
+  const std::size_t runs = s.points.size() * s.series.size();
+  try {  // bad keys or values of the first run of each series: exit 2 before any output
+    for (std::size_t i = 0; i < s.series.size(); ++i) {
+      auto ov = run_overrides(s, i * s.points.size());
+      (void)load_scenario(s.scenario, ov);
+    }
+  } catch (const InputError& e) {
+    throw InputError(o.suite.string() + ": parameter/series",
+                     std::string("the first run does not load: ") + e.what());
+  }
+  const int threads = worker_threads(o.threads > 0 ? o.threads : s.threads);
+  std::ostringstream over;
+  for (const auto& x : o.overrides) over << x << "\n";
+  std::ostringstream scen;
+  scen << std::ifstream(s.scenario).rdbuf();
+  const std::string fp = fingerprint({s.text, over.str(), scen.str()});
+  std::vector<json> results(runs);
+  if (o.resume) results = load_checkpoint(o.out, fp, runs);
+  const Ranks ranks = mpi_ranks();
+  std::optional<OutputDir> staged;
+  if (ranks.root()) staged.emplace(o.out);  // only rank 0 writes
+  install_interrupt_handlers();
+  const bool complete = run_distributed(
+      runs,
+      [&](std::size_t i) {
+        try {
+          return measure(s, i);
+        } catch (const InputError& e) {
+          throw InputError(o.suite.string() + ": parameter",
+                           "run " + std::to_string(i) + ": " + e.what());
+        }
+      },
+      threads, results);
+  if (!ranks.root()) return 0;  // rank 0 gathered the results and writes the outputs
+  OutputDir& out = *staged;
+  std::size_t done = 0;
+  {
+    std::ofstream f(out.file("metrics.csv"));
+    f << "series,run";
+    for (const auto& p : s.parameters) f << "," << p.key;
+    f << ",status";
+    for (const auto& m : s.metrics) f << "," << m;
+    f << "\n";
+    for (std::size_t i = 0; i < runs; ++i) {
+      if (results[i].is_null()) continue;
+      ++done;
+      f << s.series[i / s.points.size()].label << "," << i;
+      for (const auto& v : s.points[i % s.points.size()]) f << "," << value_text(v);
+      f << "," << results[i]["status"].get<std::string>();
+      for (const auto& v : results[i]["metrics"]) f << "," << value_text(v);
+      f << "\n";
+    }
+  }
+  json report{{"sweep", s.name},        {"scenario", s.scenario.filename().string()},
+              {"method", s.method},     {"runs", runs},
+              {"completed_runs", done}, {"partial", !complete},
+              {"metrics", s.metrics},   {"figure", nullptr}};
+  report["series"] = json::array();
+  for (const auto& x : s.series) report["series"].push_back({{"label", x.label}, {"set", x.set}});
+  report["parameters"] = json::array();
+  for (const auto& p : s.parameters) report["parameters"].push_back(p.key);
+  if (complete && s.parameters.size() <= 2) {
+    write_figure(s, out);
+    report["figure"] = "sweep.png";
+  }
+  std::ofstream(out.file("report.json")) << report.dump(2) << "\n";
+  {
+    std::ofstream md(out.file("report.md"));
+    md << "# asmc sweep: " << s.name << "\n\nScenario `" << s.scenario.filename().string() << "`, "
+       << s.method << " of " << s.points.size() << " points x " << s.series.size()
+       << " series = " << runs << " runs";
+    if (!complete) md << "; PARTIAL: " << done << " done, continue with --resume";
+    md << ". Table: metrics.csv.";
+    if (report["figure"].is_string()) md << "\n\n![" << s.figure_metric << "](sweep.png)";
+    md << "\n";
+  }
+  if (!complete) write_checkpoint(out, fp, results);
+  out.commit();
+  if (complete) remove_checkpoint(o.out);
+  std::cout << "asmc sweep: " << s.name << ": " << done << "/" << runs << " runs -> "
+            << o.out.string() << "\n";
+  if (!complete) {
+    std::cerr << "asmc sweep: interrupted; partial result written, continue with --resume\n";
+    return 130;
+  }
+  return 0;
+}
+
+}  // namespace asmc::app
