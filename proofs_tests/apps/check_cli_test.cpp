@@ -251,3 +251,65 @@ high = 7.0
   CHECK(bad.output.find("samples") != std::string::npos);
   CHECK_FALSE(fs::exists(dir / "bad" / "report.json"));
 }
+
+TEST_CASE("asmc check: properties handed to asmc verify show falsified / certified / only tested",
+          "[apps][cli][check][lyapunov]") {
+  // plumbing: the interval problems are the double integrator of docs/verification.md, with
+  // a gain range that certifies (k >= 2 > c + 1/2) and one that is refuted (k = 0.5)
+  const auto dir = scratch_dir("check-verify");
+  const std::string problem =
+      asmc_test::source("scenarios/verify/double_integrator_gain.toml").string();
+  auto property = [&](const std::string& name, const std::string& max, const std::string& k) {
+    std::string t =
+        "[[property]]\nname = \"" + name + "\"\ntype = \"max_abs_u\"\nmax = " + max + "\n";
+    if (!k.empty()) t += "verify = \"" + problem + "\"\nverify_set = [\"law.k=" + k + "\"]\n";
+    return t;
+  };
+  const auto suite = write_suite(
+      dir, "s.toml",
+      scenario_line() + "cases = 2\nset = [\"sim.t_end=0.3\"]\n" +
+          property("certified", "1e6", "[2.0, 3.0]") + property("refuted", "1e6", "[0.4, 0.5]") +
+          property("tested", "1e6", "") + property("falsified", "1.0", ""));
+  const auto out = dir / "out";
+  const auto r = run_asmc("check " + suite.string() + " --out " + out.string());
+  INFO(r.output);
+  REQUIRE(r.exit_code == 1);
+  const auto j = nlohmann::json::parse(asmc_test::read_file(out / "report.json"));
+  CHECK(j["properties"][0]["verdict"] == "certified");
+  CHECK(j["properties"][0]["interval"]["verdict"] == "certified");
+  CHECK(j["properties"][1]["interval"]["verdict"] == "refuted");
+  CHECK(j["properties"][2]["verdict"] == "only tested");
+  CHECK(j["properties"][3]["verdict"] == "falsified");
+  CHECK(fs::exists(out / "verify" / "certified" / "report.json"));
+  const std::string md = asmc_test::read_file(out / "report.md");
+  CHECK(md.find("**certified**") != std::string::npos);
+  CHECK(md.find("**falsified**") != std::string::npos);
+}
+
+TEST_CASE("asmc reproduce: the manifest's property suites appear in the report",
+          "[apps][cli][check]") {
+  const auto dir = scratch_dir("reproduce-suites");
+  const auto suite = write_suite(dir, "mini.toml", scenario_line() + R"(
+name = "mini"
+cases = 2
+set = ["sim.t_end=0.5"]
+[[property]]
+name = "bounded"
+type = "max_abs_u"
+max = 1e6
+)");
+  std::ofstream(dir / "m.toml")
+      << "suites = [\"mini.toml\"]\n[[study]]\nid = \"s\"\ntitle = \"t\"\n"
+      << "[[study.run]]\nname = \"smc\"\n"
+      << scenario_line();
+  const auto out = dir / "out";
+  const auto r = run_asmc("reproduce --quick --manifest " + (dir / "m.toml").string() + " --out " +
+                          out.string());
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const std::string md = asmc_test::read_file(out / "report.md");
+  CHECK(md.find("Property suites") != std::string::npos);
+  CHECK(md.find("| [mini](suites/mini/report.md) | bounded | max_abs_u | 0/2 |") !=
+        std::string::npos);
+  CHECK(fs::exists(out / "suites" / "mini" / "report.json"));
+}

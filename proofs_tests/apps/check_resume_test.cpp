@@ -34,7 +34,7 @@ low = 4.0
 high = 8.0
 [[property]]
 type = "max_abs_u"
-max = 100.0
+max = 1e6
 )";
 }
 

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -40,6 +41,8 @@ struct Property {
   double factor = 1, tolerance = 1e-2, by = kNaN, t_from = 0;
   bool bound_2_5 = false;  // reaching time bound ||sigma(0)|| / rho of (2.5)
   std::string column, metric;
+  fs::path verify;                      // an `asmc verify` problem with the interval form
+  std::vector<std::string> verify_set;  // its --set overrides
   /// Whether a shorter horizon keeps the property's meaning (not for t_end-bound ones).
   bool horizon_shrinkable() const {
     if (type == "final_error" || type == "chattering") return false;
@@ -67,11 +70,15 @@ struct Suite {
   double t_end = 0, h = 0;
 };
 
-Property read_property(const TomlSection& t) {
+Property read_property(const TomlSection& t, const fs::path& suite_file) {
   Property p;
   p.where = t.where("");
   p.type = t.choice("type", property_types(), "");
   p.name = t.string("name", p.type);
+  if (t.has("verify")) {
+    p.verify = resolve_scenario(t, "verify", suite_file);
+    if (t.has("verify_set")) p.verify_set = t.strings("verify_set");
+  }
   if (p.type == "reaching_time") {
     if (t.has("bound")) {
       t.choice("bound", {"2.5"}, "2.5");
@@ -352,7 +359,8 @@ Suite read_suite(const SuiteRunOptions& o) {
   if (s.shrink_budget < 0) root.fail("shrink_budget", "must be >= 0");
   if (root.has("set")) s.set = root.strings("set");
   s.parameters = read_parameters(root, false);
-  for (const TomlSection& t : root.sections("property")) s.properties.push_back(read_property(t));
+  for (const TomlSection& t : root.sections("property"))
+    s.properties.push_back(read_property(t, o.suite));
   if (s.properties.empty()) root.fail("property", "missing (at least one [[property]] table)");
   for (std::size_t i = 0; i < s.properties.size(); ++i)
     for (std::size_t k = 0; k < i; ++k)
@@ -521,6 +529,25 @@ std::string cell(const json& v) {
 
 }  // namespace
 
+/// Hands a property's interval form to `asmc verify` (the same binary, as a child process):
+/// its outputs go to `dir`; returns the verdict (certified / refuted / undecided).
+std::string interval_verdict(const Property& p, const fs::path& dir) {
+  const fs::path self = fs::read_symlink("/proc/self/exe");
+  std::string cmd = "'" + self.string() + "' verify '" + p.verify.string() + "' --out '" +
+                    dir.string() + "' --no-figure";
+  for (const auto& x : p.verify_set) cmd += " --set '" + x + "'";
+  cmd += " > '" + dir.string() + ".log' 2>&1";
+  fs::create_directories(dir.parent_path());
+  const int rc = std::system(cmd.c_str());
+  std::ifstream log(dir.string() + ".log");
+  const std::string text{std::istreambuf_iterator<char>(log), {}};
+  fs::remove(dir.string() + ".log");
+  if (rc != 0 && !fs::exists(dir / "report.json"))
+    throw InputError(p.where + ".verify", "asmc verify failed: " + text);
+  std::ifstream in(dir / "report.json");
+  return json::parse(in).value("verdict", "undecided");
+}
+
 std::string read_text(const fs::path& file) {
   std::ostringstream text;
   text << std::ifstream(file).rdbuf();
@@ -609,12 +636,24 @@ int run_check(const SuiteRunOptions& o) {
         worst_value = v["value"];
       }
     }
+    json interval;
+    std::string verdict = failures > 0 ? "falsified" : "only tested";
+    if (!p.verify.empty() && complete) {
+      const std::string v = interval_verdict(p, out.file("verify/" + p.name));
+      interval = {{"problem", p.verify.filename().string()},
+                  {"verdict", v},
+                  {"report", "verify/" + p.name + "/report.json"}};
+      if (failures == 0 && v == "certified") verdict = "certified";
+      if (failures == 0 && v == "refuted") verdict = "refuted by intervals, not seen in simulation";
+    }
     report["properties"].push_back({{"name", p.name},
                                     {"type", p.type},
                                     {"failures", failures},
                                     {"worst_margin", finite_or_null(worst)},
                                     {"worst_case", worst_case},
-                                    {"worst_value", worst_value}});
+                                    {"worst_value", worst_value},
+                                    {"interval", interval},
+                                    {"verdict", verdict}});
   }
   const bool found = failing_case >= 0 && complete;
   report["status"] = !complete ? "partial" : (found ? "failed" : "passed");
@@ -657,12 +696,16 @@ int run_check(const SuiteRunOptions& o) {
     if (!complete)
       md << " (" << done << " of " << s.cases
          << " cases done; `asmc check ... --resume` continues from checkpoint.json)";
-    md << ".\n\n| property | type | failures | worst margin | worst case | value there |\n"
-       << "|---|---|---|---|---|---|\n";
+    md << ".\n\n| property | type | failures | worst margin | worst case | value there | "
+          "interval (asmc verify) | verdict |\n|---|---|---|---|---|---|---|---|\n";
     for (const auto& p : report["properties"])
       md << "| " << p["name"].get<std::string>() << " | " << p["type"].get<std::string>() << " | "
          << p["failures"] << " | " << cell(p["worst_margin"]) << " | " << cell(p["worst_case"])
-         << " | " << cell(p["worst_value"]) << " |\n";
+         << " | " << cell(p["worst_value"]) << " | "
+         << (p["interval"].is_null() ? "-"
+                                     : p["interval"]["verdict"].get<std::string>() + " (" +
+                                           p["interval"]["problem"].get<std::string>() + ")")
+         << " | **" << p["verdict"].get<std::string>() << "** |\n";
     if (found) {
       const json& c = report["counterexample"];
       md << "\n## Counterexample\n\nProperty `" << c["property"].get<std::string>()
@@ -675,6 +718,8 @@ int run_check(const SuiteRunOptions& o) {
     }
   }
   if (!complete) write_checkpoint(out, fp, results);
+  for (const auto& p : s.properties)  // a folder replaces a folder: drop the older one first
+    if (!p.verify.empty() && complete) fs::remove_all(o.out / "verify" / p.name);
   out.commit();
   if (complete) remove_checkpoint(o.out);
 
