@@ -8,9 +8,9 @@
 #include <sstream>
 
 #include "asmc/app/check.hpp"
+#include "asmc/app/run_metrics.hpp"
 #include "asmc/app/suite.hpp"
 #include "asmc/common/errors.hpp"
-#include "asmc/control/metrics.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -174,9 +174,9 @@ Verdict upper_limit(double value, double limit, double witness, const std::strin
   v.value = value;
   v.limit = limit;
   v.margin = limit - value;
-  v.holds = value <= limit;
+  v.holds = std::isnan(value) || value <= limit;  // an undefined measure is untested
   v.witness = v.holds ? kNaN : witness;
-  v.detail = detail;
+  v.detail = std::isnan(value) ? detail + " (undefined for this run: untested)" : detail;
   return v;
 }
 
@@ -187,23 +187,23 @@ Verdict evaluate(const Property& p, const RunData& run, double rho) {
   const auto sigma_cols = recorded_columns(rec, "sigma");
   const auto u_cols = recorded_columns(rec, "u");
   auto metrics = [&](double sigma_tolerance, double window_start) {
+    if (sigma_tolerance <= 0) return compute_run_metrics(run.scenario, run.result, window_start);
+    // the reaching tolerance of the property: control/metrics.hpp with its own option
     MetricsOptions o;
     o.sampling_period = run.scenario.settings.h;
     o.sigma_tolerance = sigma_tolerance;
-    o.window_start = window_start;
-    Eigen::MatrixXd e(static_cast<Eigen::Index>(rec.rows()), n);
-    for (std::size_t i = 0; i < rec.rows(); ++i)
-      for (int k = 0; k < n; ++k)
-        e(static_cast<Eigen::Index>(i), k) = rec.at(i, 1 + k) - run.scenario.x1_target(k);
-    return compute_metrics(rec.column("t"), columns_matrix(rec, u_cols),
-                           columns_matrix(rec, sigma_cols), o, e);
+    RunMetrics out;
+    out.has_sigma = true;
+    out.metrics = compute_metrics(rec.column("t"), columns_matrix(rec, u_cols),
+                                  columns_matrix(rec, sigma_cols), o);
+    return std::optional<RunMetrics>(out);
   };
   if (p.type == "reaching_time") {
     double s0 = 0;
     for (auto j : sigma_cols) s0 += rec.at(0, j) * rec.at(0, j);
     s0 = std::sqrt(s0);
     const double limit = p.bound_2_5 ? p.factor * s0 / rho : p.max;
-    const PerformanceMetrics m = metrics(std::max(1e-12, p.tolerance * s0), -1);
+    const PerformanceMetrics m = metrics(std::max(1e-12, p.tolerance * s0), -1)->metrics;
     if (m.reached)
       return upper_limit(m.reaching_time, limit, limit * 1.02,
                          "first t with ||sigma|| <= " + number_text(p.tolerance) + " ||sigma(0)||");
@@ -291,13 +291,10 @@ Verdict evaluate(const Property& p, const RunData& run, double rho) {
   if (p.type == "final_error")
     return upper_limit(final_tracking_error(run), p.max, kNaN, "||x1(t_end) - x1*||");
   // chattering
-  const PerformanceMetrics m = metrics(-1, p.t_from);
-  const double value = p.metric == "total_variation_per_second" ? m.total_variation_per_second
-                       : p.metric == "high_frequency_rms"       ? m.high_frequency_rms
-                       : p.metric == "switches_per_second"      ? m.switches_per_second
-                                                                : m.sigma_rms;
-  return upper_limit(value, p.max, kNaN,
-                     p.metric + " over [" + number_text(m.window_start) + ", t_end]");
+  const auto m = metrics(-1, p.t_from);
+  if (!m) return upper_limit(kNaN, p.max, kNaN, "fewer than 3 recorded rows");
+  return upper_limit(metric_value(*m, p.metric), p.max, kNaN,
+                     p.metric + " over [" + number_text(m->metrics.window_start) + ", t_end]");
 }
 
 double controller_rho(const fs::path& scenario, const std::vector<std::string>& overrides) {

@@ -7,9 +7,9 @@
 #include <sstream>
 
 #include "asmc/app/check.hpp"
+#include "asmc/app/run_metrics.hpp"
 #include "asmc/app/suite.hpp"
 #include "asmc/common/errors.hpp"
-#include "asmc/control/metrics.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -17,16 +17,13 @@ using nlohmann::json;
 namespace asmc::app {
 namespace {
 
-const std::vector<std::string>& metric_names() {
-  static const std::vector<std::string> m{"reaching_time",
-                                          "settling_time",
-                                          "total_variation_per_second",
-                                          "high_frequency_rms",
-                                          "switches_per_second",
-                                          "sigma_rms",
-                                          "peak_u",
-                                          "energy",
-                                          "final_error"};
+/// The metrics of a sweep: run_metrics.hpp's, plus the final tracking error.
+const std::vector<std::string>& sweep_metric_names() {
+  static const std::vector<std::string> m = [] {
+    auto v = metric_names();
+    v.push_back("final_error");
+    return v;
+  }();
   return m;
 }
 
@@ -72,9 +69,10 @@ Sweep read_sweep(const SuiteRunOptions& o) {
   } else if (root.has("samples")) {
     root.fail("samples", "only for method = \"lhs\" (a grid has steps per parameter)");
   }
-  s.metrics = root.has("metrics") ? root.strings("metrics") : metric_names();
+  s.metrics = root.has("metrics") ? root.strings("metrics") : sweep_metric_names();
   for (const auto& m : s.metrics)
-    if (std::find(metric_names().begin(), metric_names().end(), m) == metric_names().end())
+    if (std::find(sweep_metric_names().begin(), sweep_metric_names().end(), m) ==
+        sweep_metric_names().end())
       root.fail("metrics", "unknown metric '" + m + "'");
   for (const TomlSection& t : root.sections("series")) {
     Series x{t.string("label"), t.has("set") ? t.strings("set") : std::vector<std::string>{}};
@@ -149,45 +147,14 @@ std::vector<std::string> run_overrides(const Sweep& s, std::size_t run) {
 
 json measure(const Sweep& s, std::size_t run) {
   const RunData r = run_case(s.scenario, run_overrides(s, run));
-  const Recording& rec = r.result.recording;
-  const int n = r.scenario.plant->dof();
+  const auto m = r.result.diverged ? std::nullopt : compute_run_metrics(r.scenario, r.result);
   json j;
   j["status"] = r.result.diverged ? "diverged" : "ok";
-  const auto u_cols = recorded_columns(rec, "u"), s_cols = recorded_columns(rec, "sigma");
-  auto matrix = [&](const std::vector<std::size_t>& cols) {
-    Eigen::MatrixXd m(static_cast<Eigen::Index>(rec.rows()),
-                      static_cast<Eigen::Index>(cols.size()));
-    for (std::size_t i = 0; i < rec.rows(); ++i)
-      for (std::size_t k = 0; k < cols.size(); ++k)
-        m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = rec.at(i, cols[k]);
-    return m;
-  };
-  PerformanceMetrics m;
-  const bool usable = !r.result.diverged && rec.rows() >= 3 && !s_cols.empty();
-  if (usable) {
-    MetricsOptions o;
-    o.sampling_period = r.scenario.settings.h;
-    Eigen::MatrixXd e(static_cast<Eigen::Index>(rec.rows()), n);
-    for (std::size_t i = 0; i < rec.rows(); ++i)
-      for (int k = 0; k < n; ++k)
-        e(static_cast<Eigen::Index>(i), k) = rec.at(i, 1 + k) - r.scenario.x1_target(k);
-    m = compute_metrics(rec.column("t"), matrix(u_cols), matrix(s_cols), o, e);
-  }
-  const std::map<std::string, double> all{
-      {"reaching_time", m.reaching_time},
-      {"settling_time", m.settling_time},
-      {"total_variation_per_second", m.total_variation_per_second},
-      {"high_frequency_rms", m.high_frequency_rms},
-      {"switches_per_second", m.switches_per_second},
-      {"sigma_rms", m.sigma_rms},
-      {"peak_u", peak_abs_u(r, 0, 1e300)},
-      {"energy", m.energy},
-      {"final_error", final_tracking_error(r)}};
   j["metrics"] = json::array();
-  for (const auto& name : s.metrics) {
-    const bool needs_sigma = name != "peak_u" && name != "final_error";
-    j["metrics"].push_back(needs_sigma && !usable ? json() : finite_or_null(all.at(name)));
-  }
+  for (const auto& name : s.metrics)
+    j["metrics"].push_back(name == "final_error" ? finite_or_null(final_tracking_error(r))
+                           : m                   ? finite_or_null(metric_value(*m, name))
+                                                 : json());
   return j;
 }
 
