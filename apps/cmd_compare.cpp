@@ -10,6 +10,7 @@
 
 #include "asmc/app/command.hpp"
 #include "asmc/app/output_dir.hpp"
+#include "asmc/app/run_report.hpp"
 #include "asmc/app/toml_reader.hpp"
 #include "asmc/common/errors.hpp"
 #include "asmc/filippov/event_driven.hpp"
@@ -97,35 +98,14 @@ json num(double v) {
   return std::isfinite(v) ? json(v) : json(nullptr);
 }
 
-json events_json(const fl::EventDrivenResult& r) {
-  json a = json::array();
-  for (const auto& e : r.events)
-    a.push_back({{"t", e.t},
-                 {"kind", fl::to_string(e.kind)},
-                 {"surface", e.surface},
-                 {"x", vec(e.x)},
-                 {"pattern", e.pattern},
-                 {"sliding", e.sliding},
-                 {"detail", e.detail}});
-  return a;
-}
-
 json run_json(const fl::EventDrivenResult& r) {
-  const auto& c = r.counters;
   return {{"status", fl::to_string(r.status)},
           {"t_final", r.t_final},
           {"x_final", vec(r.x_final)},
           {"sliding_final", r.final_sliding},
           {"zeno_time", num(r.zeno_time)},
           {"max_surface_drift", r.max_drift},
-          {"counters",
-           {{"steps", c.steps},
-            {"rhs_calls", c.rhs_calls},
-            {"crossings", c.crossings},
-            {"sliding_entries", c.entries},
-            {"sliding_exits", c.exits},
-            {"grazings", c.grazings},
-            {"non_unique", c.nonunique}}}};
+          {"counters", asmc::app::counters_json(r.counters)}};
 }
 
 void write_csv(const std::filesystem::path& p, const std::vector<std::string>& names,
@@ -175,7 +155,10 @@ int run(const Options& o) {
   }
   {
     std::ofstream f(out.file("events.json"));
-    f << json{{"filippov", events_json(F)}, {"utkin", events_json(U)}}.dump(2) << "\n";
+    f << json{{"filippov", asmc::app::events_json(F.events)},
+              {"utkin", asmc::app::events_json(U.events)}}
+             .dump(2)
+      << "\n";
   }
   json summary = {{"scenario", L.name},
                   {"file", o.scenario},

@@ -62,7 +62,7 @@ void BM_rk4_sign(benchmark::State& st) {
   Eigen::VectorXd x(2), hh;
   auto rhs = [&](const Eigen::VectorXd& xs, Eigen::VectorXd& dx, double t) {
     ++calls;
-    sys->surfaces(xs, hh);
+    sys->surfaces(t, xs, hh);
     sys->field(t, xs, hh(0) > 0 ? 1u : 0u, dx);  // sign() inside the RHS
   };
   for (auto _ : st) {

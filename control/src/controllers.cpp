@@ -2,6 +2,7 @@
 #include "asmc/control/controllers.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "asmc/common/errors.hpp"
 #include "asmc/control/conventional_smc.hpp"
@@ -107,6 +108,22 @@ void ConventionalSmcController::sample(const Measurement& m, double h, Eigen::Ve
   if (!cancels_known())  // known drift not cancelled
     sigma_tilde += h * (plant_.drift(x1, x2, m.t) + cfg_.c.cwiseProduct(x2));
   u = control(m, compute_implicit_switching<double>(sigma_tilde, h * gain(m)));
+}
+
+void ConventionalSmcController::switching_surfaces(const Eigen::VectorXd& x, Eigen::VectorXd& sigma,
+                                                   Eigen::MatrixXd& gradient) const {
+  const int n = plant_.dof();
+  sigma = compute_sigma<double>(x.head(n), x.segment(n, n), cfg_.c, cfg_.x1_target);
+  // (2.2): d sigma / d x1 = C, d sigma / d x2 = I
+  gradient.resize(n, 2 * n);
+  gradient << Eigen::MatrixXd(cfg_.c.asDiagonal()), Eigen::MatrixXd::Identity(n, n);
+}
+
+Eigen::VectorXd ConventionalSmcController::switched_control(const Measurement& m,
+                                                            const Eigen::VectorXd& s) const {
+  if (!has_switching_form())
+    throw std::logic_error(name() + ": no Sign(sigma) switching form (boundary layer)");
+  return control(m, s);
 }
 
 std::vector<std::string> ConventionalSmcController::signal_names() const {

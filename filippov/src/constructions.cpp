@@ -63,15 +63,22 @@ class SlidingEquation {
       if ((sliding >> j) & 1u) idx_.push_back(j);
     m_ = static_cast<int>(idx_.size());
     Mat G;
-    sys.surface_gradients(x, G);
+    Vec ht;
+    sys.surface_gradients(t, x, G);
+    sys.surface_rates(t, x, ht);
     GS_.resize(m_, sys.dimension());
-    for (int a = 0; a < m_; ++a) GS_.row(a) = G.row(idx_[a]);
+    htS_.resize(m_);
+    for (int a = 0; a < m_; ++a) {
+      GS_.row(a) = G.row(idx_[a]);
+      htS_(a) = ht(idx_[a]);
+    }
     if (c == Construction::Filippov) {
       corners_.resize(std::size_t{1} << m_);
       for (unsigned cidx = 0; cidx < corners_.size(); ++cidx)
         sys.field(t, x, corner_pattern(cidx), corners_[cidx]);
       scale_ = 0.0;
-      for (const auto& f : corners_) scale_ = std::max(scale_, (GS_ * f).cwiseAbs().maxCoeff());
+      for (const auto& f : corners_)
+        scale_ = std::max(scale_, (GS_ * f + htS_).cwiseAbs().maxCoeff());
     } else {
       if (!sys.has_inputs())
         throw InputError("", "Utkin's construction (2.35) needs a system with inputs f(x, u)");
@@ -79,13 +86,15 @@ class SlidingEquation {
       for (unsigned cidx = 0; cidx < (1u << m_); ++cidx) {
         Vec f;
         sys.field(t, x, corner_pattern(cidx), f);
-        scale_ = std::max(scale_, (GS_ * f).cwiseAbs().maxCoeff());
+        scale_ = std::max(scale_, (GS_ * f + htS_).cwiseAbs().maxCoeff());
       }
     }
   }
   int m() const { return m_; }
   double scale() const { return scale_; }
   const Mat& GS() const { return GS_; }
+  /// h_t of the sliding surfaces (0 unless they move).
+  const Vec& htS() const { return htS_; }
   const std::vector<int>& idx() const { return idx_; }
 
   unsigned corner_pattern(unsigned cidx) const {
@@ -132,7 +141,7 @@ class SlidingEquation {
     Mat J;
     Vec F = field(lambda, Jr ? &J : nullptr);
     if (Jr) *Jr = GS_ * J;
-    return GS_ * F;
+    return GS_ * F + htS_;
   }
 
  private:
@@ -144,6 +153,7 @@ class SlidingEquation {
   int k_ = 0, m_ = 0;
   std::vector<int> idx_;
   Mat GS_;
+  Vec htS_;
   std::vector<Vec> corners_;
   double scale_ = 0.0;
 };
@@ -194,10 +204,12 @@ SlidingSolution compute_sliding(const DiscontinuousSystem& sys, Construction c, 
                hi = opt.find_all ? 1.0 : 1.0 + opt.extension;
   std::vector<Vec> cands;
   if (c == Construction::Filippov && m == 1) {
-    // (2.31) in closed form: the residual is affine in lambda
+    // (2.31) in closed form: the residual is affine in lambda; a moving surface adds h_t to
+    // both normal velocities
     const Vec g = eq.GS().row(0).transpose();
     Vec f1 = eq.field(Vec::Zero(1), nullptr), f2 = eq.field(Vec::Ones(1), nullptr);
-    const double w = compute_filippov_weight(g, f1, f2);
+    const double ht = eq.htS()(0), den = g.dot(f1 - f2);
+    const double w = den == 0.0 ? std::numeric_limits<double>::quiet_NaN() : (g.dot(f1) + ht) / den;
     if (std::isfinite(w) && w >= lo - opt.hull_tol && w <= hi + opt.hull_tol)
       cands.push_back(Vec::Constant(1, w));
   } else if (m == 1) {
@@ -275,7 +287,7 @@ SlidingSolution compute_sliding(const DiscontinuousSystem& sys, Construction c, 
   }
   sol.lambda = pool[best];
   sol.field = eq.field(sol.lambda, nullptr);
-  sol.residual = (eq.GS() * sol.field).cwiseAbs().maxCoeff();
+  sol.residual = (eq.GS() * sol.field + eq.htS()).cwiseAbs().maxCoeff();
   return sol;
 }
 

@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "asmc/filippov/event_driven.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <boost/math/tools/toms748_solve.hpp>
 #include <boost/numeric/odeint.hpp>
 #include <boost/numeric/odeint/external/eigen/eigen.hpp>
 #include <cmath>
+#include <optional>
 
 #include "asmc/common/errors.hpp"
 #include "asmc/filippov/predicates.hpp"
@@ -22,6 +24,8 @@ std::string to_string(EventKind k) {
       return "sliding_exit";
     case EventKind::Grazing:
       return "grazing";
+    case EventKind::Touch:
+      return "touch";
     case EventKind::NonUnique:
       return "non_unique";
     case EventKind::NoSlidingWeight:
@@ -104,17 +108,19 @@ class Integrator {
   };
   Sides sides(const Mode& mode, int j, double t, const Vec& x) const {
     Mat G;
-    sys_.surface_gradients(x, G);
+    Vec ht;
+    sys_.surface_gradients(t, x, G);
+    sys_.surface_rates(t, x, ht);
     double s[2], fn = 0.0;
     for (int side = 0; side < 2; ++side) {
       Mode m = mode;
       m.pattern = side ? (mode.pattern | (1u << j)) : (mode.pattern & ~(1u << j));
       Vec f;
       field(m, t, x, f);
-      s[side] = G.row(j).dot(f);
+      s[side] = G.row(j).dot(f) + ht(j);
       fn = std::max(fn, f.norm());
     }
-    return {s[0], s[1], G.row(j).norm() * fn};
+    return {s[0], s[1], G.row(j).norm() * fn + std::abs(ht(j))};
   }
 
   EventDrivenResult run(const Vec& x0);
@@ -203,7 +209,7 @@ EventDrivenResult Integrator::run(const Vec& x0) {
   Mode mode;
   // initial mode: sides from h(x0); on a surface, (2.29) decides
   Vec h;
-  sys_.surfaces(x, h);
+  sys_.surfaces(t, x, h);
   for (int j = 0; j < k_; ++j)
     if (h(j) > 0) mode.pattern |= 1u << j;
   for (int j = 0; j < k_; ++j) {
@@ -276,7 +282,7 @@ EventDrivenResult Integrator::run(const Vec& x0) {
       const Vec xs = state_at(ts);
       if (w < k_) {
         Vec hh;
-        sys_.surfaces(xs, hh);
+        sys_.surfaces(ts, xs, hh);
         return bit(mode.pattern, w) ? hh(w) : -hh(w);
       }
       const int a = (w - k_) / 2;
@@ -284,15 +290,76 @@ EventDrivenResult Integrator::run(const Vec& x0) {
       if (!std::isfinite(l(a))) return -1.0;
       return (w - k_) % 2 == 0 ? l(a) : 1.0 - l(a);
     };
+    // touch-and-return of surface w inside the step (both ends on the mode's side): the
+    // interior minimum of its witness, located as the zero of the normal velocity
+    struct Touch {
+      double t, g, threshold;
+    };
+    auto interior_minimum = [&](int w, double ga, double gb) -> std::optional<Touch> {
+      constexpr int N = 8;
+      double gmin = std::min(ga, gb);
+      int imin = -1;
+      for (int i = 1; i < N; ++i) {
+        const double g = witness(w, t0 + (te - t0) * i / N);
+        if (g < gmin) {
+          gmin = g;
+          imin = i;
+        }
+      }
+      if (imin < 0) return std::nullopt;
+      auto rate = [&](double ts) {
+        const Vec xs = state_at(ts);
+        Vec f, ht;
+        Mat G;
+        ++r.counters.rhs_calls;
+        field(mode, ts, xs, f);
+        sys_.surface_gradients(ts, xs, G);
+        sys_.surface_rates(ts, xs, ht);
+        const double v = G.row(w).dot(f) + ht(w);
+        return bit(mode.pattern, w) ? v : -v;
+      };
+      const double a = t0 + (te - t0) * (imin - 1) / N, b = t0 + (te - t0) * (imin + 1) / N;
+      const double ra = rate(a), rb = rate(b);
+      double tm = t0 + (te - t0) * imin / N;
+      if (ra < 0.0 && rb > 0.0) {
+        boost::uintmax_t iters = 200;
+        const auto root = boost::math::tools::toms748_solve(
+            rate, a, b, ra, rb, boost::math::tools::eps_tolerance<double>(52), iters);
+        tm = 0.5 * (root.first + root.second);
+      }
+      Mat G;
+      const Vec xm = state_at(tm);
+      sys_.surface_gradients(tm, xm, G);
+      return Touch{tm, witness(w, tm), opt_.touch_tol * (1.0 + G.row(w).norm() * xm.norm())};
+    };
+    std::vector<std::pair<double, int>> touches;
     double best_t = std::numeric_limits<double>::infinity();
     int best_w = -1;
     const int nw = k_ + 2 * m;
     for (int w = 0; w < nw; ++w) {
       if (w < k_ && bit(mode.sliding, w)) continue;
       const double g1 = witness(w, te);
-      if (!(g1 < 0.0)) continue;
       double a = t0;
       double ga = witness(w, t0);
+      if (!(g1 < 0.0)) {
+        if (w >= k_ || !(ga > 0.0) || !(g1 > 0.0)) continue;
+        const auto tm = interior_minimum(w, ga, g1);
+        if (!tm || tm->g > tm->threshold) continue;
+        if (tm->g >= -tm->threshold) {
+          touches.emplace_back(tm->t, w);
+          continue;
+        }
+        // a double crossing hidden inside the step: the first one is the event
+        boost::uintmax_t iters = 200;
+        auto g = [&](double ts) { return witness(w, ts); };
+        const auto root = boost::math::tools::toms748_solve(
+            g, t0, tm->t, ga, tm->g, boost::math::tools::eps_tolerance<double>(52), iters);
+        if (root.second < best_t) {
+          best_t = root.second;
+          best_w = w;
+        }
+        continue;
+      }
       const int surf = w < k_ ? w : sl[(w - k_) / 2];
       if (!(ga > 0.0)) {
         // just switched on this witness: find where it is positive first
@@ -327,6 +394,14 @@ EventDrivenResult Integrator::run(const Vec& x0) {
       }
     }
     const double stop = best_w >= 0 ? best_t : te;
+    std::sort(touches.begin(), touches.end());
+    for (const auto& [tt, w] : touches) {
+      if (tt >= stop) break;
+      ++r.counters.touches;
+      Mode after = mode;
+      emit(r, tt, EventKind::Touch, w, state_at(tt), after,
+           "touch-and-return: h reaches 0 tangentially, no sign change");
+    }
     if (opt_.sample_dt > 0) {
       while (sample_time(next_sample) <= stop && sample_time(next_sample) < opt_.t_end) {
         record(sample_time(next_sample), state_at(sample_time(next_sample)));
@@ -340,7 +415,7 @@ EventDrivenResult Integrator::run(const Vec& x0) {
       if (opt_.sample_dt <= 0 || t >= opt_.t_end) record(t, x);
       if (mode.sliding) {
         Vec hh;
-        sys_.surfaces(x, hh);
+        sys_.surfaces(t, x, hh);
         for (int j : sl) r.max_drift = std::max(r.max_drift, std::abs(hh(j)));
         const Vec l = weights(mode, t, x);
         if (l.allFinite()) mode.lambda = l;

@@ -6,6 +6,10 @@
 
 namespace asmc::filippov {
 
+void DiscontinuousSystem::surface_rates(double, const Vec&, Vec& ht) const {
+  ht.setZero(surface_count());
+}
+
 void DiscontinuousSystem::blended_field(double, const Vec&, const Vec&, Vec&, Mat*) const {
   throw InputError("", "this system has no input form (2.32): Utkin's construction needs f(x, u)");
 }
@@ -39,7 +43,8 @@ class FormulaSystem final : public DiscontinuousSystem {
     const std::vector<std::string> no_inputs(names_.begin(), names_.begin() + u0_);
     for (const auto& h : spec.surfaces) {
       auto e = Expression::parse(h.text, no_inputs, h.where);
-      if (e.depends_on("t")) throw InputError(h.where, "surfaces may not depend on t");
+      moving_ = moving_ || e.depends_on("t");
+      ht_.push_back(e.diff("t").compile());
       h_.push_back(e.compile());
       std::vector<Program> row;
       for (const auto& s : spec.states) row.push_back(e.diff(s).compile());
@@ -96,13 +101,19 @@ class FormulaSystem final : public DiscontinuousSystem {
   bool affine_in_inputs() const override { return affine_; }
   std::vector<std::string> state_names() const override { return spec_.states; }
 
-  void surfaces(const Vec& x, Vec& h) const override {
-    load(0.0, x);
+  void surfaces(double t, const Vec& x, Vec& h) const override {
+    load(t, x);
     h.resize(k_);
     for (int j = 0; j < k_; ++j) h(j) = h_[j].eval<double>(span(), stack_);
   }
-  void surface_gradients(const Vec& x, Mat& G) const override {
-    load(0.0, x);
+  void surface_rates(double t, const Vec& x, Vec& ht) const override {
+    ht.setZero(k_);
+    if (!moving_) return;
+    load(t, x);
+    for (int j = 0; j < k_; ++j) ht(j) = ht_[j].eval<double>(span(), stack_);
+  }
+  void surface_gradients(double t, const Vec& x, Mat& G) const override {
+    load(t, x);
     G.resize(k_, n_);
     for (int j = 0; j < k_; ++j)
       for (int i = 0; i < n_; ++i) G(j, i) = dh_[j][i].eval<double>(span(), stack_);
@@ -154,10 +165,10 @@ class FormulaSystem final : public DiscontinuousSystem {
   int n_ = 0, k_ = 0, p0_ = 0, u0_ = 0;
   std::vector<std::string> names_;
   std::vector<double> values_;
-  std::vector<Program> h_, f_, um_, up_;
+  std::vector<Program> h_, ht_, f_, um_, up_;
   std::vector<std::vector<Program>> dh_, dfdu_, pieces_;
   std::vector<int> surf_of_;
-  bool affine_ = false;
+  bool affine_ = false, moving_ = false;
   // evaluation workspace (the system is used by one integrator at a time)
   mutable std::vector<double> vars_, stack_;
   mutable Vec du_;

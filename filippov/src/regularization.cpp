@@ -28,7 +28,7 @@ RegularizedResult integrate_hysteresis(const DiscontinuousSystem& sys, const Vec
   require(sys, x0, delta, t0, t_end);
   RegularizedResult r;
   Vec h;
-  sys.surfaces(x0, h);
+  sys.surfaces(t0, x0, h);
   unsigned side = h(0) > 0 ? 1u : 0u;
   auto rhs = [&](const Vec& x, Vec& dx, double t) {
     ++r.rhs_calls;
@@ -47,7 +47,7 @@ RegularizedResult integrate_hysteresis(const DiscontinuousSystem& sys, const Vec
     auto g = [&](double ts) {
       dense.calc_state(ts, xt);
       Vec hh;
-      sys.surfaces(xt, hh);
+      sys.surfaces(ts, xt, hh);
       return side ? hh(0) + delta : delta - hh(0);
     };
     const double ga = g(a), gb = g(e);
@@ -76,7 +76,7 @@ RegularizedResult integrate_boundary_layer(const DiscontinuousSystem& sys, const
   auto rhs = [&](const Vec& x, Vec& dx, double t) {
     ++r.rhs_calls;
     Vec h;
-    sys.surfaces(x, h);
+    sys.surfaces(t, x, h);
     Vec l = Vec::Constant(1, (1.0 + sat(h(0) / eps)) / 2.0);
     sys.blended_field(t, x, l, dx, nullptr);
   };

@@ -145,6 +145,10 @@ TEST_CASE("formula system: bad input names file, key and column", "[filippov][in
   auto u_in_h = input_system({"x1"}, {"x1 + u"}, {"u"}, {"u"}, {{"1", "-1"}});
   CHECK_THROWS_WITH(make_formula_system(u_in_h),
                     Catch::Contains("system.surfaces[0]: column 6: unknown symbol 'u'"));
-  auto t_in_h = input_system({"x1"}, {"x1 - t"}, {"u"}, {"u"}, {{"1", "-1"}});
-  CHECK_THROWS_WITH(make_formula_system(t_in_h), Catch::Contains("surfaces may not depend on t"));
+  // moving surfaces are allowed: h_t is the symbolic derivative in t
+  auto t_in_h = input_system({"x1"}, {"x1 - t^2"}, {"u"}, {"u"}, {{"1", "-1"}});
+  const auto moving = make_formula_system(t_in_h);
+  Vec ht;
+  moving->surface_rates(1.5, Vec::Constant(1, 0.0), ht);
+  CHECK(ht(0) == Approx(-3.0).epsilon(1e-15));
 }

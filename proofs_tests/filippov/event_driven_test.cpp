@@ -19,6 +19,11 @@ EventDrivenOptions options(double t_end) {
   o.t_end = t_end;
   return o;
 }
+Vec v2(double a, double b) {
+  Vec v(2);
+  v << a, b;
+  return v;
+}
 std::vector<const Event*> of_kind(const EventDrivenResult& r, EventKind k) {
   std::vector<const Event*> v;
   for (const auto& e : r.events)
@@ -258,4 +263,63 @@ TEST_CASE("(2.36) Utkin entry with three equivalent controls: reported, first se
   CHECK(of_kind(F, EventKind::NonUnique).empty());
   CHECK(std::abs(U.x_final(1) - 5.0 / 3.0) < 1e-10);
   CHECK(std::abs(F.x_final(1) - 4.0 / 3.0) < 1e-10);
+}
+
+TEST_CASE("touch-and-return: h reaches 0 tangentially without a sign change",
+          "[eq2.29][filippov][touch]") {
+  // x1' = 1, x2' = x1 + u, h = x2, u = 0 on h > 0 (and -1 below), x(0) = (-1, 1/2):
+  // x1 = t - 1, x2 = (t - 1)^2 / 2 touches 0 at t = 1 (x = 0) and returns; the field below
+  // (x2' = x1 - 1 = -1 there) points away, so this is no sliding and no crossing.
+  auto sys = make_formula_system(
+      input_system({"x1", "x2"}, {"x2"}, {"1", "x1 + u"}, {"u"}, {{"-1", "0"}}));
+  for (double max_dt : {0.0, 0.5, 2.0}) {  // the touch inside a short, a long, the whole step
+    EventDrivenOptions o = options(2.0);
+    o.max_dt = max_dt;
+    const auto r = integrate_event_driven(*sys, Construction::Filippov, v2(-1.0, 0.5), o);
+    INFO("max_dt " << max_dt);
+    REQUIRE(r.status == RunStatus::Completed);
+    const auto touch = of_kind(r, EventKind::Touch);
+    REQUIRE(touch.size() == 1);
+    CHECK(touch[0]->t == Approx(1.0).margin(1e-9));
+    CHECK(touch[0]->x.norm() <= 1e-9);
+    CHECK(touch[0]->surface == 0);
+    CHECK(r.counters.touches == 1);
+    CHECK(r.counters.crossings == 0);
+    CHECK(r.counters.entries == 0);
+    CHECK(r.counters.grazings == 0);
+    CHECK((r.x_final - v2(1.0, 0.5)).norm() <= 1e-10);
+  }
+  // lowered by 1e-3 the same path crosses twice (t = 1 -+ sqrt(2e-3)) inside one step:
+  // both crossings are found, none is a touch
+  EventDrivenOptions o = options(2.0);
+  o.max_dt = 2.0;
+  const auto r = integrate_event_driven(*sys, Construction::Filippov, v2(-1.0, 0.5 - 1e-3), o);
+  const auto cross = of_kind(r, EventKind::Crossing);
+  CHECK(of_kind(r, EventKind::Touch).empty());
+  REQUIRE(cross.size() >= 1);
+  CHECK(cross[0]->t == Approx(1.0 - std::sqrt(2e-3)).margin(1e-9));
+}
+
+TEST_CASE("moving surface h = x - t^2/4: entry, sliding with h_t, exit at weight 0",
+          "[eq2.31][eq2.36][filippov][moving]") {
+  // x' = -sign(x - t^2/4), x(0) = 1: x = 1 - t reaches h = 0 at t1 = 2 sqrt(2) - 2; sliding
+  // needs x' = t/2, i.e. weight (2.31) with h_t: lambda = (1 - t/2)/2, which reaches 0 at
+  // t2 = 2 (x = 1): exit to h < 0, x = t - 1 (h = -(t - 2)^2 / 4 < 0), x(3) = 2.
+  auto sys = make_formula_system(input_system({"x"}, {"x - t^2/4"}, {"u"}, {"u"}, {{"1", "-1"}}));
+  const double t1 = 2 * std::sqrt(2.0) - 2;
+  for (Construction c : {Construction::Filippov, Construction::Utkin}) {
+    INFO(to_string(c));
+    const auto r = integrate_event_driven(*sys, c, Vec::Constant(1, 1.0), options(3.0));
+    REQUIRE(r.status == RunStatus::Completed);
+    const auto in = of_kind(r, EventKind::SlidingEntry);
+    const auto out = of_kind(r, EventKind::SlidingExit);
+    REQUIRE(in.size() == 1);
+    REQUIRE(out.size() == 1);
+    CHECK(in[0]->t == Approx(t1).margin(1e-10));
+    CHECK(in[0]->x(0) == Approx(1 - t1).margin(1e-10));
+    CHECK(out[0]->t == Approx(2.0).margin(1e-9));  // lambda crosses 0 linearly
+    CHECK(out[0]->x(0) == Approx(1.0).margin(1e-9));
+    CHECK(r.x_final(0) == Approx(2.0).margin(1e-9));
+    CHECK(r.max_drift <= 1e-10);
+  }
 }

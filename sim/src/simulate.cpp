@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "asmc/sim/simulate.hpp"
+#include "ideal.hpp"
 #include "stepper_engine.hpp"
 
 #include <boost/numeric/odeint/external/eigen/eigen_algebra.hpp>
@@ -18,7 +19,7 @@ namespace odeint = boost::numeric::odeint;
 namespace asmc {
 
 std::string to_string(SimMode m) {
-  return m == SimMode::Sampled ? "sampled" : "continuous";
+  return m == SimMode::Sampled ? "sampled" : (m == SimMode::Continuous ? "continuous" : "ideal");
 }
 std::string to_string(Stepper s) {
   switch (s) {
@@ -77,6 +78,10 @@ std::unique_ptr<detail::StepperEngine> make_engine(const SimSettings& s, Rhs rhs
   return std::make_unique<ExplicitEngine>(s, std::move(rhs), c);
 }
 
+}  // namespace
+
+namespace detail {
+
 Eigen::VectorXd noise_of(const MeasurementNoise& n, Eigen::Index size, double t) {
   Eigen::VectorXd e = Eigen::VectorXd::Zero(size);
   if (n.amplitude == 0.0) return e;
@@ -98,6 +103,13 @@ void plant_derivative(const SimProblem& p, const State& x, const Eigen::VectorXd
   dx.head(n) = x2;
   dx.segment(n, n) = p.plant->drift(x1, x2, t) + p.plant->input_matrix(x1, t) * un + xi;
 }
+
+}  // namespace detail
+
+namespace {
+
+using detail::noise_of;
+using detail::plant_derivative;
 
 std::string divergence(const State& x, double bound, const std::vector<std::string>& names) {
   for (Eigen::Index i = 0; i < x.size(); ++i) {
@@ -130,6 +142,7 @@ void validate(const SimProblem& p, const SimSettings& s) {
 
 SimResult simulate(const SimProblem& p, const SimSettings& s) {
   validate(p, s);
+  if (s.mode == SimMode::Ideal) return detail::simulate_ideal(p, s);
   const auto start = std::chrono::steady_clock::now();
   const int n = p.plant->dof();
   const Controller& ctrl = *p.controller;

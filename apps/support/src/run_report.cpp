@@ -13,6 +13,26 @@ std::vector<double> to_vector(const Eigen::VectorXd& v) {
 }
 }  // namespace
 
+nlohmann::json events_json(const std::vector<filippov::Event>& events) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& e : events)
+    a.push_back({{"t", e.t},
+                 {"kind", filippov::to_string(e.kind)},
+                 {"surface", e.surface},
+                 {"x", to_vector(e.x)},
+                 {"pattern", e.pattern},
+                 {"sliding", e.sliding},
+                 {"detail", e.detail}});
+  return a;
+}
+
+nlohmann::json counters_json(const filippov::Counters& c) {
+  return {{"steps", c.steps},          {"rhs_calls", c.rhs_calls},
+          {"crossings", c.crossings},  {"sliding_entries", c.entries},
+          {"sliding_exits", c.exits},  {"grazings", c.grazings},
+          {"non_unique", c.nonunique}, {"touches", c.touches}};
+}
+
 nlohmann::json summarize(const Scenario& sc, const SimResult& r) {
   const SimSettings& s = sc.settings;
   const int n = sc.plant->dof();
@@ -43,6 +63,16 @@ nlohmann::json summarize(const Scenario& sc, const SimResult& r) {
   j["partial"] = r.diverged;
   j["message"] = r.message;
   if (const auto m = compute_run_metrics(sc, r)) j["metrics"] = to_json(*m);
+  if (s.mode == SimMode::Ideal) {
+    const auto& id = r.ideal;
+    auto opt = [](double v) { return v >= 0 ? nlohmann::json(v) : nlohmann::json(nullptr); };
+    j["ideal"] = {{"status", id.status},
+                  {"counters", counters_json(id.counters)},
+                  {"events", id.events.size()},
+                  {"reaching_time", opt(id.reaching_time)},
+                  {"zeno_time", opt(id.zeno_time)},
+                  {"max_surface_drift", id.max_surface_drift}};
+  }
   return j;
 }
 
@@ -84,6 +114,8 @@ nlohmann::json write_run(OutputDir& out, const std::string& prefix, const Scenar
                  sc.name + " (" + sc.controller_type + ", " + to_string(sc.settings.mode) + ")");
     j["figure"] = prefix + "trajectory.png";
   }
+  if (sc.settings.mode == SimMode::Ideal)
+    std::ofstream(out.file(prefix + "events.json")) << events_json(r.ideal.events).dump(2) << "\n";
   std::ofstream(out.file(prefix + "summary.json")) << j.dump(2) << "\n";
   return j;
 }

@@ -127,8 +127,9 @@ std::unique_ptr<Plant> make_plant(const TomlSection& t, std::string* type_out) {
 
 SimSettings read_sim_settings(const TomlSection& t) {
   SimSettings s;
-  const std::string mode = t.choice("mode", {"sampled", "continuous"}, "sampled");
-  s.mode = mode == "sampled" ? SimMode::Sampled : SimMode::Continuous;
+  const std::string mode = t.choice("mode", {"sampled", "continuous", "ideal"}, "sampled");
+  s.mode = mode == "sampled" ? SimMode::Sampled
+                             : (mode == "continuous" ? SimMode::Continuous : SimMode::Ideal);
   const std::string st = t.choice("stepper", {"rk4", "dopri5", "rosenbrock4"}, "dopri5");
   s.stepper =
       st == "rk4" ? Stepper::Rk4 : (st == "dopri5" ? Stepper::Dopri5 : Stepper::Rosenbrock4);
@@ -141,6 +142,7 @@ SimSettings read_sim_settings(const TomlSection& t) {
   s.rel_tol = t.positive("rel_tol", s.rel_tol);
   s.record_every = static_cast<int>(t.positive_integer("record_every", s.record_every));
   s.divergence_bound = t.positive("divergence_bound", s.divergence_bound);
+  s.max_events = t.positive_integer("max_events", s.max_events);
   return s;
 }
 
@@ -170,7 +172,17 @@ Scenario load_scenario(const std::filesystem::path& file,
   sc.controller_type = ctrl.string("type", "none");
   sc.controller = make_controller(ctrl, *sc.plant, sc.disturbance_bound);
   sc.x1_target = ctrl.has("x1_target") ? ctrl.vector("x1_target", n) : Eigen::VectorXd::Zero(n);
-  sc.settings = read_sim_settings(root.section("sim"));
+  const TomlSection sim = root.section("sim");
+  sc.settings = read_sim_settings(sim);
+  if (sc.settings.mode == SimMode::Ideal) {  // docs/simulate.md, "Ideal mode"
+    if (!sc.controller->has_switching_form())
+      sim.fail("mode",
+               "\"ideal\" needs a law whose only discontinuity is Sign(sigma) (controller "
+               "type \"smc\" without boundary_layer); controller \"" +
+                   sc.controller_type + "\" has none");
+    if (sc.noise.amplitude != 0.0)
+      sim.fail("mode", "\"ideal\" is noise-free: set [measurement] noise = 0");
+  }
   doc.finish();
   return sc;
 }

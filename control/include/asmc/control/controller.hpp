@@ -44,6 +44,17 @@ class Controller {
     if (z.size() > 0) z += h * dz;
   }
 
+  /// Ideal (Filippov) form, used by sim's `ideal` mode: a static law whose only
+  /// discontinuity is Sign(sigma_i(x)) on n surfaces and which is affine in it,
+  /// u = u_0(x, t) + B(x, t) s with s_i = Sign(sigma_i). Laws with internal states or
+  /// without Sign (PID, boundary layer, adaptive and observer laws) return false.
+  virtual bool has_switching_form() const { return false; }
+  /// sigma(x) (n) and its exact gradient d sigma / dx (n x 2n) at the plant state x.
+  virtual void switching_surfaces(const Eigen::VectorXd& x, Eigen::VectorXd& sigma,
+                                  Eigen::MatrixXd& gradient) const;
+  /// u with Sign(sigma) replaced by s (s_i in [-1, 1]: -1 on sigma_i < 0, +1 on sigma_i > 0).
+  virtual Eigen::VectorXd switched_control(const Measurement& m, const Eigen::VectorXd& s) const;
+
   /// Recorded signals (sigma_i, gains, estimates...), evaluated with the same inputs.
   virtual std::vector<std::string> signal_names() const { return {}; }
   virtual Eigen::VectorXd signals(const Measurement&, const Eigen::VectorXd&) const { return {}; }

@@ -64,6 +64,11 @@ class ConventionalSmcController final : public Controller {
   bool cancels_known() const {
     return cfg_.gain_mode != SmcGainMode::StateNorm && cfg_.cancel_known;
   }
+  /// Ideal form: Sign without boundary layer.
+  bool has_switching_form() const override { return cfg_.boundary_layer <= 0.0; }
+  void switching_surfaces(const Eigen::VectorXd& x, Eigen::VectorXd& sigma,
+                          Eigen::MatrixXd& gradient) const override;
+  Eigen::VectorXd switched_control(const Measurement& m, const Eigen::VectorXd& s) const override;
 
  private:
   Eigen::VectorXd control(const Measurement& m, const VecN<double>& s) const;

@@ -9,8 +9,10 @@
 /// Modes: a sign pattern (which side of each surface) and a sliding set S. At a zero of
 /// h_j the two one-sided normal velocities decide (2.29): crossing (flip the side),
 /// attracting sliding (j joins S; the sliding field comes from constructions.hpp), or
-/// grazing (touch without crossing). While sliding, lambda_j leaving [0,1] is a sliding
-/// exit to the side whose field has become tangent (lambda_j = 0: h_j < 0 side).
+/// grazing (tangential crossing). An interior minimum of a witness inside a step reaching 0
+/// without a sign change at the step ends is a touch-and-return (reported, mode kept), or,
+/// when it goes below 0, a double crossing (located and processed). While sliding, lambda_j leaving
+/// [0,1] is a sliding exit to the side whose field has become tangent (lambda_j = 0: h_j < 0 side).
 /// A run stops on a Zeno accumulation (events whose spacing shrinks geometrically, the
 /// accumulation time extrapolated) or on the maximum number of events, and says so.
 #include <limits>
@@ -27,6 +29,7 @@ enum class EventKind {
   SlidingEntry,     ///< h_j = 0 reached where (2.29) holds: j joins the sliding set
   SlidingExit,      ///< a sliding weight reached 0 or 1: j leaves the sliding set
   Grazing,          ///< h_j changed sign with (nearly) zero normal velocity: a tangential crossing
+  Touch,            ///< touch-and-return: h_j reached 0 tangentially without changing sign
   NonUnique,        ///< several sliding weights in the hull at an entry (codimension > 1, or Utkin)
   NoSlidingWeight,  ///< attracting by (2.29) but no weight in the hull: surfaces dropped
   RepellingStart,   ///< started on a repelling part of a surface: a side was chosen (plus)
@@ -45,7 +48,8 @@ struct Event {
 };
 
 struct Counters {
-  long steps = 0, rhs_calls = 0, crossings = 0, entries = 0, exits = 0, grazings = 0, nonunique = 0;
+  long steps = 0, rhs_calls = 0, crossings = 0, entries = 0, exits = 0, grazings = 0, nonunique = 0,
+       touches = 0;
 };
 
 enum class RunStatus { Completed, Zeno, MaxEvents };
@@ -66,6 +70,10 @@ struct EventDrivenOptions {
   double zeno_ratio = 0.98;
   /// normal velocities below this times |grad h_j| max(|f_1|, |f_2|) count as zero (tangency)
   double tangency_tol = 1e-9;
+  /// touch-and-return: an interior minimum of |h_j| within a step counts as a touch (h_j = 0
+  /// without a sign change) when it is below touch_tol (1 + |grad h_j| |x|); below minus that
+  /// it is a double crossing hidden inside the step, located like any other crossing
+  double touch_tol = 1e-9;
 };
 
 struct EventDrivenResult {

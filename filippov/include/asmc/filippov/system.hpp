@@ -11,7 +11,8 @@
 ///    j(i) and takes u_i^-(x) (h_j < 0) or u_i^+(x) (h_j > 0). `blended_field` evaluates
 ///    f(x, u(lambda)) with u_i = (1 - lambda_j) u_i^- + lambda_j u_i^+ (2.36); then f_s is
 ///    blended_field at the corner lambda = bits of s.
-/// Surfaces do not depend on time (the sliding constructions use grad h . f = 0); fields may.
+/// Surfaces may depend on time (tracking surfaces h(t, x)): the sliding constructions use
+/// dh/dt = h_t + grad_x h . f = 0, with h_t from `surface_rates` (0 by default).
 #include <Eigen/Dense>
 #include <memory>
 #include <string>
@@ -31,10 +32,12 @@ class DiscontinuousSystem {
   virtual int dimension() const = 0;
   /// k, the number of surfaces (k <= 16).
   virtual int surface_count() const = 0;
-  /// h(x) in R^k.
-  virtual void surfaces(const Vec& x, Vec& h) const = 0;
-  /// Rows are grad h_j(x) (k x n); exact (symbolic or AutoDiff), never finite differences.
-  virtual void surface_gradients(const Vec& x, Mat& G) const = 0;
+  /// h(t, x) in R^k.
+  virtual void surfaces(double t, const Vec& x, Vec& h) const = 0;
+  /// Rows are grad_x h_j(t, x) (k x n); exact (symbolic or AutoDiff), never finite differences.
+  virtual void surface_gradients(double t, const Vec& x, Mat& G) const = 0;
+  /// The partial derivative h_t(t, x) (k) of moving surfaces; the default is 0 (fixed ones).
+  virtual void surface_rates(double t, const Vec& x, Vec& ht) const;
   /// f_s(t, x) of the sign pattern s.
   virtual void field(double t, const Vec& x, unsigned pattern, Vec& dx) const = 0;
   /// True when the system has the input form (2.32), so Utkin's construction applies.

@@ -10,7 +10,13 @@
 ///   integrated accurately over [t_k, t_k + h) with u_k held.
 /// - `Continuous`: plant and controller state in one ODE, sign() inside the right-hand
 ///   side, fixed step h: shows numerical chattering at the step scale.
-/// - `Ideal`: event-driven sliding through filippov/ (not in this header yet).
+/// - `Ideal`: the exact (Filippov) solution, no chattering. The controller must have the
+///   switching form of Controller::has_switching_form (u affine in Sign(sigma)); the closed
+///   loop becomes a filippov::DiscontinuousSystem with the surfaces sigma_i(x) and one
+///   switching input s_i in {-1, +1} per surface, integrated by
+///   filippov::integrate_event_driven (dense Dormand-Prince, TOMS 748 event location,
+///   sliding on the intersection of the surfaces with the equivalent control). `h` is the
+///   recording grid; `stepper`/`substeps` are not used; noise must be 0 (sim/ideal.cpp).
 ///
 /// Divergence (non-finite state or |x_i| beyond `divergence_bound`) stops the run; the
 /// result is flagged partial with a message naming t and the state component.
@@ -18,13 +24,14 @@
 #include <string>
 
 #include "asmc/control/controller.hpp"
+#include "asmc/filippov/event_driven.hpp"
 #include "asmc/model/disturbance.hpp"
 #include "asmc/model/plant.hpp"
 #include "asmc/sim/recorder.hpp"
 
 namespace asmc {
 
-enum class SimMode { Sampled, Continuous };
+enum class SimMode { Sampled, Continuous, Ideal };
 /// rk4: fixed step. dopri5: controlled Dormand-Prince 5(4) with dense output.
 /// rosenbrock4: controlled stiff Rosenbrock (Jacobian by central differences of the RHS).
 enum class Stepper { Rk4, Dopri5, Rosenbrock4 };
@@ -49,6 +56,7 @@ struct SimSettings {
   double rel_tol = 1e-10;
   int record_every = 1;  // record one sample in record_every
   double divergence_bound = 1e8;
+  long max_events = 100000;  // ideal mode: the event guard
 };
 
 struct SimCounters {
@@ -66,6 +74,15 @@ struct SimResult {
   double t_final = 0;
   Eigen::VectorXd x_final;  // plant state (x1, x2)
   double max_abs_u = 0;
+  /// Ideal mode only: the event-driven run's report.
+  struct IdealReport {
+    std::string status;  // completed, zeno, max_events
+    filippov::Counters counters;
+    std::vector<filippov::Event> events;
+    double max_surface_drift = 0;  // largest |sigma_i| on a sliding surface at a step end
+    double reaching_time = -1;     // first time every surface is in the sliding set (-1: never)
+    double zeno_time = -1;         // extrapolated accumulation time (-1: no Zeno)
+  } ideal;
 };
 
 struct SimProblem {
@@ -76,7 +93,8 @@ struct SimProblem {
   Eigen::VectorXd x0;  // (x1(0), x2(0))
 };
 
-/// Runs one simulation. Throws std::invalid_argument on inconsistent sizes or settings.
+/// Runs one simulation. Throws std::invalid_argument on inconsistent sizes or settings (in
+/// ideal mode also for a controller without switching form or nonzero noise).
 SimResult simulate(const SimProblem& problem, const SimSettings& settings);
 
 }  // namespace asmc

@@ -11,10 +11,16 @@
 
 namespace asmc::app {
 
+/// An event list as JSON: [{t, kind, surface, x, pattern, sliding, detail}] (docs/filippov.md).
+nlohmann::json events_json(const std::vector<filippov::Event>& events);
+/// Event-driven counters as JSON: {steps, rhs_calls, crossings, sliding_entries, ...}.
+nlohmann::json counters_json(const filippov::Counters& counters);
+
 /// The summary.json object of a run.
 nlohmann::json summarize(const Scenario& scenario, const SimResult& result);
 
-/// Writes `<prefix>trajectory.csv`, `<prefix>summary.json`, `<prefix>trajectory.png`.
+/// Writes `<prefix>trajectory.csv`, `<prefix>summary.json`, `<prefix>trajectory.png` and, in
+/// ideal mode, `<prefix>events.json`.
 nlohmann::json write_run(OutputDir& out, const std::string& prefix, const Scenario& scenario,
                          const SimResult& result, bool figure = true);
 
