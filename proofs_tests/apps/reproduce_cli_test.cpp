@@ -17,6 +17,8 @@ TEST_CASE("asmc reproduce --only 5.1.1 --quick writes report, figures and data",
   CHECK(fs::exists(out / "fig-5-02.png"));
   CHECK(fs::exists(out / "runs/5.1.1/smc/trajectory.csv"));
   CHECK(fs::exists(out / "runs/5.1.1/smc/summary.json"));
+  CHECK(fs::exists(out / "fig-5-02-ideal.png"));
+  CHECK(fs::exists(out / "runs/5.1.1/ideal/events.json"));  // the ideal-mode run
   const std::string report = asmc_test::read_file(out / "report.md");
   CHECK(report.find("--quick") != std::string::npos);
   CHECK(report.find("| 5.1.1 | Finite-time convergence") != std::string::npos);

@@ -95,13 +95,8 @@ SimResult simulate_ideal(const SimProblem& p, const SimSettings& s) {
   const auto start = std::chrono::steady_clock::now();
   const int n = p.plant->dof();
   const Controller& ctrl = *p.controller;
-  std::vector<std::string> names;
-  for (const auto& c : p.plant->coordinate_names()) names.push_back(c);
-  for (const auto& c : p.plant->coordinate_names()) names.push_back("d" + c);
-  std::vector<std::string> columns{"t"};
-  columns.insert(columns.end(), names.begin(), names.end());
-  for (const auto& c : ctrl.signal_names()) columns.push_back(c);
-  for (int i = 0; i < n; ++i) columns.push_back("u" + std::to_string(i + 1));
+  const std::vector<std::string> names = state_names(*p.plant);
+  std::vector<std::string> columns = record_columns(p);  // no controller states here
   columns.push_back("sliding");
 
   SimResult result;

@@ -104,6 +104,22 @@ void plant_derivative(const SimProblem& p, const State& x, const Eigen::VectorXd
   dx.segment(n, n) = p.plant->drift(x1, x2, t) + p.plant->input_matrix(x1, t) * un + xi;
 }
 
+std::vector<std::string> state_names(const Plant& plant) {
+  std::vector<std::string> names;
+  for (const auto& c : plant.coordinate_names()) names.push_back(c);
+  for (const auto& c : plant.coordinate_names()) names.push_back("d" + c);
+  return names;
+}
+
+std::vector<std::string> record_columns(const SimProblem& p) {
+  std::vector<std::string> columns{"t"};
+  for (const auto& c : state_names(*p.plant)) columns.push_back(c);
+  for (const auto& c : p.controller->state_names()) columns.push_back(c);
+  for (const auto& c : p.controller->signal_names()) columns.push_back(c);
+  for (int i = 0; i < p.plant->dof(); ++i) columns.push_back("u" + std::to_string(i + 1));
+  return columns;
+}
+
 }  // namespace detail
 
 namespace {
@@ -146,15 +162,8 @@ SimResult simulate(const SimProblem& p, const SimSettings& s) {
   const auto start = std::chrono::steady_clock::now();
   const int n = p.plant->dof();
   const Controller& ctrl = *p.controller;
-
-  std::vector<std::string> names;
-  for (const auto& c : p.plant->coordinate_names()) names.push_back(c);
-  for (const auto& c : p.plant->coordinate_names()) names.push_back("d" + c);
-  std::vector<std::string> columns{"t"};
-  columns.insert(columns.end(), names.begin(), names.end());
-  for (const auto& c : ctrl.state_names()) columns.push_back(c);
-  for (const auto& c : ctrl.signal_names()) columns.push_back(c);
-  for (int i = 0; i < n; ++i) columns.push_back("u" + std::to_string(i + 1));
+  const std::vector<std::string> names = detail::state_names(*p.plant);
+  const std::vector<std::string> columns = detail::record_columns(p);
 
   SimResult result;
   result.recording = Recording(columns);
