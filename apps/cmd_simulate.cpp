@@ -17,7 +17,7 @@ struct Options {
 int run(const Options& o) {
   const asmc::app::Scenario sc = asmc::app::load_scenario(o.scenario, o.overrides);
   asmc::app::OutputDir out(o.out);
-  const asmc::SimResult r = asmc::simulate(sc.problem(), sc.settings);
+  const asmc::SimResult r = asmc::app::simulate_scenario(sc);
   const auto summary = asmc::app::write_run(out, "", sc, r, !o.no_figure);
   out.commit();
   std::cout << "asmc simulate: " << sc.name << ": t = " << r.t_final << " s, " << r.counters.steps

@@ -16,6 +16,8 @@
 #include "asmc/singularity/analyser.hpp"
 #include "asmc/singularity/certify.hpp"
 #include "asmc/singularity/grassmann.hpp"
+#include "asmc/singularity/grassmann_exact.hpp"
+#include "asmc/singularity/locus_mesh.hpp"
 #include "asmc/singularity/map.hpp"
 
 namespace {
@@ -34,8 +36,11 @@ struct Job {
   bool has_map = false;
   asmc::VecN<double> classify_pose;
   bool has_classify = false;
+  std::vector<std::string> exact_pose;  // X, Y, Z, qw, qx, qy, qz as rationals (exact mode)
   sg::CertifySpec certify;
   bool has_certify = false;
+  sg::MeshSpec mesh;
+  bool has_mesh = false;
 };
 
 asmc::VecN<double> pose_of(const TomlSection& t, const std::string& key) {
@@ -91,6 +96,11 @@ Job read_job(const std::string& file, const std::vector<std::string>& overrides)
   if (auto c = s.optional_section("classify")) {
     j.has_classify = true;
     j.classify_pose = c->has("pose") ? pose_of(*c, "pose") : home;
+    if (c->has("exact_pose")) {
+      j.exact_pose = c->strings("exact_pose");
+      if (j.exact_pose.size() != 7)
+        c->fail("exact_pose", "seven rationals X, Y, Z, qw, qx, qy, qz expected");
+    }
   }
   if (auto c = s.optional_section("certify")) {
     j.has_certify = true;
@@ -99,6 +109,16 @@ Job read_job(const std::string& file, const std::vector<std::string>& overrides)
     j.certify.max_boxes = c->positive_integer("max_boxes", j.certify.max_boxes);
     j.certify.min_width = c->positive("min_width", j.certify.min_width);
     j.certify.length = j.length;
+  }
+  if (auto m = s.optional_section("mesh")) {
+    j.has_mesh = true;
+    j.mesh.lower = m->vector("lower", 3);
+    j.mesh.upper = m->vector("upper", 3);
+    j.mesh.orientation = m->vector("orientation", Eigen::VectorXd(j.mesh.orientation));
+    if (j.mesh.orientation.size() != 3) m->fail("orientation", "three angles expected");
+    j.mesh.facet_size = m->positive("facet_size", j.mesh.facet_size);
+    j.mesh.facet_distance = m->positive("facet_distance", j.mesh.facet_distance);
+    j.mesh.error_bound = m->positive("error_bound", j.mesh.error_bound);
   }
   doc.finish();
   return j;
@@ -252,6 +272,7 @@ int run_map(const CommonOptions& o, int threads) {
   summary["locus_cells"] = r.locus.size();
   summary["coordinate_locus_cells"] = coord_cells;
   summary["fixed_pose"] = vec(j.map.pose);
+  summary["warm_fallbacks"] = r.fallbacks;
   std::ofstream(out.file("summary.json")) << summary.dump(2) << "\n";
   out.commit();
   std::cout << "asmc singularity map: " << r.points.size() << " poses, " << r.locus.size()
@@ -260,17 +281,71 @@ int run_map(const CommonOptions& o, int threads) {
   return 0;
 }
 
-int run_classify(const CommonOptions& o, const std::string& pose_text) {
+/// Exact mode: a rational position and a rational quaternion, decided by CGAL exact
+/// predicates and exact rational elimination (grassmann_exact.hpp).
+nlohmann::json classify_exact_json(const Job& j, const std::vector<std::string>& p,
+                                   const std::string& where) {
+  sg::RationalPose pose;
+  pose.position = {p[0], p[1], p[2]};
+  pose.quaternion = {p[3], p[4], p[5], p[6]};
+  sg::ExactPoseResult e;
+  try {
+    e = sg::classify_pose_exact(j.params.geometry, pose);
+  } catch (const asmc::InputError& err) {
+    throw asmc::InputError(where, err.what());
+  }
+  nlohmann::json r;
+  r["mode"] = "exact";
+  r["position"] = {p[0], p[1], p[2]};
+  r["quaternion"] = {p[3], p[4], p[5], p[6]};
+  r["det_raw_sign"] = e.det_sign;
+  r["kind"] = e.det_sign == 0 ? "mechanism" : "regular";
+  r["rank"] = e.grassmann.rank;
+  nlohmann::json cs = nlohmann::json::array();
+  for (const auto& c : e.grassmann.circuits) {
+    nlohmann::json legs = nlohmann::json::array();
+    for (int i : c.lines) legs.push_back(i + 1);
+    cs.push_back({{"legs", legs}, {"label", c.label}, {"condition", c.condition}});
+  }
+  r["circuits"] = cs;
+  return r;
+}
+
+/// Comma-separated items of a command-line option.
+std::vector<std::string> split_commas(const std::string& text) {
+  std::stringstream ss(text);
+  std::vector<std::string> v;
+  for (std::string item; std::getline(ss, item, ',');) v.push_back(item);
+  return v;
+}
+
+int run_classify(const CommonOptions& o, const std::string& pose_text,
+                 const std::string& exact_text) {
   Job j = read_job(o.scenario, o.overrides);
+  if (!exact_text.empty() || !j.exact_pose.empty()) {
+    if (!pose_text.empty()) throw asmc::InputError("--pose", "give --pose or --exact, not both");
+    const bool cli = !exact_text.empty();
+    const auto p = cli ? split_commas(exact_text) : j.exact_pose;
+    const std::string where =
+        cli ? std::string("--exact") : o.scenario + ": singularity.classify.exact_pose";
+    if (p.size() != 7) throw asmc::InputError(where, "seven rationals X,Y,Z,qw,qx,qy,qz expected");
+    const auto r = classify_exact_json(j, p, where);
+    if (!o.out.empty()) {
+      asmc::app::OutputDir out(o.out);
+      std::ofstream(out.file("classify.json")) << r.dump(2) << "\n";
+      out.commit();
+    }
+    std::cout << r.dump(2) << "\n";
+    return 0;
+  }
   asmc::VecN<double> q = asmc::VecN<double>::Zero(6);
   if (j.has_classify)
     q = j.classify_pose;
   else
     q.head<3>() = j.params.geometry.home_position;
   if (!pose_text.empty()) {
-    std::stringstream ss(pose_text);
     std::vector<double> v;
-    for (std::string item; std::getline(ss, item, ',');) {
+    for (const std::string& item : split_commas(pose_text)) {
       try {
         std::size_t used = 0;
         v.push_back(std::stod(item, &used));
@@ -327,6 +402,77 @@ int run_certify(const CommonOptions& o) {
   return r.outcome == "certified" ? 0 : 1;
 }
 
+int run_mesh(const CommonOptions& o) {
+  Job j = read_job(o.scenario, o.overrides);
+  if (!j.has_mesh)
+    throw asmc::InputError(o.scenario + ": singularity.mesh", "missing table [singularity.mesh]");
+  const asmc::Hexapod h(j.params);
+  const std::string where = o.scenario + ": singularity.mesh";
+  asmc::app::OutputDir out(o.out);
+  const auto m = sg::mesh_singular_locus(h, j.mesh, where);
+  // the det scale of the box: largest |det W_raw| on a 9^3 grid
+  double scale = 0, residual = 0;
+  for (int a = 0; a < 9; ++a)
+    for (int b = 0; b < 9; ++b)
+      for (int c = 0; c < 9; ++c) {
+        const Eigen::Vector3d t(a / 8.0, b / 8.0, c / 8.0);
+        const Eigen::Vector3d p = j.mesh.lower + t.cwiseProduct(j.mesh.upper - j.mesh.lower);
+        scale = std::max(scale, std::abs(sg::raw_line_determinant(h, p, j.mesh.orientation)));
+      }
+  for (const auto& v : m.vertices)
+    residual = std::max(residual, std::abs(sg::raw_line_determinant(h, v, j.mesh.orientation)));
+  sg::write_off(m, out.file("locus.off"));
+  {
+    std::ofstream f(out.file("locus_triangles.dat"));  // gnuplot: one closed triangle per block
+    f << std::setprecision(9);
+    for (const auto& t : m.triangles) {
+      for (int k : {0, 1, 2, 0}) {
+        const auto& v = m.vertices[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])];
+        f << v.x() << " " << v.y() << " " << v.z() << "\n";
+      }
+      f << "\n\n";
+    }
+  }
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 1000,800 font 'Sans,11'\nset output 'locus.png'\n"
+     << "set termoption noenhanced\nset xlabel 'X [m]'\nset ylabel 'Y [m]'\nset zlabel 'Z [m]'\n"
+     << "set title 'Mechanism singular locus det W = 0 at orientation (" << j.mesh.orientation(0)
+     << ", " << j.mesh.orientation(1) << ", " << j.mesh.orientation(2) << ") rad, "
+     << asmc::to_string(j.params.orientation) << "'\n"
+     << "set xrange [" << j.mesh.lower.x() << ":" << j.mesh.upper.x() << "]\n"
+     << "set yrange [" << j.mesh.lower.y() << ":" << j.mesh.upper.y() << "]\n"
+     << "set zrange [" << j.mesh.lower.z() << ":" << j.mesh.upper.z() << "]\n"
+     << "set view 60, 30\nset ticslevel 0\nset pm3d depthorder border lc rgb '#404040' lw 0.3\n"
+     << "set palette rgbformulae 33,13,10\nunset colorbox\n";
+  if (m.triangles.empty())
+    gp << "set label 1 'no singular pose in the box' at graph 0.5, 0.5 center\n"
+       << "splot 1/0 notitle\n";
+  else
+    gp << "splot 'locus_triangles.dat' using 1:2:3:3 with pm3d title '" << m.triangles.size()
+       << " triangles (CGAL Mesh_3)'\n";
+  out.file("locus.png");
+  asmc::app::run_gnuplot(gp.str(), out.staging());
+  nlohmann::json summary;
+  summary["command"] = "singularity mesh";
+  summary["scenario"] = o.scenario;
+  summary["lower"] = vec(j.mesh.lower);
+  summary["upper"] = vec(j.mesh.upper);
+  summary["orientation"] = vec(j.mesh.orientation);
+  summary["orientation_coordinates"] = asmc::to_string(j.params.orientation);
+  summary["vertices"] = m.vertices.size();
+  summary["triangles"] = m.triangles.size();
+  summary["area_m2"] = m.area();
+  summary["det_scale"] = scale;
+  summary["max_abs_det_at_vertices"] = residual;
+  summary["relative_residual"] = scale > 0 ? residual / scale : 0.0;
+  std::ofstream(out.file("summary.json")) << summary.dump(2) << "\n";
+  out.commit();
+  std::cout << "asmc singularity mesh: " << m.triangles.size() << " triangles, area " << m.area()
+            << " m^2, max |det| at vertices / det scale = " << (scale > 0 ? residual / scale : 0.0)
+            << " -> " << o.out << "\n";
+  return 0;
+}
+
 const bool registered = asmc::app::register_command(
     "singularity", "Hexapod singularity maps, classification and certificates",
     [](CLI::App& sub) -> asmc::app::Action {
@@ -334,6 +480,7 @@ const bool registered = asmc::app::register_command(
       auto o = std::make_shared<CommonOptions>();
       auto threads = std::make_shared<int>(0);
       auto pose = std::make_shared<std::string>();
+      auto exact = std::make_shared<std::string>();
       auto common = [o](CLI::App* c, bool out_required) {
         c->add_option("scenario", o->scenario, "Scenario file (TOML)")->required();
         auto* out = c->add_option("--out", o->out, "Output directory");
@@ -348,15 +495,22 @@ const bool registered = asmc::app::register_command(
       common(classify, false);
       classify->add_option("--pose", *pose,
                            "X,Y,Z,phi1,phi2,phi3 (overrides singularity.classify.pose)");
+      classify->add_option("--exact", *exact,
+                           "Exact mode: X,Y,Z,qw,qx,qy,qz as rationals (3/2, 0.125; quaternion "
+                           "of any length), decided by CGAL exact predicates");
       auto* certify =
           sub.add_subcommand("certify", "Prove a pose box free of mechanism singularities");
       common(certify, true);
-      return [o, threads, pose, map, classify, certify]() -> int {
+      auto* mesh = sub.add_subcommand(
+          "mesh", "CGAL surface mesh of the singular locus at constant orientation (OFF + PNG)");
+      common(mesh, true);
+      return [o, threads, pose, exact, map, classify, certify, mesh]() -> int {
         if (*threads < 0) throw asmc::InputError("--threads", "must be positive");
         if (map->parsed()) return run_map(*o, *threads);
-        if (classify->parsed()) return run_classify(*o, *pose);
+        if (classify->parsed()) return run_classify(*o, *pose, *exact);
         if (certify->parsed()) return run_certify(*o);
-        throw asmc::InputError("singularity", "expected map, classify or certify");
+        if (mesh->parsed()) return run_mesh(*o);
+        throw asmc::InputError("singularity", "expected map, classify, certify or mesh");
       };
     });
 

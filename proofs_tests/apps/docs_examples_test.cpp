@@ -26,7 +26,7 @@ std::vector<std::string> scenario_blocks(const fs::path& md) {
 void run_briefly(const fs::path& file) {
   INFO(file.string());
   const auto sc = asmc::app::load_scenario(file, {"sim.t_end=0.05"});
-  const auto r = asmc::simulate(sc.problem(), sc.settings);
+  const auto r = asmc::app::simulate_scenario(sc);
   CHECK_FALSE(r.diverged);
   CHECK(r.t_final == Approx(0.05));
 }

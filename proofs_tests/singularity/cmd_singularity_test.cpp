@@ -63,6 +63,58 @@ TEST_CASE("docs/singularity.md: classify examples", "[singularity][apps]") {
   CHECK(jz["rank"] == 6);
 }
 
+TEST_CASE("docs/singularity.md: exact classify (CGAL) of rational poses", "[singularity][apps]") {
+  // platform exactly in the base plane: all six legs coplanar, rank 3 exactly
+  const auto flat = fresh("classify_exact_flat");
+  REQUIRE(run("singularity classify " + scenario("telescope_xy.toml") +
+              " --exact 0,0,0,1,0,0,0 --out " + flat.string()) == 0);
+  const auto jf = load(flat / "classify.json");
+  CHECK(jf["mode"] == "exact");
+  CHECK(jf["det_raw_sign"] == 0);
+  CHECK(jf["rank"] == 3);
+  CHECK(jf["kind"] == "mechanism");
+  // home position, R = I: regular, with the sign of the numeric det (-5.21)
+  const auto home = fresh("classify_exact_home");
+  REQUIRE(run("singularity classify " + scenario("telescope_xy.toml") +
+              " --exact 0,0,2018/5000,2,0,0,0 --out " + home.string()) == 0);
+  const auto jh = load(home / "classify.json");
+  CHECK(jh["det_raw_sign"] == -1);
+  CHECK(jh["rank"] == 6);
+  CHECK(jh["circuits"].empty());
+  // bad input: exit 2, nothing written
+  const auto bad = fresh("classify_exact_bad");
+  CHECK(run("singularity classify " + scenario("telescope_xy.toml") +
+            " --exact 0,0,x,1,0,0,0 --out " + bad.string()) == 2);
+  CHECK(run("singularity classify " + scenario("telescope_xy.toml") + " --exact 0,0,1 --out " +
+            bad.string()) == 2);
+  CHECK(run("singularity classify " + scenario("telescope_xy.toml") +
+            " --exact 0,0,0,1,0,0,0 --pose 0,0,0,0,0,0 --out " + bad.string()) == 2);
+  CHECK_FALSE(fs::exists(bad));
+}
+
+TEST_CASE("docs/singularity.md: mesh example writes OFF, picture and residual",
+          "[singularity][apps][mesh]") {
+  const auto out = fresh("mesh");
+  REQUIRE(run("singularity mesh " + scenario("telescope_locus_mesh.toml") + " --out " +
+              out.string()) == 0);
+  const auto j = load(out / "summary.json");
+  CHECK(j["triangles"].get<int>() > 50);
+  CHECK(j["relative_residual"].get<double>() < 1e-6);
+  CHECK(fs::file_size(out / "locus.png") > 1000);
+  std::ifstream off(out / "locus.off");
+  std::string magic;
+  std::size_t nv = 0, nt = 0;
+  off >> magic >> nv >> nt;
+  CHECK(magic == "OFF");
+  CHECK(nv == j["vertices"].get<std::size_t>());
+  CHECK(nt == j["triangles"].get<std::size_t>());
+  const auto bad = fresh("mesh_bad");
+  CHECK(run("singularity mesh " + scenario("telescope_locus_mesh.toml") +
+            " --set singularity.mesh.facet_size=-1 --out " + bad.string()) == 2);
+  CHECK(run("singularity mesh " + scenario("telescope_xy.toml") + " --out " + bad.string()) == 2);
+  CHECK_FALSE(fs::exists(bad));
+}
+
 TEST_CASE("docs/singularity.md: map example, same files for 1 and 2 threads",
           "[singularity][apps]") {
   const auto a = fresh("map1"), b = fresh("map2");

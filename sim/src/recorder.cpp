@@ -39,6 +39,23 @@ Eigen::VectorXd Recording::last_row() const {
                                            static_cast<Eigen::Index>(columns_.size()));
 }
 
+void Recording::add_column(const std::string& name, const Eigen::VectorXd& values) {
+  if (has(name)) throw std::invalid_argument("Recording::add_column: '" + name + "' exists");
+  const std::size_t n = rows(), m = columns_.size();
+  if (static_cast<std::size_t>(values.size()) != n)
+    throw std::invalid_argument("Recording::add_column: " + std::to_string(values.size()) +
+                                " values for " + std::to_string(n) + " rows");
+  std::vector<double> data;
+  data.reserve(n * (m + 1));
+  for (std::size_t i = 0; i < n; ++i) {
+    data.insert(data.end(), data_.begin() + static_cast<std::ptrdiff_t>(i * m),
+                data_.begin() + static_cast<std::ptrdiff_t>((i + 1) * m));
+    data.push_back(values(static_cast<Eigen::Index>(i)));
+  }
+  data_ = std::move(data);
+  columns_.push_back(name);
+}
+
 void Recording::write_csv(const std::filesystem::path& file) const {
   std::ofstream out(file);
   if (!out) throw std::runtime_error("cannot write " + file.string());

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "asmc/common/errors.hpp"
+#include "circuits.hpp"
 
 namespace asmc::singularity {
 namespace {
@@ -123,39 +124,9 @@ GrassmannResult classify_lines(const std::vector<Vec6<double>>& lines, const Gra
   }
   GrassmannResult r;
   r.rank = numeric_rank(stack(u), o.tolerance);
-  const int n = static_cast<int>(u.size());
-  std::vector<int> dependent_rank(1 << n, 0);
-  for (int mask = 1; mask < (1 << n); ++mask) {
-    std::vector<Vec6<double>> s;
-    for (int i = 0; i < n; ++i)
-      if (mask & (1 << i)) s.push_back(u[static_cast<std::size_t>(i)]);
-    const int k = static_cast<int>(s.size());
-    if (k < 2) continue;
-    if (numeric_rank(stack(s), o.tolerance) != k - 1) continue;
-    bool minimal = true;
-    for (int i = 0; i < n && minimal; ++i)
-      if ((mask & (1 << i)) && numeric_rank(stack([&] {
-                                              std::vector<Vec6<double>> t;
-                                              for (int j = 0; j < n; ++j)
-                                                if (j != i && (mask & (1 << j)))
-                                                  t.push_back(u[static_cast<std::size_t>(j)]);
-                                              return t;
-                                            }()),
-                                            o.tolerance) != k - 1)
-        minimal = false;
-    if (!minimal) continue;
-    Circuit c;
-    std::vector<Vec6<double>> raw;
-    for (int i = 0; i < n; ++i)
-      if (mask & (1 << i)) {
-        c.lines.push_back(i);
-        raw.push_back(lines[static_cast<std::size_t>(i)]);
-      }
-    c.rank = k - 1;
-    c.label = label_circuit(raw, o);
-    c.condition = describe_label(c.label);
-    r.circuits.push_back(std::move(c));
-  }
+  detail::append_circuits(
+      u, [&](const std::vector<Vec6<double>>& s) { return numeric_rank(stack(s), o.tolerance); },
+      [&](int mask) { return label_circuit(detail::subset_of(lines, mask), o); }, r);
   return r;
 }
 

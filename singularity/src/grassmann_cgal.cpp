@@ -9,6 +9,7 @@
 
 #include "asmc/common/errors.hpp"
 #include "asmc/singularity/grassmann_exact.hpp"
+#include "circuits.hpp"
 
 namespace asmc::singularity {
 namespace {
@@ -171,32 +172,9 @@ GrassmannResult classify_points(const std::vector<std::pair<Point, Point>>& seg)
   }
   GrassmannResult r;
   r.rank = rank_of(rows);
-  const int n = static_cast<int>(seg.size());
-  auto subset = [&](int mask) {
-    std::vector<Row> s;
-    for (int i = 0; i < n; ++i)
-      if (mask & (1 << i)) s.push_back(rows[static_cast<std::size_t>(i)]);
-    return s;
-  };
-  for (int mask = 1; mask < (1 << n); ++mask) {
-    const int k = __builtin_popcount(static_cast<unsigned>(mask));
-    if (k < 2 || rank_of(subset(mask)) != k - 1) continue;
-    bool minimal = true;
-    for (int i = 0; i < n && minimal; ++i)
-      if ((mask & (1 << i)) && rank_of(subset(mask & ~(1 << i))) != k - 1) minimal = false;
-    if (!minimal) continue;
-    Circuit c;
-    std::vector<std::pair<Point, Point>> cs;
-    for (int i = 0; i < n; ++i)
-      if (mask & (1 << i)) {
-        c.lines.push_back(i);
-        cs.push_back(seg[static_cast<std::size_t>(i)]);
-      }
-    c.rank = k - 1;
-    c.label = label_exact(cs);
-    c.condition = describe_label(c.label);
-    r.circuits.push_back(std::move(c));
-  }
+  detail::append_circuits(
+      rows, [](const std::vector<Row>& s) { return rank_of(s); },
+      [&](int mask) { return label_exact(detail::subset_of(seg, mask)); }, r);
   return r;
 }
 

@@ -214,6 +214,36 @@ MeasureValue column_abs_mean(const TomlSection& c, const std::map<std::string, R
   return column_average(c, runs, true);
 }
 
+/// Largest (or smallest) value of a column of run `key` over [t_from, t_to].
+MeasureValue column_extreme(const TomlSection& c, const std::map<std::string, RunData>& runs,
+                            bool largest, const std::string& key = "run") {
+  const RunData& r = run_of(c, runs, key);
+  const Recording& rec = r.result.recording;
+  const std::string col = c.string("column");
+  if (!rec.has(col)) c.fail("column", "the run records no column '" + col + "'");
+  const double t0 = c.nonnegative("t_from", 0.0), t1 = c.number("t_to", 1e300);
+  const auto [a, b] = window(rec, t0, t1);
+  double v =
+      largest ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
+  for (std::size_t i = a; i < b; ++i)
+    v = largest ? std::max(v, rec.at(i, rec.index(col))) : std::min(v, rec.at(i, rec.index(col)));
+  return {v,
+          std::string(largest ? "max " : "min ") + col + " of " + c.string(key) + " = " + fmt(v)};
+}
+
+MeasureValue column_max(const TomlSection& c, const std::map<std::string, RunData>& runs) {
+  return column_extreme(c, runs, true);
+}
+
+MeasureValue column_min(const TomlSection& c, const std::map<std::string, RunData>& runs) {
+  return column_extreme(c, runs, false);
+}
+
+MeasureValue ratio_column_max(const TomlSection& c, const std::map<std::string, RunData>& runs) {
+  const auto a = column_extreme(c, runs, true, "other"), b = column_extreme(c, runs, true);
+  return {a.value / b.value, a.detail + " / " + b.detail};
+}
+
 const std::map<std::string, Measure>& measures() {
   static const std::map<std::string, Measure> m{
       {"settling_time", settling_time},
@@ -225,6 +255,9 @@ const std::map<std::string, Measure>& measures() {
       {"column_change", column_change},
       {"column_mean", column_mean},
       {"column_abs_mean", column_abs_mean},
+      {"column_max", column_max},
+      {"column_min", column_min},
+      {"ratio_column_max", ratio_column_max},
       {"ratio_settling_time", ratio_settling_time},
       {"ratio_final_error", ratio_final_error},
       {"metric", metric},

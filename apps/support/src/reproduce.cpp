@@ -247,7 +247,7 @@ int run_reproduce(const ReproduceOptions& opt) {
         std::cerr << "\r[" << done_runs << "/" << total_runs << "] " << st.id << " " << r.name
                   << "                    " << std::flush;
       RunData data{load_scenario(r.scenario, r.overrides), {}};
-      data.result = simulate(data.scenario.problem(), data.scenario.settings);
+      data.result = simulate_scenario(data.scenario);
       const std::string dir = "runs/" + st.id + "/" + r.name + "/";
       const auto summary = write_run(out, dir, data.scenario, data.result, false);
       if (data.result.diverged) ++failures;

@@ -11,6 +11,24 @@ namespace {
 std::vector<double> to_vector(const Eigen::VectorXd& v) {
   return {v.data(), v.data() + v.size()};
 }
+
+/// The monitor's part of summary.json: extremes and the near-singularity events.
+nlohmann::json singularity_summary(const Scenario& sc, const SimResult& r) {
+  const SingularityTrace tr = trace_singularity(r.recording, sc.monitor->thresholds);
+  nlohmann::json j;
+  j["length_m"] = sc.monitor->length;
+  j["thresholds"] = sc.monitor->thresholds;
+  j["sigma_min"] = tr.sigma_min;
+  j["t_sigma_min"] = tr.t_sigma_min;
+  j["condition_max"] = tr.condition_max;
+  j["events"] = nlohmann::json::array();
+  for (const auto& e : tr.events)
+    j["events"].push_back({{"t", e.t},
+                           {"sigma_min", e.sigma_min},
+                           {"threshold", e.threshold},
+                           {"kind", e.entering ? "below" : "above"}});
+  return j;
+}
 }  // namespace
 
 nlohmann::json summarize(const Scenario& sc, const SimResult& r) {
@@ -43,6 +61,7 @@ nlohmann::json summarize(const Scenario& sc, const SimResult& r) {
   j["partial"] = r.diverged;
   j["message"] = r.message;
   if (const auto m = compute_run_metrics(sc, r)) j["metrics"] = to_json(*m);
+  if (sc.monitor && r.recording.has("sigma_min")) j["singularity"] = singularity_summary(sc, r);
   return j;
 }
 

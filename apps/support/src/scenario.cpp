@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "asmc/app/controller_factory.hpp"
+#include "asmc/app/singularity_setup.hpp"
 #include "asmc/common/errors.hpp"
 
 namespace asmc::app {
@@ -168,11 +169,19 @@ Scenario load_scenario(const std::filesystem::path& file,
   }
   const TomlSection ctrl = root.section("controller");
   sc.controller_type = ctrl.string("type", "none");
-  sc.controller = make_controller(ctrl, *sc.plant, sc.disturbance_bound);
+  SingularitySetup sing = read_singularity_setup(root, sc.plant_type, sc.controller_type);
+  sc.monitor = std::move(sing.monitor);
+  sc.controller = make_controller(ctrl, *sc.plant, sc.disturbance_bound, sing.epsilon);
   sc.x1_target = ctrl.has("x1_target") ? ctrl.vector("x1_target", n) : Eigen::VectorXd::Zero(n);
+  if (sc.monitor) sc.monitor->path_target = sc.x1_target;  // the path: x1(0) -> x1*
   sc.settings = read_sim_settings(root.section("sim"));
   doc.finish();
   return sc;
+}
+
+SimResult simulate_scenario(const Scenario& sc) {
+  return sc.monitor ? simulate_monitored(sc.problem(), sc.settings, *sc.monitor)
+                    : simulate(sc.problem(), sc.settings);
 }
 
 }  // namespace asmc::app

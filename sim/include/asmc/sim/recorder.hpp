@@ -26,6 +26,9 @@ class Recording {
   Eigen::VectorXd column(const std::string& name) const;
   /// The last row.
   Eigen::VectorXd last_row() const;
+  /// Appends a column (one value per row) after the recorded ones; throws
+  /// std::invalid_argument on a size mismatch or a name already present.
+  void add_column(const std::string& name, const Eigen::VectorXd& values);
 
   /// CSV with a header row, full double precision (17 significant digits).
   void write_csv(const std::filesystem::path& file) const;

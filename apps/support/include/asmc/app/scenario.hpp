@@ -5,6 +5,7 @@
 /// noise, controller and simulation settings, every key validated.
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "asmc/model/plant.hpp"
 #include "asmc/model/tss.hpp"
 #include "asmc/sim/simulate.hpp"
+#include "asmc/sim/singularity_monitor.hpp"
 
 namespace asmc::app {
 
@@ -31,6 +33,8 @@ struct Scenario {
   Eigen::VectorXd x0;         // (x1(0), x2(0))
   Eigen::VectorXd x1_target;  // x1* (zero if the scenario has no [reference])
   SimSettings settings;
+  /// [singularity] of a hexapod scenario: the monitor adding sigma_min & co. to the run.
+  std::optional<SingularityMonitorSpec> monitor;
 
   SimProblem problem() const { return {plant.get(), controller.get(), disturbance, noise, x0}; }
 };
@@ -39,6 +43,9 @@ struct Scenario {
 /// Throws InputError naming the file and key.
 Scenario load_scenario(const std::filesystem::path& file,
                        const std::vector<std::string>& overrides = {});
+
+/// Runs the scenario: simulate(), then the singularity monitor when the scenario has one.
+SimResult simulate_scenario(const Scenario& scenario);
 
 /// Reads the plant table ([plant]) alone: used by commands that need only the model.
 std::unique_ptr<Plant> make_plant(const TomlSection& plant_table, std::string* type = nullptr);

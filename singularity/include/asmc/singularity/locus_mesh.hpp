@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// \file
+/// A triangle mesh of the singular locus at constant orientation (SPEC 5, issue 5): the
+/// surface det W_raw(p, R) = 0 in a box of platform positions p, with W_raw the
+/// non-normalized Plücker matrix [B_i - A_i, A_i x B_i] (a polynomial of degree 3 in p at
+/// fixed R, so the locus is a cubic surface).
+///
+/// Meshed by CGAL's Mesh_3 (only inside src/locus_mesh_cgal.cpp) on a labeled domain:
+/// label 1 where det < 0, label 2 where det > 0, inside the box; the locus is the interface
+/// of the two labels (box faces are not part of it). Surface points are located by
+/// bisection of the label function to `error_bound` x the box diagonal.
+#include <Eigen/Dense>
+#include <array>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "asmc/model/hexapod.hpp"
+
+namespace asmc::singularity {
+
+struct MeshSpec {
+  Eigen::Vector3d lower{-0.1, -0.1, 0.3}, upper{0.1, 0.1, 0.5};  ///< position box [m]
+  Eigen::Vector3d orientation = Eigen::Vector3d::Zero();         ///< phi1..phi3 [rad]
+  double facet_size = 0.03;      ///< largest facet radius / box diagonal
+  double facet_distance = 3e-3;  ///< largest facet-to-surface distance / box diagonal
+  double error_bound = 1e-8;     ///< bisection accuracy / box diagonal
+};
+
+struct TriangleMesh {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<std::array<int, 3>> triangles;
+  double area() const;
+};
+
+/// The interface {f < 0} | {f > 0} inside [lower, upper], meshed with Mesh_3 (any f; the
+/// hexapod's is below). InputError(where + ".key") on a bad spec.
+TriangleMesh mesh_sign_interface(const std::function<double(const Eigen::Vector3d&)>& f,
+                                 const MeshSpec& spec, const std::string& where);
+
+/// det W_raw of hexapod h at position p and orientation spec.orientation [m^9].
+double raw_line_determinant(const Hexapod& h, const Eigen::Vector3d& p,
+                            const Eigen::Vector3d& orientation);
+
+/// The singular locus at constant orientation inside the box.
+TriangleMesh mesh_singular_locus(const Hexapod& h, const MeshSpec& spec, const std::string& where);
+
+/// Writes the mesh as OFF (Object File Format: vertices then triangles).
+void write_off(const TriangleMesh& m, const std::filesystem::path& file);
+
+}  // namespace asmc::singularity

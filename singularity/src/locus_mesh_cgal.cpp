@@ -1,0 +1,117 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The singular locus at constant orientation, meshed by CGAL Mesh_3 (locus_mesh.hpp).
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Labeled_mesh_domain_3.h>
+#include <CGAL/Mesh_complex_3_in_triangulation_3.h>
+#include <CGAL/Mesh_criteria_3.h>
+#include <CGAL/Mesh_triangulation_3.h>
+#include <CGAL/make_mesh_3.h>
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <map>
+
+#include "asmc/common/errors.hpp"
+#include "asmc/singularity/locus_mesh.hpp"
+#include "asmc/singularity/plucker.hpp"
+
+namespace asmc::singularity {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Domain = CGAL::Labeled_mesh_domain_3<K>;
+using Tr = CGAL::Mesh_triangulation_3<Domain, CGAL::Default, CGAL::Sequential_tag>::type;
+using C3t3 = CGAL::Mesh_complex_3_in_triangulation_3<Tr>;
+using Criteria = CGAL::Mesh_criteria_3<Tr>;
+
+void validate(const MeshSpec& s, const std::string& where) {
+  if (!(s.lower.allFinite() && s.upper.allFinite() && (s.lower.array() < s.upper.array()).all()))
+    throw InputError(where + ".lower", "needs lower < upper in X, Y and Z, finite");
+  if (!s.orientation.allFinite()) throw InputError(where + ".orientation", "three finite angles");
+  if (!(s.facet_size > 0 && s.facet_size <= 1))
+    throw InputError(where + ".facet_size", "must lie in (0, 1] (fraction of the box diagonal)");
+  if (!(s.facet_distance > 0 && s.facet_distance <= 1))
+    throw InputError(where + ".facet_distance", "must lie in (0, 1]");
+  if (!(s.error_bound > 0 && s.error_bound < 1e-2))
+    throw InputError(where + ".error_bound", "must lie in (0, 1e-2)");
+}
+
+}  // namespace
+
+double TriangleMesh::area() const {
+  double a = 0;
+  for (const auto& t : triangles)
+    a += 0.5 * (vertices[static_cast<std::size_t>(t[1])] - vertices[static_cast<std::size_t>(t[0])])
+                   .cross(vertices[static_cast<std::size_t>(t[2])] -
+                          vertices[static_cast<std::size_t>(t[0])])
+                   .norm();
+  return a;
+}
+
+TriangleMesh mesh_sign_interface(const std::function<double(const Eigen::Vector3d&)>& f,
+                                 const MeshSpec& s, const std::string& where) {
+  validate(s, where);
+  const double diag = (s.upper - s.lower).norm();
+  // labels inside the box: 1 where f < 0, 2 where f >= 0 (0, outside, is the null label)
+  auto label = [&f, &s](const K::Point_3& p) -> int {
+    const Eigen::Vector3d x(p.x(), p.y(), p.z());
+    if ((x.array() < s.lower.array()).any() || (x.array() > s.upper.array()).any()) return 0;
+    return f(x) < 0 ? 1 : 2;
+  };
+  const K::Iso_cuboid_3 box(K::Point_3(s.lower.x(), s.lower.y(), s.lower.z()),
+                            K::Point_3(s.upper.x(), s.upper.y(), s.upper.z()));
+  CGAL::Random rng(7);  // deterministic
+  const Domain domain(std::function<int(const K::Point_3&)>(label), box, s.error_bound,
+                      std::function<bool(int)>(CGAL::Null_subdomain_index()), &rng);
+  namespace p = CGAL::parameters;
+  const Criteria criteria(p::facet_angle = 25, p::facet_size = s.facet_size * diag,
+                          p::facet_distance = s.facet_distance * diag,
+                          p::cell_radius_edge_ratio = 3, p::cell_size = 0.25 * diag);
+  const C3t3 c3t3 = CGAL::make_mesh_3<C3t3>(domain, criteria, p::no_perturb(), p::no_exude());
+
+  TriangleMesh m;
+  std::map<Tr::Vertex_handle, int> index;
+  for (auto it = c3t3.facets_in_complex_begin(); it != c3t3.facets_in_complex_end(); ++it) {
+    const auto patch = c3t3.surface_patch_index(*it);
+    if (std::min(patch.first, patch.second) != 1 || std::max(patch.first, patch.second) != 2)
+      continue;  // a box face (label 0 on one side), not the locus
+    std::array<int, 3> tri{};
+    for (int k = 0; k < 3; ++k) {
+      const auto v = it->first->vertex((it->second + k + 1) & 3);
+      const auto [pos, added] = index.emplace(v, static_cast<int>(m.vertices.size()));
+      if (added) {
+        const auto& q = v->point().point();
+        m.vertices.emplace_back(CGAL::to_double(q.x()), CGAL::to_double(q.y()),
+                                CGAL::to_double(q.z()));
+      }
+      tri[static_cast<std::size_t>(k)] = pos->second;
+    }
+    m.triangles.push_back(tri);
+  }
+  return m;
+}
+
+double raw_line_determinant(const Hexapod& h, const Eigen::Vector3d& p,
+                            const Eigen::Vector3d& orientation) {
+  VecN<double> q(6);
+  q << p, orientation;
+  return leg_line_matrix<double>(h, q, LineForm::Raw, 1.0).partialPivLu().determinant();
+}
+
+TriangleMesh mesh_singular_locus(const Hexapod& h, const MeshSpec& s, const std::string& where) {
+  return mesh_sign_interface(
+      [&](const Eigen::Vector3d& p) { return raw_line_determinant(h, p, s.orientation); }, s,
+      where);
+}
+
+void write_off(const TriangleMesh& m, const std::filesystem::path& file) {
+  std::ofstream out(file);
+  if (!out) throw std::runtime_error("cannot write " + file.string());
+  out << "OFF\n" << m.vertices.size() << " " << m.triangles.size() << " 0\n";
+  out << std::setprecision(17);
+  for (const auto& v : m.vertices) out << v.x() << " " << v.y() << " " << v.z() << "\n";
+  for (const auto& t : m.triangles) out << "3 " << t[0] << " " << t[1] << " " << t[2] << "\n";
+}
+
+}  // namespace asmc::singularity
