@@ -272,7 +272,6 @@ int run_map(const CommonOptions& o, int threads) {
   summary["locus_cells"] = r.locus.size();
   summary["coordinate_locus_cells"] = coord_cells;
   summary["fixed_pose"] = vec(j.map.pose);
-  summary["warm_fallbacks"] = r.fallbacks;
   std::ofstream(out.file("summary.json")) << summary.dump(2) << "\n";
   out.commit();
   std::cout << "asmc singularity map: " << r.points.size() << " poses, " << r.locus.size()
@@ -442,14 +441,15 @@ int run_mesh(const CommonOptions& o) {
      << "set xrange [" << j.mesh.lower.x() << ":" << j.mesh.upper.x() << "]\n"
      << "set yrange [" << j.mesh.lower.y() << ":" << j.mesh.upper.y() << "]\n"
      << "set zrange [" << j.mesh.lower.z() << ":" << j.mesh.upper.z() << "]\n"
-     << "set view 60, 30\nset ticslevel 0\nset pm3d depthorder border lc rgb '#404040' lw 0.3\n"
-     << "set palette rgbformulae 33,13,10\nunset colorbox\n";
+     << "set view 60, 120\nset ticslevel 0\n"
+     << "set pm3d depthorder lighting primary 0.5 specular 0.2\n";
   if (m.triangles.empty())
     gp << "set label 1 'no singular pose in the box' at graph 0.5, 0.5 center\n"
        << "splot 1/0 notitle\n";
   else
-    gp << "splot 'locus_triangles.dat' using 1:2:3:3 with pm3d title '" << m.triangles.size()
-       << " triangles (CGAL Mesh_3)'\n";
+    gp << "splot 'locus_triangles.dat' using 1:2:3 with polygons fs solid 1.0 fc rgb "
+          "'#5090d0' title '"
+       << m.triangles.size() << " triangles (CGAL Mesh_3)'\n";
   out.file("locus.png");
   asmc::app::run_gnuplot(gp.str(), out.staging());
   nlohmann::json summary;

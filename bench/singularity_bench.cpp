@@ -45,23 +45,6 @@ void BM_AnalyseFast(benchmark::State& state) {
 }
 BENCHMARK(BM_AnalyseFast);
 
-void BM_AnalyseWarm(benchmark::State& state) {  // one pose of a map row, warm-started
-  const asmc::HexapodParameters p;
-  const asmc::Hexapod h(p);
-  asmc::VecN<double> q(6);
-  q << 0.01, -0.02, 0.41, 0.01, 0.02, 0.3;
-  const double L = p.geometry.characteristic_length();
-  sg::WarmAnalyser warm;
-  long long i = 0;
-  for (auto _ : state) {
-    q(0) = -0.3 + 0.6 * static_cast<double>(i++ % 400) / 399.0;
-    auto a = warm(h, q, L);
-    benchmark::DoNotOptimize(a);
-  }
-  state.counters["fallbacks"] = static_cast<double>(warm.fallbacks());
-}
-BENCHMARK(BM_AnalyseWarm);
-
 void BM_AnalysePose(benchmark::State& state) {
   const asmc::HexapodParameters p;
   const asmc::Hexapod h(p);

@@ -74,64 +74,6 @@ FastAnalysis analyse_fast(const Hexapod& h, const VecN<double>& q, double length
   return r;
 }
 
-namespace {
-
-constexpr double kBracket = 1e-10;  // delta of the Cholesky brackets
-
-/// Inverse (or power) iteration from v on Gram matrix G; true with v, mu when the bracket
-/// proves mu within relative kBracket of the extreme eigenvalue.
-bool extreme_eigen(const Mat6<double>& G, const Eigen::LLT<Mat6<double>>& chol, bool smallest,
-                   Vec6<double>& v, double& mu) {
-  const Mat6<double> I = Mat6<double>::Identity();
-  for (int round = 0; round < 4; ++round) {
-    for (int k = 0; k < 3; ++k) {
-      v = smallest ? Vec6<double>(chol.solve(v)) : Vec6<double>(G * v);
-      v.normalize();
-    }
-    mu = v.dot(G * v);
-    if (!(mu > 0)) return false;
-    const Mat6<double> shifted = smallest ? Mat6<double>(G - mu * (1 - kBracket) * I)
-                                          : Mat6<double>(mu * (1 + kBracket) * I - G);
-    if (Eigen::LLT<Mat6<double>>(shifted).info() == Eigen::Success) return true;
-  }
-  return false;
-}
-
-}  // namespace
-
-FastAnalysis WarmAnalyser::operator()(const Hexapod& h, const VecN<double>& q, double length) {
-  const Mat6<double> W = leg_line_matrix<double>(h, q, LineForm::UnitConsistent, length);
-  const Mat6<double> G = W.transpose() * W;
-  if (!warm_) {
-    v_min_ = Vec6<double>::Constant(1.0 / std::sqrt(6.0));
-    v_max_ = v_min_;
-  }
-  const Eigen::LLT<Mat6<double>> chol(G);
-  double lo = 0, hi = 0;
-  if (chol.info() == Eigen::Success && extreme_eigen(G, chol, true, v_min_, lo) &&
-      extreme_eigen(G, chol, false, v_max_, hi)) {
-    warm_ = true;
-    FastAnalysis r;
-    r.det = W.partialPivLu().determinant();
-    r.sigma_min = std::sqrt(lo);
-    r.sigma_max = std::sqrt(hi);
-    r.rate_map_det = hexapod_rate_map_determinant<double>(h.orientation(), q.tail<3>());
-    return r;
-  }
-  ++fallbacks_;
-  // restart from the eigenvectors of the full solver
-  Eigen::SelfAdjointEigenSolver<Mat6<double>> eig(G);
-  v_min_ = eig.eigenvectors().col(0);
-  v_max_ = eig.eigenvectors().col(5);
-  warm_ = true;
-  FastAnalysis r;
-  r.det = W.partialPivLu().determinant();
-  r.sigma_min = std::sqrt(std::max(eig.eigenvalues()(0), 0.0));
-  r.sigma_max = std::sqrt(std::max(eig.eigenvalues()(5), 0.0));
-  r.rate_map_det = hexapod_rate_map_determinant<double>(h.orientation(), q.tail<3>());
-  return r;
-}
-
 double distance_to_singularity(const Hexapod& h, const VecN<double>& q, const VecN<double>& d,
                                double length, double t_max, int steps) {
   auto det_at = [&](double t) {

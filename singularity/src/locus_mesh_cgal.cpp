@@ -7,6 +7,7 @@
 #include <CGAL/Mesh_triangulation_3.h>
 #include <CGAL/make_mesh_3.h>
 
+#include <boost/math/tools/roots.hpp>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -35,6 +36,69 @@ void validate(const MeshSpec& s, const std::string& where) {
     throw InputError(where + ".facet_distance", "must lie in (0, 1]");
   if (!(s.error_bound > 0 && s.error_bound < 1e-2))
     throw InputError(where + ".error_bound", "must lie in (0, 1e-2)");
+}
+
+/// Mesh_3 places the vertices of the locus' facets on it, except where a facet also
+/// touches a box face: such a vertex lies on the face, a little off the locus. Move every
+/// vertex onto f = 0 along the gradient of f (projected onto the box faces it lies on), by
+/// TOMS 748 on a bracket grown from 1e-6 of the diagonal. A vertex whose root is not inside
+/// the box (at box edges and corners) is dropped with its triangles.
+void project_onto_interface(const std::function<double(const Eigen::Vector3d&)>& f,
+                            const MeshSpec& s, double diag, TriangleMesh& m) {
+  const double h = 1e-7 * diag;
+  std::vector<char> keep(m.vertices.size(), 0);
+  for (std::size_t i = 0; i < m.vertices.size(); ++i) {
+    Eigen::Vector3d& v = m.vertices[i];
+    const double f0 = f(v);
+    if (f0 == 0) {
+      keep[i] = 1;
+      continue;
+    }
+    Eigen::Vector3d g;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d e = h * Eigen::Vector3d::Unit(k);
+      g(k) = (f(v + e) - f(v - e)) / (2 * h);
+      if (std::abs(v(k) - s.lower(k)) <= 1e-7 * diag || std::abs(v(k) - s.upper(k)) <= 1e-7 * diag)
+        g(k) = 0;  // stay on the box face
+    }
+    if (!(g.norm() > 0)) continue;
+    const Eigen::Vector3d d = -std::copysign(1.0, f0) * g.normalized();  // towards f = 0
+    auto along = [&](double t) { return f(v + t * d); };
+    for (double t1 = 1e-6 * diag; t1 <= 0.1 * diag; t1 *= 2) {
+      const double f1 = along(t1);
+      if ((f1 < 0) == (f0 < 0)) continue;
+      boost::uintmax_t iters = 100;
+      const auto r = boost::math::tools::toms748_solve(
+          along, 0.0, t1, f0, f1, boost::math::tools::eps_tolerance<double>(50), iters);
+      const Eigen::Vector3d p = v + 0.5 * (r.first + r.second) * d;
+      const double slack = 1e-7 * diag;
+      if ((p.array() >= s.lower.array() - slack).all() &&
+          (p.array() <= s.upper.array() + slack).all()) {
+        v = p.cwiseMax(s.lower).cwiseMin(s.upper);
+        keep[i] = 1;
+      }
+      break;
+    }
+  }
+  std::vector<int> renumber(m.vertices.size(), -1);
+  TriangleMesh out;
+  for (const auto& t : m.triangles) {
+    if (!keep[static_cast<std::size_t>(t[0])] || !keep[static_cast<std::size_t>(t[1])] ||
+        !keep[static_cast<std::size_t>(t[2])])
+      continue;
+    std::array<int, 3> u{};
+    for (int k = 0; k < 3; ++k) {
+      int& r = renumber[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])];
+      if (r < 0) {
+        r = static_cast<int>(out.vertices.size());
+        out.vertices.push_back(
+            m.vertices[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])]);
+      }
+      u[static_cast<std::size_t>(k)] = r;
+    }
+    out.triangles.push_back(u);
+  }
+  m = std::move(out);
 }
 
 }  // namespace
@@ -89,6 +153,7 @@ TriangleMesh mesh_sign_interface(const std::function<double(const Eigen::Vector3
     }
     m.triangles.push_back(tri);
   }
+  project_onto_interface(f, s, diag, m);
   return m;
 }
 

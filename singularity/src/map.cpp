@@ -35,17 +35,15 @@ MapResult compute_map(const Hexapod& h, double geometry_length, const MapSpec& s
   const int nu = s.points[0], nv = s.points[1];
   r.points.resize(static_cast<std::size_t>(nu) * static_cast<std::size_t>(nv));
   std::atomic<int> next_row{0}, rows_done{0};
-  std::atomic<long long> fallbacks{0};
   auto worker = [&] {
     VecN<double> q = s.pose;
     for (int j; (j = next_row.fetch_add(1)) < nv;) {
       const double v = s.lower[1] + (s.upper[1] - s.lower[1]) * j / (nv - 1);
-      WarmAnalyser warm;  // one per row: the row's result does not depend on the thread
       for (int i = 0; i < nu; ++i) {
         const double u = s.lower[0] + (s.upper[0] - s.lower[0]) * i / (nu - 1);
         q(s.axes[0]) = u;
         q(s.axes[1]) = v;
-        const FastAnalysis a = warm(h, q, r.length);
+        const FastAnalysis a = analyse_fast(h, q, r.length);
         MapPoint& p = r.points[static_cast<std::size_t>(j) * nu + i];
         p.u = u;
         p.v = v;
@@ -56,7 +54,6 @@ MapResult compute_map(const Hexapod& h, double geometry_length, const MapSpec& s
         p.rate_map_det = a.rate_map_det;
         p.rank = a.sigma_min > s.rank_tolerance * a.sigma_max ? 6 : 5;
       }
-      fallbacks.fetch_add(warm.fallbacks());
       rows_done.fetch_add(1);
     }
   };
@@ -74,7 +71,6 @@ MapResult compute_map(const Hexapod& h, double geometry_length, const MapSpec& s
   }
   for (auto& t : pool) t.join();
   if (progress) progress(1.0);
-  r.fallbacks = fallbacks.load();
 
   for (int j = 0; j + 1 < nv; ++j)
     for (int i = 0; i + 1 < nu; ++i) {

@@ -76,28 +76,6 @@ struct FastAnalysis {
 };
 FastAnalysis analyse_fast(const Hexapod& h, const VecN<double>& q, double length);
 
-/// det W, sigma_min and sigma_max for a sequence of nearby poses (a row of a map), faster
-/// than analyse_fast: on the 6x6 Gram matrix G = W^T W, sigma_min^2 by inverse iteration
-/// (Cholesky of G) and sigma_max^2 by power iteration, both warm-started from the previous
-/// pose's vectors. A Rayleigh quotient mu of G satisfies lambda_min <= mu (resp.
-/// mu <= lambda_max); a successful Cholesky factorization of G - mu (1 - delta) I (resp.
-/// mu (1 + delta) I - G) proves lambda_min > mu (1 - delta) (resp. lambda_max < mu (1 +
-/// delta)), so an accepted value has relative error below delta / 2 = 5e-11 in sigma.
-/// Without that proof after a few iterations (close eigenvalues, cold start, G numerically
-/// singular) it falls back to the full eigen-solver of analyse_fast. Deterministic: the
-/// result depends only on the sequence of poses since construction or reset().
-class WarmAnalyser {
- public:
-  FastAnalysis operator()(const Hexapod& h, const VecN<double>& q, double length);
-  void reset() { warm_ = false; }
-  long long fallbacks() const { return fallbacks_; }  ///< poses that needed the full solver
-
- private:
-  Vec6<double> v_min_, v_max_;
-  bool warm_ = false;
-  long long fallbacks_ = 0;
-};
-
 /// Distance to the nearest singular pose along a direction: the smallest t in (0, t_max]
 /// with det W(q + t d) = 0, located by Boost.Math TOMS 748 on a sign change found by
 /// stepping `steps` samples; negative when none is found.

@@ -37,9 +37,6 @@ struct MapResult {
   /// Grid cells whose corners change the sign of det W: the singular locus (cell centres).
   std::vector<std::array<double, 2>> locus;
   double length = 0;
-  /// Poses where the warm-started iteration could not prove its answer and the full
-  /// eigen-solver was used (WarmAnalyser, analyser.hpp).
-  long long fallbacks = 0;
 };
 
 /// Validates spec (InputError(where + ".key")) and computes the map. `progress` (may be
