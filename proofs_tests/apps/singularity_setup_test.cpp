@@ -85,8 +85,8 @@ TEST_CASE("asmc simulate with [singularity]: monitor columns and near-singularit
   std::ifstream csv(dir / "out" / "trajectory.csv");
   std::string header;
   std::getline(csv, header);
-  for (const char* col : {"sigma_min", "condition", "det_W", "rate_map_det", "near_singular",
-                          "path_deviation", "eps"})
+  for (const char* col :
+       {"W_sigma_min", "W_condition", "W_det", "E_det", "near_singular", "path_deviation", "eps"})
     CHECK_THAT(header, Catch::Contains(col));
   const auto j = nlohmann::json::parse(asmc_test::read_file(dir / "out" / "summary.json"));
   const auto& s = j.at("singularity");

@@ -47,15 +47,15 @@ TEST_CASE("singularity monitor: columns equal the full analyser along a roll thr
   Recording rec = pose_recording(poses, 0.01);
   const std::vector<double> thresholds{0.1, 0.02};
   annotate_singularity({h, L, thresholds, {}}, rec);
-  REQUIRE(rec.has("sigma_min"));
+  REQUIRE(rec.has("W_sigma_min"));
   REQUIRE_FALSE(rec.has("path_deviation"));
   double det_min = 1e300, det_max = -1e300;
   for (std::size_t i = 0; i < rec.rows(); ++i) {
     const auto a = sg::analyse_pose(h, poses[i], L);
-    const double s = rec.at(i, rec.index("sigma_min"));
+    const double s = rec.at(i, rec.index("W_sigma_min"));
     CHECK(s == Approx(a.sigma_min).margin(1e-9));
-    CHECK(rec.at(i, rec.index("det_W")) == Approx(a.det).margin(1e-12));
-    if (a.sigma_min > 1e-6) CHECK(rec.at(i, rec.index("condition")) == Approx(a.condition));
+    CHECK(rec.at(i, rec.index("W_det")) == Approx(a.det).margin(1e-12));
+    if (a.sigma_min > 1e-6) CHECK(rec.at(i, rec.index("W_condition")) == Approx(a.condition));
     int below = 0;
     for (double th : thresholds) below += a.sigma_min < th;
     CHECK(rec.at(i, rec.index("near_singular")) == below);
@@ -84,7 +84,7 @@ TEST_CASE("singularity monitor: columns equal the full analyser along a roll thr
 
 TEST_CASE("singularity monitor: events of a piecewise-linear sigma_min profile are exact",
           "[sim][singularity]") {
-  Recording rec({"t", "sigma_min", "condition"});
+  Recording rec({"t", "W_sigma_min", "W_condition"});
   // sigma = |t - 1| + 0.1 on t = 0, 0.1, ..., 2 (rows hit the vertex): crossings of 0.5 at
   // t = 0.6 and 1.4; 0.15 is crossed at 0.95 and 1.05; 1.2 is above only at the start
   for (int i = 0; i <= 20; ++i) {
@@ -163,7 +163,7 @@ TEST_CASE("(2.23) the regularized SMC's eps is the analyser's policy at the reco
   s.abs_tol = s.rel_tol = 1e-9;
   const SimResult r = simulate_monitored(prob, s, {h, L, {0.3}, c.x1_target});
   REQUIRE_FALSE(r.diverged);
-  const auto eps = r.recording.column("eps"), sigma = r.recording.column("sigma_min");
+  const auto eps = r.recording.column("eps"), sigma = r.recording.column("W_sigma_min");
   int positive = 0;
   for (Eigen::Index i = 0; i < eps.size(); ++i) {
     CHECK(eps(i) == Approx(law(sigma(i))).margin(1e-15));

@@ -10,8 +10,7 @@
 namespace asmc {
 
 std::vector<std::string> singularity_columns(const SingularityMonitorSpec& spec) {
-  std::vector<std::string> names{"sigma_min", "condition", "det_W", "rate_map_det",
-                                 "near_singular"};
+  std::vector<std::string> names{"W_sigma_min", "W_condition", "W_det", "E_det", "near_singular"};
   if (spec.path_target.size() > 0) names.push_back("path_deviation");
   return names;
 }
@@ -60,8 +59,8 @@ void annotate_singularity(const SingularityMonitorSpec& spec, Recording& rec) {
 }
 
 SingularityTrace trace_singularity(const Recording& rec, const std::vector<double>& thresholds) {
-  const Eigen::VectorXd t = rec.column("t"), s = rec.column("sigma_min"),
-                        c = rec.column("condition");
+  const Eigen::VectorXd t = rec.column("t"), s = rec.column("W_sigma_min"),
+                        c = rec.column("W_condition");
   SingularityTrace out;
   if (s.size() == 0) return out;
   Eigen::Index imin = 0;

@@ -61,7 +61,7 @@ nlohmann::json summarize(const Scenario& sc, const SimResult& r) {
   j["partial"] = r.diverged;
   j["message"] = r.message;
   if (const auto m = compute_run_metrics(sc, r)) j["metrics"] = to_json(*m);
-  if (sc.monitor && r.recording.has("sigma_min")) j["singularity"] = singularity_summary(sc, r);
+  if (sc.monitor && r.recording.has("W_sigma_min")) j["singularity"] = singularity_summary(sc, r);
   return j;
 }
 

@@ -7,10 +7,10 @@
 ///
 /// The monitor reads the recorded pose columns X, Y, Z, phi1, phi2, phi3 of a run and adds,
 /// for every recorded row, the analyser's
-///   sigma_min      smallest singular value of the unit-consistent line matrix W,
-///   condition      s_max / s_min of W (docs/singularity.md: what it means in these units),
-///   det_W          det W,
-///   rate_map_det   det E(phi) of the orientation coordinates (0: coordinate singularity),
+///   W_sigma_min    smallest singular value of the unit-consistent line matrix W,
+///   W_condition    s_max / s_min of W (docs/singularity.md: what it means in these units),
+///   W_det          det W,
+///   E_det          det E(phi) of the orientation coordinates (0: coordinate singularity),
 ///   near_singular  how many thresholds sigma_min is below (0 = none),
 ///   path_deviation (when `path_target` is set) the distance of the pose from the straight
 ///                  segment from the first recorded pose to path_target, in the metric
