@@ -11,6 +11,24 @@ namespace {
 std::vector<double> to_vector(const Eigen::VectorXd& v) {
   return {v.data(), v.data() + v.size()};
 }
+
+/// The monitor's part of summary.json: extremes and the near-singularity events.
+nlohmann::json singularity_summary(const Scenario& sc, const SimResult& r) {
+  const SingularityTrace tr = trace_singularity(r.recording, sc.monitor->thresholds);
+  nlohmann::json j;
+  j["length_m"] = sc.monitor->length;
+  j["thresholds"] = sc.monitor->thresholds;
+  j["sigma_min"] = tr.sigma_min;
+  j["t_sigma_min"] = tr.t_sigma_min;
+  j["condition_max"] = tr.condition_max;
+  j["events"] = nlohmann::json::array();
+  for (const auto& e : tr.events)
+    j["events"].push_back({{"t", e.t},
+                           {"sigma_min", e.sigma_min},
+                           {"threshold", e.threshold},
+                           {"kind", e.entering ? "below" : "above"}});
+  return j;
+}
 }  // namespace
 
 nlohmann::json events_json(const std::vector<filippov::Event>& events) {
@@ -73,6 +91,7 @@ nlohmann::json summarize(const Scenario& sc, const SimResult& r) {
                   {"zeno_time", opt(id.zeno_time)},
                   {"max_surface_drift", id.max_surface_drift}};
   }
+  if (sc.monitor && r.recording.has("W_sigma_min")) j["singularity"] = singularity_summary(sc, r);
   return j;
 }
 
