@@ -318,6 +318,17 @@ std::vector<std::string> split_commas(const std::string& text) {
   return v;
 }
 
+/// Prints the classification and, with --out, writes it as DIR/classify.json.
+int report_classification(const CommonOptions& o, const nlohmann::json& r) {
+  if (!o.out.empty()) {
+    asmc::app::OutputDir out(o.out);
+    std::ofstream(out.file("classify.json")) << r.dump(2) << "\n";
+    out.commit();
+  }
+  std::cout << r.dump(2) << "\n";
+  return 0;
+}
+
 int run_classify(const CommonOptions& o, const std::string& pose_text,
                  const std::string& exact_text) {
   Job j = read_job(o.scenario, o.overrides);
@@ -329,13 +340,7 @@ int run_classify(const CommonOptions& o, const std::string& pose_text,
         cli ? std::string("--exact") : o.scenario + ": singularity.classify.exact_pose";
     if (p.size() != 7) throw asmc::InputError(where, "seven rationals X,Y,Z,qw,qx,qy,qz expected");
     const auto r = classify_exact_json(j, p, where);
-    if (!o.out.empty()) {
-      asmc::app::OutputDir out(o.out);
-      std::ofstream(out.file("classify.json")) << r.dump(2) << "\n";
-      out.commit();
-    }
-    std::cout << r.dump(2) << "\n";
-    return 0;
+    return report_classification(o, r);
   }
   asmc::VecN<double> q = asmc::VecN<double>::Zero(6);
   if (j.has_classify)
@@ -359,13 +364,7 @@ int run_classify(const CommonOptions& o, const std::string& pose_text,
   }
   const asmc::Hexapod h(j.params);
   const auto r = classify_json(j, h, q);
-  if (!o.out.empty()) {
-    asmc::app::OutputDir out(o.out);
-    std::ofstream(out.file("classify.json")) << r.dump(2) << "\n";
-    out.commit();
-  }
-  std::cout << r.dump(2) << "\n";
-  return 0;
+  return report_classification(o, r);
 }
 
 int run_certify(const CommonOptions& o) {
