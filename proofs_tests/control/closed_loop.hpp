@@ -24,6 +24,12 @@ using Rk4 = odeint::runge_kutta4<State, double, State, double, odeint::vector_sp
 using Xi = std::function<asmc::VecN<double>(const asmc::VecN<double>& x1,
                                             const asmc::VecN<double>& x2, double t)>;
 
+/// The disturbance-free case xi = 0.
+inline asmc::VecN<double> no_disturbance(const asmc::VecN<double>& x1, const asmc::VecN<double>&,
+                                         double) {
+  return asmc::VecN<double>::Zero(x1.size());
+}
+
 /// rc::prop with an explicit number of cases (simulation-heavy properties keep the executable
 /// well under a minute). Seeded from RapidCheck's configuration, so runs are reproducible.
 template <class Testable>

@@ -151,12 +151,8 @@ TEST_CASE("sampled regularized SMC near singularity: implicit (with Xi) stops sw
     cfg.epsilon = asmc::constant_epsilon(5e-3);
     cfg.discretization = d;
     const asmc::RegularizedSmcController ctrl(plant, cfg);
-    return asmc_test::run_sampled(
-        plant, ctrl,
-        [](const auto& x1, const auto&, double) {
-          return asmc::VecN<double>(asmc::VecN<double>::Zero(x1.size()));
-        },
-        Eigen::Vector4d(0.2, -0.1, 0.0, 0.0), 3.0, h);
+    return asmc_test::run_sampled(plant, ctrl, asmc_test::no_disturbance,
+                                  Eigen::Vector4d(0.2, -0.1, 0.0, 0.0), 3.0, h);
   };
   const auto impl = run(asmc::Discretization::Implicit), expl = run(asmc::Discretization::Explicit);
   const std::size_t from = impl.t.size() - 200;

@@ -58,12 +58,8 @@ TEST_CASE(
                         asmc::SmcGainMode::Fixed, k};
     cfg.discretization = d;
     const asmc::ConventionalSmcController ctrl(plant, cfg);
-    return asmc_test::run_sampled(
-        plant, ctrl,
-        [](const auto& x1, const auto&, double) {
-          return asmc::VecN<double>(asmc::VecN<double>::Zero(x1.size()));
-        },
-        Eigen::Vector2d(1.0, 0.0), 4.0, h);
+    return asmc_test::run_sampled(plant, ctrl, asmc_test::no_disturbance, Eigen::Vector2d(1.0, 0.0),
+                                  4.0, h);
   };
   const auto impl = run(asmc::Discretization::Implicit), expl = run(asmc::Discretization::Explicit);
   // u = -(c x2 + k s): the switching value s = -(u + x2) (c = 1, g = 1)
