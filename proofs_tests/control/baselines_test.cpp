@@ -63,9 +63,7 @@ TEST_CASE("PID and adaptive PID bring a damped oscillator to the target", "[cont
   const auto plant =
       asmc_test::linear_plant(Eigen::MatrixXd::Identity(1, 1), Eigen::MatrixXd::Identity(1, 1),
                               Eigen::MatrixXd::Identity(1, 1));
-  const auto none = [](const auto& x1, const auto&, double) {
-    return asmc::VecN<double>(asmc::VecN<double>::Zero(x1.size()));
-  };
+  const asmc_test::Xi none = asmc_test::no_disturbance;
   const Eigen::VectorXd target = Eigen::VectorXd::Constant(1, 1.0);
   const asmc::PidController pid(
       plant, asmc::PidConfig{Eigen::VectorXd::Constant(1, 20), Eigen::VectorXd::Constant(1, 5),
