@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "asmc/common/errors.hpp"
+#include "asmc/common/names.hpp"
 #include "asmc/control/conventional_smc.hpp"
 #include "asmc/control/equivalent_adaptation.hpp"
 #include "asmc/control/pid.hpp"
@@ -13,11 +14,6 @@
 namespace asmc {
 namespace {
 
-std::vector<std::string> numbered(const std::string& stem, int n) {
-  std::vector<std::string> out;
-  for (int i = 1; i <= n; ++i) out.push_back(stem + std::to_string(i));
-  return out;
-}
 void append(std::vector<std::string>& a, const std::vector<std::string>& b) {
   a.insert(a.end(), b.begin(), b.end());
 }
@@ -127,7 +123,7 @@ Eigen::VectorXd ConventionalSmcController::switched_control(const Measurement& m
 }
 
 std::vector<std::string> ConventionalSmcController::signal_names() const {
-  auto names = numbered("sigma", plant_.dof());
+  auto names = numbered_names("sigma", plant_.dof());
   names.push_back("k");
   return names;
 }
@@ -173,8 +169,9 @@ Eigen::VectorXd EquivalentAdaptiveSmcController::initial_state() const {
 }
 
 std::vector<std::string> EquivalentAdaptiveSmcController::state_names() const {
-  auto names = cfg_.per_component ? numbered("k", plant_.dof()) : std::vector<std::string>{"k"};
-  append(names, numbered("v", plant_.dof()));
+  auto names =
+      cfg_.per_component ? numbered_names("k", plant_.dof()) : std::vector<std::string>{"k"};
+  append(names, numbered_names("v", plant_.dof()));
   return names;
 }
 
@@ -255,10 +252,11 @@ void EquivalentAdaptiveSmcController::sample(const Measurement& m, double h, Eig
 
 std::vector<std::string> EquivalentAdaptiveSmcController::signal_names() const {
   const int n = plant_.dof();
-  auto names = numbered("sigma", n);
-  append(names, numbered("k", n));
-  append(names, cfg_.per_component ? numbered("theta", n) : std::vector<std::string>{"theta"});
-  append(names, numbered("v", n));
+  auto names = numbered_names("sigma", n);
+  append(names, numbered_names("k", n));
+  append(names,
+         cfg_.per_component ? numbered_names("theta", n) : std::vector<std::string>{"theta"});
+  append(names, numbered_names("v", n));
   return names;
 }
 
@@ -324,7 +322,7 @@ void RegularizedSmcController::sample(const Measurement& m, double h, Eigen::Vec
 }
 
 std::vector<std::string> RegularizedSmcController::signal_names() const {
-  auto names = numbered("sigma", plant_.dof());
+  auto names = numbered_names("sigma", plant_.dof());
   append(names, {"k", "eps", "m_eps"});
   return names;
 }
@@ -368,8 +366,8 @@ Eigen::VectorXd ObserverSmcController::initial_state() const {
 }
 
 std::vector<std::string> ObserverSmcController::state_names() const {
-  auto names = numbered("x1_hat", plant_.dof());
-  append(names, numbered("x2_hat", plant_.dof()));
+  auto names = numbered_names("x1_hat", plant_.dof());
+  append(names, numbered_names("x2_hat", plant_.dof()));
   return names;
 }
 
@@ -408,10 +406,10 @@ void ObserverSmcController::evaluate(const Measurement& m, const Eigen::VectorXd
 
 std::vector<std::string> ObserverSmcController::signal_names() const {
   const int n = plant_.dof();
-  auto names = numbered("sigma_hat", n);
+  auto names = numbered_names("sigma_hat", n);
   append(names, {"k", "lambda", "e1_norm"});
-  append(names, numbered("x1_hat", n));
-  append(names, numbered("x2_hat", n));
+  append(names, numbered_names("x1_hat", n));
+  append(names, numbered_names("x2_hat", n));
   return names;
 }
 
@@ -439,7 +437,7 @@ Eigen::VectorXd PidController::initial_state() const {
   return Eigen::VectorXd::Zero(plant_.dof());
 }
 std::vector<std::string> PidController::state_names() const {
-  return numbered("int_e", plant_.dof());
+  return numbered_names("int_e", plant_.dof());
 }
 
 void PidController::evaluate(const Measurement& m, const Eigen::VectorXd& z, Eigen::VectorXd& u,
@@ -452,7 +450,7 @@ void PidController::evaluate(const Measurement& m, const Eigen::VectorXd& z, Eig
 }
 
 std::vector<std::string> PidController::signal_names() const {
-  return numbered("e", plant_.dof());
+  return numbered_names("e", plant_.dof());
 }
 Eigen::VectorXd PidController::signals(const Measurement& m, const Eigen::VectorXd&) const {
   return cfg_.x1_target - m.x.head(plant_.dof());
@@ -475,7 +473,7 @@ Eigen::VectorXd AdaptivePidController::initial_state() const {
 
 std::vector<std::string> AdaptivePidController::state_names() const {
   const int n = plant_.dof();
-  auto names = numbered("int_e", n);
+  auto names = numbered_names("int_e", n);
   for (int i = 1; i <= n; ++i)
     append(names, {"wi" + std::to_string(i), "wp" + std::to_string(i), "wd" + std::to_string(i)});
   return names;
@@ -498,7 +496,7 @@ void AdaptivePidController::evaluate(const Measurement& m, const Eigen::VectorXd
 }
 
 std::vector<std::string> AdaptivePidController::signal_names() const {
-  return numbered("e", plant_.dof());
+  return numbered_names("e", plant_.dof());
 }
 Eigen::VectorXd AdaptivePidController::signals(const Measurement& m, const Eigen::VectorXd&) const {
   return cfg_.x1_target - m.x.head(plant_.dof());
@@ -527,8 +525,8 @@ Eigen::VectorXd LowpassDifferentiatorSmcController::initial_state() const {
 }
 
 std::vector<std::string> LowpassDifferentiatorSmcController::state_names() const {
-  auto names = numbered("y_p", plant_.dof());
-  append(names, numbered("y_d", plant_.dof()));
+  auto names = numbered_names("y_p", plant_.dof());
+  append(names, numbered_names("y_d", plant_.dof()));
   return names;
 }
 
@@ -548,8 +546,8 @@ void LowpassDifferentiatorSmcController::evaluate(const Measurement& m, const Ei
 }
 
 std::vector<std::string> LowpassDifferentiatorSmcController::signal_names() const {
-  auto names = numbered("sigma_hat", plant_.dof());
-  append(names, numbered("x2_hat", plant_.dof()));
+  auto names = numbered_names("sigma_hat", plant_.dof());
+  append(names, numbered_names("x2_hat", plant_.dof()));
   return names;
 }
 

@@ -13,6 +13,7 @@
 
 #include "asmc_test/rc.hpp"
 
+#include "asmc/common/names.hpp"
 #include "asmc/control/controller.hpp"
 #include "asmc/model/plant.hpp"
 
@@ -134,9 +135,7 @@ inline Trace run_sampled(const asmc::Plant& plant, const asmc::Controller& ctrl,
 inline asmc::PlantAdapter<asmc::LinearAffinePlant> linear_plant(const Eigen::MatrixXd& K,
                                                                 const Eigen::MatrixXd& B,
                                                                 const Eigen::MatrixXd& g) {
-  std::vector<std::string> names;
-  for (int i = 0; i < g.rows(); ++i) names.push_back("q" + std::to_string(i + 1));
-  return {asmc::LinearAffinePlant(K, B, g), names};
+  return {asmc::LinearAffinePlant(K, B, g), asmc::numbered_names("q", static_cast<int>(g.rows()))};
 }
 
 }  // namespace asmc_test

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "asmc/sim/simulate.hpp"
+#include "asmc/common/names.hpp"
 #include "ideal.hpp"
 #include "stepper_engine.hpp"
 
@@ -116,7 +117,7 @@ std::vector<std::string> record_columns(const SimProblem& p) {
   for (const auto& c : state_names(*p.plant)) columns.push_back(c);
   for (const auto& c : p.controller->state_names()) columns.push_back(c);
   for (const auto& c : p.controller->signal_names()) columns.push_back(c);
-  for (int i = 0; i < p.plant->dof(); ++i) columns.push_back("u" + std::to_string(i + 1));
+  for (const auto& c : numbered_names("u", p.plant->dof())) columns.push_back(c);
   return columns;
 }
 

@@ -6,6 +6,8 @@
 #include <map>
 #include <stdexcept>
 
+#include "asmc/common/names.hpp"
+
 namespace asmc::app {
 namespace {
 
@@ -14,12 +16,6 @@ Eigen::MatrixXd columns(const Recording& rec, const std::vector<std::string>& na
   for (std::size_t j = 0; j < names.size(); ++j)
     m.col(static_cast<Eigen::Index>(j)) = rec.column(names[j]);
   return m;
-}
-
-std::vector<std::string> numbered(const std::string& prefix, int n) {
-  std::vector<std::string> out;
-  for (int i = 1; i <= n; ++i) out.push_back(prefix + std::to_string(i));
-  return out;
 }
 
 bool has_all(const Recording& rec, const std::vector<std::string>& names) {
@@ -53,7 +49,7 @@ std::optional<RunMetrics> compute_run_metrics(const Scenario& sc, const SimResul
   const auto coords = sc.plant->coordinate_names();
   Eigen::MatrixXd error = columns(rec, coords);
   error.rowwise() -= sc.x1_target.transpose();
-  const auto sigma_names = numbered("sigma", n);
+  const auto sigma_names = numbered_names("sigma", n);
   RunMetrics out;
   out.has_sigma = has_all(rec, sigma_names);
   const Eigen::VectorXd t = rec.column("t");
@@ -62,7 +58,7 @@ std::optional<RunMetrics> compute_run_metrics(const Scenario& sc, const SimResul
   opt.settling_band = settling_band;
   opt.window_start = window_start;
   if (!out.has_sigma && window_start < 0) opt.window_start = 0.5 * (t(0) + t(t.size() - 1));
-  out.metrics = compute_metrics(t, columns(rec, numbered("u", n)),
+  out.metrics = compute_metrics(t, columns(rec, numbered_names("u", n)),
                                 out.has_sigma ? columns(rec, sigma_names) : error, opt, error);
   if (!out.has_sigma) {
     out.metrics.reached = false;
