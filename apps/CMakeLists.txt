@@ -6,9 +6,10 @@ target_include_directories(asmc_app_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/s
 target_link_libraries(asmc_app_support PUBLIC asmc::sim asmc::lyapunov asmc::control asmc::model tomlplusplus::tomlplusplus
                       nlohmann_json::nlohmann_json CLI11::CLI11)
 asmc_project_flags(asmc_app_support)
-# MPI (optional): `asmc check` / `asmc sweep` split their cases across ranks (docs/check.md).
+# MPI (optional): check, sweep, singularity map and verify split their work across ranks
+# (docs/check.md).
 find_package(MPI QUIET COMPONENTS CXX)
-option(ASMC_WITH_MPI "Split asmc check/sweep cases across MPI ranks (OpenMPI)" ${MPI_CXX_FOUND})
+option(ASMC_WITH_MPI "Split check, sweep, singularity map and verify across MPI ranks (OpenMPI)" ${MPI_CXX_FOUND})
 if(ASMC_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
   target_link_libraries(asmc_app_support PUBLIC MPI::MPI_CXX)

@@ -6,11 +6,14 @@
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "asmc/app/command.hpp"
+#include "asmc/app/distributed.hpp"
 #include "asmc/app/output_dir.hpp"
 #include "asmc/app/scenario.hpp"
+#include "asmc/app/singularity_map.hpp"
 #include "asmc/app/toml_reader.hpp"
 #include "asmc/common/errors.hpp"
 #include "asmc/singularity/analyser.hpp"
@@ -183,59 +186,9 @@ struct CommonOptions {
   std::vector<std::string> overrides;
 };
 
-int run_map(const CommonOptions& o, int threads) {
-  Job j = read_job(o.scenario, o.overrides);
-  if (!j.has_map)
-    throw asmc::InputError(o.scenario + ": singularity.map", "missing table [singularity.map]");
-  if (threads > 0) j.map.threads = threads;
-  const asmc::Hexapod h(j.params);
-  asmc::app::OutputDir out(o.out);
-  const bool tty = asmc::app::show_progress();
-  std::function<void(double)> progress;
-  if (tty)
-    progress = [](double f) {
-      std::cerr << "\rasmc singularity map: " << std::setw(3) << static_cast<int>(100 * f) << "%"
-                << std::flush;
-    };
-  const auto r = sg::compute_map(h, j.length, j.map, o.scenario + ": singularity.map", progress);
-  if (tty) std::cerr << "\n";
-  const std::string un = kCoordinates[static_cast<std::size_t>(j.map.axes[0])],
-                    vn = kCoordinates[static_cast<std::size_t>(j.map.axes[1])];
-  {
-    std::ofstream f(out.file("map.csv"));
-    f << un << "," << vn << ",det,sigma_min,condition,rank,rate_map_det\n" << std::setprecision(17);
-    for (const auto& p : r.points)
-      f << p.u << "," << p.v << "," << p.det << "," << p.sigma_min << "," << p.condition << ","
-        << p.rank << "," << p.rate_map_det << "\n";
-  }
-  {
-    std::ofstream f(out.file("locus.csv"));
-    f << un << "," << vn << "\n" << std::setprecision(17);
-    for (const auto& c : r.locus) f << c[0] << "," << c[1] << "\n";
-  }
-  // orientation-coordinate locus: cells where det E changes sign (kept apart)
-  std::size_t coord_cells = 0;
-  {
-    std::ofstream f(out.file("coordinate_locus.csv"));
-    f << un << "," << vn << "\n" << std::setprecision(17);
-    const int nu = j.map.points[0], nv = j.map.points[1];
-    for (int b = 0; b + 1 < nv; ++b)
-      for (int a = 0; a + 1 < nu; ++a) {
-        const auto& p00 = r.points[static_cast<std::size_t>(b) * nu + a];
-        const auto& p10 = r.points[static_cast<std::size_t>(b) * nu + a + 1];
-        const auto& p01 = r.points[static_cast<std::size_t>(b + 1) * nu + a];
-        const bool s = p00.rate_map_det < 0;
-        if (s != (p10.rate_map_det < 0) || s != (p01.rate_map_det < 0) || p00.rate_map_det == 0) {
-          f << 0.5 * (p00.u + p10.u) << "," << 0.5 * (p00.v + p01.v) << "\n";
-          ++coord_cells;
-        }
-      }
-  }
-  double smin = INFINITY, smax = 0;
-  for (const auto& p : r.points) {
-    smin = std::min(smin, p.sigma_min);
-    smax = std::max(smax, p.sigma_min);
-  }
+/// map.png: log10 sigma_min with the mechanism and orientation-coordinate loci on top.
+void map_figure(const Job& j, const std::string& un, const std::string& vn,
+                const asmc::app::MapTables& t, asmc::app::OutputDir& out) {
   std::ostringstream gp;
   gp << "set terminal pngcairo size 1000,800 font 'Sans,11'\n"
      << "set output 'map.png'\nset termoption noenhanced\nset datafile separator ','\n"
@@ -252,32 +205,74 @@ int run_map(const CommonOptions& o, int threads) {
      << "set yrange [" << j.map.lower[1] << ":" << j.map.upper[1] << "]\n"
      << "plot 'map.csv' using 1:2:(log10($4 > 1e-16 ? $4 : 1e-16)) with image title 'log10 "
         "sigma_min'";
-  if (!r.locus.empty())
+  if (t.locus_cells > 0)
     gp << ", 'locus.csv' using 1:2 with points pt 7 ps 0.5 lc rgb 'black' title 'mechanism "
           "singular (det W = 0)'";
-  if (coord_cells > 0)
+  if (t.coordinate_cells > 0)
     gp << ", 'coordinate_locus.csv' using 1:2 with points pt 6 ps 0.5 lc rgb 'white' title "
           "'orientation coordinates singular (det E = 0)'";
   gp << "\n";
   out.file("map.png");  // register the figure gnuplot writes into the staging folder
   asmc::app::run_gnuplot(gp.str(), out.staging());
+}
+
+int run_map(const CommonOptions& o, int threads, bool resume) {
+  Job j = read_job(o.scenario, o.overrides);
+  const std::string where = o.scenario + ": singularity.map";
+  if (!j.has_map) throw asmc::InputError(where, "missing table [singularity.map]");
+  if (threads > 0) j.map.threads = threads;
+  sg::validate_map(j.map, where);
+  const asmc::Hexapod h(j.params);
+  // the checkpoint belongs to the scenario text and its --set (not to --threads)
+  std::string overrides;
+  for (const auto& x : o.overrides) overrides += x + "\n";
+  const std::string fp = asmc::app::fingerprint(
+      {asmc::app::TomlDocument::load(o.scenario, o.overrides).text(), overrides});
+  const std::size_t blocks = asmc::app::map_blocks(j.map);
+  std::vector<nlohmann::json> results(blocks);
+  if (resume) results = asmc::app::load_checkpoint(o.out, fp, blocks);
+  const auto ranks = asmc::app::mpi_ranks();
+  std::optional<asmc::app::OutputDir> staged;
+  if (ranks.root()) staged.emplace(o.out);  // only rank 0 writes
+  const bool tty = ranks.root() && asmc::app::show_progress();
+  std::function<void(std::size_t)> progress;
+  if (tty)
+    progress = [blocks](std::size_t done) {
+      std::cerr << "\rasmc singularity map: " << std::setw(3) << 100 * done / blocks << "%"
+                << std::flush;
+    };
+  asmc::app::install_interrupt_handlers();
+  const bool complete = asmc::app::run_distributed(
+      blocks, [&](std::size_t b) { return asmc::app::map_block(h, j.length, j.map, b); },
+      j.map.threads, results, progress);
+  if (tty) std::cerr << "\n";
+  if (!ranks.root()) return 0;  // rank 0 gathered the blocks and writes the outputs
+  asmc::app::OutputDir& out = *staged;
+  const std::string un = kCoordinates[static_cast<std::size_t>(j.map.axes[0])],
+                    vn = kCoordinates[static_cast<std::size_t>(j.map.axes[1])];
+  const auto t = asmc::app::write_map_tables(out, j.map, {un, vn}, results, complete);
+  const double smin = t.sigma_min_lo, smax = t.sigma_min_hi;
   nlohmann::json summary;
   summary["command"] = "singularity map";
   summary["scenario"] = o.scenario;
   summary["axes"] = {un, vn};
   summary["points"] = {j.map.points[0], j.map.points[1]};
-  summary["threads"] = j.map.threads;
+  summary["partial"] = !complete;
+  summary["completed_rows"] = t.rows_done;
   summary["length_m"] = j.length;
   summary["sigma_min_range"] = {smin, smax};
-  summary["locus_cells"] = r.locus.size();
-  summary["coordinate_locus_cells"] = coord_cells;
+  summary["locus_cells"] = complete ? nlohmann::json(t.locus_cells) : nlohmann::json();
+  summary["coordinate_locus_cells"] =
+      complete ? nlohmann::json(t.coordinate_cells) : nlohmann::json();
   summary["fixed_pose"] = vec(j.map.pose);
   std::ofstream(out.file("summary.json")) << summary.dump(2) << "\n";
-  out.commit();
-  std::cout << "asmc singularity map: " << r.points.size() << " poses, " << r.locus.size()
-            << " singular cells, sigma_min in [" << smin << ", " << smax << "] -> " << o.out
-            << "\n";
-  return 0;
+  if (complete) map_figure(j, un, vn, t, out);
+  const int rc = asmc::app::commit_resumable(out, complete, fp, results, "singularity map");
+  std::cout << "asmc singularity map: " << t.rows_done * static_cast<std::size_t>(j.map.points[0])
+            << " poses, " << t.locus_cells << " singular cells, sigma_min in [" << smin << ", "
+            << smax << "], " << j.map.threads << " threads x " << ranks.size << " ranks -> "
+            << o.out << "\n";
+  return rc;
 }
 
 /// Exact mode: a rational position and a rational quaternion, decided by CGAL exact
@@ -478,6 +473,7 @@ const bool registered = asmc::app::register_command(
       sub.require_subcommand(1);
       auto o = std::make_shared<CommonOptions>();
       auto threads = std::make_shared<int>(0);
+      auto resume = std::make_shared<bool>(false);
       auto pose = std::make_shared<std::string>();
       auto exact = std::make_shared<std::string>();
       auto common = [o](CLI::App* c, bool out_required) {
@@ -489,6 +485,7 @@ const bool registered = asmc::app::register_command(
       auto* map = sub.add_subcommand("map", "Singularity map of a 2-D pose slice (CSV + PNG)");
       common(map, true);
       map->add_option("--threads", *threads, "Worker threads (overrides singularity.map.threads)");
+      map->add_flag("--resume", *resume, "Continue an interrupted map from DIR/checkpoint.json");
       auto* classify = sub.add_subcommand(
           "classify", "Rank, Grassmann variety and null twist of one pose (JSON)");
       common(classify, false);
@@ -503,9 +500,9 @@ const bool registered = asmc::app::register_command(
       auto* mesh = sub.add_subcommand(
           "mesh", "CGAL surface mesh of the singular locus at constant orientation (OFF + PNG)");
       common(mesh, true);
-      return [o, threads, pose, exact, map, classify, certify, mesh]() -> int {
+      return [o, threads, resume, pose, exact, map, classify, certify, mesh]() -> int {
         if (*threads < 0) throw asmc::InputError("--threads", "must be positive");
-        if (map->parsed()) return run_map(*o, *threads);
+        if (map->parsed()) return run_map(*o, *threads, *resume);
         if (classify->parsed()) return run_classify(*o, *pose, *exact);
         if (certify->parsed()) return run_certify(*o);
         if (mesh->parsed()) return run_mesh(*o);

@@ -7,4 +7,5 @@ endforeach()
 if(TARGET check_bench)  # drives asmc check / asmc sweep through the app library
   target_link_libraries(check_bench PRIVATE asmc::app_support)
   target_compile_definitions(check_bench PRIVATE ASMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_include_directories(check_bench PRIVATE ${PROJECT_SOURCE_DIR}/proofs_tests/include)
 endif()

@@ -1,55 +1,44 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // `asmc check` and `asmc sweep` on 1 and 2 threads (real time): the speed-up of the threaded
-// case runner (docs/check.md). Ranks: see docs/check.md for the mpirun command.
+// case runner (docs/check.md). Ranks and the other workloads: bench/scale_bench.sh.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
-#include <fstream>
 
 #include "asmc/app/check.hpp"
+#include "asmc_test/suites.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-fs::path suite_file(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::temp_directory_path() / "asmc-check-bench";
-  fs::create_directories(dir);
-  std::ofstream(dir / name) << "scenario = \"" << ASMC_SOURCE_DIR
-                            << "/scenarios/chapter5/tss_5_1_1_smc.toml\"\n"
-                            << text;
-  return dir / name;
-}
+const fs::path kDir = fs::temp_directory_path() / "asmc-check-bench";
 
 void BM_check(benchmark::State& state) {
   asmc::app::SuiteRunOptions o;
-  o.suite = suite_file("check.toml", R"(cases = 16
-set = ["sim.t_end=2.0"]
-[[parameter]]
-key = "disturbance.amplitude"
-low = 0.0
-high = 2.0
-[[property]]
-type = "reaching_time"
-bound = "2.5"
-)");
-  o.out = fs::temp_directory_path() / "asmc-check-bench" / "check-out";
+  o.suite = asmc_test::write_text(kDir, "check.toml",
+                                  asmc_test::tss_suite_head(16, 1, "2.0") +
+                                      asmc_test::parameter("disturbance.amplitude", "0.0", "2.0") +
+                                      "[[property]]\ntype = \"reaching_time\"\nbound = \"2.5\"\n");
+  o.out = kDir / "check-out";
   o.threads = static_cast<int>(state.range(0));
   for (auto _ : state) benchmark::DoNotOptimize(asmc::app::run_check(o));
 }
 
+/// The sweep `asmc reproduce` runs (scenarios/suites/tss_chattering_vs_h.toml: explicit vs
+/// implicit chattering against h) at the study's own horizon t_end = 10 s with 8 values of h:
+/// 16 runs. The figure (gnuplot, ~70 ms) and the CSV are serial; a sweep of 2-s runs is too
+/// short for them to be a small share (docs/check.md, "Speed-ups").
 void BM_sweep(benchmark::State& state) {
   asmc::app::SuiteRunOptions o;
-  o.suite = suite_file("sweep.toml", R"(set = ["sim.t_end=2.0"]
-metrics = ["total_variation_per_second"]
-[[parameter]]
-key = "sim.h"
-low = 1e-3
-high = 1e-2
-steps = 8
-scale = "log"
-)");
-  o.out = fs::temp_directory_path() / "asmc-check-bench" / "sweep-out";
+  o.suite = asmc_test::write_text(
+      kDir, "sweep.toml",
+      asmc_test::tss_scenario_line() +
+          "metrics = [\"total_variation_per_second\", \"sigma_rms\"]\n" +
+          asmc_test::parameter("sim.h", "1e-3", "1e-2", "steps = 8\nscale = \"log\"\n") +
+          "[[series]]\nlabel = \"explicit\"\n[[series]]\nlabel = \"implicit\"\n"
+          "set = [\"controller.discretization=implicit\"]\n");
+  o.out = kDir / "sweep-out";
   o.threads = static_cast<int>(state.range(0));
   for (auto _ : state) benchmark::DoNotOptimize(asmc::app::run_sweep(o));
 }

@@ -35,9 +35,9 @@ if(TARGET test_singularity AND TARGET asmc)
   add_dependencies(test_singularity asmc)
   target_compile_definitions(test_singularity PRIVATE ASMC_EXE="$<TARGET_FILE:asmc>")
 endif()
-# `asmc check` / `asmc sweep` on 2 MPI ranks against 1 rank (optional MPI build, docs/check.md).
+# check, sweep, singularity map and verify on 2 MPI ranks against 1 rank (optional MPI build, docs/check.md).
 if(ASMC_WITH_MPI AND TARGET asmc)
-  add_test(NAME check_sweep_mpi_2_ranks
+  add_test(NAME mpi_2_ranks
            COMMAND ${CMAKE_COMMAND} -DASMC=$<TARGET_FILE:asmc> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
                    -DSRC=${PROJECT_SOURCE_DIR} -DWORK=${PROJECT_BINARY_DIR}/test-scratch/mpi
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/mpi_check.cmake)

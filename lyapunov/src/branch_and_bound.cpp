@@ -61,12 +61,7 @@ double normalized_volume(const IntervalVector& box, const IntervalVector& domain
 
 namespace {
 
-struct Node {
-  IntervalVector box;
-  int depth;
-  long id;
-  double key;  // largest normalized width
-};
+using Node = BnbNode;  // key: largest normalized width
 struct NodeOrder {
   bool operator()(const Node& a, const Node& b) const {
     if (a.key != b.key) return a.key < b.key;  // larger key first
@@ -176,19 +171,64 @@ struct Outcome {
   double point_margin = 0;
 };
 
+/// An outcome as doubles (bit for bit) for the processes' exchange, and back.
+std::vector<double> pack(const Outcome& o) {
+  std::vector<double> p{static_cast<double>(o.check.verdict),
+                        o.check.mean_value_helped ? 1.0 : 0.0,
+                        static_cast<double>(o.check.hint.index),
+                        o.check.hint.value,
+                        o.tried_point ? 1.0 : 0.0,
+                        o.point_violated ? 1.0 : 0.0,
+                        o.point_margin,
+                        static_cast<double>(o.check.smear.size())};
+  p.insert(p.end(), o.check.smear.begin(), o.check.smear.end());
+  p.insert(p.end(), o.point.data(), o.point.data() + o.point.size());
+  return p;
+}
+Outcome unpack(const std::vector<double>& p) {
+  Outcome o;
+  o.check.verdict = static_cast<BoxVerdict>(static_cast<int>(p.at(0)));
+  o.check.mean_value_helped = p.at(1) != 0;
+  o.check.hint.index = static_cast<int>(p.at(2));
+  o.check.hint.value = p.at(3);
+  o.tried_point = p.at(4) != 0;
+  o.point_violated = p.at(5) != 0;
+  o.point_margin = p.at(6);
+  const auto ns = static_cast<std::size_t>(p.at(7));
+  o.check.smear.assign(p.begin() + 8, p.begin() + 8 + static_cast<std::ptrdiff_t>(ns));
+  const auto rest = p.size() - 8 - ns;
+  o.point = Eigen::Map<const Eigen::VectorXd>(p.data() + 8 + ns, static_cast<Eigen::Index>(rest));
+  return o;
+}
+
 }  // namespace
 
 BnbResult verify(const Property& property, const BnbSettings& s) {
+  return verify(property, s, {}, nullptr).result;
+}
+
+BnbRun verify(const Property& property, const BnbSettings& s, const BnbDistribution& dist,
+              const BnbState* from) {
   check_interval_rounding();
   const auto start = std::chrono::steady_clock::now();
   const IntervalVector domain = property.domain();
-  BnbResult r;
+  BnbRun run;
+  BnbResult& r = run.result;
   std::priority_queue<Node, std::vector<Node>, NodeOrder> queue;
   long next_id = 0;
-  int dummy = 0;
-  queue.push({domain, 0, next_id++, largest_width(domain, domain, &dummy)});
+  if (from != nullptr) {
+    r = from->result;
+    next_id = from->next_id;
+    for (const Node& n : from->queue) queue.push(n);  // (key, id) orders them totally
+  } else {
+    int dummy = 0;
+    queue.push({domain, 0, next_id++, largest_width(domain, domain, &dummy)});
+  }
+  const double earlier_seconds = r.seconds;
   const int threads = std::max(1, s.threads);
   const int batch = std::max(1, s.batch);
+  const auto size = static_cast<std::size_t>(std::max(1, dist.size));
+  const auto rank = static_cast<std::size_t>(std::max(0, dist.rank));
   BatchPool pool(threads);
 
   auto finish = [&](const Node& n, BoxVerdict v) {
@@ -197,6 +237,17 @@ BnbResult verify(const Property& property, const BnbSettings& s) {
     if (v == BoxVerdict::Refuted) r.refuted_fraction += vol;
     if (v == BoxVerdict::Undecided) r.undecided_fraction += vol;
     if (s.keep_leaves) r.leaves.push_back({n.box, v, n.depth});
+  };
+  auto evaluate = [&](const Node& n) {
+    Outcome o;
+    o.check = property.check(n.box, s.form);
+    if (o.check.verdict == BoxVerdict::Undecided) {
+      o.tried_point = true;
+      o.point = midpoint(n.box);
+      o.point_violated = property.violated_at(o.point);
+      if (o.point_violated) o.point_margin = property.margin_at(o.point);
+    }
+    return o;
   };
 
   while (!queue.empty()) {
@@ -208,21 +259,25 @@ BnbResult verify(const Property& property, const BnbSettings& s) {
       }
       break;
     }
+    if (dist.stop && dist.stop()) {
+      run.interrupted = true;
+      break;
+    }
     std::vector<Node> work;
     while (!queue.empty() && static_cast<int>(work.size()) < batch) {
       work.push_back(queue.top());
       queue.pop();
     }
     std::vector<Outcome> out(work.size());
-    pool.run(work.size(), [&](std::size_t k) {
-      out[k].check = property.check(work[k].box, s.form);
-      if (out[k].check.verdict == BoxVerdict::Undecided) {
-        out[k].tried_point = true;
-        out[k].point = midpoint(work[k].box);
-        out[k].point_violated = property.violated_at(out[k].point);
-        if (out[k].point_violated) out[k].point_margin = property.margin_at(out[k].point);
-      }
-    });
+    if (size == 1) {
+      pool.run(work.size(), [&](std::size_t k) { out[k] = evaluate(work[k]); });
+    } else {  // this process's share, then every process gets every outcome
+      const std::size_t mine = work.size() > rank ? (work.size() - rank + size - 1) / size : 0;
+      std::vector<std::vector<double>> packets(mine);
+      pool.run(mine, [&](std::size_t m) { packets[m] = pack(evaluate(work[rank + m * size])); });
+      const auto all = dist.all_gather(work.size(), packets);
+      for (std::size_t k = 0; k < work.size(); ++k) out[k] = unpack(all.at(k));
+    }
     for (std::size_t k = 0; k < work.size(); ++k) {
       const Node& n = work[k];
       const Outcome& o = out[k];
@@ -282,14 +337,21 @@ BnbResult verify(const Property& property, const BnbSettings& s) {
       queue.push(std::move(b));
     }
   }
+  r.seconds = earlier_seconds +
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (run.interrupted) {
+    run.state.next_id = next_id;
+    run.state.result = r;
+    for (; !queue.empty(); queue.pop()) run.state.queue.push_back(queue.top());
+    return run;
+  }
   if (r.counterexample)
     r.verdict = Verdict::Refuted;
   else if (r.undecided_fraction == 0.0 && r.refuted_fraction == 0.0)
     r.verdict = Verdict::Certified;
   else
     r.verdict = Verdict::Undecided;
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return r;
+  return run;
 }
 
 }  // namespace asmc::lyapunov

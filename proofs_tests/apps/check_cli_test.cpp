@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "asmc_test/cli.hpp"
+#include "asmc_test/suites.hpp"
 
 using asmc_test::run_asmc;
 using asmc_test::scratch_dir;
@@ -26,17 +27,7 @@ std::string doc_block(const std::string& doc, const std::string& marker) {
   return text.substr(a + 8, b - a - 8);
 }
 
-// A suite next to the repository's scenarios (its scenario path is relative to it).
-fs::path write_suite(const fs::path& dir, const std::string& name, const std::string& text) {
-  const fs::path f = dir / name;
-  std::ofstream(f) << text;
-  return f;
-}
-
-std::string scenario_line() {
-  return "scenario = \"" + asmc_test::source("scenarios/chapter5/tss_5_1_1_smc.toml").string() +
-         "\"\n";
-}
+using asmc_test::write_text;
 
 struct Csv {
   std::vector<std::string> header;
@@ -68,19 +59,11 @@ Csv read_csv(const fs::path& file) {
 TEST_CASE("asmc check: a too-tight (2.5) bound is falsified, shrunk, and the replay reproduces it",
           "[eq2.5][apps][cli][check]") {
   const auto dir = scratch_dir("check-fail");
-  const auto suite = write_suite(dir, "tight.toml", scenario_line() + R"(
-name = "tight"
-cases = 6
-seed = 3
-set = ["sim.t_end=2.0"]
-[[parameter]]
-key = "disturbance.amplitude"
-low = 0.0
-high = 2.0
-[[parameter]]
-key = "initial.x1"
-low = [-0.5, -0.5]
-high = [0.5, 0.5]
+  const auto suite =
+      write_text(dir, "tight.toml",
+                 asmc_test::tss_suite_head(6, 3, "2.0") + "name = \"tight\"\n" +
+                     asmc_test::parameter("disturbance.amplitude", "0.0", "2.0") +
+                     asmc_test::parameter("initial.x1", "[-0.5, -0.5]", "[0.5, 0.5]") + R"(
 [[property]]
 name = "reaching"
 type = "reaching_time"
@@ -157,7 +140,7 @@ TEST_CASE("asmc check: the documented suite holds, reports margins, same files w
 
 TEST_CASE("asmc check: bad suites name file and key, exit 2, write nothing", "[apps][cli][check]") {
   const auto dir = scratch_dir("check-bad");
-  const std::string base = scenario_line() + "cases = 2\n";
+  const std::string base = asmc_test::tss_scenario_line() + "cases = 2\n";
   const std::string prop = "[[property]]\ntype = \"final_error\"\nmax = 1.0\n";
   const std::vector<std::pair<std::string, std::string>> bad{
       {base + "typo = 1\n" + prop, "typo"},
@@ -171,7 +154,7 @@ TEST_CASE("asmc check: bad suites name file and key, exit 2, write nothing", "[a
   };
   int i = 0;
   for (const auto& [text, key] : bad) {
-    const auto suite = write_suite(dir, "bad" + std::to_string(i) + ".toml", text);
+    const auto suite = write_text(dir, "bad" + std::to_string(i) + ".toml", text);
     const auto out = dir / ("out" + std::to_string(i++));
     const auto r = run_asmc("check " + suite.string() + " --out " + out.string());
     INFO(text);
@@ -217,21 +200,15 @@ TEST_CASE("asmc sweep: explicit vs implicit chattering against h, same files wit
 TEST_CASE("asmc sweep: a two-parameter Latin hypercube covers every stratum once",
           "[apps][cli][sweep]") {
   const auto dir = scratch_dir("sweep-lhs");
-  const auto file = write_suite(dir, "lhs.toml", scenario_line() + R"(
+  const auto file = write_text(dir, "lhs.toml",
+                               asmc_test::tss_scenario_line() + R"(
 method = "lhs"
 samples = 5
 seed = 11
 set = ["sim.t_end=0.5"]
 metrics = ["peak_u", "final_error"]
-[[parameter]]
-key = "disturbance.amplitude"
-low = 0.0
-high = 1.0
-[[parameter]]
-key = "controller.rho"
-low = 2.0
-high = 7.0
-)");
+)" + asmc_test::parameter("disturbance.amplitude", "0.0", "1.0") +
+                                   asmc_test::parameter("controller.rho", "2.0", "7.0"));
   const auto r = run_asmc("sweep " + file.string() + " --out " + (dir / "out").string());
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
@@ -265,9 +242,9 @@ TEST_CASE("asmc check: properties handed to asmc verify show falsified / certifi
     if (!k.empty()) t += "verify = \"" + problem + "\"\nverify_set = [\"law.k=" + k + "\"]\n";
     return t;
   };
-  const auto suite = write_suite(
+  const auto suite = write_text(
       dir, "s.toml",
-      scenario_line() + "cases = 2\nset = [\"sim.t_end=0.3\"]\n" +
+      asmc_test::tss_scenario_line() + "cases = 2\nset = [\"sim.t_end=0.3\"]\n" +
           property("certified", "1e6", "[2.0, 3.0]") + property("refuted", "1e6", "[0.4, 0.5]") +
           property("tested", "1e6", "") + property("falsified", "1.0", ""));
   const auto out = dir / "out";
@@ -289,7 +266,7 @@ TEST_CASE("asmc check: properties handed to asmc verify show falsified / certifi
 TEST_CASE("asmc reproduce: the manifest's property suites appear in the report",
           "[apps][cli][check]") {
   const auto dir = scratch_dir("reproduce-suites");
-  const auto suite = write_suite(dir, "mini.toml", scenario_line() + R"(
+  const auto suite = write_text(dir, "mini.toml", asmc_test::tss_scenario_line() + R"(
 name = "mini"
 cases = 2
 set = ["sim.t_end=0.5"]
@@ -301,7 +278,7 @@ max = 1e6
   std::ofstream(dir / "m.toml")
       << "suites = [\"mini.toml\"]\n[[study]]\nid = \"s\"\ntitle = \"t\"\n"
       << "[[study.run]]\nname = \"smc\"\n"
-      << scenario_line();
+      << asmc_test::tss_scenario_line();
   const auto out = dir / "out";
   const auto r = run_asmc("reproduce --quick --manifest " + (dir / "m.toml").string() + " --out " +
                           out.string());

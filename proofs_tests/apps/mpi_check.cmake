@@ -1,22 +1,42 @@
-# ctest check_sweep_mpi_2_ranks: `asmc check` and `asmc sweep` on 2 MPI ranks write the same
-# files as on 1 rank (docs/check.md). Run by ctest with -DASMC, -DMPIEXEC, -DSRC, -DWORK.
+# ctest mpi_2_ranks: `asmc check`, `asmc sweep`, `asmc singularity map` and `asmc verify` on
+# 2 MPI ranks write the same files as on 1 rank (docs/check.md "Threads, MPI, interruption").
+# Run by ctest with -DASMC, -DMPIEXEC, -DSRC, -DWORK.
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 set(suite ${SRC}/scenarios/suites/tss_smc_reaching.toml)
 set(sweep ${SRC}/scenarios/suites/tss_chattering_vs_h.toml)
-function(run)
+set(map ${SRC}/scenarios/singularity/semi_regular_yaw.toml)
+set(problem ${SRC}/scenarios/verify/double_integrator_gain.toml)
+function(run expected)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
+  if(NOT rc EQUAL expected)
+    message(FATAL_ERROR "exit ${rc}, expected ${expected}: ${ARGN}\n${out}\n${err}")
   endif()
 endfunction()
 set(mpi ${MPIEXEC} --allow-run-as-root --oversubscribe -n 2)
-run(${ASMC} check ${suite} --out ${WORK}/check1 --threads 1)
-run(${mpi} ${ASMC} check ${suite} --out ${WORK}/check2 --threads 1)
-run(${ASMC} sweep ${sweep} --out ${WORK}/sweep1 --threads 2)
-run(${mpi} ${ASMC} sweep ${sweep} --out ${WORK}/sweep2 --threads 1)
+set(small_map --set "singularity.map.points=[41,61]")
+run(0 ${ASMC} check ${suite} --out ${WORK}/check1 --threads 1)
+run(0 ${mpi} ${ASMC} check ${suite} --out ${WORK}/check2 --threads 1)
+run(0 ${ASMC} sweep ${sweep} --out ${WORK}/sweep1 --threads 2)
+run(0 ${mpi} ${ASMC} sweep ${sweep} --out ${WORK}/sweep2 --threads 1)
+run(0 ${ASMC} singularity map ${map} ${small_map} --out ${WORK}/map1 --threads 2)
+run(0 ${mpi} ${ASMC} singularity map ${map} ${small_map} --out ${WORK}/map2 --threads 1)
+run(1 ${ASMC} verify ${problem} --out ${WORK}/verify1 --threads 2)
+run(1 ${mpi} ${ASMC} verify ${problem} --out ${WORK}/verify2 --threads 1)
+# report.json of verify: all but its wall time, thread count and --out folder must agree
+foreach(dir verify1 verify2)
+  file(READ ${WORK}/${dir}/report.json text)
+  string(JSON text REMOVE "${text}" counters seconds)
+  string(JSON text REMOVE "${text}" settings threads)
+  string(JSON text REMOVE "${text}" replay scenario)
+  string(JSON text REMOVE "${text}" replay command)
+  file(WRITE ${WORK}/${dir}/report-untimed.json "${text}")
+endforeach()
 foreach(pair "check1;check2;report.json" "check1;check2;cases.csv" "check1;check2;report.md"
-             "sweep1;sweep2;metrics.csv" "sweep1;sweep2;report.json")
+             "sweep1;sweep2;metrics.csv" "sweep1;sweep2;report.json"
+             "map1;map2;map.csv" "map1;map2;locus.csv" "map1;map2;coordinate_locus.csv"
+             "map1;map2;summary.json" "verify1;verify2;paving.dat"
+             "verify1;verify2;replay.toml" "verify1;verify2;report-untimed.json")
   list(GET pair 0 a)
   list(GET pair 1 b)
   list(GET pair 2 f)
@@ -26,4 +46,8 @@ foreach(pair "check1;check2;report.json" "check1;check2;cases.csv" "check1;check
     message(FATAL_ERROR "${f} differs between 1 and 2 MPI ranks (${a} vs ${b})")
   endif()
 endforeach()
-message(STATUS "1 and 2 MPI ranks: identical outputs")
+file(GLOB left ${WORK}/verify2/.asmc-*)
+if(left)
+  message(FATAL_ERROR "a rank left scratch files: ${left}")
+endif()
+message(STATUS "1 and 2 MPI ranks: identical outputs (check, sweep, singularity map, verify)")

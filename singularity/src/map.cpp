@@ -11,49 +11,85 @@
 
 namespace asmc::singularity {
 
-MapResult compute_map(const Hexapod& h, double geometry_length, const MapSpec& s,
-                      const std::string& where, const std::function<void(double)>& progress) {
+void validate_map(const MapSpec& s, const std::string& where) {
   if (s.pose.size() != 6 || !s.pose.allFinite())
     throw InputError(where + ".pose", "six finite numbers expected");
-  for (int k = 0; k < 2; ++k) {
-    if (s.axes[static_cast<std::size_t>(k)] < 0 || s.axes[static_cast<std::size_t>(k)] > 5)
+  for (std::size_t k = 0; k < 2; ++k) {
+    if (s.axes[k] < 0 || s.axes[k] > 5)
       throw InputError(where + ".axes", "coordinates are X, Y, Z, phi1, phi2, phi3");
-    const double lo = s.lower[static_cast<std::size_t>(k)],
-                 hi = s.upper[static_cast<std::size_t>(k)];
-    if (!(std::isfinite(lo) && std::isfinite(hi) && lo < hi))
+    if (!(std::isfinite(s.lower[k]) && std::isfinite(s.upper[k]) && s.lower[k] < s.upper[k]))
       throw InputError(where + (k == 0 ? ".range_u" : ".range_v"), "needs lower < upper, finite");
-    if (s.points[static_cast<std::size_t>(k)] < 2 || s.points[static_cast<std::size_t>(k)] > 20000)
+    if (s.points[k] < 2 || s.points[k] > 20000)
       throw InputError(where + ".points", "2 to 20000 grid points per axis");
   }
   if (s.axes[0] == s.axes[1]) throw InputError(where + ".axes", "two different coordinates");
   if (s.threads < 1 || s.threads > 256) throw InputError(where + ".threads", "1 to 256");
   if (!(s.rank_tolerance > 0 && s.rank_tolerance < 1))
     throw InputError(where + ".rank_tolerance", "must lie in (0, 1)");
+}
 
+double map_coordinate(const MapSpec& s, int axis, int index) {
+  const auto a = static_cast<std::size_t>(axis);
+  return s.lower[a] + (s.upper[a] - s.lower[a]) * index / (s.points[a] - 1);
+}
+
+std::vector<MapPoint> compute_map_rows(const Hexapod& h, double length, const MapSpec& s,
+                                       int row_begin, int row_end) {
+  const int nu = s.points[0];
+  std::vector<MapPoint> out;
+  out.reserve(static_cast<std::size_t>(nu) * static_cast<std::size_t>(row_end - row_begin));
+  VecN<double> q = s.pose;
+  for (int j = row_begin; j < row_end; ++j) {
+    const double v = map_coordinate(s, 1, j);
+    for (int i = 0; i < nu; ++i) {
+      const double u = map_coordinate(s, 0, i);
+      q(s.axes[0]) = u;
+      q(s.axes[1]) = v;
+      const FastAnalysis a = analyse_fast(h, q, length);
+      MapPoint p;
+      p.u = u;
+      p.v = v;
+      p.det = a.det;
+      p.sigma_min = a.sigma_min;
+      p.condition =
+          a.sigma_min > 0 ? a.sigma_max / a.sigma_min : std::numeric_limits<double>::infinity();
+      p.rate_map_det = a.rate_map_det;
+      p.rank = a.sigma_min > s.rank_tolerance * a.sigma_max ? 6 : 5;
+      out.push_back(p);
+    }
+  }
+  return out;
+}
+
+std::vector<std::array<double, 2>> sign_change_cells(const std::vector<MapPoint>& points, int nu,
+                                                     int nv, double MapPoint::*field) {
+  std::vector<std::array<double, 2>> cells;
+  auto at = [&](int i, int j) -> const MapPoint& {
+    return points[static_cast<std::size_t>(j) * static_cast<std::size_t>(nu) +
+                  static_cast<std::size_t>(i)];
+  };
+  for (int j = 0; j + 1 < nv; ++j)
+    for (int i = 0; i + 1 < nu; ++i) {
+      const MapPoint &a = at(i, j), &b = at(i + 1, j), &c = at(i, j + 1), &d = at(i + 1, j + 1);
+      const bool sa = a.*field < 0;
+      if (sa != (b.*field < 0) || sa != (c.*field < 0) || sa != (d.*field < 0) || a.*field == 0)
+        cells.push_back({0.5 * (a.u + b.u), 0.5 * (a.v + c.v)});
+    }
+  return cells;
+}
+
+MapResult compute_map(const Hexapod& h, double geometry_length, const MapSpec& s,
+                      const std::string& where, const std::function<void(double)>& progress) {
+  validate_map(s, where);
   MapResult r;
   r.length = s.length > 0 ? s.length : geometry_length;
   const int nu = s.points[0], nv = s.points[1];
   r.points.resize(static_cast<std::size_t>(nu) * static_cast<std::size_t>(nv));
   std::atomic<int> next_row{0}, rows_done{0};
   auto worker = [&] {
-    VecN<double> q = s.pose;
     for (int j; (j = next_row.fetch_add(1)) < nv;) {
-      const double v = s.lower[1] + (s.upper[1] - s.lower[1]) * j / (nv - 1);
-      for (int i = 0; i < nu; ++i) {
-        const double u = s.lower[0] + (s.upper[0] - s.lower[0]) * i / (nu - 1);
-        q(s.axes[0]) = u;
-        q(s.axes[1]) = v;
-        const FastAnalysis a = analyse_fast(h, q, r.length);
-        MapPoint& p = r.points[static_cast<std::size_t>(j) * nu + i];
-        p.u = u;
-        p.v = v;
-        p.det = a.det;
-        p.sigma_min = a.sigma_min;
-        p.condition =
-            a.sigma_min > 0 ? a.sigma_max / a.sigma_min : std::numeric_limits<double>::infinity();
-        p.rate_map_det = a.rate_map_det;
-        p.rank = a.sigma_min > s.rank_tolerance * a.sigma_max ? 6 : 5;
-      }
+      const auto row = compute_map_rows(h, r.length, s, j, j + 1);
+      std::copy(row.begin(), row.end(), r.points.begin() + static_cast<std::ptrdiff_t>(j) * nu);
       rows_done.fetch_add(1);
     }
   };
@@ -71,17 +107,7 @@ MapResult compute_map(const Hexapod& h, double geometry_length, const MapSpec& s
   }
   for (auto& t : pool) t.join();
   if (progress) progress(1.0);
-
-  for (int j = 0; j + 1 < nv; ++j)
-    for (int i = 0; i + 1 < nu; ++i) {
-      const auto& a = r.points[static_cast<std::size_t>(j) * nu + i];
-      const auto& b = r.points[static_cast<std::size_t>(j) * nu + i + 1];
-      const auto& c = r.points[static_cast<std::size_t>(j + 1) * nu + i];
-      const auto& d = r.points[static_cast<std::size_t>(j + 1) * nu + i + 1];
-      const bool sa = a.det < 0;
-      if (sa != (b.det < 0) || sa != (c.det < 0) || sa != (d.det < 0) || a.det == 0)
-        r.locus.push_back({0.5 * (a.u + b.u), 0.5 * (a.v + c.v)});
-    }
+  r.locus = sign_change_cells(r.points, nu, nv, &MapPoint::det);
   return r;
 }
 

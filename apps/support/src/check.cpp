@@ -714,18 +714,12 @@ int run_check(const SuiteRunOptions& o) {
          << "Replay (in the --out folder): `asmc simulate counterexample.toml --out replay`\n";
     }
   }
-  if (!complete) write_checkpoint(out, fp, results);
   for (const auto& p : s.properties)  // a folder replaces a folder: drop the older one first
     if (!p.verify.empty() && complete) fs::remove_all(o.out / "verify" / p.name);
-  out.commit();
-  if (complete) remove_checkpoint(o.out);
-
+  const int rc = commit_resumable(out, complete, fp, results, "check");
   std::cout << "asmc check: " << s.name << ": " << done << "/" << s.cases << " cases, "
             << report["status"].get<std::string>() << " -> " << o.out.string() << "\n";
-  if (!complete) {
-    std::cerr << "asmc check: interrupted; partial result written, continue with --resume\n";
-    return 130;
-  }
+  if (rc != 0) return rc;
   if (found) {
     std::cout << "counterexample of '"
               << s.properties[static_cast<std::size_t>(failing_property)].name

@@ -1,15 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "asmc/app/suite.hpp"
 
-#include <atomic>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
-#include <cstdlib>
-#include <exception>
 #include <fstream>
-#include <mutex>
-#include <thread>
 
 #include "asmc/app/scenario.hpp"
 #include "asmc/common/errors.hpp"
@@ -18,13 +12,6 @@ namespace fs = std::filesystem;
 
 namespace asmc::app {
 namespace {
-
-volatile std::sig_atomic_t g_interrupt = 0;
-
-extern "C" void on_interrupt(int sig) {
-  g_interrupt = 1;
-  std::signal(sig, SIG_DFL);  // a second signal ends the process as usual
-}
 
 /// splitmix64: a small, well-mixed, portable generator (the same draws on every platform).
 std::uint64_t mix(std::uint64_t x) {
@@ -196,109 +183,6 @@ RunData run_case(const fs::path& scenario, const std::vector<std::string>& overr
   Scenario sc = load_scenario(scenario, overrides);
   SimResult r = simulate(sc.problem(), sc.settings);
   return RunData{std::move(sc), std::move(r)};
-}
-
-int worker_threads(int requested) {
-  if (requested > 0) return requested;
-  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-}
-
-bool run_parallel(std::size_t n, const std::function<nlohmann::json(std::size_t)>& work,
-                  int threads, std::vector<nlohmann::json>& results) {
-  results.resize(n);
-  std::atomic<std::size_t> next{0}, finished{0};
-  // Test hook (docs/check.md): raise SIGINT once this many cases have finished.
-  const char* hook = std::getenv("ASMC_TEST_INTERRUPT_AFTER");
-  const long interrupt_after = hook != nullptr ? std::atol(hook) : -1;
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto worker = [&] {
-    for (;;) {
-      if (g_interrupt != 0) return;
-      {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (error) return;
-      }
-      const std::size_t i = next.fetch_add(1);
-      if (i >= n) return;
-      if (!results[i].is_null()) continue;
-      try {
-        results[i] = work(i);
-        static std::atomic<bool> fired{false};
-        if (static_cast<long>(finished.fetch_add(1) + 1) == interrupt_after &&
-            !fired.exchange(true))
-          std::raise(SIGINT);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-      }
-    }
-  };
-  const int k = std::max(1, std::min(threads, static_cast<int>(n)));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < k; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
-  for (const auto& r : results)
-    if (r.is_null()) return false;
-  return true;
-}
-
-void install_interrupt_handlers() {
-  g_interrupt = 0;
-  std::signal(SIGINT, on_interrupt);
-  std::signal(SIGTERM, on_interrupt);
-}
-
-bool interrupt_requested() {
-  return g_interrupt != 0;
-}
-
-std::string fingerprint(const std::vector<std::string>& texts) {
-  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a 64
-  for (const auto& t : texts) {
-    for (unsigned char c : t) h = (h ^ c) * 1099511628211ULL;
-    h = (h ^ 0xffu) * 1099511628211ULL;
-  }
-  char buf[20];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
-void write_checkpoint(OutputDir& out, const std::string& fp,
-                      const std::vector<nlohmann::json>& results) {
-  nlohmann::json j;
-  j["fingerprint"] = fp;
-  j["results"] = results;
-  std::ofstream(out.file("checkpoint.json")) << j.dump() << "\n";
-}
-
-std::vector<nlohmann::json> load_checkpoint(const fs::path& dir, const std::string& fp,
-                                            std::size_t n) {
-  const fs::path file = dir / "checkpoint.json";
-  if (!fs::is_regular_file(file))
-    throw InputError(file.string(), "--resume: no checkpoint here (nothing to resume)");
-  nlohmann::json j;
-  try {
-    std::ifstream in(file);
-    j = nlohmann::json::parse(in);
-  } catch (const std::exception& e) {
-    throw InputError(file.string(), std::string("--resume: unreadable checkpoint: ") + e.what());
-  }
-  if (!j.contains("fingerprint") || j["fingerprint"] != fp)
-    throw InputError(file.string() + ": fingerprint",
-                     "--resume: the checkpoint belongs to another suite, scenario or --set");
-  const auto& r = j["results"];
-  if (!r.is_array() || r.size() != n)
-    throw InputError(file.string() + ": results",
-                     "--resume: expected " + std::to_string(n) + " entries");
-  return r.get<std::vector<nlohmann::json>>();
-}
-
-void remove_checkpoint(const fs::path& dir) {
-  std::error_code ec;
-  fs::remove(dir / "checkpoint.json", ec);
 }
 
 }  // namespace asmc::app

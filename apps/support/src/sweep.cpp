@@ -272,16 +272,10 @@ int run_sweep(const SuiteRunOptions& o) {
     if (report["figure"].is_string()) md << "\n\n![" << s.figure_metric << "](sweep.png)";
     md << "\n";
   }
-  if (!complete) write_checkpoint(out, fp, results);
-  out.commit();
-  if (complete) remove_checkpoint(o.out);
+  const int rc = commit_resumable(out, complete, fp, results, "sweep");
   std::cout << "asmc sweep: " << s.name << ": " << done << "/" << runs << " runs -> "
             << o.out.string() << "\n";
-  if (!complete) {
-    std::cerr << "asmc sweep: interrupted; partial result written, continue with --resume\n";
-    return 130;
-  }
-  return 0;
+  return rc;
 }
 
 }  // namespace asmc::app

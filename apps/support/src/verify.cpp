@@ -18,9 +18,11 @@
 #include <sstream>
 
 #include "asmc/app/controller_factory.hpp"
+#include "asmc/app/distributed.hpp"
 #include "asmc/app/output_dir.hpp"
 #include "asmc/app/scenario.hpp"
 #include "asmc/app/toml_reader.hpp"
+#include "asmc/app/verify_search.hpp"
 #include "asmc/common/errors.hpp"
 #include "asmc/lyapunov/adaptive_condition.hpp"
 #include "asmc/lyapunov/branch_and_bound.hpp"
@@ -521,12 +523,18 @@ std::string replay_scenario(const Problem& P, const ly::Counterexample& cx) {
 nlohmann::json run_verify(const VerifyProblem& problem, OutputDir& out, const std::string& prefix) {
   const Problem& P = problem;
   ly::BnbSettings settings = P.settings;
+  if (P.options.threads > 0) settings.threads = P.options.threads;
   asmc::check_interval_rounding();
   settings.keep_leaves = true;
-  const auto r = ly::verify(*P.prop, settings);
+  const std::filesystem::path where = P.options.out / prefix;
+  const std::string fp =
+      fingerprint({TomlDocument::load(P.options.problem, P.options.overrides).text(), P.property});
+  std::optional<json> resume;
+  if (P.options.resume) resume = load_checkpoint(where, fp);
+  const ly::BnbRun run = search(*P.prop, settings, P.options.interruptible, resume);
+  const ly::BnbResult& r = run.result;
   const auto names = P.prop->variables();
   const IntervalVector domain = P.prop->domain();
-  const std::filesystem::path where = P.options.out / prefix;
 
   ly::Verdict verdict = r.verdict;
   json reach = nullptr;
@@ -579,6 +587,11 @@ nlohmann::json run_verify(const VerifyProblem& problem, OutputDir& out, const st
                  {"variables", vars},
                  {"reaching_time", reach}};
   if (!P.extra_key.empty()) report[P.extra_key] = P.extra(r);
+  report["partial"] = run.interrupted;
+  if (run.interrupted) {  // the finished part only; the checkpoint holds the rest
+    report["verdict"] = "partial";
+    write_checkpoint(out, fp, bnb_state_json(run.state), prefix);
+  }
   if (r.counterexample) {
     report["counterexample"] = {{"point", point_json(names, r.counterexample->point)},
                                 {"margin_double", r.counterexample->margin_double},

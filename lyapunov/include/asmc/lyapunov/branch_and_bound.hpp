@@ -12,6 +12,7 @@
 /// reported. Splitting: the property's hint (sign of sigma_i), else the smear rule
 /// (largest |dm/dx_i| w_i), else the largest normalized width.
 #include <Eigen/Dense>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -66,6 +67,49 @@ struct BnbResult {
 
 /// Runs the search. Calls check_interval_rounding() first (throws NumericalFailure).
 BnbResult verify(const Property& property, const BnbSettings& settings = {});
+
+/// A box waiting in the queue (largest normalized width first, then lowest id).
+struct BnbNode {
+  IntervalVector box;
+  int depth = 0;
+  long id = 0;
+  double key = 0;
+};
+
+/// The search between two batches: what a checkpoint holds. `result` is the finished part
+/// (fractions, counters, leaves, counterexample); `queue` the boxes still to check.
+struct BnbState {
+  std::vector<BnbNode> queue;
+  long next_id = 0;
+  BnbResult result;
+};
+
+/// How a search is spread over processes and stopped (apps/ supplies MPI and SIGINT).
+/// Every process runs the same search: process `rank` of `size` checks the boxes k of a
+/// batch with k % size == rank (on its own threads), then `all_gather` hands every process
+/// the packets of all boxes, so all of them merge the same outcomes in the same order and
+/// the result does not depend on `size`. `stop` is asked before every batch and must give
+/// the same answer on every process.
+struct BnbDistribution {
+  int rank = 0, size = 1;
+  /// `mine`: this process's packets, in k order; returns the `count` packets of the batch.
+  std::function<std::vector<std::vector<double>>(std::size_t count,
+                                                 const std::vector<std::vector<double>>& mine)>
+      all_gather;
+  std::function<bool()> stop;
+};
+
+struct BnbRun {
+  BnbResult result;          ///< complete when !interrupted; else the finished part only
+  bool interrupted = false;  ///< `stop` said so: `state` continues the search
+  BnbState state;
+};
+
+/// The resumable, distributable search: starts from `from` (nullptr: the whole domain).
+/// verify(p, s, {}, nullptr).result equals verify(p, s); a search stopped and resumed from
+/// its state gives the same result as one run straight through.
+BnbRun verify(const Property& property, const BnbSettings& settings,
+              const BnbDistribution& distribution, const BnbState* from);
 
 /// Normalized volume of `box` relative to `domain` (sides of zero domain width skipped).
 double normalized_volume(const IntervalVector& box, const IntervalVector& domain);

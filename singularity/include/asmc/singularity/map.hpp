@@ -10,6 +10,7 @@
 /// same whatever the thread count.
 #include <array>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "asmc/singularity/analyser.hpp"
@@ -38,6 +39,23 @@ struct MapResult {
   std::vector<std::array<double, 2>> locus;
   double length = 0;
 };
+
+/// Throws InputError(where + ".key") when `spec` is not a valid map.
+void validate_map(const MapSpec& spec, const std::string& where);
+
+/// Grid coordinate `index` (0 .. points[axis] - 1) of varying coordinate `axis` (0: u, 1: v).
+double map_coordinate(const MapSpec& spec, int axis, int index);
+
+/// Grid rows [row_begin, row_end) of the map (one thread; spec validated), row-major: the
+/// work unit a driver hands to threads or processes (apps/ splits rows over MPI ranks).
+std::vector<MapPoint> compute_map_rows(const Hexapod& h, double length, const MapSpec& spec,
+                                       int row_begin, int row_end);
+
+/// Grid cells (of a row-major nu x nv grid) whose four corners do not share the sign of
+/// `field` (or where it is 0 at the lower-left corner), as cell centres: det for the
+/// mechanism locus, rate_map_det for the orientation-coordinate locus.
+std::vector<std::array<double, 2>> sign_change_cells(const std::vector<MapPoint>& points, int nu,
+                                                     int nv, double MapPoint::*field);
 
 /// Validates spec (InputError(where + ".key")) and computes the map. `progress` (may be
 /// empty) is called from the calling thread with the fraction done.

@@ -19,6 +19,9 @@ struct VerifyOptions {
   bool no_figure = false;
   /// Printed in report.json's replay command: the directory the outputs end up in.
   std::filesystem::path out;
+  int threads = 0;             ///< > 0: overrides [search] threads (not part of the result)
+  bool resume = false;         ///< continue from the checkpoint in `out` (+ prefix)
+  bool interruptible = false;  ///< SIGINT/SIGTERM stop the search: partial report + checkpoint
 };
 
 /// Loads and validates the problem file (InputError on bad input; nothing is written).
@@ -28,6 +31,7 @@ std::shared_ptr<VerifyProblem> load_verify_problem(const VerifyOptions& options)
 
 /// Runs the search and writes report.json (+ paving.png/.dat for 2-D problems, replay.toml for
 /// a refuted SMC problem) under `prefix` of `out` (not committed). Returns report.json.
+/// Interrupted (options.interruptible), report["partial"] is true and the checkpoint is staged.
 nlohmann::json run_verify(const VerifyProblem& problem, OutputDir& out,
                           const std::string& prefix = "");
 

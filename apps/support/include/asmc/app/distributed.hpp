@@ -1,0 +1,84 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// \file
+/// What the four long workloads share (`asmc check`, `asmc sweep`, `asmc singularity map`,
+/// `asmc verify`; docs/check.md "Threads, MPI, interruption"): a threaded runner whose results
+/// do not depend on the number of threads, the split of its indices over MPI ranks,
+/// interruption by SIGINT/SIGTERM, and a checkpoint in the --out folder that `--resume`
+/// continues from.
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "asmc/app/output_dir.hpp"
+
+namespace asmc::app {
+
+/// Number of worker threads: `requested` > 0, or the hardware's.
+int worker_threads(int requested);
+
+/// Evaluates work(i) for every i in [0, n) whose `results[i]` is null, `threads` workers
+/// pulling indices in order; results[i] = work(i). Once an interrupt arrives
+/// (install_interrupt_handlers) no new index is started; unstarted entries stay null.
+/// Returns false when interrupted. The first exception of a worker is rethrown.
+/// `done` (may be empty) is called, serialized, with the number of finished indices.
+bool run_parallel(std::size_t n, const std::function<nlohmann::json(std::size_t)>& work,
+                  int threads, std::vector<nlohmann::json>& results,
+                  const std::function<void(std::size_t)>& done = {});
+
+/// This process's place among MPI ranks (rank 0 of 1 without MPI, or when not launched by
+/// mpirun). MPI is initialized on the first call and finalized at exit.
+struct Ranks {
+  int rank = 0, size = 1;
+  bool root() const { return rank == 0; }
+};
+Ranks mpi_ranks();
+/// run_parallel over the ranks: rank r takes the indices i with i % size == r (threaded
+/// within the rank), then rank 0 gathers every result. On rank 0 `results` is complete
+/// (null entries only for an interrupt); other ranks must not write outputs. An error on any
+/// rank is rethrown on rank 0 (InputError stays InputError).
+bool run_distributed(std::size_t n, const std::function<nlohmann::json(std::size_t)>& work,
+                     int threads, std::vector<nlohmann::json>& results,
+                     const std::function<void(std::size_t)>& done = {});
+/// Every rank's `mine`, in rank order, on every rank (one rank: {mine}).
+std::vector<std::string> all_gather(const std::string& mine);
+/// Packets of `count` indices dealt round-robin (rank r holds k % size == r, in k order):
+/// every index's packet, in k order, on every rank. Doubles travel bit for bit.
+std::vector<std::vector<double>> all_gather_packets(std::size_t count,
+                                                    const std::vector<std::vector<double>>& mine);
+
+/// SIGINT/SIGTERM set a flag that run_parallel polls (a second signal kills as usual).
+void install_interrupt_handlers();
+bool interrupt_requested();
+/// interrupt_requested() on any rank (a collective call: every rank must make it).
+bool interrupt_requested_anywhere();
+/// Test hook (docs/check.md): with ASMC_TEST_INTERRUPT_AFTER=N in the environment the N-th
+/// call raises SIGINT (callers tick once per finished case, row block or batch).
+void test_interrupt_tick();
+
+/// Checkpoint of a run in its --out folder: the inputs' fingerprint and the state so far.
+/// load_checkpoint returns the state or throws InputError when the checkpoint is missing or
+/// belongs to other inputs; the second form expects an array of n entries (null: not done).
+std::string fingerprint(const std::vector<std::string>& texts);
+/// `prefix`: a subfolder of the --out folder ("verify/<id>/"), "" for the folder itself.
+void write_checkpoint(OutputDir& out, const std::string& fingerprint, const nlohmann::json& state,
+                      const std::string& prefix = "");
+nlohmann::json load_checkpoint(const std::filesystem::path& dir, const std::string& fingerprint);
+std::vector<nlohmann::json> load_checkpoint(const std::filesystem::path& dir,
+                                            const std::string& fingerprint, std::size_t n);
+
+/// The end of an interruptible run: a partial one (complete = false) also stages its
+/// checkpoint; then the outputs are committed, and a complete run removes a checkpoint left
+/// by an earlier interrupted one. Returns 0, or 130 after telling stderr how to continue.
+int commit_resumable(OutputDir& out, bool complete, const std::string& fingerprint,
+                     const nlohmann::json& state, const std::string& command);
+/// The same when the caller staged the checkpoint itself (write_checkpoint).
+int commit_resumable(OutputDir& out, bool complete, const std::string& command);
+
+/// A double as JSON that reads back bit for bit, infinities and NaN included.
+nlohmann::json exact_number(double v);
+double exact_number(const nlohmann::json& v);
+
+}  // namespace asmc::app

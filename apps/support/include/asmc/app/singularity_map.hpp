@@ -1,0 +1,40 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// \file
+/// `asmc singularity map` over threads and MPI ranks, interruptible (docs/singularity.md,
+/// "Threads, MPI and --resume"). The grid is cut into blocks of whole rows (a layout that
+/// depends on the grid only); a block is computed and formatted as CSV by one worker, so the
+/// gathered result, the checkpoint and the files are the same for any thread or rank count.
+#include <array>
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "asmc/app/output_dir.hpp"
+#include "asmc/singularity/map.hpp"
+
+namespace asmc::app {
+
+/// Rows per block of a map with `spec.points` (about 64 blocks, at most ~4096 poses each).
+int map_block_rows(const singularity::MapSpec& spec);
+std::size_t map_blocks(const singularity::MapSpec& spec);
+
+/// Block `b`: its map.csv lines, the signs of det W and det E per pose ("n" < 0, "z" = 0,
+/// "p" > 0) and the range of sigma_min, as JSON (the unit run_distributed gathers).
+nlohmann::json map_block(const Hexapod& h, double length, const singularity::MapSpec& spec,
+                         std::size_t b);
+
+struct MapTables {
+  std::size_t rows_done = 0, locus_cells = 0, coordinate_cells = 0;
+  double sigma_min_lo = 0, sigma_min_hi = 0;
+};
+
+/// Writes map.csv (the finished blocks, in grid order) and, for a complete map, locus.csv
+/// (det W changes sign) and coordinate_locus.csv (det E changes sign). `names`: the axes.
+MapTables write_map_tables(OutputDir& out, const singularity::MapSpec& spec,
+                           const std::array<std::string, 2>& names,
+                           const std::vector<nlohmann::json>& blocks, bool complete);
+
+}  // namespace asmc::app

@@ -1,0 +1,126 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "asmc/app/singularity_map.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+
+namespace sg = asmc::singularity;
+using nlohmann::json;
+
+namespace asmc::app {
+namespace {
+
+/// Appends v as printf's %.17g would (std::to_chars: the same text, much faster).
+void append_number(std::string& s, double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
+  s.append(buf, r.ptr);
+}
+
+char sign_char(double v) {
+  return v < 0 ? 'n' : (v == 0 ? 'z' : 'p');
+}
+double sign_value(char c) {
+  return c == 'n' ? -1.0 : (c == 'z' ? 0.0 : 1.0);
+}
+
+std::pair<int, int> block_rows(const sg::MapSpec& s, std::size_t b) {
+  const int rows = map_block_rows(s);
+  const int begin = static_cast<int>(b) * rows;
+  return {begin, std::min(begin + rows, s.points[1])};
+}
+
+}  // namespace
+
+int map_block_rows(const sg::MapSpec& s) {
+  const int by_count = (s.points[1] + 63) / 64;
+  return std::max(1, std::min(by_count, 4096 / s.points[0]));
+}
+
+std::size_t map_blocks(const sg::MapSpec& s) {
+  const int rows = map_block_rows(s);
+  return static_cast<std::size_t>((s.points[1] + rows - 1) / rows);
+}
+
+json map_block(const Hexapod& h, double length, const sg::MapSpec& s, std::size_t b) {
+  const auto [begin, end] = block_rows(s, b);
+  const auto points = sg::compute_map_rows(h, length, s, begin, end);
+  std::string csv, det, rate;
+  csv.reserve(points.size() * 140);
+  double lo = INFINITY, hi = 0;
+  for (const auto& p : points) {
+    for (double v : {p.u, p.v, p.det, p.sigma_min, p.condition}) {
+      append_number(csv, v);
+      csv += ',';
+    }
+    csv += std::to_string(p.rank) + ',';
+    append_number(csv, p.rate_map_det);
+    csv += '\n';
+    det += sign_char(p.det);
+    rate += sign_char(p.rate_map_det);
+    lo = std::min(lo, p.sigma_min);
+    hi = std::max(hi, p.sigma_min);
+  }
+  return {{"csv", csv}, {"det", det}, {"rate", rate}, {"sigma_min", {lo, hi}}};
+}
+
+MapTables write_map_tables(OutputDir& out, const sg::MapSpec& s,
+                           const std::array<std::string, 2>& names, const std::vector<json>& blocks,
+                           bool complete) {
+  MapTables t;
+  t.sigma_min_lo = INFINITY;
+  const std::string header = names[0] + "," + names[1];
+  {
+    std::ofstream f(out.file("map.csv"));
+    f << header << ",det,sigma_min,condition,rank,rate_map_det\n";
+    for (std::size_t b = 0; b < blocks.size(); ++b) {
+      if (blocks[b].is_null()) continue;
+      f << blocks[b]["csv"].get_ref<const std::string&>();
+      const auto [begin, end] = block_rows(s, b);
+      t.rows_done += static_cast<std::size_t>(end - begin);
+      t.sigma_min_lo = std::min(t.sigma_min_lo, blocks[b]["sigma_min"][0].get<double>());
+      t.sigma_min_hi = std::max(t.sigma_min_hi, blocks[b]["sigma_min"][1].get<double>());
+    }
+  }
+  if (!complete) return t;
+  // the loci from the sign strings: points with the grid's u, v and det = -1, 0, 1
+  const int nu = s.points[0], nv = s.points[1];
+  std::vector<sg::MapPoint> points;
+  points.reserve(static_cast<std::size_t>(nu) * static_cast<std::size_t>(nv));
+  std::size_t k = 0;
+  for (const auto& b : blocks) {
+    const std::string &det = b["det"].get_ref<const std::string&>(),
+                      &rate = b["rate"].get_ref<const std::string&>();
+    for (std::size_t m = 0; m < det.size(); ++m, ++k) {
+      sg::MapPoint p;
+      const int i = static_cast<int>(k % static_cast<std::size_t>(nu)),
+                j = static_cast<int>(k / static_cast<std::size_t>(nu));
+      p.u = sg::map_coordinate(s, 0, i);
+      p.v = sg::map_coordinate(s, 1, j);
+      p.det = sign_value(det[m]);
+      p.rate_map_det = sign_value(rate[m]);
+      points.push_back(p);
+    }
+  }
+  auto write_cells = [&](const std::string& file, double sg::MapPoint::*field) {
+    const auto cells = sg::sign_change_cells(points, nu, nv, field);
+    std::ofstream f(out.file(file));
+    f << header << "\n";
+    std::string line;
+    for (const auto& c : cells) {
+      line.clear();
+      append_number(line, c[0]);
+      line += ',';
+      append_number(line, c[1]);
+      f << line << '\n';
+    }
+    return cells.size();
+  };
+  t.locus_cells = write_cells("locus.csv", &sg::MapPoint::det);
+  t.coordinate_cells = write_cells("coordinate_locus.csv", &sg::MapPoint::rate_map_det);
+  return t;
+}
+
+}  // namespace asmc::app
