@@ -203,8 +203,11 @@ void map_figure(const Job& j, const std::string& un, const std::string& vn,
      << "set palette rgbformulae 33,13,10\nset size ratio -1\nset size noratio\n"
      << "set xrange [" << j.map.lower[0] << ":" << j.map.upper[0] << "]\n"
      << "set yrange [" << j.map.lower[1] << ":" << j.map.upper[1] << "]\n"
-     << "plot 'map.csv' using 1:2:(log10($4 > 1e-16 ? $4 : 1e-16)) with image title 'log10 "
-        "sigma_min'";
+     << "plot '" << t.image.filename().string() << "' binary array=(" << j.map.points[0] << ","
+     << j.map.points[1] << ") format='%float' origin=(" << j.map.lower[0] << ","
+     << j.map.lower[1] << ") dx=" << (j.map.upper[0] - j.map.lower[0]) / (j.map.points[0] - 1)
+     << " dy=" << (j.map.upper[1] - j.map.lower[1]) / (j.map.points[1] - 1)
+     << " with image title 'log10 sigma_min'";
   if (t.locus_cells > 0)
     gp << ", 'locus.csv' using 1:2 with points pt 7 ps 0.5 lc rgb 'black' title 'mechanism "
           "singular (det W = 0)'";
@@ -214,6 +217,7 @@ void map_figure(const Job& j, const std::string& un, const std::string& vn,
   gp << "\n";
   out.file("map.png");  // register the figure gnuplot writes into the staging folder
   asmc::app::run_gnuplot(gp.str(), out.staging());
+  std::filesystem::remove(t.image);
 }
 
 int run_map(const CommonOptions& o, int threads, bool resume) {

@@ -52,7 +52,9 @@ json packet_of(const std::vector<json>& local, const std::exception_ptr& error) 
     std::rethrow_exception(error);
   } catch (const std::exception& e) {
     return {{"error", e.what()}, {"input", dynamic_cast<const InputError*>(&e) != nullptr}};
+  } catch (...) {
   }
+  return {{"error", "unknown error"}, {"input", false}};
 }
 
 }  // namespace

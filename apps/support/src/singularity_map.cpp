@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 
 namespace sg = asmc::singularity;
@@ -17,6 +18,21 @@ void append_number(std::string& s, double v) {
   char buf[32];
   const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
   s.append(buf, r.ptr);
+}
+
+/// log10 sigma_min as float32 bytes in hex (the figure's pixels travel as JSON text).
+void append_pixel(std::string& hex, double sigma_min) {
+  const float f = static_cast<float>(std::log10(std::max(sigma_min, 1e-16)));
+  unsigned char b[sizeof f];
+  std::memcpy(b, &f, sizeof f);
+  static const char* digits = "0123456789abcdef";
+  for (unsigned char c : b) {
+    hex += digits[c >> 4];
+    hex += digits[c & 15];
+  }
+}
+int hex_value(char c) {
+  return c <= '9' ? c - '0' : c - 'a' + 10;
 }
 
 char sign_char(double v) {
@@ -47,7 +63,7 @@ std::size_t map_blocks(const sg::MapSpec& s) {
 json map_block(const Hexapod& h, double length, const sg::MapSpec& s, std::size_t b) {
   const auto [begin, end] = block_rows(s, b);
   const auto points = sg::compute_map_rows(h, length, s, begin, end);
-  std::string csv, det, rate;
+  std::string csv, det, rate, image;
   csv.reserve(points.size() * 140);
   double lo = INFINITY, hi = 0;
   for (const auto& p : points) {
@@ -58,12 +74,13 @@ json map_block(const Hexapod& h, double length, const sg::MapSpec& s, std::size_
     csv += std::to_string(p.rank) + ',';
     append_number(csv, p.rate_map_det);
     csv += '\n';
+    append_pixel(image, p.sigma_min);
     det += sign_char(p.det);
     rate += sign_char(p.rate_map_det);
     lo = std::min(lo, p.sigma_min);
     hi = std::max(hi, p.sigma_min);
   }
-  return {{"csv", csv}, {"det", det}, {"rate", rate}, {"sigma_min", {lo, hi}}};
+  return {{"csv", csv}, {"det", det}, {"rate", rate}, {"image", image}, {"sigma_min", {lo, hi}}};
 }
 
 MapTables write_map_tables(OutputDir& out, const sg::MapSpec& s,
@@ -118,6 +135,18 @@ MapTables write_map_tables(OutputDir& out, const sg::MapSpec& s,
     }
     return cells.size();
   };
+  {  // the figure's pixels: float32 log10 sigma_min, u fastest (gnuplot `binary array`)
+    t.image = out.staging() / ".map-image.bin";
+    std::ofstream f(t.image, std::ios::binary);
+    std::string bytes;
+    for (const auto& b : blocks) {
+      const std::string& hex = b["image"].get_ref<const std::string&>();
+      bytes.resize(hex.size() / 2);
+      for (std::size_t i = 0; i < bytes.size(); ++i)
+        bytes[i] = static_cast<char>(16 * hex_value(hex[2 * i]) + hex_value(hex[2 * i + 1]));
+      f << bytes;
+    }
+  }
   t.locus_cells = write_cells("locus.csv", &sg::MapPoint::det);
   t.coordinate_cells = write_cells("coordinate_locus.csv", &sg::MapPoint::rate_map_det);
   return t;

@@ -22,13 +22,17 @@ int map_block_rows(const singularity::MapSpec& spec);
 std::size_t map_blocks(const singularity::MapSpec& spec);
 
 /// Block `b`: its map.csv lines, the signs of det W and det E per pose ("n" < 0, "z" = 0,
-/// "p" > 0) and the range of sigma_min, as JSON (the unit run_distributed gathers).
+/// "p" > 0), the figure's pixels (hex float32) and the range of sigma_min, as JSON (the unit
+/// run_distributed gathers).
 nlohmann::json map_block(const Hexapod& h, double length, const singularity::MapSpec& spec,
                          std::size_t b);
 
 struct MapTables {
   std::size_t rows_done = 0, locus_cells = 0, coordinate_cells = 0;
   double sigma_min_lo = 0, sigma_min_hi = 0;
+  /// Complete maps: float32 log10 sigma_min per pose (u fastest) in the staging folder, for
+  /// the figure (gnuplot reads it as a binary array, far faster than map.csv); not an output.
+  std::filesystem::path image;
 };
 
 /// Writes map.csv (the finished blocks, in grid order) and, for a complete map, locus.csv
