@@ -152,15 +152,13 @@ TEST_CASE("asmc verify: SIGINT leaves a partial report and a checkpoint; --resum
   const auto r = run_asmc("verify " + file + " --out " + (dir / "probe").string());
   REQUIRE(r.exit_code == 1);  // refuted: the gain range reaches below the sliding bound
   const auto probe = json::parse(asmc_test::read_file(dir / "probe" / "report.json"));
-  const auto batches = static_cast<std::size_t>(probe["counters"]["boxes"].get<long>() / 64 + 1);
-  REQUIRE(batches > 8);
+  const auto boxes = probe["counters"]["boxes"].get<std::size_t>();
+  REQUIRE(boxes > 1000);  // the 4 batches before the interrupt are far from all of it
   interrupt_then_resume({"verify " + file,
                          {"report.json", "paving.dat", "replay.toml"},
                          "report.json",
-                         [](const json& j) {
-                           return static_cast<std::size_t>(j["counters"]["boxes"].get<long>() / 64);
-                         },
-                         batches,
+                         [](const json& j) { return j["counters"]["boxes"].get<std::size_t>(); },
+                         boxes,
                          true,
                          "--set search.max_boxes=19999"},
                         dir, 1);
