@@ -48,8 +48,8 @@ row() {
   one=$(best "$asmc" "$@" --out "$work/o1" --threads 1)
   two=$(best "$asmc" "$@" --out "$work/o2" --threads 2)
   if command -v mpirun > /dev/null; then
-    ranks=$(best $mpi "$asmc" "$@" --out "$work/o3" --threads 1)
-    rr=$(echo "scale=2; $one / $ranks" | bc)
+    ranks=$(printf '%.3f' "$(best $mpi "$asmc" "$@" --out "$work/o3" --threads 1)")
+    rr=$(printf '%.2f' "$(echo "scale=3; $one / $ranks" | bc)")
   else
     ranks="-"
     rr="-"
