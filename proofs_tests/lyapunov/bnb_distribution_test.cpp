@@ -112,7 +112,8 @@ TEST_CASE("branch and bound: stopped after any batch and resumed, the result is 
       same_result(first.result, straight);
       continue;
     }
-    CHECK(first.result.boxes == static_cast<long>(16 * stop_after));
+    CHECK(first.result.boxes <= 16L * stop_after);  // the first batches are not full
+    CHECK(first.result.boxes < straight.boxes);
     CHECK(first.state.queue.size() > 0);
     const BnbRun rest = verify(p, settings(1), {}, &first.state);
     CHECK_FALSE(rest.interrupted);
