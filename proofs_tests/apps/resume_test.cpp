@@ -172,13 +172,13 @@ TEST_CASE("asmc check and singularity map: a SIGKILLed run leaves the earlier fi
   const std::string check_small = asmc_test::write_text(dir, "small.toml", suite_text(4)).string();
   struct Case {
     std::vector<std::string> small, big;  // arguments after `asmc`, without --out
-    std::vector<std::string> outputs;
+    std::vector<std::string> outputs;     // the JSON report first
   };
   const std::vector<Case> cases{
       {{"check", check_small}, {"check", check_big}, {"report.json", "cases.csv", "report.md"}},
       {{"singularity", "map", map, "--set", "singularity.map.points=[11,11]"},
        {"singularity", "map", map, "--set", "singularity.map.points=[2000,2000]"},
-       {"map.csv", "locus.csv", "summary.json"}}};
+       {"summary.json", "map.csv", "locus.csv"}}};
   for (const Case& c : cases) {
     const auto out = dir / (c.small[0] + "-out"), first = dir / (c.small[0] + "-first");
     auto join = [](const std::vector<std::string>& v) {
@@ -210,7 +210,7 @@ TEST_CASE("asmc check and singularity map: a SIGKILLed run leaves the earlier fi
       // the final files are the earlier run's, whole (the killed run only had a staging folder)
       for (const auto& f : c.outputs)
         CHECK(asmc_test::read_file(first / f) == asmc_test::read_file(out / f));
-      CHECK_NOTHROW(json::parse(asmc_test::read_file(out / c.outputs[c.outputs.size() - 1])));
+      CHECK_NOTHROW(json::parse(asmc_test::read_file(out / c.outputs[0])));  // the report
     }
   }
 }
