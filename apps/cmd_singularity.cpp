@@ -280,6 +280,20 @@ int run_map(const CommonOptions& o, int threads) {
   return 0;
 }
 
+/// One exact null twist: rationals as text, and the doubles of the numeric mode's fields.
+nlohmann::json exact_twist_json(const sg::ExactTwist& t) {
+  nlohmann::json j;
+  j["w"] = t.w;
+  j["v_O"] = t.v;
+  j["translation"] = t.translation;
+  j["axis_point"] = t.point;
+  j["pitch"] = t.pitch;
+  j["axis_direction_double"] = vec(t.numeric.direction);
+  j["axis_point_double"] = vec(t.numeric.point);
+  j["pitch_m_per_rad"] = t.translation ? nlohmann::json("inf") : nlohmann::json(t.numeric.pitch);
+  return j;
+}
+
 /// Exact mode: a rational position and a rational quaternion, decided by CGAL exact
 /// predicates and exact rational elimination (grassmann_exact.hpp).
 nlohmann::json classify_exact_json(const Job& j, const std::vector<std::string>& p,
@@ -307,6 +321,10 @@ nlohmann::json classify_exact_json(const Job& j, const std::vector<std::string>&
     cs.push_back({{"legs", legs}, {"label", c.label}, {"condition", c.condition}});
   }
   r["circuits"] = cs;
+  r["null_space_dimension"] = e.null_twists.size();
+  nlohmann::json ts = nlohmann::json::array();
+  for (const auto& t : e.null_twists) ts.push_back(exact_twist_json(t));
+  r["null_twists"] = ts;
   return r;
 }
 

@@ -10,6 +10,7 @@ namespace {
 
 namespace sg = asmc::singularity;
 
+/// Arg 0: threads; arg 1: 0 = X-Y slice (constant orientation), 1 = phi1-phi3 slice.
 void BM_MapPoses(benchmark::State& state) {
   const asmc::HexapodParameters p;
   const asmc::Hexapod h(p);
@@ -17,7 +18,7 @@ void BM_MapPoses(benchmark::State& state) {
   s.pose = asmc::VecN<double>::Zero(6);
   s.pose(2) = 0.4036;
   s.pose(5) = 0.35;
-  s.axes = {0, 1};
+  s.axes = state.range(1) == 0 ? std::array<int, 2>{0, 1} : std::array<int, 2>{3, 5};
   s.lower = {-0.3, -0.3};
   s.upper = {0.3, 0.3};
   s.points = {400, 400};
@@ -29,7 +30,13 @@ void BM_MapPoses(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * 400 * 400);
 }
-BENCHMARK(BM_MapPoses)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MapPoses)
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 void BM_AnalyseFast(benchmark::State& state) {
   const asmc::HexapodParameters p;

@@ -73,6 +73,15 @@ TEST_CASE("docs/singularity.md: exact classify (CGAL) of rational poses", "[sing
   CHECK(jf["det_raw_sign"] == 0);
   CHECK(jf["rank"] == 3);
   CHECK(jf["kind"] == "mechanism");
+  // all legs in the plane z = 0: the null space is the hand-derived 3-D space of twists whose
+  // velocity is normal to the plane at each of its points: w_z = 0, v_O,x = v_O,y = 0
+  CHECK(jf["null_space_dimension"] == 3);
+  REQUIRE(jf["null_twists"].size() == 3);
+  for (const auto& t : jf["null_twists"]) {
+    CHECK(t["w"][2] == "0");
+    CHECK(t["v_O"][0] == "0");
+    CHECK(t["v_O"][1] == "0");
+  }
   // home position, R = I: regular, with the sign of the numeric det (-5.21)
   const auto home = fresh("classify_exact_home");
   REQUIRE(run("singularity classify " + scenario("telescope_xy.toml") +
@@ -81,6 +90,26 @@ TEST_CASE("docs/singularity.md: exact classify (CGAL) of rational poses", "[sing
   CHECK(jh["det_raw_sign"] == -1);
   CHECK(jh["rank"] == 6);
   CHECK(jh["circuits"].empty());
+  CHECK(jh["null_space_dimension"] == 0);
+  // a custom hexapod whose legs at one exact pose belong to the linear complex of the screw
+  // with axis z and pitch 1/2 (scenario comment): the null twist is that screw, exactly
+  const auto cx = fresh("classify_exact_complex");
+  REQUIRE(run("singularity classify " + scenario("linear_complex_5a.toml") + " --out " +
+              cx.string()) == 0);
+  const auto jc = load(cx / "classify.json");
+  CHECK(jc["det_raw_sign"] == 0);
+  CHECK(jc["rank"] == 5);
+  REQUIRE(jc["null_twists"].size() == 1);
+  const auto& t = jc["null_twists"][0];
+  CHECK(t["w"] == nlohmann::json({"0", "0", "1"}));
+  CHECK(t["v_O"] == nlohmann::json({"0", "0", "1/2"}));
+  CHECK(t["pitch"] == "1/2");
+  CHECK(t["pitch_m_per_rad"] == 0.5);
+  CHECK(t["axis_point"] == nlohmann::json({"0", "0", "0"}));
+  CHECK(t["axis_direction_double"] == nlohmann::json({0.0, 0.0, 1.0}));
+  CHECK(t["translation"] == false);
+  REQUIRE(jc["circuits"].size() == 1);
+  CHECK(jc["circuits"][0]["label"] == "5a");
   // bad input: exit 2, nothing written
   const auto bad = fresh("classify_exact_bad");
   CHECK(run("singularity classify " + scenario("telescope_xy.toml") +

@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "asmc/singularity/analyser.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <boost/math/tools/roots.hpp>
 #include <cmath>
@@ -60,18 +59,6 @@ std::string singularity_kind(const PoseAnalysis& a) {
   if (a.mechanism_singular) return "mechanism";
   if (a.coordinates_singular) return "orientation coordinates";
   return "regular";
-}
-
-FastAnalysis analyse_fast(const Hexapod& h, const VecN<double>& q, double length) {
-  const Mat6<double> W = leg_line_matrix<double>(h, q, LineForm::UnitConsistent, length);
-  FastAnalysis r;
-  r.det = W.partialPivLu().determinant();
-  Eigen::SelfAdjointEigenSolver<Mat6<double>> eig(W.transpose() * W, Eigen::EigenvaluesOnly);
-  const auto& ev = eig.eigenvalues();  // increasing
-  r.sigma_min = std::sqrt(std::max(ev(0), 0.0));
-  r.sigma_max = std::sqrt(std::max(ev(5), 0.0));
-  r.rate_map_det = hexapod_rate_map_determinant<double>(h.orientation(), q.tail<3>());
-  return r;
 }
 
 double distance_to_singularity(const Hexapod& h, const VecN<double>& q, const VecN<double>& d,

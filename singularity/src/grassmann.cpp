@@ -2,9 +2,11 @@
 #include "asmc/singularity/grassmann.hpp"
 
 #include <Eigen/SVD>
+#include <array>
 #include <cmath>
 
 #include "asmc/common/errors.hpp"
+#include "circuit_label.hpp"
 #include "circuits.hpp"
 
 namespace asmc::singularity {
@@ -36,19 +38,46 @@ int numeric_rank(const Rows& m, double tol) {
   return r;
 }
 
-bool meet(const Vec6<double>& a, const Vec6<double>& b, double tol) {
-  return std::abs(reciprocal_product<double>(a, b)) <= tol;
-}
-
-bool parallel(const Vec6<double>& a, const Vec6<double>& b, double tol) {
-  return a.head<3>().cross(b.head<3>()).norm() <= tol;
-}
-
 /// Null space (right) of the stacked unit-consistent rows, columns orthonormal.
 Eigen::Matrix<double, 6, Eigen::Dynamic> null_space(const Rows& m, int dim) {
   Eigen::JacobiSVD<Rows> svd(m, Eigen::ComputeFullV);
   return svd.matrixV().rightCols(dim);
 }
+
+/// The polarized complex form (a.b' + a'.b) / 2 of two complexes s = (a, b), t = (a', b').
+double complex_product(const Vec6<double>& s, const Vec6<double>& t) {
+  return 0.5 * (s.head<3>().dot(t.tail<3>()) + t.head<3>().dot(s.tail<3>()));
+}
+
+/// Numeric predicates on unit-consistent lines, with the relative tolerance of the options.
+struct NumericPredicates {
+  using Number = double;
+  std::vector<Vec6<double>> c;
+  double tol;
+
+  std::size_t size() const { return c.size(); }
+  bool meet(std::size_t i, std::size_t j) const {
+    return std::abs(reciprocal_product<double>(c[i], c[j])) <= tol;
+  }
+  bool parallel(std::size_t i, std::size_t j) const {
+    return c[i].head<3>().cross(c[j].head<3>()).norm() <= tol;
+  }
+  bool directions_coplanar(std::size_t i, std::size_t j, std::size_t k) const {
+    Eigen::Matrix3d d;
+    d << c[i].head<3>(), c[j].head<3>(), c[k].head<3>();
+    return std::abs(d.determinant()) <= tol;
+  }
+  std::array<double, 3> pencil_form() const {
+    const auto N = null_space(stack(c), 2);
+    return {complex_product(N.col(0), N.col(0)), complex_product(N.col(0), N.col(1)),
+            complex_product(N.col(1), N.col(1))};
+  }
+  double complex_form() const {
+    const auto N = null_space(stack(c), 1);
+    return complex_product(N.col(0), N.col(0));
+  }
+  int sign(double x) const { return x > tol ? 1 : (x < -tol ? -1 : 0); }
+};
 
 }  // namespace
 
@@ -69,48 +98,9 @@ std::string describe_label(const std::string& l) {
 }
 
 std::string label_circuit(const std::vector<Vec6<double>>& raw, const GrassmannOptions& o) {
-  std::vector<Vec6<double>> c;
-  for (const auto& l : raw) c.push_back(unit_consistent(l, o.length));
-  const double tol = o.tolerance;
-  switch (c.size()) {
-    case 2:
-      return "1";
-    case 3:
-      return "2";
-    case 4: {
-      int meeting = 0, pairs = 0;
-      for (std::size_t i = 0; i < 4; ++i)
-        for (std::size_t j = i + 1; j < 4; ++j, ++pairs) meeting += meet(c[i], c[j], tol);
-      if (meeting == 0) return "3a";
-      if (meeting < pairs) return "3b";
-      // pairwise meeting, no three in a pencil: one common point, or one common plane
-      Eigen::Matrix3d d;
-      d << c[0].head<3>(), c[1].head<3>(), c[2].head<3>();
-      const bool all_parallel = parallel(c[0], c[1], tol) && parallel(c[0], c[2], tol);
-      if (std::abs(d.determinant()) <= tol && !all_parallel) return "3d";
-      return "3c";
-    }
-    case 5: {
-      const Rows m = stack(c);
-      const auto N = null_space(m, 2);
-      auto Q = [&](int i, int j) {
-        return 0.5 * (N.col(i).head<3>().dot(N.col(j).tail<3>()) +
-                      N.col(j).head<3>().dot(N.col(i).tail<3>()));
-      };
-      const double q11 = Q(0, 0), q12 = Q(0, 1), q22 = Q(1, 1);
-      if (std::max({std::abs(q11), std::abs(q12), std::abs(q22)}) <= tol) return "4d";
-      const double disc = q12 * q12 - q11 * q22;
-      if (disc > tol) return "4b";
-      if (disc < -tol) return "4a";
-      return "4c";
-    }
-    case 6: {
-      const auto N = null_space(stack(c), 1);
-      return std::abs(N.col(0).head<3>().dot(N.col(0).tail<3>())) <= tol ? "5b" : "5a";
-    }
-    default:
-      throw InputError("grassmann", "a circuit has 2 to 6 lines");
-  }
+  NumericPredicates p{{}, o.tolerance};
+  for (const auto& l : raw) p.c.push_back(unit_consistent(l, o.length));
+  return detail::label_with(p);
 }
 
 GrassmannResult classify_lines(const std::vector<Vec6<double>>& lines, const GrassmannOptions& o) {

@@ -5,10 +5,11 @@
 #include <CGAL/intersections.h>
 
 #include <algorithm>
-#include <boost/variant/get.hpp>
+#include <sstream>
 
 #include "asmc/common/errors.hpp"
 #include "asmc/singularity/grassmann_exact.hpp"
+#include "circuit_label.hpp"
 #include "circuits.hpp"
 
 namespace asmc::singularity {
@@ -109,67 +110,108 @@ Q form(const Row& s, const Row& t) {
   return r / Q(2);
 }
 
-bool lines_meet(const Line& a, const Line& b) {
-  return CGAL::parallel(a, b) || CGAL::do_intersect(a, b);
-}
+/// Exact predicates on lines through rational points: CGAL's parallel / do_intersect /
+/// orientation over Exact_rational, exact null spaces for the complex forms.
+struct ExactPredicates {
+  using Number = Q;
+  std::vector<Line> lines;
+  std::vector<Row> rows;
+
+  std::size_t size() const { return lines.size(); }
+  bool meet(std::size_t i, std::size_t j) const {
+    return CGAL::parallel(lines[i], lines[j]) || CGAL::do_intersect(lines[i], lines[j]);
+  }
+  bool parallel(std::size_t i, std::size_t j) const { return CGAL::parallel(lines[i], lines[j]); }
+  bool directions_coplanar(std::size_t i, std::size_t j, std::size_t k) const {
+    return CGAL::orientation(lines[i].to_vector(), lines[j].to_vector(), lines[k].to_vector()) ==
+           CGAL::COPLANAR;
+  }
+  std::array<Q, 3> pencil_form() const {
+    const auto N = null_space(rows);
+    return {form(N[0], N[0]), form(N[0], N[1]), form(N[1], N[1])};
+  }
+  Q complex_form() const {
+    const auto N = null_space(rows);
+    return form(N[0], N[0]);
+  }
+  int sign(const Q& x) const { return CGAL::sign(x); }
+};
 
 std::string label_exact(const std::vector<std::pair<Point, Point>>& seg) {
-  std::vector<Line> L;
-  std::vector<Row> rows;
+  ExactPredicates p;
   for (const auto& [a, b] : seg) {
-    L.emplace_back(a, b);
-    rows.push_back(plucker(a, b));
+    p.lines.emplace_back(a, b);
+    p.rows.push_back(plucker(a, b));
   }
-  switch (seg.size()) {
-    case 2:
-      return "1";
-    case 3:
-      return "2";
-    case 4: {
-      int meeting = 0, pairs = 0;
-      for (std::size_t i = 0; i < 4; ++i)
-        for (std::size_t j = i + 1; j < 4; ++j, ++pairs) meeting += lines_meet(L[i], L[j]);
-      if (meeting == 0) return "3a";
-      if (meeting < pairs) return "3b";
-      bool all_parallel = true;
-      for (std::size_t i = 1; i < 4; ++i) all_parallel = all_parallel && CGAL::parallel(L[0], L[i]);
-      if (all_parallel) return "3c";  // common point at infinity, not coplanar (rank 3)
-      // concurrent (common finite point) or coplanar: find a finite meeting point of a pair
-      for (std::size_t i = 0; i < 4; ++i)
-        for (std::size_t j = i + 1; j < 4; ++j) {
-          if (CGAL::parallel(L[i], L[j])) continue;
-          const auto x = CGAL::intersection(L[i], L[j]);
-          const Point* p = x ? boost::get<Point>(&*x) : nullptr;  // CGAL 5: boost::variant
-          if (!p) continue;
-          bool through = true;
-          for (const auto& l : L) through = through && l.has_on(*p);
-          return through ? "3c" : "3d";
-        }
-      return "3d";
-    }
-    case 5: {
-      const auto N = null_space(rows);
-      const Q q11 = form(N[0], N[0]), q12 = form(N[0], N[1]), q22 = form(N[1], N[1]);
-      if (CGAL::is_zero(q11) && CGAL::is_zero(q12) && CGAL::is_zero(q22)) return "4d";
-      const Q disc = q12 * q12 - q11 * q22;
-      return CGAL::is_positive(disc) ? "4b" : (CGAL::is_negative(disc) ? "4a" : "4c");
-    }
-    case 6: {
-      const auto N = null_space(rows);
-      return CGAL::is_zero(form(N[0], N[0])) ? "5b" : "5a";
-    }
-    default:
-      throw InputError("grassmann", "a circuit has 2 to 6 lines");
-  }
+  return detail::label_with(p);
 }
 
-GrassmannResult classify_points(const std::vector<std::pair<Point, Point>>& seg) {
-  if (seg.empty() || seg.size() > 6) throw InputError("grassmann", "1 to 6 lines expected");
+/// Canonical text of a rational: "n" or "n/d" (d > 0, reduced), as parse() reads it.
+std::string text(const Q& q) {
+  using FT = CGAL::Fraction_traits<Q>;
+  FT::Numerator_type n;
+  FT::Denominator_type d;
+  FT::Decompose()(q, n, d);
+  std::ostringstream s;
+  s << n;
+  if (d != FT::Denominator_type(1)) s << "/" << d;
+  return s.str();
+}
+
+std::array<RationalText, 3> texts(const Q& x, const Q& y, const Q& z) {
+  return {text(x), text(y), text(z)};
+}
+
+/// s = (v_O, w) as an ExactTwist: scaled, axis point and pitch in exact arithmetic.
+ExactTwist exact_twist(Row s) {
+  const std::size_t offset =
+      std::any_of(s.begin() + 3, s.end(), [](const Q& x) { return !CGAL::is_zero(x); }) ? 3 : 0;
+  std::size_t k = offset;
+  while (CGAL::is_zero(s[k])) ++k;  // s != 0: a null-space basis vector
+  const Q f = s[k];
+  for (auto& x : s) x /= f;
+  const Vector v(s[0], s[1], s[2]), w(s[3], s[4], s[5]);
+  ExactTwist t;
+  t.v = texts(v.x(), v.y(), v.z());
+  t.w = texts(w.x(), w.y(), w.z());
+  t.translation = offset == 0;
+  if (!t.translation) {
+    const Q w2 = w.squared_length();
+    const Vector p = CGAL::cross_product(w, v) / w2;
+    t.point = texts(p.x(), p.y(), p.z());
+    t.pitch = text(w * v / w2);
+  }
+  auto dbl = [](const Vector& u) {
+    return Eigen::Vector3d(CGAL::to_double(u.x()), CGAL::to_double(u.y()), CGAL::to_double(u.z()));
+  };
+  t.numeric = make_twist(dbl(w), dbl(v));
+  return t;
+}
+
+std::vector<ExactTwist> twists_of(const std::vector<Row>& rows) {
+  std::vector<ExactTwist> r;
+  for (const Row& s : null_space(rows)) r.push_back(exact_twist(s));
+  return r;
+}
+
+std::vector<Row> rows_of(const std::vector<std::pair<Point, Point>>& seg) {
   std::vector<Row> rows;
   for (const auto& [a, b] : seg) {
     if (a == b) throw InputError("grassmann", "a line needs two different points");
     rows.push_back(plucker(a, b));
   }
+  return rows;
+}
+
+std::vector<std::pair<Point, Point>> points_of(const std::vector<RationalSegment>& lines) {
+  std::vector<std::pair<Point, Point>> seg;
+  for (const auto& l : lines) seg.emplace_back(point_of(l.a), point_of(l.b));
+  return seg;
+}
+
+GrassmannResult classify_points(const std::vector<std::pair<Point, Point>>& seg) {
+  if (seg.empty() || seg.size() > 6) throw InputError("grassmann", "1 to 6 lines expected");
+  const std::vector<Row> rows = rows_of(seg);
   GrassmannResult r;
   r.rank = rank_of(rows);
   detail::append_circuits(
@@ -181,9 +223,12 @@ GrassmannResult classify_points(const std::vector<std::pair<Point, Point>>& seg)
 }  // namespace
 
 GrassmannResult classify_lines_exact(const std::vector<RationalSegment>& lines) {
-  std::vector<std::pair<Point, Point>> seg;
-  for (const auto& l : lines) seg.emplace_back(point_of(l.a), point_of(l.b));
-  return classify_points(seg);
+  return classify_points(points_of(lines));
+}
+
+std::vector<ExactTwist> null_twists_exact(const std::vector<RationalSegment>& lines) {
+  if (lines.empty() || lines.size() > 6) throw InputError("grassmann", "1 to 6 lines expected");
+  return twists_of(rows_of(points_of(lines)));
 }
 
 ExactPoseResult classify_pose_exact(const HexapodGeometry& g, const RationalPose& pose) {
@@ -209,8 +254,7 @@ ExactPoseResult classify_pose_exact(const HexapodGeometry& g, const RationalPose
   ExactPoseResult r;
   r.grassmann = classify_points(seg);
   // exact determinant sign via elimination of the raw line matrix
-  std::vector<Row> m;
-  for (const auto& [a, b] : seg) m.push_back(plucker(a, b));
+  std::vector<Row> m = rows_of(seg);
   int sign = 1;
   for (std::size_t c = 0; c < 6; ++c) {
     std::size_t piv = c;
@@ -230,6 +274,7 @@ ExactPoseResult classify_pose_exact(const HexapodGeometry& g, const RationalPose
     }
   }
   r.det_sign = sign;
+  if (sign == 0) r.null_twists = twists_of(rows_of(seg));
   return r;
 }
 

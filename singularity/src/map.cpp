@@ -35,15 +35,30 @@ MapResult compute_map(const Hexapod& h, double geometry_length, const MapSpec& s
   const int nu = s.points[0], nv = s.points[1];
   r.points.resize(static_cast<std::size_t>(nu) * static_cast<std::size_t>(nv));
   std::atomic<int> next_row{0}, rows_done{0};
+  // constant-orientation slices: R b_i once for the whole map
+  const bool fixed_orientation = s.axes[0] < 3 && s.axes[1] < 3;
+  const Eigen::Matrix<double, 3, 6> RB = h.rotation(s.pose) * h.platform_joints();
+  const double fixed_rate_map_det =
+      hexapod_rate_map_determinant<double>(h.orientation(), s.pose.tail<3>());
+  auto analyse = [&](const VecN<double>& q, FastWorkspace& ws) {
+    if (!fixed_orientation) return analyse_fast(h, q, r.length, ws);
+    Eigen::Matrix<double, 3, 6> B = RB;
+    B.colwise() += q.head<3>();
+    FastAnalysis a = analyse_fast_lines(
+        line_matrix_of_joints<double>(h.base_joints(), B, LineForm::UnitConsistent, r.length), ws);
+    a.rate_map_det = fixed_rate_map_det;
+    return a;
+  };
   auto worker = [&] {
     VecN<double> q = s.pose;
     for (int j; (j = next_row.fetch_add(1)) < nv;) {
       const double v = s.lower[1] + (s.upper[1] - s.lower[1]) * j / (nv - 1);
+      FastWorkspace ws;  // warm starts along the row only: the same result for any threads
       for (int i = 0; i < nu; ++i) {
         const double u = s.lower[0] + (s.upper[0] - s.lower[0]) * i / (nu - 1);
         q(s.axes[0]) = u;
         q(s.axes[1]) = v;
-        const FastAnalysis a = analyse_fast(h, q, r.length);
+        const FastAnalysis a = analyse(q, ws);
         MapPoint& p = r.points[static_cast<std::size_t>(j) * nu + i];
         p.u = u;
         p.v = v;

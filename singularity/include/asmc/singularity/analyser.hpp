@@ -70,10 +70,34 @@ PoseAnalysis analyse_pose(const Hexapod& h, const VecN<double>& q, double geomet
 /// "mechanism", "orientation coordinates", "both" or "regular".
 std::string singularity_kind(const PoseAnalysis& a);
 
-/// det W and the smallest singular value only (the map's inner loop, no allocation).
+/// det W, the smallest and largest singular values of W and det E: the map's inner loop.
 struct FastAnalysis {
   double det, sigma_min, sigma_max, rate_map_det;
 };
+
+/// State carried by analyse_fast from one pose to the next (a map row): the eigenvectors of
+/// W^T W at the previous pose start the Jacobi sweeps at this one (docs/singularity.md).
+struct FastWorkspace {
+  Mat6<double> V = Mat6<double>::Identity();
+  bool warm = false;   ///< V holds the previous pose's eigenvectors
+  long fallbacks = 0;  ///< poses handed to JacobiSVD (ill-conditioned or not converged)
+  long sweeps = 0;     ///< Jacobi sweeps done
+};
+
+/// The fast kernel on a given unit-consistent line matrix W (no allocation). sigma_min and
+/// sigma_max from the eigenvalues of W^T W by cyclic Jacobi sweeps, warm-started from
+/// ws.V; when sigma_min / sigma_max < fast_gram_ratio (W^T W squares the condition number) or
+/// the sweeps do not converge, from JacobiSVD of W. det W from its LU factorization.
+/// Agrees with JacobiSVD to ~1e-9 relative (tested). rate_map_det is left 0.
+FastAnalysis analyse_fast_lines(const Mat6<double>& W, FastWorkspace& ws);
+
+/// Below this sigma_min / sigma_max the fast kernel uses JacobiSVD.
+inline constexpr double fast_gram_ratio = 1e-3;
+
+/// analyse_fast_lines at pose q, with the rate-map determinant; the overload without a
+/// workspace starts cold.
+FastAnalysis analyse_fast(const Hexapod& h, const VecN<double>& q, double length,
+                          FastWorkspace& ws);
 FastAnalysis analyse_fast(const Hexapod& h, const VecN<double>& q, double length);
 
 /// Distance to the nearest singular pose along a direction: the smallest t in (0, t_max]

@@ -61,13 +61,12 @@ Scalar reciprocal_product(const Vec6<Scalar>& a, const Vec6<Scalar>& b) {
 /// [n_i, (A_i x n_i) / L] (dimensionless).
 enum class LineForm { Raw, UnitConsistent };
 
-/// The 6x6 line matrix of the legs at pose q (rows = legs).
+/// The 6x6 line matrix (rows = legs) of the legs A_i -> B_i (columns of A and B).
 template <class Scalar>
-Mat6<Scalar> leg_line_matrix(const HexapodTpl<Scalar>& h, const VecN<Scalar>& q, LineForm form,
-                             const Scalar& length) {
+Mat6<Scalar> line_matrix_of_joints(const Eigen::Matrix<Scalar, 3, 6>& A,
+                                   const Eigen::Matrix<Scalar, 3, 6>& B, LineForm form,
+                                   const Scalar& length) {
   using std::sqrt;
-  const auto B = h.joint_positions(q);
-  const auto& A = h.base_joints();
   Mat6<Scalar> W;
   for (int i = 0; i < 6; ++i) {
     const Vec3<Scalar> a = A.col(i), b = B.col(i);
@@ -79,6 +78,13 @@ Mat6<Scalar> leg_line_matrix(const HexapodTpl<Scalar>& h, const VecN<Scalar>& q,
     W.row(i) = l.transpose();
   }
   return W;
+}
+
+/// The 6x6 line matrix of the legs at pose q (rows = legs).
+template <class Scalar>
+Mat6<Scalar> leg_line_matrix(const HexapodTpl<Scalar>& h, const VecN<Scalar>& q, LineForm form,
+                             const Scalar& length) {
+  return line_matrix_of_joints<Scalar>(h.base_joints(), h.joint_positions(q), form, length);
 }
 
 }  // namespace asmc::singularity
