@@ -3,6 +3,8 @@
 // 2 cores) and the cost of one full analysis.
 #include <benchmark/benchmark.h>
 
+#include <vector>
+
 #include "asmc/singularity/analyser.hpp"
 #include "asmc/singularity/map.hpp"
 
@@ -37,6 +39,31 @@ BENCHMARK(BM_MapPoses)
     ->Args({2, 1})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
+
+/// The kernel alone along one map row (400 line matrices of an X row at Y = 0.1): arg 0 =
+/// cold (Eigen's symmetric QR solver per pose, eigenvalues only: the session-2 kernel),
+/// 1 = Jacobi sweeps warm-started from the previous pose.
+void BM_KernelRow(benchmark::State& state) {
+  const asmc::HexapodParameters p;
+  const asmc::Hexapod h(p);
+  const double L = p.geometry.characteristic_length();
+  std::vector<sg::Mat6<double>> row;
+  asmc::VecN<double> q(6);
+  for (int i = 0; i < 400; ++i) {
+    q << -0.3 + 0.6 * i / 399.0, 0.1, 0.4036, 0, 0, 0.35;
+    row.push_back(sg::leg_line_matrix<double>(h, q, sg::LineForm::UnitConsistent, L));
+  }
+  for (auto _ : state) {
+    sg::FastWorkspace ws;
+    ws.warm_start = state.range(0) == 1;
+    for (const auto& W : row) {
+      auto a = sg::analyse_fast_lines(W, ws);
+      benchmark::DoNotOptimize(a);
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * 400);
+}
+BENCHMARK(BM_KernelRow)->Arg(0)->Arg(1);
 
 void BM_AnalyseFast(benchmark::State& state) {
   const asmc::HexapodParameters p;

@@ -42,21 +42,23 @@ bool jacobi_sweeps(Mat6<double>& A, Mat6<double>& V, long& sweeps) {
 }
 
 /// Extreme eigenvalues of G = W^T W: warm Jacobi sweeps from ws.V, or (cold) Eigen's
-/// symmetric QR solver, whose eigenvectors then start the next pose.
+/// symmetric QR solver, whose eigenvectors then start the next pose. False: not converged.
 bool gram_extremes(const Mat6<double>& G, FastWorkspace& ws, double& lmin, double& lmax) {
-  if (ws.warm) {
+  if (ws.warm && ws.warm_start) {
     Mat6<double> A = ws.V.transpose() * G * ws.V;
     ws.warm = jacobi_sweeps(A, ws.V, ws.sweeps);
     lmin = A.diagonal().minCoeff();
     lmax = A.diagonal().maxCoeff();
     return ws.warm;
   }
-  Eigen::SelfAdjointEigenSolver<Mat6<double>> eig(G);
-  ws.warm = eig.info() == Eigen::Success;
-  ws.V = eig.eigenvectors();
+  Eigen::SelfAdjointEigenSolver<Mat6<double>> eig(
+      G, ws.warm_start ? Eigen::ComputeEigenvectors : Eigen::EigenvaluesOnly);
+  if (eig.info() != Eigen::Success) return false;
+  ws.warm = ws.warm_start;
+  if (ws.warm_start) ws.V = eig.eigenvectors();
   lmin = eig.eigenvalues()(0);
   lmax = eig.eigenvalues()(5);
-  return ws.warm;
+  return true;
 }
 
 }  // namespace
@@ -90,6 +92,7 @@ FastAnalysis analyse_fast(const Hexapod& h, const VecN<double>& q, double length
 
 FastAnalysis analyse_fast(const Hexapod& h, const VecN<double>& q, double length) {
   FastWorkspace ws;
+  ws.warm_start = false;
   return analyse_fast(h, q, length, ws);
 }
 

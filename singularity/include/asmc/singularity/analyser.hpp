@@ -78,6 +78,8 @@ struct FastAnalysis {
 /// State carried by analyse_fast from one pose to the next (a map row): the eigenvectors of
 /// W^T W at the previous pose start the Jacobi sweeps at this one (docs/singularity.md).
 struct FastWorkspace {
+  /// false: every pose goes to Eigen's symmetric QR solver (eigenvalues only), cold
+  bool warm_start = true;
   Mat6<double> V = Mat6<double>::Identity();
   bool warm = false;   ///< V holds the previous pose's eigenvectors
   long fallbacks = 0;  ///< poses handed to JacobiSVD (ill-conditioned or not converged)
@@ -95,7 +97,7 @@ FastAnalysis analyse_fast_lines(const Mat6<double>& W, FastWorkspace& ws);
 inline constexpr double fast_gram_ratio = 1e-3;
 
 /// analyse_fast_lines at pose q, with the rate-map determinant; the overload without a
-/// workspace starts cold.
+/// workspace is cold (warm_start = false).
 FastAnalysis analyse_fast(const Hexapod& h, const VecN<double>& q, double length,
                           FastWorkspace& ws);
 FastAnalysis analyse_fast(const Hexapod& h, const VecN<double>& q, double length);
