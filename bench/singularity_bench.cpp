@@ -3,6 +3,8 @@
 // 2 cores) and the cost of one full analysis.
 #include <benchmark/benchmark.h>
 
+#include <vector>
+
 #include "asmc/singularity/analyser.hpp"
 #include "asmc/singularity/map.hpp"
 
@@ -10,6 +12,7 @@ namespace {
 
 namespace sg = asmc::singularity;
 
+/// Arg 0: threads; arg 1: 0 = X-Y slice (constant orientation), 1 = phi1-phi3 slice.
 void BM_MapPoses(benchmark::State& state) {
   const asmc::HexapodParameters p;
   const asmc::Hexapod h(p);
@@ -17,7 +20,7 @@ void BM_MapPoses(benchmark::State& state) {
   s.pose = asmc::VecN<double>::Zero(6);
   s.pose(2) = 0.4036;
   s.pose(5) = 0.35;
-  s.axes = {0, 1};
+  s.axes = state.range(1) == 0 ? std::array<int, 2>{0, 1} : std::array<int, 2>{3, 5};
   s.lower = {-0.3, -0.3};
   s.upper = {0.3, 0.3};
   s.points = {400, 400};
@@ -29,7 +32,38 @@ void BM_MapPoses(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * 400 * 400);
 }
-BENCHMARK(BM_MapPoses)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MapPoses)
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+/// The kernel alone along one map row (400 line matrices of an X row at Y = 0.1): arg 0 =
+/// cold (Eigen's symmetric QR solver per pose, eigenvalues only: the session-2 kernel),
+/// 1 = Jacobi sweeps warm-started from the previous pose.
+void BM_KernelRow(benchmark::State& state) {
+  const asmc::HexapodParameters p;
+  const asmc::Hexapod h(p);
+  const double L = p.geometry.characteristic_length();
+  std::vector<sg::Mat6<double>> row;
+  asmc::VecN<double> q(6);
+  for (int i = 0; i < 400; ++i) {
+    q << -0.3 + 0.6 * i / 399.0, 0.1, 0.4036, 0, 0, 0.35;
+    row.push_back(sg::leg_line_matrix<double>(h, q, sg::LineForm::UnitConsistent, L));
+  }
+  for (auto _ : state) {
+    sg::FastWorkspace ws;
+    ws.warm_start = state.range(0) == 1;
+    for (const auto& W : row) {
+      auto a = sg::analyse_fast_lines(W, ws);
+      benchmark::DoNotOptimize(a);
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * 400);
+}
+BENCHMARK(BM_KernelRow)->Arg(0)->Arg(1);
 
 void BM_AnalyseFast(benchmark::State& state) {
   const asmc::HexapodParameters p;

@@ -38,14 +38,29 @@ std::vector<MapPoint> compute_map_rows(const Hexapod& h, double length, const Ma
   const int nu = s.points[0];
   std::vector<MapPoint> out;
   out.reserve(static_cast<std::size_t>(nu) * static_cast<std::size_t>(row_end - row_begin));
+  // constant-orientation slices: R b_i once for the whole block
+  const bool fixed_orientation = s.axes[0] < 3 && s.axes[1] < 3;
+  const Eigen::Matrix<double, 3, 6> RB = h.rotation(s.pose) * h.platform_joints();
+  const double fixed_rate_map_det =
+      hexapod_rate_map_determinant<double>(h.orientation(), s.pose.tail<3>());
+  auto analyse = [&](const VecN<double>& q, FastWorkspace& ws) {
+    if (!fixed_orientation) return analyse_fast(h, q, length, ws);
+    Eigen::Matrix<double, 3, 6> B = RB;
+    B.colwise() += q.head<3>();
+    FastAnalysis a = analyse_fast_lines(
+        line_matrix_of_joints<double>(h.base_joints(), B, LineForm::UnitConsistent, length), ws);
+    a.rate_map_det = fixed_rate_map_det;
+    return a;
+  };
   VecN<double> q = s.pose;
   for (int j = row_begin; j < row_end; ++j) {
     const double v = map_coordinate(s, 1, j);
+    FastWorkspace ws;  // warm starts along one row only: the same result for any split
     for (int i = 0; i < nu; ++i) {
       const double u = map_coordinate(s, 0, i);
       q(s.axes[0]) = u;
       q(s.axes[1]) = v;
-      const FastAnalysis a = analyse_fast(h, q, length);
+      const FastAnalysis a = analyse(q, ws);
       MapPoint p;
       p.u = u;
       p.v = v;
