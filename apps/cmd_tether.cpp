@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "asmc/app/command.hpp"
+#include "asmc/app/flexible_scenario.hpp"
 #include "asmc/app/output_dir.hpp"
 #include "asmc/app/run_report.hpp"
 #include "asmc/app/toml_reader.hpp"
@@ -42,20 +43,8 @@ Study load(const std::string& path, const std::vector<std::string>& overrides) {
   Study s;
   s.file = path;
   s.name = root.string("name", std::filesystem::path(path).stem().string());
-  auto& p = s.parameters;
-  if (const auto t = root.optional_section("tether")) {
-    p.segments = int(t->positive_integer("segments", p.segments));
-    p.carrier_mass = t->positive("carrier_mass", p.carrier_mass);
-    p.module_mass = t->positive("module_mass", p.module_mass);
-    p.tether_mass = t->positive("tether_mass", p.tether_mass);
-    p.tether_length = t->positive("tether_length", p.tether_length);
-    p.elastic_modulus = t->positive("elastic_modulus", p.elastic_modulus);
-    p.cross_section = t->positive("cross_section", p.cross_section);
-    p.damping = t->nonnegative("damping", p.damping);
-    p.mu = t->positive("mu", p.mu);
-    p.orbit_radius = t->positive("orbit_radius", p.orbit_radius);
-    p.omega_z = t->number("omega_z", p.omega_z);
-  }
+  if (const auto t = root.optional_section("tether"))
+    s.parameters = asmc::app::read_tether_parameters(*t);
   if (const auto i = root.optional_section("initial"))
     s.angles = Eigen::Vector4d(i->number("alpha", 0), i->number("beta", 0), i->number("dalpha", 0),
                                i->number("dbeta", 0));

@@ -76,7 +76,14 @@ void dense_step(benchmark::State& state) {
 
 }  // namespace
 
+// Small N (1 ... 7) for both: the crossover of sparse and dense lies there
+// (docs/flexible-tether.md).
 BENCHMARK(sparse_step)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(3)
+    ->Arg(5)
+    ->Arg(7)
     ->RangeMultiplier(10)
     ->Range(10, 100000)
     ->Arg(30)
@@ -86,6 +93,11 @@ BENCHMARK(sparse_step)
     ->Unit(benchmark::kMicrosecond)
     ->Complexity(benchmark::oN);
 BENCHMARK(dense_step)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(3)
+    ->Arg(5)
+    ->Arg(7)
     ->Arg(10)
     ->Arg(20)
     ->Arg(30)

@@ -58,6 +58,14 @@ Eigen::VectorXd flexible_tether_initial_state(const FlexibleTether& model,
   return x;
 }
 
+FlexibleTetherParameters with_rod_inertia(FlexibleTetherParameters p, double inertia) {
+  if (!(inertia > 0) || !std::isfinite(inertia))
+    throw InputError("inertia", "must be positive and finite, got " + std::to_string(inertia));
+  const double current = FlexibleTether(p).rod_inertia();
+  p.tether_length *= std::sqrt(inertia / current);  // I is proportional to l^2
+  return p;
+}
+
 Eigen::Vector4d rigid_tether_initial_state(const FlexibleTether& model,
                                            const Eigen::Vector4d& angles) {
   return {angles(0), angles(1), model.parameters().omega_z + angles(2), angles(3)};

@@ -192,3 +192,49 @@ TEST_CASE("flexible tether: bad parameters name the parameter", "[tether][model]
   p.module_mass = std::nan("");
   CHECK_THROWS_WITH(FlexibleTether(p), Catch::StartsWith("module_mass"));
 }
+
+TEST_CASE("flexible tether: the end-body force pair realizes the torque about the centre of mass",
+          "[tether][model][force_pair]") {
+  rc::prop("moment of the pair about z and about the horizontal normal equals tau", [] {
+    const int n = *rc::gen::inRange(1, 5);
+    const FlexibleTether m(small_tether(n, 0.0));
+    const auto noise = *asmc_test::vector_in(int(m.size()), -1.0, 1.0);
+    const double alpha = *asmc_test::in_range(-3.1, 3.1), beta = *asmc_test::in_range(-1.2, 1.2);
+    Eigen::VectorXd x = asmc::flexible_tether_initial_state(m, Eigen::Vector4d(alpha, beta, 0, 0));
+    x += 0.01 * m.rest_length() * noise;  // bent, stretched, slack: the pair sees only d
+    const Eigen::Vector2d tau = *asmc_test::vector_in(2, -1e5, 1e5);
+    const Eigen::Vector3d f = m.end_force_pair(x, tau);
+    // The carrier gets -f, the module +f: zero net force, the moment about any point
+    // (the centre of mass included) is d x f.
+    const Eigen::Vector3d d = m.end_vector(x);
+    const Eigen::Vector3d moment = d.cross(f);
+    const double rho = std::hypot(d(0), d(1));
+    const Eigen::Vector3d horizontal_normal(d(1) / rho, -d(0) / rho, 0.0);  // turns d to +beta
+    const double scale = 1e-9 * (1.0 + tau.cwiseAbs().maxCoeff());
+    RC_ASSERT(std::abs(moment(2) - tau(0)) <= scale);
+    RC_ASSERT(std::abs(moment.dot(horizontal_normal) - tau(1)) <= scale);
+    RC_ASSERT(std::abs(f.dot(d)) <= scale * d.norm());  // no axial load on the tether
+    // Virtual work of the rigid rotations that raise alpha and beta: the generalized forces.
+    RC_ASSERT(std::abs(f.dot(Eigen::Vector3d::UnitZ().cross(d)) - tau(0)) <= scale);
+    RC_ASSERT(std::abs(f.dot(horizontal_normal.cross(d)) - tau(1)) <= scale);
+    // Raising beta by the rotation about horizontal_normal really raises the elevation of d.
+    const Eigen::Vector3d raised = d + 1e-6 * horizontal_normal.cross(d);
+    RC_ASSERT(std::atan2(raised(2), std::hypot(raised(0), raised(1))) > std::atan2(d(2), rho));
+  });
+}
+
+TEST_CASE("flexible tether: rod inertia of the dumbbell and the matched tether length",
+          "[tether][model]") {
+  FlexibleTetherParameters p = small_tether(1, 0.0);
+  const FlexibleTether m(p);
+  const double m0 = p.carrier_mass + p.tether_mass / 2, m1 = p.module_mass + p.tether_mass / 2;
+  CHECK(m.rod_inertia() ==
+        Approx(m0 * m1 / (m0 + m1) * p.tether_length * p.tether_length).epsilon(1e-12));
+  rc::prop("with_rod_inertia gives the requested inertia for every N", [] {
+    const int n = *rc::gen::inRange(1, 50);
+    const double target = *asmc_test::in_range(10.0, 1e9);
+    const auto q = asmc::with_rod_inertia(small_tether(n, 0.0), target);
+    RC_ASSERT(std::abs(FlexibleTether(q).rod_inertia() - target) <= 1e-10 * target);
+  });
+  CHECK_THROWS_AS(asmc::with_rod_inertia(p, -1.0), asmc::InputError);
+}

@@ -191,7 +191,7 @@ std::string metric_cell(const nlohmann::json& m, const char* key) {
 
 std::string metrics_row(const std::string& run, const Scenario& sc, const nlohmann::json& summary) {
   std::ostringstream row;
-  row << "| " << run << " | " << fmt(sc.settings.h) << " | " << to_string(sc.settings.stepper);
+  row << "| " << run << " | " << fmt(sc.settings.h) << " | " << stepper_name(sc);
   const nlohmann::json m = summary.value("metrics", nlohmann::json::object());
   for (const char* key :
        {"reaching_time", "settling_time", "total_variation_per_second", "high_frequency_rms",
@@ -263,11 +263,10 @@ int run_reproduce(const ReproduceOptions& opt) {
       md << "| " << r.name << " | `"
          << fs::relative(r.scenario, opt.manifest.parent_path()).string() << "` | "
          << data.scenario.controller_type << " | " << to_string(data.scenario.settings.mode)
-         << " | " << fmt(data.scenario.settings.h) << " | "
-         << to_string(data.scenario.settings.stepper) << " | " << data.result.counters.steps
-         << " | " << data.result.counters.rhs_calls << " | " << fmt(data.result.wall_time_s)
-         << " | " << fmt(summary["final_error"].get<double>()) << " | "
-         << fmt(data.result.max_abs_u)
+         << " | " << fmt(data.scenario.settings.h) << " | " << stepper_name(data.scenario) << " | "
+         << data.result.counters.steps << " | " << data.result.counters.rhs_calls << " | "
+         << fmt(data.result.wall_time_s) << " | " << fmt(summary["final_error"].get<double>())
+         << " | " << fmt(data.result.max_abs_u)
          << (data.result.diverged ? " (diverged: " + data.result.message + ")" : "") << " |\n";
       metrics_md << metrics_row(r.name, data.scenario, summary);
       runs.emplace(r.name, std::move(data));

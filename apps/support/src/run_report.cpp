@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "asmc/app/run_report.hpp"
 
+#include "asmc/app/flexible_scenario.hpp"
 #include "asmc/app/run_metrics.hpp"
 
 #include <fstream>
@@ -51,6 +52,10 @@ nlohmann::json counters_json(const filippov::Counters& c) {
           {"non_unique", c.nonunique}, {"touches", c.touches}};
 }
 
+std::string stepper_name(const Scenario& sc) {
+  return sc.flexible ? "ros2_klu" : to_string(sc.settings.stepper);
+}
+
 nlohmann::json summarize(const Scenario& sc, const SimResult& r) {
   const SimSettings& s = sc.settings;
   const int n = sc.plant->dof();
@@ -60,7 +65,7 @@ nlohmann::json summarize(const Scenario& sc, const SimResult& r) {
   j["plant"] = sc.plant_type;
   j["controller"] = sc.controller_type;
   j["mode"] = to_string(s.mode);
-  j["stepper"] = to_string(s.stepper);
+  j["stepper"] = stepper_name(sc);
   j["h"] = s.h;
   j["t_end"] = s.t_end;
   j["abs_tol"] = s.abs_tol;
@@ -91,6 +96,7 @@ nlohmann::json summarize(const Scenario& sc, const SimResult& r) {
                   {"zeno_time", opt(id.zeno_time)},
                   {"max_surface_drift", id.max_surface_drift}};
   }
+  if (sc.flexible) j["flexible"] = flexible_summary(*sc.flexible, r.recording);
   if (sc.monitor && r.recording.has("W_sigma_min")) j["singularity"] = singularity_summary(sc, r);
   return j;
 }

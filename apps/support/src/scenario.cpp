@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "asmc/app/controller_factory.hpp"
+#include "asmc/app/flexible_scenario.hpp"
 #include "asmc/app/singularity_setup.hpp"
 #include "asmc/common/errors.hpp"
 
@@ -187,11 +188,18 @@ Scenario load_scenario(const std::filesystem::path& file,
     if (sc.noise.amplitude != 0.0)
       sim.fail("mode", "\"ideal\" is noise-free: set [measurement] noise = 0");
   }
+  if (root.has("flexible"))
+    sc.flexible = read_flexible_loop(
+        root, sc.plant_type,
+        sc.plant_type == "tss" ? read_tss_parameters(root.section("plant")) : TssParameters{});
+  if (sc.flexible && sc.settings.mode != SimMode::Sampled)
+    sim.fail("mode", "the flexible tether ([flexible]) runs the sampled loop only");
   doc.finish();
   return sc;
 }
 
 SimResult simulate_scenario(const Scenario& sc) {
+  if (sc.flexible) return simulate_flexible(sc.problem(), sc.settings, *sc.flexible);
   return sc.monitor ? simulate_monitored(sc.problem(), sc.settings, *sc.monitor)
                     : simulate(sc.problem(), sc.settings);
 }

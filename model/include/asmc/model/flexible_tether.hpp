@@ -24,6 +24,7 @@
 #include <Eigen/SparseCore>
 
 #include "asmc/common/errors.hpp"
+#include "asmc/model/affine_plant.hpp"
 #include "asmc/scalar/autodiff.hpp"
 #include "asmc/scalar/scalar.hpp"
 
@@ -111,6 +112,19 @@ class FlexibleTetherTpl {
   /// of d measured from the nominally spinning direction (x axis rotated by omega_z t about
   /// z), in (-pi, pi]; beta the out-of-plane angle of d, in [-pi/2, pi/2].
   Vec4 angles(const VecX& x, const Scalar& t) const;
+  /// The force pair realizing generalized forces (torques) tau = (tau_alpha, tau_beta)
+  /// conjugate to the end-body angles (alpha, beta): the force on the docking module (the
+  /// carrier gets its negative; net force zero), perpendicular to d = r_N - r_0,
+  ///   f = tau_alpha / rho e_alpha + tau_beta / |d| e_beta,   rho = |d| cos beta,
+  /// e_alpha = (-d_y, d_x, 0) / rho (horizontal, towards increasing alpha), e_beta = e x e_alpha
+  /// (towards increasing beta). Its virtual work f . dd/dalpha = tau_alpha, f . dd/dbeta =
+  /// tau_beta; its moment d x f about the centre of mass has tau_alpha about the orbit normal
+  /// z and tau_beta about the horizontal axis (d_y, -d_x, 0)/rho (docs/flexible-tether.md,
+  /// "Control torques as end-body forces").
+  Vec3 end_force_pair(const VecX& x, const Vec2& tau) const;
+  /// I = sum_i m_i s_i^2 of the rest geometry (s_i the node's distance from the centre of
+  /// mass along the straight tether of length l): the inertia of the rigid-rod limit.
+  Scalar rod_inertia() const;
 
   /// The sparsity pattern of d(dx/dt)/dx (block tridiagonal, diagonal included), compressed.
   SparseMatrix jacobian_pattern() const;
@@ -162,10 +176,20 @@ class RigidTetherTpl {
  public:
   using Scalar = Scalar_;
   using Vec4 = Eigen::Matrix<Scalar, 4, 1>;
-  /// omega_0 and omega_z as in FlexibleTetherParametersTpl.
-  RigidTetherTpl(const Scalar& orbital_rate, const Scalar& omega_z)
-      : w0_(orbital_rate), wz_(omega_z) {}
+  using Vec2 = Eigen::Matrix<Scalar, 2, 1>;
+  /// omega_0 and omega_z as in FlexibleTetherParametersTpl; `inertia` I only scales the
+  /// controlled motion (input_matrix), the free motion does not depend on it.
+  RigidTetherTpl(const Scalar& orbital_rate, const Scalar& omega_z,
+                 const Scalar& inertia = Scalar(1))
+      : w0_(orbital_rate), wz_(omega_z), inertia_(inertia) {}
   Vec4 derivative(const Vec4& x) const;
+  /// The rod as the affine plant (2.1) in the end-body angles x1 = (alpha, beta),
+  /// x2 = (alpha', beta'), theta = alpha + omega_z t, with the generalized forces tau of
+  /// FlexibleTetherTpl::end_force_pair as input: drift f = (theta'', phi'') above and
+  /// g = diag(1 / (I cos^2 beta), 1 / I) (the rod's mass matrix diag(I cos^2 phi, I)).
+  int dof() const { return 2; }
+  VecN<Scalar> drift(const VecN<Scalar>& x1, const VecN<Scalar>& x2, const Scalar& t) const;
+  MatN<Scalar> input_matrix(const VecN<Scalar>& x1, const Scalar& t) const;
   /// Jacobi integral per unit inertia: 1/2 (phi'^2 + cos^2 phi theta'^2)
   ///   - w0^2/2 (3 cos^2 phi cos^2 theta - sin^2 phi).
   Scalar jacobi_integral(const Vec4& x) const;
@@ -173,7 +197,7 @@ class RigidTetherTpl {
   Vec4 angles(const Vec4& x, const Scalar& t) const;
 
  private:
-  Scalar w0_, wz_;
+  Scalar w0_, wz_, inertia_;
 };
 using RigidTether = RigidTetherTpl<double>;
 
@@ -185,6 +209,11 @@ using RigidTether = RigidTetherTpl<double>;
 /// tether starts near its relative equilibrium instead of ringing axially.
 Eigen::VectorXd flexible_tether_initial_state(const FlexibleTether& model,
                                               const Eigen::Vector4d& angles);
+/// The parameters with the tether length l chosen so that rod_inertia() equals `inertia`
+/// (I scales exactly with l^2 at fixed masses): the flexible tether whose rigid-rod limit
+/// has the inertia a controller was designed for. \throws asmc::InputError("inertia") if
+/// `inertia` is not positive.
+FlexibleTetherParameters with_rod_inertia(FlexibleTetherParameters parameters, double inertia);
 /// The rigid rod's state (theta, phi, theta', phi') for the same angles at t = 0.
 Eigen::Vector4d rigid_tether_initial_state(const FlexibleTether& model,
                                            const Eigen::Vector4d& angles);

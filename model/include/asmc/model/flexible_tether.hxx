@@ -178,6 +178,35 @@ typename FlexibleTetherTpl<Scalar>::Vec4 FlexibleTetherTpl<Scalar>::angles(const
 }
 
 template <class Scalar>
+typename FlexibleTetherTpl<Scalar>::Vec3 FlexibleTetherTpl<Scalar>::end_force_pair(
+    const VecX& x, const Vec2& tau) const {
+  using std::sqrt;
+  const Vec3 d = end_vector(x);
+  const Scalar rho = sqrt(d(0) * d(0) + d(1) * d(1));
+  const Scalar length = sqrt(d.dot(d));
+  const Vec3 e_alpha(-d(1) / rho, d(0) / rho, Scalar(0));
+  const Vec3 e_beta = (d / length).cross(e_alpha);
+  return (tau(0) / rho) * e_alpha + (tau(1) / length) * e_beta;
+}
+
+template <class Scalar>
+Scalar FlexibleTetherTpl<Scalar>::rod_inertia() const {
+  Scalar total(0), first(0);
+  for (int i = 0; i < nodes(); ++i) {
+    const Scalar s = Scalar(i) * c_.l0;
+    total = total + mass_(i);
+    first = first + mass_(i) * s;
+  }
+  const Scalar centre = first / total;
+  Scalar inertia(0);
+  for (int i = 0; i < nodes(); ++i) {
+    const Scalar s = Scalar(i) * c_.l0 - centre;
+    inertia = inertia + mass_(i) * s * s;
+  }
+  return inertia;
+}
+
+template <class Scalar>
 typename FlexibleTetherTpl<Scalar>::SparseMatrix FlexibleTetherTpl<Scalar>::jacobian_pattern()
     const {
   const int nodes = this->nodes();
@@ -259,6 +288,26 @@ typename RigidTetherTpl<Scalar>::Vec4 RigidTetherTpl<Scalar>::derivative(const V
   dx(2) = Scalar(2) * sp / cp * x(3) * rate - three_w02 * st * ct;
   dx(3) = -(sp * cp * (rate * rate + three_w02 * ct * ct));
   return dx;
+}
+
+template <class Scalar>
+VecN<Scalar> RigidTetherTpl<Scalar>::drift(const VecN<Scalar>& x1, const VecN<Scalar>& x2,
+                                           const Scalar& t) const {
+  const Vec4 x(x1(0) + wz_ * t, x1(1), x2(0) + wz_, x2(1));  // (theta, phi, theta', phi')
+  const Vec4 dx = derivative(x);
+  VecN<Scalar> f(2);
+  f << dx(2), dx(3);
+  return f;
+}
+
+template <class Scalar>
+MatN<Scalar> RigidTetherTpl<Scalar>::input_matrix(const VecN<Scalar>& x1, const Scalar&) const {
+  using std::cos;
+  const Scalar cp = cos(x1(1));
+  MatN<Scalar> g = MatN<Scalar>::Zero(2, 2);
+  g(0, 0) = Scalar(1) / (inertia_ * cp * cp);
+  g(1, 1) = Scalar(1) / inertia_;
+  return g;
 }
 
 template <class Scalar>

@@ -16,6 +16,9 @@ nlohmann::json events_json(const std::vector<filippov::Event>& events);
 /// Event-driven counters as JSON: {steps, rhs_calls, crossings, sliding_entries, ...}.
 nlohmann::json counters_json(const filippov::Counters& counters);
 
+/// The plant integrator of a run: the [sim] stepper, or "ros2_klu" for the flexible tether.
+std::string stepper_name(const Scenario& scenario);
+
 /// The summary.json object of a run.
 nlohmann::json summarize(const Scenario& scenario, const SimResult& result);
 

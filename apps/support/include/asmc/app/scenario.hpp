@@ -16,6 +16,7 @@
 #include "asmc/model/tss.hpp"
 #include "asmc/sim/simulate.hpp"
 #include "asmc/sim/singularity_monitor.hpp"
+#include "asmc/sim/tether_closed_loop.hpp"
 
 namespace asmc::app {
 
@@ -35,6 +36,9 @@ struct Scenario {
   SimSettings settings;
   /// [singularity] of a hexapod scenario: the monitor adding sigma_min & co. to the run.
   std::optional<SingularityMonitorSpec> monitor;
+  /// [flexible] of a TSS scenario: the loop closes around the lumped-mass tether
+  /// (docs/flexible-tether.md, "Closed loop"); the plant above stays the design model.
+  std::optional<FlexibleLoopSettings> flexible;
 
   SimProblem problem() const { return {plant.get(), controller.get(), disturbance, noise, x0}; }
 };
@@ -44,7 +48,8 @@ struct Scenario {
 Scenario load_scenario(const std::filesystem::path& file,
                        const std::vector<std::string>& overrides = {});
 
-/// Runs the scenario: simulate(), then the singularity monitor when the scenario has one.
+/// Runs the scenario: simulate(), then the singularity monitor when the scenario has one;
+/// simulate_flexible() when it has [flexible].
 SimResult simulate_scenario(const Scenario& scenario);
 
 /// Reads the plant table ([plant]) alone: used by commands that need only the model.
