@@ -55,13 +55,13 @@ set key left top
 set multiplot layout 1,2 title 'flexible tether: one ROS2 step (RHS, Jacobian, factorization, 2 solves); %s'
 set xlabel 'segments N'
 set ylabel 'time per step [us]'
-plot 'tether_scale.csv' every ::1 using 2:($1 eq "sparse_step" ? $3 : 1/0) with linespoints lw 1.5 title 'sparse (KLU)', \\
-     '' every ::1 using 2:($1 eq "dense_step" ? $3 : 1/0) with linespoints lw 1.5 title 'dense (Eigen LU)', \\
-     '' every ::1 using 2:($1 eq "sparse_step" ? 2.0*$2 : 1/0) with lines dt 2 title 'slope 1', \\
-     '' every ::1 using 2:($1 eq "dense_step" ? 0.05*$2**3 : 1/0) with lines dt 3 title 'slope 3'
+plot 'tether_scale.csv' every ::1 using 2:(strcol(1) eq "sparse_step" ? $3 : 1/0) with linespoints lw 1.5 title 'sparse (KLU)', \\
+     '' every ::1 using 2:(strcol(1) eq "dense_step" ? $3 : 1/0) with linespoints lw 1.5 title 'dense (Eigen LU)', \\
+     '' every ::1 using 2:(strcol(1) eq "sparse_step" ? 2.0*$2 : 1/0) with lines dt 2 title 'slope 1', \\
+     '' every ::1 using 2:(strcol(1) eq "dense_step" ? 0.05*$2**3 : 1/0) with lines dt 3 title 'slope 3'
 set ylabel 'KLU memory [bytes]'
-plot 'tether_scale.csv' every ::1 using 2:($1 eq "sparse_step" ? $4 : 1/0) with linespoints lw 1.5 title 'KLU bytes', \\
-     '' every ::1 using 2:($1 eq "sparse_step" ? 3000.0*$2 : 1/0) with lines dt 2 title 'slope 1'
+plot 'tether_scale.csv' every ::1 using 2:(strcol(1) eq "sparse_step" ? $4 : 1/0) with linespoints lw 1.5 title 'KLU bytes', \\
+     '' every ::1 using 2:(strcol(1) eq "sparse_step" ? 3000.0*$2 : 1/0) with lines dt 2 title 'slope 1'
 unset multiplot
 """ % title
 subprocess.run(["gnuplot"], input=script.encode(), cwd=out, check=True)
