@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Figure of bench/tether_bench.cpp: cost of one ROS2 step against N, sparse KLU vs dense LU.
+"""Figure of bench/tether_bench.cpp: CPU time of one ROS2 step against N, sparse KLU vs dense LU
+(CPU time, not wall time: the machines this runs on are shared).
 
     tether_bench --benchmark_out=tether.json --benchmark_out_format=json
     python3 bench/tether_plot.py tether.json OUTDIR      # writes tether_scale.csv, tether_scale.png
@@ -21,7 +22,7 @@ for b in data["benchmarks"]:
     if b.get("run_type") == "aggregate":
         continue
     name, n = b["name"].split("/")[:2]
-    rows.append((name, int(n), b["real_time"], b.get("klu_bytes", 0.0), b.get("states", 0.0)))
+    rows.append((name, int(n), b["cpu_time"], b.get("klu_bytes", 0.0), b.get("states", 0.0)))
 rows.sort(key=lambda r: (r[0], r[1]))
 csv = os.path.join(out, "tether_scale.csv")
 with open(csv, "w") as f:
@@ -54,7 +55,7 @@ set grid
 set key left top
 set multiplot layout 1,2 title 'flexible tether: one ROS2 step (RHS, Jacobian, factorization, 2 solves); %s'
 set xlabel 'segments N'
-set ylabel 'time per step [us]'
+set ylabel 'CPU time per step [us]'
 plot 'tether_scale.csv' every ::1 using 2:(strcol(1) eq "sparse_step" ? $3 : 1/0) with linespoints lw 1.5 title 'sparse (KLU)', \\
      '' every ::1 using 2:(strcol(1) eq "dense_step" ? $3 : 1/0) with linespoints lw 1.5 title 'dense (Eigen LU)', \\
      '' every ::1 using 2:(strcol(1) eq "sparse_step" ? 2.0*$2 : 1/0) with lines dt 2 title 'slope 1', \\
