@@ -1,7 +1,15 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The shared simulator: a 10 s closed-loop TSS run (conventional SMC (2.4), xi = sin(10 t))
 // at sampling period h = 1e-4, for each stepper. Target: <= 100 ms (issue 2).
+// Ideal versus sampled (issue 4): the 5.1.1 closed loop (scenarios/chapter5/tss_5_1_1_smc.toml:
+// c = (1, 1), x1* = (5, 0), k = L + rho, rho = 5, x(0) = 0, T = 10 s) in ideal mode at
+// tolerance 10^-n and in sampled mode (rk4, one substep) at period h; the counter `error` is
+// the final-state distance to the ideal run at 1e-12 (the h -> 0 limit of both). Compare rows
+// of equal error: RHS calls and time.
 #include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <memory>
 
 #include "asmc/control/controllers.hpp"
 #include "asmc/model/tss.hpp"
@@ -39,8 +47,72 @@ void closed_loop_tss(benchmark::State& state, asmc::Stepper stepper, int substep
   state.counters["rhs_calls"] = static_cast<double>(rhs);
 }
 
+struct Tss511 {
+  std::unique_ptr<asmc::Plant> plant = asmc::make_tss_plant(asmc::Tss());
+  asmc::ConventionalSmcController smc{*plant, config()};
+  asmc::SimProblem problem() const {
+    return {plant.get(), &smc, asmc::SinusoidDisturbance{}, {}, Eigen::VectorXd::Zero(4)};
+  }
+  static asmc::SmcConfig config() {
+    asmc::SmcConfig cfg;
+    cfg.c = Eigen::Vector2d(1.0, 1.0);
+    cfg.x1_target = Eigen::Vector2d(5.0, 0.0);
+    cfg.gain_mode = asmc::SmcGainMode::Bound;
+    cfg.rho = 5.0;
+    cfg.bound_L = asmc::SinusoidDisturbance{}.bound(2);
+    return cfg;
+  }
+};
+
+asmc::SimSettings ideal_settings(double tol) {
+  asmc::SimSettings s;
+  s.mode = asmc::SimMode::Ideal;
+  s.t_end = 10.0;
+  s.h = 1e-2;  // the recording grid
+  s.abs_tol = s.rel_tol = tol;
+  return s;
+}
+
+const Eigen::VectorXd& reference_5_1_1() {
+  static const Eigen::VectorXd x = [] {
+    const Tss511 loop;
+    return asmc::simulate(loop.problem(), ideal_settings(1e-12)).x_final;
+  }();
+  return x;
+}
+
+void run_5_1_1(benchmark::State& state, const asmc::SimSettings& s) {
+  const Tss511 loop;
+  const Eigen::VectorXd& ref = reference_5_1_1();
+  asmc::SimResult r;
+  for (auto _ : state) {
+    r = asmc::simulate(loop.problem(), s);
+    benchmark::DoNotOptimize(r.x_final.data());
+  }
+  state.counters["rhs_calls"] = static_cast<double>(r.counters.rhs_calls);
+  state.counters["steps"] = static_cast<double>(r.counters.steps);
+  state.counters["error"] = (r.x_final - ref).norm();
+}
+
+void ideal_5_1_1(benchmark::State& state) {
+  run_5_1_1(state, ideal_settings(std::pow(10.0, -static_cast<double>(state.range(0)))));
+}
+
+void sampled_5_1_1(benchmark::State& state) {
+  asmc::SimSettings s;
+  s.mode = asmc::SimMode::Sampled;
+  s.stepper = asmc::Stepper::Rk4;
+  s.substeps = 1;
+  s.t_end = 10.0;
+  s.h = std::pow(10.0, -static_cast<double>(state.range(0)));
+  s.record_every = static_cast<int>(std::llround(1e-2 / s.h));
+  run_5_1_1(state, s);
+}
+
 }  // namespace
 
+BENCHMARK(ideal_5_1_1)->DenseRange(4, 10, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(sampled_5_1_1)->DenseRange(3, 5, 1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(closed_loop_tss, rk4_1_substep, asmc::Stepper::Rk4, 1)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(closed_loop_tss, dopri5, asmc::Stepper::Dopri5, 1)->Unit(benchmark::kMillisecond);

@@ -38,6 +38,14 @@ VecN<double> tail(const Measurement& m, int n) {
 Eigen::VectorXd solve(const MatN<double>& g, const VecN<double>& v) {
   return g.partialPivLu().solve(v);
 }
+/// sigma (2.2) at the plant state x and its gradient: d sigma / d x1 = C, d sigma / d x2 = I.
+void sigma_surfaces(const Eigen::VectorXd& c, const Eigen::VectorXd& x1_target,
+                    const Eigen::VectorXd& x, Eigen::VectorXd& sigma, Eigen::MatrixXd& gradient) {
+  const Eigen::Index n = c.size();
+  sigma = compute_sigma<double>(x.head(n), x.segment(n, n), c, x1_target);
+  gradient.resize(n, 2 * n);
+  gradient << Eigen::MatrixXd(c.asDiagonal()), Eigen::MatrixXd::Identity(n, n);
+}
 
 }  // namespace
 
@@ -112,18 +120,19 @@ void ConventionalSmcController::sample(const Measurement& m, double h, Eigen::Ve
 
 void ConventionalSmcController::switching_surfaces(const Eigen::VectorXd& x, Eigen::VectorXd& sigma,
                                                    Eigen::MatrixXd& gradient) const {
-  const int n = plant_.dof();
-  sigma = compute_sigma<double>(x.head(n), x.segment(n, n), cfg_.c, cfg_.x1_target);
-  // (2.2): d sigma / d x1 = C, d sigma / d x2 = I
-  gradient.resize(n, 2 * n);
-  gradient << Eigen::MatrixXd(cfg_.c.asDiagonal()), Eigen::MatrixXd::Identity(n, n);
+  sigma_surfaces(cfg_.c, cfg_.x1_target, x, sigma, gradient);
 }
 
-Eigen::VectorXd ConventionalSmcController::switched_control(const Measurement& m,
-                                                            const Eigen::VectorXd& s) const {
-  if (!has_switching_form())
-    throw std::logic_error(name() + ": no Sign(sigma) switching form (boundary layer)");
-  return control(m, s);
+void ConventionalSmcController::evaluate_switched(const Measurement& m, const Eigen::VectorXd&,
+                                                  const Eigen::VectorXd& s, Eigen::VectorXd& u,
+                                                  Eigen::VectorXd& dz) const {
+  if (!has_switching_form()) throw std::logic_error(name() + ": " + no_switching_form_reason());
+  u = control(m, s);
+  dz.resize(0);
+}
+
+std::string ConventionalSmcController::no_switching_form_reason() const {
+  return "the boundary layer Sat(sigma/phi) is continuous: there is no sliding to construct";
 }
 
 std::vector<std::string> ConventionalSmcController::signal_names() const {
@@ -227,8 +236,22 @@ Eigen::VectorXd EquivalentAdaptiveSmcController::rates(const Eigen::VectorXd& z,
 void EquivalentAdaptiveSmcController::evaluate(const Measurement& m, const Eigen::VectorXd& z,
                                                Eigen::VectorXd& u, Eigen::VectorXd& dz) const {
   const int n = plant_.dof();
-  const VecN<double> s =
-      compute_sign(compute_sigma<double>(head(m, n), tail(m, n), cfg_.c, cfg_.x1_target));
+  evaluate_switched(
+      m, z, compute_sign(compute_sigma<double>(head(m, n), tail(m, n), cfg_.c, cfg_.x1_target)), u,
+      dz);
+}
+
+void EquivalentAdaptiveSmcController::switching_surfaces(const Eigen::VectorXd& x,
+                                                         Eigen::VectorXd& sigma,
+                                                         Eigen::MatrixXd& gradient) const {
+  sigma_surfaces(cfg_.c, cfg_.x1_target, x, sigma, gradient);
+}
+
+void EquivalentAdaptiveSmcController::evaluate_switched(const Measurement& m,
+                                                        const Eigen::VectorXd& z,
+                                                        const Eigen::VectorXd& s,
+                                                        Eigen::VectorXd& u,
+                                                        Eigen::VectorXd& dz) const {
   u = control(m, z, s);
   dz = rates(z, s);
 }
@@ -375,6 +398,13 @@ std::vector<std::string> ObserverSmcController::state_names() const {
 
 double ObserverSmcController::mu_zone() const {
   return compute_mu_zone(cfg_.law, plant_.dof());
+}
+
+std::string ObserverSmcController::no_switching_form_reason() const {
+  return "the super-twisting observer (3.11) switches on e1 = y - x1_hat, not on sigma, with an "
+         "injection |e1|^(1/2) Sign(e1) that vanishes on e1 = 0 and a gain k (3.12) nonlinear in "
+         "Sign(e1): its sliding on e1 = 0 is of second order (reached through infinitely many "
+         "crossings), which the first-order Filippov/Utkin constructions do not continue";
 }
 
 ObserverSmcController::Eval ObserverSmcController::prepare(const Measurement& m,

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <boost/math/tools/minima.hpp>
 #include <boost/math/tools/toms748_solve.hpp>
 #include <boost/numeric/odeint.hpp>
 #include <boost/numeric/odeint/external/eigen/eigen.hpp>
@@ -26,6 +27,8 @@ std::string to_string(EventKind k) {
       return "grazing";
     case EventKind::Touch:
       return "touch";
+    case EventKind::WeightTouch:
+      return "weight_touch";
     case EventKind::NonUnique:
       return "non_unique";
     case EventKind::NoSlidingWeight:
@@ -65,6 +68,24 @@ struct Mode {
 bool bit(unsigned m, int j) {
   return (m >> j) & 1u;
 }
+
+/// The mode's field at the two most recent step ends (a step's end is the next one's start),
+/// cleared when the mode changes.
+class FieldCache {
+ public:
+  template <class Eval>
+  Vec at(double t, const Eval& eval) {
+    for (const auto& [te, f] : entries_)
+      if (te == t) return f;
+    if (entries_.size() == 2) entries_.erase(entries_.begin());
+    entries_.emplace_back(t, eval(t));
+    return entries_.back().second;
+  }
+  void clear() { entries_.clear(); }
+
+ private:
+  std::vector<std::pair<double, Vec>> entries_;
+};
 
 class Integrator {
  public:
@@ -126,6 +147,61 @@ class Integrator {
   EventDrivenResult run(const Vec& x0);
 
  private:
+  /// d/dt of the witness of surface w (signed to be >= 0 inside the mode) given the mode's
+  /// field f at (t, x): grad h_w . f + h_t.
+  double surface_rate(const Mode& mode, int w, double t, const Vec& x, const Vec& f) const {
+    Mat G;
+    Vec ht;
+    sys_.surface_gradients(t, x, G);
+    sys_.surface_rates(t, x, ht);
+    const double v = G.row(w).dot(f) + ht(w);
+    return bit(mode.pattern, w) ? v : -v;
+  }
+  /// A bracket [a, b] of an interior minimum of witness w on [t0, t1] where it is positive at
+  /// both ends: an interior sample (eight per step) below both ends, or a slope that is
+  /// negative at t0 and positive at t1 (exact for surfaces, from the mode's field; for
+  /// weights the difference over 1/1024 of the step on the dense interpolant).
+  template <class Witness, class SlopeAt>
+  std::optional<std::pair<double, double>> minimum_bracket(int w, double t0, double t1, double g0,
+                                                           double g1, const Witness& witness,
+                                                           const SlopeAt& slope) const {
+    constexpr int N = 8;
+    double gmin = std::min(g0, g1);
+    int imin = -1;
+    for (int i = 1; i < N; ++i) {
+      const double g = witness(w, t0 + (t1 - t0) * i / N);
+      if (g < gmin) {
+        gmin = g;
+        imin = i;
+      }
+    }
+    if (imin >= 0)
+      return std::make_pair(t0 + (t1 - t0) * (imin - 1) / N, t0 + (t1 - t0) * (imin + 1) / N);
+    if (slope(w, t0, +1) < 0.0 && slope(w, t1, -1) > 0.0) return std::make_pair(t0, t1);
+    return std::nullopt;
+  }
+  /// The time of the minimum of witness w in [a, b]: for a surface the zero of its rate
+  /// (TOMS 748, to ~1e-15) when the rate brackets, else Brent's minimizer on the dense
+  /// interpolant (Boost.Math brent_find_minima: time to ~sqrt(eps), value to ~eps).
+  template <class Witness, class Rate>
+  double locate_minimum(int w, double a, double b, const Witness& witness, const Rate& rate) const {
+    if (w < k_) {
+      const double ra = rate(w, a), rb = rate(w, b);
+      if (ra < 0.0 && rb > 0.0) {
+        boost::uintmax_t iters = 200;
+        auto r = [&](double ts) { return rate(w, ts); };
+        const auto root = boost::math::tools::toms748_solve(
+            r, a, b, ra, rb, boost::math::tools::eps_tolerance<double>(52), iters);
+        return 0.5 * (root.first + root.second);
+      }
+    }
+    boost::uintmax_t iters = 200;
+    auto g = [&](double ts) { return witness(w, ts); };
+    return boost::math::tools::brent_find_minima(g, a, b, std::numeric_limits<double>::digits,
+                                                 iters)
+        .first;
+  }
+
   void emit(EventDrivenResult& r, double t, EventKind kind, int j, const Vec& x, const Mode& mode,
             std::string detail = {}) {
     Event e{t, kind, j, x, mode.pattern, mode.sliding, std::move(detail)};
@@ -263,6 +339,7 @@ EventDrivenResult Integrator::run(const Vec& x0) {
     record(t, x);
   }
   std::vector<double> event_times;
+  FieldCache ends;  // the mode's field at the step ends
 
   while (t < opt_.t_end) {
     const auto [t0, t1] = dense.do_step(rhs);
@@ -290,47 +367,38 @@ EventDrivenResult Integrator::run(const Vec& x0) {
       if (!std::isfinite(l(a))) return -1.0;
       return (w - k_) % 2 == 0 ? l(a) : 1.0 - l(a);
     };
-    // touch-and-return of surface w inside the step (both ends on the mode's side): the
-    // interior minimum of its witness, located as the zero of the normal velocity
+    // touch-and-return of witness w inside the step (both ends on the mode's side)
     struct Touch {
       double t, g, threshold;
     };
-    auto interior_minimum = [&](int w, double ga, double gb) -> std::optional<Touch> {
-      constexpr int N = 8;
-      double gmin = std::min(ga, gb);
-      int imin = -1;
-      for (int i = 1; i < N; ++i) {
-        const double g = witness(w, t0 + (te - t0) * i / N);
-        if (g < gmin) {
-          gmin = g;
-          imin = i;
-        }
-      }
-      if (imin < 0) return std::nullopt;
-      auto rate = [&](double ts) {
-        const Vec xs = state_at(ts);
-        Vec f, ht;
-        Mat G;
+    // the witness's rate: exact for surfaces (the mode's field, cached at the step ends)
+    auto rate = [&](int w, double ts) {
+      const Vec xs = state_at(ts);
+      const bool end = ts == t0 || ts == te;
+      auto eval = [&](double tt) {
+        Vec f;
         ++r.counters.rhs_calls;
-        field(mode, ts, xs, f);
-        sys_.surface_gradients(ts, xs, G);
-        sys_.surface_rates(ts, xs, ht);
-        const double v = G.row(w).dot(f) + ht(w);
-        return bit(mode.pattern, w) ? v : -v;
+        field(mode, tt, xs, f);
+        return f;
       };
-      const double a = t0 + (te - t0) * (imin - 1) / N, b = t0 + (te - t0) * (imin + 1) / N;
-      const double ra = rate(a), rb = rate(b);
-      double tm = t0 + (te - t0) * imin / N;
-      if (ra < 0.0 && rb > 0.0) {
-        boost::uintmax_t iters = 200;
-        const auto root = boost::math::tools::toms748_solve(
-            rate, a, b, ra, rb, boost::math::tools::eps_tolerance<double>(52), iters);
-        tm = 0.5 * (root.first + root.second);
-      }
+      return surface_rate(mode, w, ts, xs, end ? ends.at(ts, eval) : eval(ts));
+    };
+    // the slope at a step end, looking into the step (dir +1 at t0, -1 at the far end)
+    auto slope = [&](int w, double ts, int dir) {
+      if (w < k_) return rate(w, ts);
+      const double d = (te - t0) / 1024.0;
+      return dir * (witness(w, ts + dir * d) - witness(w, ts)) / d;
+    };
+    auto interior_minimum = [&](int w, double ga, double gb) -> std::optional<Touch> {
+      const auto b = minimum_bracket(w, t0, te, ga, gb, witness, slope);
+      if (!b) return std::nullopt;
+      const double tm = locate_minimum(w, b->first, b->second, witness, rate);
+      const double gm = witness(w, tm);
+      if (w >= k_) return Touch{tm, gm, opt_.touch_tol};  // a weight: dimensionless
       Mat G;
       const Vec xm = state_at(tm);
       sys_.surface_gradients(tm, xm, G);
-      return Touch{tm, witness(w, tm), opt_.touch_tol * (1.0 + G.row(w).norm() * xm.norm())};
+      return Touch{tm, gm, opt_.touch_tol * (1.0 + G.row(w).norm() * xm.norm())};
     };
     std::vector<std::pair<double, int>> touches;
     double best_t = std::numeric_limits<double>::infinity();
@@ -342,7 +410,7 @@ EventDrivenResult Integrator::run(const Vec& x0) {
       double a = t0;
       double ga = witness(w, t0);
       if (!(g1 < 0.0)) {
-        if (w >= k_ || !(ga > 0.0) || !(g1 > 0.0)) continue;
+        if (!(ga > 0.0) || !(g1 > 0.0)) continue;
         const auto tm = interior_minimum(w, ga, g1);
         if (!tm || tm->g > tm->threshold) continue;
         if (tm->g >= -tm->threshold) {
@@ -373,6 +441,18 @@ EventDrivenResult Integrator::run(const Vec& x0) {
             found = true;
           }
         }
+        if (!found && w < k_ && rate(w, t0) > 0.0) {
+          // positive only for less than a sixteenth of the step (a narrow graze): its maximum
+          boost::uintmax_t it = 200;
+          auto neg = [&](double ts) { return -witness(w, ts); };
+          const auto mx = boost::math::tools::brent_find_minima(
+              neg, t0, te, std::numeric_limits<double>::digits, it);
+          if (-mx.second > 0.0) {
+            a = mx.first;
+            ga = -mx.second;
+            found = true;
+          }
+        }
         if (!found) {
           if (fresh_[surf] && t0 < best_t) {
             best_t = t0;
@@ -397,10 +477,17 @@ EventDrivenResult Integrator::run(const Vec& x0) {
     std::sort(touches.begin(), touches.end());
     for (const auto& [tt, w] : touches) {
       if (tt >= stop) break;
-      ++r.counters.touches;
-      Mode after = mode;
-      emit(r, tt, EventKind::Touch, w, state_at(tt), after,
-           "touch-and-return: h reaches 0 tangentially, no sign change");
+      if (w < k_) {
+        ++r.counters.touches;
+        emit(r, tt, EventKind::Touch, w, state_at(tt), mode,
+             "touch-and-return: h reaches 0 tangentially, no sign change");
+        continue;
+      }
+      ++r.counters.weight_touches;
+      const bool one = (w - k_) % 2 == 1;
+      emit(r, tt, EventKind::WeightTouch, sl[(w - k_) / 2], state_at(tt), mode,
+           one ? "sliding weight touches 1 and returns: sliding continues"
+               : "sliding weight touches 0 and returns: sliding continues");
     }
     if (opt_.sample_dt > 0) {
       while (sample_time(next_sample) <= stop && sample_time(next_sample) < opt_.t_end) {
@@ -424,6 +511,7 @@ EventDrivenResult Integrator::run(const Vec& x0) {
       continue;
     }
     // an event at best_t
+    ends.clear();
     t = best_t;
     x = state_at(t);
     std::fill(fresh_.begin(), fresh_.end(), false);

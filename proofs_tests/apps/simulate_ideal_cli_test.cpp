@@ -69,3 +69,34 @@ TEST_CASE("asmc simulate: ideal mode refuses PID with exit 2 naming [sim] mode",
   CHECK(r.output.find("Sign(sigma)") != std::string::npos);
   CHECK_FALSE(fs::exists(out));
 }
+
+TEST_CASE("asmc simulate: ideal mode refuses the observer-based SMC and says why",
+          "[apps][cli][ideal]") {
+  const auto dir = scratch_dir("sim-ideal-observer");
+  const auto out = dir / "out";
+  const auto r = run_asmc(
+      "simulate " + asmc_test::source("scenarios/chapter5/tss_5_1_2_observer.toml").string() +
+      " --out " + out.string() + " --set sim.mode=ideal --set measurement.noise=0");
+  INFO(r.output);
+  CHECK(r.exit_code == 2);
+  CHECK(r.output.find("[sim]") != std::string::npos);
+  CHECK(r.output.find("mode") != std::string::npos);
+  CHECK(r.output.find("second order") != std::string::npos);
+  CHECK_FALSE(fs::exists(out));
+}
+
+TEST_CASE("asmc simulate: the 5.1.1.1 adaptive law runs in ideal mode", "[apps][cli][ideal]") {
+  const auto dir = scratch_dir("sim-ideal-adaptive");
+  const auto out = dir / "out";
+  const auto r = run_asmc(
+      "simulate " + asmc_test::source("scenarios/chapter5/tss_5_1_1_1_equivalent.toml").string() +
+      " --out " + out.string() + " --set sim.mode=ideal --set sim.t_end=2");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(asmc_test::read_file(out / "summary.json"));
+  CHECK(j["mode"] == "ideal");
+  CHECK(j["ideal"]["status"] == "completed");
+  CHECK(j["ideal"]["counters"]["sliding_entries"].get<int>() >= 2);
+  const std::string header = asmc_test::read_file(out / "trajectory.csv").substr(0, 60);
+  CHECK(header.rfind("t,alpha,beta,dalpha,dbeta,k1,k2,v1,v2,sigma1", 0) == 0);
+}

@@ -30,22 +30,6 @@ inline asmc::VecN<double> no_disturbance(const asmc::VecN<double>& x1, const asm
   return asmc::VecN<double>::Zero(x1.size());
 }
 
-/// rc::prop with an explicit number of cases (simulation-heavy properties keep the executable
-/// well under a minute). Seeded from RapidCheck's configuration, so runs are reproducible.
-template <class Testable>
-void prop_cases(const std::string& description, int cases, Testable&& testable) {
-  SECTION(description) {
-    rc::detail::TestParams params = rc::detail::configuration().testParams;
-    params.maxSuccess = cases;
-    const auto result = rc::detail::checkTestable(std::forward<Testable>(testable),
-                                                  rc::detail::TestMetadata{}, params);
-    std::ostringstream ss;
-    rc::detail::printResultMessage(result, ss);
-    INFO(ss.str());
-    CHECK(result.template is<rc::detail::SuccessResult>());
-  }
-}
-
 /// An n x n matrix with entries uniform in [lo, hi] (drawn inside a property).
 inline Eigen::MatrixXd matrix_in(int n, double lo, double hi) {
   const Eigen::VectorXd v = *vector_in(n * n, lo, hi);

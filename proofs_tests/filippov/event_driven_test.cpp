@@ -323,3 +323,73 @@ TEST_CASE("moving surface h = x - t^2/4: entry, sliding with h_t, exit at weight
     CHECK(r.max_drift <= 1e-10);
   }
 }
+
+TEST_CASE("(2.31) weight touch: lambda reaches 1 and returns, sliding goes on",
+          "[eq2.31][eq2.36][filippov][touch]") {
+  // x' = u + a(t), a = 1 - (t - 2)^2 / 4, u = 1 on x < 0 and -1 on x > 0, x(0) = 0: sliding
+  // from t = 0 (f- = 1 + a = 1 > 0 > f+ = -1), weight (2.31) lambda = (1 + a)/2 =
+  // 1 - (t - 2)^2 / 8: touches 1 at t = 2 (f+ tangent) and returns; reaches 0 at
+  // t2 = 2 + 2 sqrt 2 (exit to x < 0), then x' = 1 + a: x(5) = 2 (5 - t2) - (27 - 16 sqrt 2) / 12.
+  auto sys = make_formula_system(
+      input_system({"x"}, {"x"}, {"u + 1 - (t - 2)^2/4"}, {"u"}, {{"1", "-1"}}));
+  const double t2 = 2 + 2 * std::sqrt(2.0);
+  const double x5 = 2 * (5 - t2) - (27 - 16 * std::sqrt(2.0)) / 12;
+  for (Construction c : {Construction::Filippov, Construction::Utkin}) {
+    for (double max_dt : {0.0, 0.7, 5.0}) {  // the touch inside a short, a long, the first step
+      INFO(to_string(c) << ", max_dt " << max_dt);
+      EventDrivenOptions o = options(5.0);
+      o.max_dt = max_dt;
+      const auto r = integrate_event_driven(*sys, c, Vec::Zero(1), o);
+      REQUIRE(r.status == RunStatus::Completed);
+      const auto touch = of_kind(r, EventKind::WeightTouch);
+      REQUIRE(touch.size() == 1);
+      CHECK(touch[0]->t == Approx(2.0).margin(1e-7));  // Brent: a touch time to ~sqrt(eps)
+      CHECK(touch[0]->surface == 0);
+      CHECK(touch[0]->sliding == 1u);  // still sliding
+      CHECK(std::abs(touch[0]->x(0)) <= 1e-12);
+      CHECK(r.counters.weight_touches == 1);
+      CHECK(r.counters.entries == 1);
+      CHECK(r.counters.exits == 1);
+      const auto out = of_kind(r, EventKind::SlidingExit);
+      REQUIRE(out.size() == 1);
+      CHECK(out[0]->t == Approx(t2).margin(1e-9));
+      CHECK(out[0]->pattern == 0u);  // weight 0: to x < 0
+      CHECK(r.x_final(0) == Approx(x5).margin(1e-9));
+    }
+  }
+}
+
+TEST_CASE("narrow graze: a dip under a surface of 1/500 of a step is found, both crossings",
+          "[eq2.29][filippov][touch]") {
+  // x1' = 1, x2' = 0 on both sides; h = (x1 - 0.05)^2 - d^2 < 0 exactly on
+  // t in (0.05 - d, 0.05 + d), d = 1e-3, inside the first sixteenth of one step of length 1:
+  // no sample of the step is below both ends, only the rate of h changes sign (-0.1 at 0,
+  // +1.9 at 1). With d = 0 the surface is touched at t = 0.05 and the sign never changes.
+  for (double d : {1e-3, 0.0}) {
+    INFO("d = " << d);
+    auto sys = make_formula_system(piecewise_system({"x1", "x2"}, {"(x1 - 0.05)^2 - dd"},
+                                                    {{"1", "0"}, {"1", "0"}}, {{"dd", d * d}}));
+    EventDrivenOptions o = options(2.0);
+    o.dt0 = 1.0;
+    o.max_dt = 1.0;
+    const auto r = integrate_event_driven(*sys, Construction::Filippov, v2(0.0, 0.0), o);
+    REQUIRE(r.status == RunStatus::Completed);
+    CHECK(r.counters.grazings == 0);
+    CHECK(r.counters.entries == 0);
+    if (d > 0) {
+      const auto cross = of_kind(r, EventKind::Crossing);
+      REQUIRE(cross.size() == 2);
+      CHECK(cross[0]->t == Approx(0.05 - d).margin(1e-12));
+      CHECK(cross[0]->pattern == 0u);
+      CHECK(cross[1]->t == Approx(0.05 + d).margin(1e-12));
+      CHECK(cross[1]->pattern == 1u);
+      CHECK(r.counters.touches == 0);
+    } else {
+      const auto touch = of_kind(r, EventKind::Touch);
+      REQUIRE(touch.size() == 1);
+      CHECK(touch[0]->t == Approx(0.05).margin(1e-12));
+      CHECK(r.counters.crossings == 0);
+    }
+    CHECK(r.x_final(0) == Approx(2.0).margin(1e-12));
+  }
+}

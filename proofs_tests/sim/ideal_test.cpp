@@ -9,6 +9,7 @@
 //    intersection u_eq = -g^{-1} (f + C x2 + xi).
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 
 #include "asmc/control/controllers.hpp"
 #include "asmc/model/tss.hpp"
@@ -186,4 +187,118 @@ TEST_CASE("ideal mode refuses laws without a Sign(sigma) switching form", "[sim]
   ConventionalSmcController smc(plant, smc_config(1, 1.0, 1.0, 0.0));
   SimProblem noisy{&plant, &smc, NoDisturbance{}, {0.01, 1e-3, 7}, Eigen::Vector2d(1.0, 0.0)};
   CHECK_THROWS_WITH(simulate(noisy, ideal_settings(1.0, 1e-2)), Catch::Contains("noise"));
+}
+
+// ---- the equivalent-control adaptation (2.17)-(2.18) in ideal mode -------------------------
+// Double integrator, u = -c x2 - k s (f and C x2 cancelled, lambda = 0), xi = A sin(w t):
+// sigma' = -k s + xi. With mu > A ((2.13): mu > sup |h|) sliding exists for every k in
+// [mu, k_plus]; the reaching phase obeys (2.5) with rho = mu - A. On the surface the filter
+// v' = (s - v)/tau is driven by the equivalent value s_eq = xi / k (2.14), |s_eq| < 1.
+
+namespace {
+
+struct AdaptiveCase {
+  double c, A, w, mu, k_plus, k0, gamma0, varrho, tau;
+  Eigen::VectorXd x0;
+};
+
+EquivalentAdaptiveConfig adaptive_config(const AdaptiveCase& a) {
+  EquivalentAdaptiveConfig cfg;
+  cfg.c = Eigen::VectorXd::Constant(1, a.c);
+  cfg.x1_target = Eigen::VectorXd::Zero(1);
+  cfg.gamma0 = a.gamma0;
+  cfg.k_min = Eigen::VectorXd::Constant(1, a.mu);
+  cfg.k_max = Eigen::VectorXd::Constant(1, a.k_plus);
+  cfg.k0 = Eigen::VectorXd::Constant(1, a.k0);
+  cfg.varrho = a.varrho;
+  cfg.tau = a.tau;
+  return cfg;
+}
+
+SinusoidDisturbance sinusoid(double A, double w) {
+  SinusoidDisturbance xi;
+  xi.amplitude = A;
+  xi.frequency = w;
+  return xi;
+}
+
+}  // namespace
+
+TEST_CASE("(2.17)-(2.18) ideal mode: adaptive SMC slides exactly, k stays in [mu, k_plus]",
+          "[eq2.17][eq2.18][eq2.13][sim][ideal][adaptive]") {
+  const auto plant = double_integrator();
+  asmc_test::prop_cases(
+      "after reaching (<= |sigma0| / (mu - A)): |sigma| <= 1e-9, u = u_eq, no exit", 25, [&] {
+        AdaptiveCase a;
+        a.c = *asmc_test::in_range(0.5, 2.0);
+        a.A = *asmc_test::in_range(0.2, 1.5);
+        a.w = *asmc_test::in_range(1.0, 10.0);
+        a.mu = a.A + *asmc_test::in_range(0.5, 2.0);
+        a.k_plus = a.mu * *asmc_test::in_range(1.5, 4.0);
+        a.k0 = *asmc_test::in_range(a.mu, a.k_plus);
+        a.gamma0 = *asmc_test::in_range(0.5, 10.0);
+        a.varrho = *asmc_test::in_range(0.5, 0.95);
+        a.tau = *asmc_test::in_range(0.01, 0.1);
+        a.x0 = *asmc_test::vector_in(2, -1.0, 1.0);
+        const double sigma0 = a.x0(1) + a.c * a.x0(0);
+        RC_PRE(std::abs(sigma0) > 1e-3);
+        EquivalentAdaptiveSmcController law(plant, adaptive_config(a));
+        const SinusoidDisturbance xi = sinusoid(a.A, a.w);
+        SimProblem p{&plant, &law, xi, {}, a.x0};
+        const double bound = std::abs(sigma0) / (a.mu - a.A);
+        const SimResult r = simulate(p, ideal_settings(bound + 1.0, 1e-2));
+        RC_ASSERT(!r.diverged);
+        RC_ASSERT(r.ideal.reaching_time >= 0.0);
+        RC_ASSERT(r.ideal.reaching_time <= bound * (1 + 1e-9));
+        RC_ASSERT(switching_events_after(r, r.ideal.reaching_time) == 0);
+        RC_ASSERT(r.ideal.max_surface_drift <= 1e-9);
+        const auto& rec = r.recording;
+        const Eigen::Index ik = rec.index("k1"), iv = rec.index("v1");  // the states k, v
+        for (std::size_t i = 0; i < rec.rows(); ++i) {
+          const double t = rec.at(i, rec.index("t")), k = rec.at(i, ik);
+          RC_ASSERT(k >= a.mu * (1 - 1e-9));
+          RC_ASSERT(k <= a.k_plus * (1 + 1e-9));
+          RC_ASSERT(std::abs(rec.at(i, iv)) <= 1.0 + 1e-9);
+          if (t <= r.ideal.reaching_time + 1e-9) continue;
+          RC_ASSERT(std::abs(rec.at(i, rec.index("sigma1"))) <= 1e-9);
+          RC_ASSERT(rec.at(i, rec.index("sliding")) == 1.0);
+          const double ueq = -a.c * rec.at(i, rec.index("dq")) - a.A * std::sin(a.w * t);
+          RC_ASSERT(std::abs(rec.at(i, rec.index("u1")) - ueq) <= 1e-7 * (1.0 + a.k_plus));
+        }
+      });
+}
+
+TEST_CASE("(2.17)-(2.18) ideal mode is the h -> 0 limit of the sampled adaptive loop",
+          "[eq2.17][sim][ideal][adaptive]") {
+  // the distance of the final closed-loop state (x, k, v) to the ideal one decreases with h
+  const auto plant = double_integrator();
+  AdaptiveCase a{1.0, 1.0, 3.0, 1.5, 4.0, 2.0, 3.0, 0.8, 0.05, Eigen::Vector2d(1.0, 0.5)};
+  EquivalentAdaptiveSmcController law(plant, adaptive_config(a));
+  SimProblem p{&plant, &law, sinusoid(a.A, a.w), {}, a.x0};
+  const double T = 4.0;
+  const SimResult ideal = simulate(p, ideal_settings(T, 1e-2));
+  REQUIRE(!ideal.diverged);
+  auto last_row = [](const SimResult& r) {
+    const auto& rec = r.recording;
+    Eigen::VectorXd v(4);
+    for (int j = 0; j < 4; ++j) v(j) = rec.at(rec.rows() - 1, 1 + j);  // q, dq, k1, v1
+    return v;
+  };
+  const Eigen::VectorXd xi = last_row(ideal);
+  double previous = std::numeric_limits<double>::infinity();
+  for (double h : {1e-2, 1e-3, 1e-4}) {
+    SimSettings s;
+    s.mode = SimMode::Sampled;
+    s.stepper = Stepper::Rk4;
+    s.t_end = T;
+    s.h = h;
+    s.substeps = 1;
+    s.record_every = 1000;
+    const SimResult r = simulate(p, s);
+    REQUIRE(!r.diverged);
+    const double d = (last_row(r) - xi).norm();
+    INFO("h = " << h << ": distance " << d);
+    CHECK(d < previous);
+    previous = d;
+  }
 }

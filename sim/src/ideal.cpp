@@ -14,25 +14,34 @@ namespace {
 
 namespace fl = asmc::filippov;
 
-/// x' = (x2, f + g u(s) + xi) with s_i = Sign(sigma_i(x)): surface i is sigma_i, switching
-/// input i is s_i with s^- = -1 (sigma_i < 0) and s^+ = +1. The weight lambda_i of (2.31)/(2.36)
-/// is s_i = 2 lambda_i - 1. The plant is affine in u and the law affine in s, so the field is
-/// jointly affine in lambda: Filippov's multilinear selection and Utkin's equivalent control
-/// coincide, and d f / d lambda_i is the exact difference of the two corner fields.
+/// The closed-loop state X = (x, z): the plant state x = (x1, x2) and the controller's
+/// internal states z. X' = (x2, f + g u(s) + xi, z'(s)) with s_i = Sign(sigma_i(x)): surface i
+/// is sigma_i, switching input i is s_i with s^- = -1 (sigma_i < 0) and s^+ = +1. The weight
+/// lambda_i of (2.31)/(2.36) is s_i = 2 lambda_i - 1. The plant is affine in u and the law
+/// (u and z') affine in s, so the field is jointly affine in lambda: Filippov's multilinear
+/// selection and Utkin's equivalent control coincide, and d f / d lambda_i is the exact
+/// difference of the two corner fields. On the sliding set the internal states (e.g. the
+/// filter of (2.17)-(2.18)) are driven by the equivalent value 2 lambda - 1 of Sign(sigma).
 class ClosedLoop final : public fl::DiscontinuousSystem {
  public:
   ClosedLoop(const SimProblem& p, std::vector<std::string> names)
-      : p_(p), n_(p.plant->dof()), names_(std::move(names)) {}
+      : p_(p),
+        n_(p.plant->dof()),
+        nz_(static_cast<int>(p.controller->initial_state().size())),
+        names_(std::move(names)) {}
 
-  int dimension() const override { return 2 * n_; }
+  int dimension() const override { return 2 * n_ + nz_; }
   int surface_count() const override { return n_; }
   void surfaces(double, const fl::Vec& x, fl::Vec& h) const override {
     fl::Mat G;
-    p_.controller->switching_surfaces(x, h, G);
+    p_.controller->switching_surfaces(x.head(2 * n_), h, G);
   }
   void surface_gradients(double, const fl::Vec& x, fl::Mat& G) const override {
     fl::Vec h;
-    p_.controller->switching_surfaces(x, h, G);
+    fl::Mat Gx;
+    p_.controller->switching_surfaces(x.head(2 * n_), h, Gx);
+    G = fl::Mat::Zero(n_, dimension());  // sigma does not depend on z
+    G.leftCols(2 * n_) = Gx;
   }
   void field(double t, const fl::Vec& x, unsigned pattern, fl::Vec& dx) const override {
     fl::Vec s(n_);
@@ -46,7 +55,7 @@ class ClosedLoop final : public fl::DiscontinuousSystem {
     const fl::Vec s = (2.0 * lambda.array() - 1.0).matrix();
     closed_loop(t, x, s, dx);
     if (dfdl == nullptr) return;
-    dfdl->resize(2 * n_, n_);
+    dfdl->resize(dimension(), n_);
     for (int i = 0; i < n_; ++i) {
       fl::Vec sp = s, sm = s, fp, fm;
       sp(i) = 1.0;
@@ -58,19 +67,29 @@ class ClosedLoop final : public fl::DiscontinuousSystem {
   }
   std::vector<std::string> state_names() const override { return names_; }
 
-  /// u with Sign(sigma) replaced by s.
-  Eigen::VectorXd control(double t, const fl::Vec& x, const fl::Vec& s) const {
-    return p_.controller->switched_control(Measurement{t, x}, s);
+  /// u with Sign(sigma) replaced by s at the closed-loop state X.
+  Eigen::VectorXd control(double t, const fl::Vec& X, const fl::Vec& s) const {
+    Eigen::VectorXd u, dz;
+    law(t, X, s, u, dz);
+    return u;
   }
   long long plant_calls() const { return calls_; }
 
  private:
-  void closed_loop(double t, const fl::Vec& x, const fl::Vec& s, fl::Vec& dx) const {
+  void law(double t, const fl::Vec& X, const fl::Vec& s, Eigen::VectorXd& u,
+           Eigen::VectorXd& dz) const {
+    p_.controller->evaluate_switched(Measurement{t, X.head(2 * n_)}, X.tail(nz_), s, u, dz);
+  }
+  void closed_loop(double t, const fl::Vec& X, const fl::Vec& s, fl::Vec& dX) const {
     ++calls_;
-    plant_derivative(p_, x, control(t, x, s), t, dx);
+    Eigen::VectorXd u, dz, dx;
+    law(t, X, s, u, dz);
+    plant_derivative(p_, X.head(2 * n_), u, t, dx);
+    dX.resize(dimension());
+    dX << dx, dz;
   }
   const SimProblem& p_;
-  int n_;
+  int n_, nz_;
   std::vector<std::string> names_;
   mutable long long calls_ = 0;
 };
@@ -79,9 +98,10 @@ void check_ideal(const SimProblem& p) {
   const Controller& c = *p.controller;
   if (!c.has_switching_form())
     throw std::invalid_argument(
-        "simulate: ideal mode needs a law whose only discontinuity is Sign(sigma) (smc without "
-        "boundary layer); '" +
-        c.name() + "' has none: use the sampled or continuous mode");
+        "simulate: ideal mode needs a law whose only discontinuity is "
+        "Sign(sigma) (smc without boundary layer, smc_equivalent_adaptive); '" +
+        c.name() + "' has none: " + c.no_switching_form_reason() +
+        "; use the sampled or continuous mode");
   if (p.plant->dof() > 16) throw std::invalid_argument("simulate: ideal mode: at most 16 surfaces");
   if (p.noise.amplitude != 0.0)
     throw std::invalid_argument(
@@ -95,9 +115,13 @@ SimResult simulate_ideal(const SimProblem& p, const SimSettings& s) {
   const auto start = std::chrono::steady_clock::now();
   const int n = p.plant->dof();
   const Controller& ctrl = *p.controller;
-  const std::vector<std::string> names = state_names(*p.plant);
-  std::vector<std::string> columns = record_columns(p);  // no controller states here
+  std::vector<std::string> names = state_names(*p.plant);
+  for (const auto& z : ctrl.state_names()) names.push_back(z);
+  std::vector<std::string> columns = record_columns(p);
   columns.push_back("sliding");
+  const Eigen::VectorXd z0 = ctrl.initial_state();
+  fl::Vec X0(2 * n + z0.size());
+  X0 << p.x0, z0;
 
   SimResult result;
   result.recording = Recording(columns);
@@ -112,7 +136,7 @@ SimResult simulate_ideal(const SimProblem& p, const SimSettings& s) {
   opt.max_events = s.max_events;
   fl::EventDrivenResult r;
   try {
-    r = fl::integrate_event_driven(sys, fl::Construction::Filippov, p.x0, opt);
+    r = fl::integrate_event_driven(sys, fl::Construction::Filippov, X0, opt);
   } catch (const NumericalFailure& e) {
     result.diverged = true;
     result.message = std::string("integration failed: ") + e.what();
@@ -144,7 +168,7 @@ SimResult simulate_ideal(const SimProblem& p, const SimSettings& s) {
         if ((S >> j) & 1u) sw(j) = sol.lambda.size() > a ? 2.0 * sol.lambda(a++) - 1.0 : 0.0;
     }
     const Eigen::VectorXd u = sys.control(t, x, sw);
-    const Eigen::VectorXd sig = ctrl.signals(Measurement{t, x}, Eigen::VectorXd());
+    const Eigen::VectorXd sig = ctrl.signals(Measurement{t, x.head(2 * n)}, x.tail(z0.size()));
     Eigen::VectorXd row(static_cast<Eigen::Index>(columns.size()));
     row << t, x, sig, u, static_cast<double>(S);
     result.recording.append(row);
@@ -166,7 +190,7 @@ SimResult simulate_ideal(const SimProblem& p, const SimSettings& s) {
   result.counters.steps = r.counters.steps;
   result.counters.rhs_calls = sys.plant_calls();
   result.t_final = r.t_final;
-  result.x_final = r.x_final;
+  result.x_final = r.x_final.head(2 * n);
   if (r.status != fl::RunStatus::Completed) {
     result.diverged = true;
     result.message = "event-driven run stopped at t = " + std::to_string(r.t_final) + ": " +

@@ -45,10 +45,15 @@ nlohmann::json events_json(const std::vector<filippov::Event>& events) {
 }
 
 nlohmann::json counters_json(const filippov::Counters& c) {
-  return {{"steps", c.steps},          {"rhs_calls", c.rhs_calls},
-          {"crossings", c.crossings},  {"sliding_entries", c.entries},
-          {"sliding_exits", c.exits},  {"grazings", c.grazings},
-          {"non_unique", c.nonunique}, {"touches", c.touches}};
+  return {{"steps", c.steps},
+          {"rhs_calls", c.rhs_calls},
+          {"crossings", c.crossings},
+          {"sliding_entries", c.entries},
+          {"sliding_exits", c.exits},
+          {"grazings", c.grazings},
+          {"non_unique", c.nonunique},
+          {"touches", c.touches},
+          {"weight_touches", c.weight_touches}};
 }
 
 nlohmann::json summarize(const Scenario& sc, const SimResult& r) {

@@ -182,8 +182,10 @@ Scenario load_scenario(const std::filesystem::path& file,
     if (!sc.controller->has_switching_form())
       sim.fail("mode",
                "\"ideal\" needs a law whose only discontinuity is Sign(sigma) (controller "
-               "type \"smc\" without boundary_layer); controller \"" +
-                   sc.controller_type + "\" has none");
+               "type \"smc\" without boundary_layer, or \"smc_equivalent_adaptive\"); "
+               "controller \"" +
+                   sc.controller_type +
+                   "\" has none: " + sc.controller->no_switching_form_reason());
     if (sc.noise.amplitude != 0.0)
       sim.fail("mode", "\"ideal\" is noise-free: set [measurement] noise = 0");
   }

@@ -5,6 +5,8 @@
 #include <rapidcheck/catch.h>
 #include <Eigen/Dense>
 #include <catch2/catch.hpp>
+#include <sstream>
+#include <string>
 
 namespace asmc_test {
 
@@ -22,6 +24,22 @@ inline rc::Gen<Eigen::VectorXd> vector_in(int n, double lo, double hi) {
       [](const std::vector<double>& v) {
         return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), v.size()));
       });
+}
+
+/// rc::prop with an explicit number of cases (simulation-heavy properties keep the executable
+/// well under a minute). Seeded from RapidCheck's configuration, so runs are reproducible.
+template <class Testable>
+void prop_cases(const std::string& description, int cases, Testable&& testable) {
+  SECTION(description) {
+    rc::detail::TestParams params = rc::detail::configuration().testParams;
+    params.maxSuccess = cases;
+    const auto result = rc::detail::checkTestable(std::forward<Testable>(testable),
+                                                  rc::detail::TestMetadata{}, params);
+    std::ostringstream ss;
+    rc::detail::printResultMessage(result, ss);
+    INFO(ss.str());
+    CHECK(result.template is<rc::detail::SuccessResult>());
+  }
 }
 
 }  // namespace asmc_test

@@ -44,16 +44,23 @@ class Controller {
     if (z.size() > 0) z += h * dz;
   }
 
-  /// Ideal (Filippov) form, used by sim's `ideal` mode: a static law whose only
-  /// discontinuity is Sign(sigma_i(x)) on n surfaces and which is affine in it,
-  /// u = u_0(x, t) + B(x, t) s with s_i = Sign(sigma_i). Laws with internal states or
-  /// without Sign (PID, boundary layer, adaptive and observer laws) return false.
+  /// Ideal (Filippov) form, used by sim's `ideal` mode: a law whose only discontinuity is
+  /// Sign(sigma_i(x)) on n surfaces of the plant state and which is affine in it:
+  /// u = u_0(x, z, t) + B(x, z, t) s and dz/dt = r_0(x, z, t) + R(x, z, t) s with
+  /// s_i = Sign(sigma_i). Internal states z (adaptive gains, filters) are states of the
+  /// discontinuous closed loop; on a sliding surface they see s_i = 2 lambda_i - 1, the
+  /// equivalent value of (2.31)/(2.36) (docs/simulate.md, "Ideal mode").
   virtual bool has_switching_form() const { return false; }
+  /// Why the law has no switching form (the ideal mode's refusal names it).
+  virtual std::string no_switching_form_reason() const;
   /// sigma(x) (n) and its exact gradient d sigma / dx (n x 2n) at the plant state x.
   virtual void switching_surfaces(const Eigen::VectorXd& x, Eigen::VectorXd& sigma,
                                   Eigen::MatrixXd& gradient) const;
-  /// u with Sign(sigma) replaced by s (s_i in [-1, 1]: -1 on sigma_i < 0, +1 on sigma_i > 0).
-  virtual Eigen::VectorXd switched_control(const Measurement& m, const Eigen::VectorXd& s) const;
+  /// The law with Sign(sigma) replaced by s (s_i in [-1, 1]: -1 on sigma_i < 0, +1 on
+  /// sigma_i > 0): u and dz/dt.
+  virtual void evaluate_switched(const Measurement& m, const Eigen::VectorXd& z,
+                                 const Eigen::VectorXd& s, Eigen::VectorXd& u,
+                                 Eigen::VectorXd& dz) const;
 
   /// Recorded signals (sigma_i, gains, estimates...), evaluated with the same inputs.
   virtual std::vector<std::string> signal_names() const { return {}; }

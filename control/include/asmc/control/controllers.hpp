@@ -66,9 +66,11 @@ class ConventionalSmcController final : public Controller {
   }
   /// Ideal form: Sign without boundary layer.
   bool has_switching_form() const override { return cfg_.boundary_layer <= 0.0; }
+  std::string no_switching_form_reason() const override;
   void switching_surfaces(const Eigen::VectorXd& x, Eigen::VectorXd& sigma,
                           Eigen::MatrixXd& gradient) const override;
-  Eigen::VectorXd switched_control(const Measurement& m, const Eigen::VectorXd& s) const override;
+  void evaluate_switched(const Measurement& m, const Eigen::VectorXd& z, const Eigen::VectorXd& s,
+                         Eigen::VectorXd& u, Eigen::VectorXd& dz) const override;
 
  private:
   Eigen::VectorXd control(const Measurement& m, const VecN<double>& s) const;
@@ -104,6 +106,13 @@ class EquivalentAdaptiveSmcController final : public Controller {
   Eigen::VectorXd signals(const Measurement& m, const Eigen::VectorXd& z) const override;
   /// The applied gains clamp(k_i, mu_i, k_plus_i), one per component of u.
   Eigen::VectorXd applied_gains(const Eigen::VectorXd& z) const;
+  /// Ideal form: u affine in Sign(sigma), the filter v' = (s - v)/tau affine in s, k' free
+  /// of s; on sliding surfaces v is driven by the equivalent value 2 lambda - 1.
+  bool has_switching_form() const override { return true; }
+  void switching_surfaces(const Eigen::VectorXd& x, Eigen::VectorXd& sigma,
+                          Eigen::MatrixXd& gradient) const override;
+  void evaluate_switched(const Measurement& m, const Eigen::VectorXd& z, const Eigen::VectorXd& s,
+                         Eigen::VectorXd& u, Eigen::VectorXd& dz) const override;
 
  private:
   int gains() const { return cfg_.per_component ? plant_.dof() : 1; }
@@ -164,6 +173,8 @@ class ObserverSmcController final : public Controller {
   Eigen::VectorXd signals(const Measurement& m, const Eigen::VectorXd& z) const override;
   /// mu of (3.17) for this controller.
   double mu_zone() const;
+  /// No ideal form: the observer (3.11) switches on e1 = y - x1_hat (second-order sliding).
+  std::string no_switching_form_reason() const override;
 
  private:
   struct Eval {

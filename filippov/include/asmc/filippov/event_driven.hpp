@@ -9,12 +9,17 @@
 /// Modes: a sign pattern (which side of each surface) and a sliding set S. At a zero of
 /// h_j the two one-sided normal velocities decide (2.29): crossing (flip the side),
 /// attracting sliding (j joins S; the sliding field comes from constructions.hpp), or
-/// grazing (tangential crossing). An interior minimum of a witness inside a step reaching 0
-/// without a sign change at the step ends is a touch-and-return (reported, mode kept), or,
-/// when it goes below 0, a double crossing (located and processed). While sliding, lambda_j leaving
-/// [0,1] is a sliding exit to the side whose field has become tangent (lambda_j = 0: h_j < 0 side).
-/// A run stops on a Zeno accumulation (events whose spacing shrinks geometrically, the
-/// accumulation time extrapolated) or on the maximum number of events, and says so.
+/// grazing (tangential crossing). An interior minimum of a witness (surface or sliding
+/// weight) inside a step reaching 0 without a sign change at the step ends is a
+/// touch-and-return (`touch` of a surface, `weight_touch` of a weight: reported, mode kept),
+/// or, when it goes below 0, a double crossing or an exit hidden in the step (located and
+/// processed). Such minima are bracketed by eight samples per step or, for a surface, by its
+/// exact rate changing sign between the step ends (so a graze narrower than any sample
+/// spacing is not missed), and located by TOMS 748 on the rate or Brent's minimizer. While sliding,
+/// lambda_j leaving [0,1] is a sliding exit to the side whose field has become tangent (lambda_j =
+/// 0: h_j < 0 side). A run stops on a Zeno accumulation (events whose spacing shrinks
+/// geometrically, the accumulation time extrapolated) or on the maximum number of events, and says
+/// so.
 #include <limits>
 #include <string>
 #include <vector>
@@ -30,6 +35,7 @@ enum class EventKind {
   SlidingExit,      ///< a sliding weight reached 0 or 1: j leaves the sliding set
   Grazing,          ///< h_j changed sign with (nearly) zero normal velocity: a tangential crossing
   Touch,            ///< touch-and-return: h_j reached 0 tangentially without changing sign
+  WeightTouch,      ///< a sliding weight reached 0 or 1 and returned inside: sliding goes on
   NonUnique,        ///< several sliding weights in the hull at an entry (codimension > 1, or Utkin)
   NoSlidingWeight,  ///< attracting by (2.29) but no weight in the hull: surfaces dropped
   RepellingStart,   ///< started on a repelling part of a surface: a side was chosen (plus)
@@ -49,7 +55,7 @@ struct Event {
 
 struct Counters {
   long steps = 0, rhs_calls = 0, crossings = 0, entries = 0, exits = 0, grazings = 0, nonunique = 0,
-       touches = 0;
+       touches = 0, weight_touches = 0;
 };
 
 enum class RunStatus { Completed, Zeno, MaxEvents };
