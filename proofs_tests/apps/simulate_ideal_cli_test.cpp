@@ -79,8 +79,7 @@ TEST_CASE("asmc simulate: ideal mode refuses the observer-based SMC and says why
       " --out " + out.string() + " --set sim.mode=ideal --set measurement.noise=0");
   INFO(r.output);
   CHECK(r.exit_code == 2);
-  CHECK(r.output.find("[sim]") != std::string::npos);
-  CHECK(r.output.find("mode") != std::string::npos);
+  CHECK(r.output.find("sim.mode") != std::string::npos);
   CHECK(r.output.find("second order") != std::string::npos);
   CHECK_FALSE(fs::exists(out));
 }
