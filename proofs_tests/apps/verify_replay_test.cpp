@@ -170,7 +170,61 @@ TEST_CASE("asmc verify: (2.23) regularized SMC on the double integrator, boundar
   const double x2 = p["x2_1"].get<double>(), sigma = x2 + p["x1_1"].get<double>();
   CHECK(std::abs(x2) >= 0.8);
   CHECK(x2 * sigma > 0);  // on the side where the uncancelled drift pushes sigma outwards
-  CHECK(j["replay"]["unavailable"].is_string());
+  // the replay: the simulator's regularized_smc with the verified fixed gain k = 0.2
+  const std::string command = j["replay"]["command"].get<std::string>();
+  REQUIRE(command.rfind("asmc simulate ", 0) == 0);
+  const std::string replay = asmc_test::read_file(out / "no" / "replay.toml");
+  CHECK(replay.find("type = \"regularized_smc\"") != std::string::npos);
+  r = run_asmc(command.substr(5));
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const Csv csv = read_csv(out / "no" / "replay" / "trajectory.csv");
+  REQUIRE(csv.rows.size() >= 2);
+  const int sc = csv.column("sigma1");
+  CHECK(csv.rows[0][sc] == Approx(sigma).margin(1e-12));
+  // |sigma| grows over the first sample, as the counterexample says (k < c |x2| eps^2)
+  CHECK(std::abs(csv.rows[1][sc]) >= std::abs(csv.rows[0][sc]));
+  // and the recorded gain is the verified k, not the (2.26) gain
+  CHECK(csv.rows[0][csv.column("k")] == Approx(0.2).epsilon(1e-12));
+}
+
+TEST_CASE("asmc verify: a refuted (3.14) storage decrease replays as an observer-controller run",
+          "[eq3.14][eq3.11][apps][cli][docs][lyapunov]") {
+  const auto out = scratch_dir("verify-observer-replay");
+  const auto file = out / "observer.toml";
+  std::ofstream(file) << verify_block(2);
+  auto r = run_asmc("verify " + file.string() + " --out " + (out / "v").string());
+  INFO(r.output);
+  REQUIRE(r.exit_code == 1);
+  const auto j = nlohmann::json::parse(asmc_test::read_file(out / "v" / "report.json"));
+  REQUIRE(j["verdict"] == "refuted");
+  const auto& p = j["counterexample"]["point"];
+  const double x1h = p["x1_hat_1"].get<double>(), x2h = p["x2_hat_1"].get<double>(),
+               e1 = p["e1_1"].get<double>(), e2 = p["e2_1"].get<double>();
+  const std::string command = j["replay"]["command"].get<std::string>();
+  REQUIRE(command.rfind("asmc simulate ", 0) == 0);
+  r = run_asmc(command.substr(5));
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const Csv csv = read_csv(out / "v" / "replay" / "trajectory.csv");
+  REQUIRE(csv.rows.size() >= 2);
+  const auto& row0 = csv.rows[0];
+  // the run starts at the counterexample: estimates x_hat, true state x_hat + e
+  CHECK(row0[csv.column("x1_hat1")] == Approx(x1h).margin(1e-12));
+  CHECK(row0[csv.column("x2_hat1")] == Approx(x2h).margin(1e-12));
+  CHECK(row0[csv.column("q1")] == Approx(x1h + e1).margin(1e-12));
+  CHECK(row0[csv.column("dq1")] == Approx(x2h + e2).margin(1e-12));
+  // V of (3.14) (p0 = p1 = p2 = 1, c = 1) from the recorded signals falls slower than the
+  // claimed rate 20 sqrt(V) over the first sample
+  auto V = [&](const std::vector<double>& row) {
+    const double a = row[csv.column("x1_hat1")], b = row[csv.column("x2_hat1")];
+    const double s = b + a, ea = row[csv.column("q1")] - a, eb = row[csv.column("dq1")] - b;
+    return (s * s + ea * ea + eb * eb) / 2;
+  };
+  const double h = csv.rows[1][csv.column("t")] - row0[csv.column("t")];
+  const double V0 = V(row0), V1 = V(csv.rows[1]);
+  INFO("V0 " << V0 << " V1 " << V1 << " h " << h);
+  CHECK(V1 - V0 > -20.0 * std::sqrt(V0) * h);
 }
 
 TEST_CASE("asmc reproduce --only verify: the manifest's [[verification]] verdicts in report.md",

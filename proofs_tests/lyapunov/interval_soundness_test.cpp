@@ -2,12 +2,16 @@
 // Soundness of asmc::Interval: for random boxes and random points inside them, the value
 // at the point lies in the interval result over the box (and the point's own interval
 // enclosure lies inside the box's: inclusion isotonicity). Zero misses are allowed.
+// autodiff.hpp first: the generic laws find sign/pos/is_negative of AutoDiff at definition
+#include "asmc/scalar/autodiff.hpp"
+// (keep the block above first)
 #include <boost/numeric/interval.hpp>
 #include <boost/numeric/interval/io.hpp>
 #include <functional>
 #include <random>
 
 #include "asmc/control/conventional_smc.hpp"
+#include "asmc/control/super_twisting.hpp"
 #include "asmc/model/disturbance.hpp"
 #include "asmc/model/tss.txx"
 // after tss.txx: TssTpl<Interval> is instantiated from the definitions
@@ -36,14 +40,15 @@ struct BoxAndPoints {
   std::vector<Eigen::VectorXd> points;
 };
 
-rc::Gen<BoxAndPoints> box_and_points(int n, double lo, double hi, double max_width) {
+rc::Gen<BoxAndPoints> box_and_points(int n, double lo, double hi, double max_width,
+                                     int points = kPointsPerBox) {
   return rc::gen::apply(
       [=](const Eigen::VectorXd& low, const Eigen::VectorXd& frac, std::uint32_t seed) {
         BoxAndPoints bp;
         bp.box.resize(n);
         for (int i = 0; i < n; ++i) bp.box(i) = Interval(low(i), low(i) + frac(i) * max_width);
         std::mt19937_64 rng(seed);
-        for (int k = 0; k < kPointsPerBox; ++k) {
+        for (int k = 0; k < points; ++k) {
           Eigen::VectorXd p(n);
           for (int i = 0; i < n; ++i) {
             // corners are included on purpose: k = 0 and k = 1 take the two extreme ends
@@ -88,6 +93,64 @@ int count_misses(const F& f, const BoxAndPoints& bp) {
     }
   }
   return misses;
+}
+
+// The gradient enclosure of f over the box (AutoDiff over intervals) against the AutoDiff
+// gradient at each point, wherever the enclosure is finite (where it is unbounded the
+// verifier drops the mean-value form); returns the misses and counts the finite checks.
+template <class F>
+int count_gradient_misses(const F& f, const BoxAndPoints& bp, int points, long& finite) {
+  const auto enclosure = f(asmc::make_independent(bp.box));
+  int misses = 0;
+  for (int k = 0; k < points && k < static_cast<int>(bp.points.size()); ++k) {
+    const auto at = f(asmc::make_independent(Eigen::VectorXd(bp.points[k])));
+    for (Eigen::Index j = 0; j < enclosure.size(); ++j) {
+      const auto& G = enclosure(j).derivatives();
+      const auto& g = at(j).derivatives();
+      for (Eigen::Index i = 0; i < G.size(); ++i) {
+        if (!asmc::isfinite(G(i))) continue;
+        ++finite;
+        const double gi = g.size() ? g(i) : 0.0;
+        if (!encloses(G(i), gi)) {
+          if (misses == 0)
+            RC_LOG() << "gradient miss: output " << j << " direction " << i << " point "
+                     << bp.points[k].transpose() << " value " << gi << " enclosure ["
+                     << G(i).lower() << ", " << G(i).upper() << "]\n";
+          ++misses;
+        }
+      }
+    }
+  }
+  return misses;
+}
+
+// The super-twisting observer-controller laws (3.11)-(3.15) on the TSS with Table 1 values,
+// as functions of (x1_hat, x2_hat, e1, e2): lambda (3.13), the injection, kappa and k
+// (3.12), the observer rates (3.11), V (3.14) and W (3.15).
+template <class S>
+Eigen::Matrix<S, Eigen::Dynamic, 1> observer_laws(const Eigen::Matrix<S, Eigen::Dynamic, 1>& x) {
+  asmc::SuperTwistingParams<S> p;
+  p.c = asmc::VecN<S>::Constant(2, S(1) / S(10));
+  p.x1_target = asmc::VecN<S>::Constant(2, S(1) / S(2));
+  p.p0 = S(1) / S(5), p.p1 = S(1), p.p2 = S(1), p.alpha = S(200), p.gamma = S(90);
+  p.rho = S(1), p.eps = S(1) / S(4), p.e2_plus = S(40), p.L_f = S(20), p.xi_plus = S(10);
+  const asmc::TssTpl<S> model(asmc::TssParameters{}.cast<S>());
+  const asmc::VecN<S> x1h = x.segment(0, 2), x2h = x.segment(2, 2), e1 = x.segment(4, 2),
+                      e2 = x.segment(6, 2);
+  const S t(0);
+  const asmc::VecN<S> f_hat = model.drift(x1h, x2h, t);
+  const S lambda = asmc::compute_observer_lambda(p, e1);
+  const asmc::VecN<S> inj = asmc::compute_injection(lambda, e1);
+  const S kappa = asmc::compute_kappa(p, f_hat, x2h, e1, lambda);
+  const S k = asmc::compute_observer_smc_gain(p, kappa);
+  asmc::VecN<S> dx1h, dx2h;
+  const asmc::VecN<S> gu = model.input_matrix(x1h, t) * asmc::VecN<S>::Constant(2, S(1));
+  asmc::compute_observer_rate(p, x2h, f_hat, gu, e1, lambda, dx1h, dx2h);
+  const S V = asmc::compute_storage(p, asmc::compute_sigma(x1h, x2h, p.c, p.x1_target), e1, e2);
+  Eigen::Matrix<S, Eigen::Dynamic, 1> out(11);
+  out << lambda, inj(0), inj(1), kappa, k, dx1h(0), dx1h(1), dx2h(0), dx2h(1), V,
+      asmc::compute_zone_distance(V, S(3));
+  return out;
 }
 
 // Elementary functions, each in the generic form the models use.
@@ -215,4 +278,24 @@ TEST_CASE("interval soundness: TSS (4.1)-(4.4) drift f and input matrix g with T
     const int misses = count_misses(tss, bp);
     RC_ASSERT(misses == 0);
   });
+}
+
+TEST_CASE(
+    "interval soundness: (3.11)-(3.15) super-twisting observer laws, values and gradient "
+    "enclosures (AutoDiff over intervals)",
+    "[eq3.11][eq3.12][eq3.13][eq3.14][eq3.15][interval][lyapunov]") {
+  long finite_total = 0;
+  rc::prop("every point value and gradient lies in the box enclosure", [&] {
+    // e1 near 0 and sqrt||e1|| across eps = 1/4 on purpose: the floor of (3.13) and Sign(e1)
+    const auto bp = *box_and_points(8, -0.3, 0.3, 0.4, 1500);
+    const int misses = count_misses([](const auto& x) { return observer_laws(x); }, bp);
+    RC_ASSERT(misses == 0);
+    long finite = 0;
+    const int gmisses =
+        count_gradient_misses([](const auto& x) { return observer_laws(x); }, bp, 200, finite);
+    RC_ASSERT(gmisses == 0);
+    finite_total += finite;
+  });
+  // not vacuous: most gradient entries were finite enclosures that had to contain the point's
+  CHECK(finite_total > 100000);
 }

@@ -26,7 +26,9 @@
 #include "asmc/lyapunov/branch_and_bound.hpp"
 #include "asmc/lyapunov/formula_property.hpp"
 #include "asmc/lyapunov/observer_storage.hpp"
+#include "asmc/lyapunov/sigma_min_sliding.hpp"
 #include "asmc/lyapunov/smc_properties.hpp"
+#include "asmc/model/hexapod.hpp"
 #include "asmc/model/tss.txx"
 // after tss.txx: instantiates TssTpl for Interval and AutoDiff-over-Interval
 #include "asmc/model/tss.hxx"
@@ -98,13 +100,59 @@ std::string toml_matrix(const Eigen::MatrixXd& m) {
   return s + "]";
 }
 
-/// What a refuted SMC problem needs to become an `asmc simulate` scenario.
+/// What a refuted problem needs to become an `asmc simulate` scenario: the [plant] table,
+/// and the [initial], [disturbance] and [controller] tables written from the counterexample
+/// point (docs/verification.md, "Replay").
 struct ReplaySpec {
-  int n = 0;
-  std::string plant_toml;  // the [plant] table of the scenario
-  Eigen::VectorXd c, x1_target;
-  bool gain_from_bound = true, cancel_known = true;
+  std::string plant_toml;
+  std::function<std::string(const Eigen::VectorXd&)> tables;
+  std::string what;  // one line for report.json
 };
+
+std::string initial_tables(const Eigen::VectorXd& x1, const Eigen::VectorXd& x2,
+                           const Eigen::VectorXd& xi) {
+  return "[initial]\nx1 = " + toml_vector(x1) + "\nx2 = " + toml_vector(x2) +
+         "\n\n[disturbance]\ntype = \"constant\"\nvalue = " + toml_vector(xi) + "\n\n";
+}
+
+/// Replay of an SMC counterexample (x1, x2, xi, parameters...): the state as the initial
+/// condition, xi held constant, the law's controller table from `controller(point)`.
+ReplaySpec smc_replay(int n, std::function<std::string(const Eigen::VectorXd&)> controller) {
+  ReplaySpec r;
+  r.tables = [n, controller](const Eigen::VectorXd& x) {
+    return initial_tables(x.segment(0, n), x.segment(n, n), x.segment(2 * n, n)) + controller(x);
+  };
+  r.what =
+      "the counterexample's state as the initial condition, its disturbance held constant, the "
+      "law with its gains; sampled at 1e-4 s for 0.01 s";
+  return r;
+}
+
+/// [controller] of the conventional SMC with the counterexample's gains (parameters after
+/// the 3n state and disturbance variables).
+std::string smc_controller(int n, const ly::SmcLawData& law, const Eigen::VectorXd& x) {
+  std::ostringstream t;
+  t << "[controller]\ntype = \"smc\"\nc = " << toml_vector(law.c)
+    << "\nx1_target = " << toml_vector(law.x1_target) << "\n";
+  if (law.gain_from_bound)
+    t << "gain = \"bound\"\nrho = " << toml_number(x(3 * n + law.gain_param))
+      << "\nL = " << toml_number(x(3 * n + law.bound_param)) << "\n";
+  else
+    t << "gain = \"fixed\"\nk = " << toml_number(x(3 * n + law.gain_param)) << "\n";
+  t << "cancel_known = " << (law.cancel_known ? "true" : "false") << "\n";
+  return t.str();
+}
+
+/// [controller] of the regularized SMC with a fixed gain k: the simulator's regularized_smc
+/// takes k = min((m ||C x2 + f|| + xi_plus + rho) / (1 - sqrt(n) m), k_max) of (2.26); with
+/// xi_plus = 0, rho = k and k_max = k that is exactly k (the first term is >= k).
+std::string regularized_controller(const Eigen::VectorXd& c, const Eigen::VectorXd& x1_target,
+                                   double k, double eps) {
+  return "[controller]\ntype = \"regularized_smc\"\nc = " + toml_vector(c) +
+         "\nx1_target = " + toml_vector(x1_target) + "\nxi_plus = 0.0\nrho = " + toml_number(k) +
+         "\nk_max = " + toml_number(k) + "\neps = " + toml_number(eps) +
+         "   # k_max = rho = k: the fixed gain of the verified law\n";
+}
 
 }  // namespace
 
@@ -131,11 +179,40 @@ namespace {
 
 using Problem = VerifyProblem;
 
+/// [plant] model: "linear", "tss" or "hexapod".
+std::string plant_model(const TomlSection& root) {
+  return root.section("plant").choice("model", {"linear", "tss", "hexapod"}, "linear");
+}
+
+/// The hexapod's [plant] table for a replay scenario (geometry written out as "custom").
+std::string hexapod_plant_toml(const asmc::HexapodParameters& p) {
+  std::ostringstream t;
+  t << "type = \"hexapod\"\ngeometry = \"custom\"\nbase_joints = "
+    << toml_matrix(p.geometry.base.transpose())
+    << "\nplatform_joints = " << toml_matrix(p.geometry.platform.transpose())
+    << "\nhome_position = " << toml_vector(p.geometry.home_position)
+    << "\nmass = " << toml_number(p.mass) << "\ninertia = " << toml_vector(p.inertia)
+    << "\ngravity = " << toml_vector(p.gravity) << "\norientation = \""
+    << asmc::to_string(p.orientation) << "\"\n";
+  return t.str();
+}
+
+/// Calls fn(factory, n, coordinate names, [plant] table of a replay scenario) for the
+/// hexapod of section 4.2 (the [plant] keys of `asmc simulate`'s hexapod, docs/hexapod.md).
+template <class Fn>
+void with_hexapod(const TomlSection& root, Fn&& fn) {
+  const asmc::HexapodParameters p = read_hexapod_parameters(root.section("plant"));
+  fn(ly::CastPlant<asmc::Hexapod>{asmc::Hexapod(p)}, 6,
+     std::vector<std::string>{"X", "Y", "Z", "phi1", "phi2", "phi3"}, hexapod_plant_toml(p));
+}
+
 /// Calls fn(factory, n, coordinate names, [plant] table of a replay scenario).
 template <class Fn>
 void with_plant(const TomlSection& root, Fn&& fn) {
   const auto plant = root.section("plant");
-  const std::string model = plant.choice("model", {"linear", "tss"}, "linear");
+  const std::string model = plant_model(root);
+  if (model == "hexapod")
+    plant.fail("model", "the hexapod is verified for property = \"sliding_existence\" only");
   std::ostringstream t;
   if (model == "tss") {
     const asmc::TssParameters p = read_tss_parameters(plant);
@@ -176,6 +253,12 @@ Eigen::VectorXd positive_slopes(const TomlSection& law, int n) {
   return c;
 }
 
+/// Keeps the [plant] table the caller stored in P.replay and sets the rest from `r`.
+void set_replay(Problem& P, ReplaySpec r) {
+  if (P.replay) r.plant_toml = P.replay->plant_toml;
+  P.replay = std::move(r);
+}
+
 /// The regularized SMC (2.23)-(2.26): u = -g^T (g g^T + eps^2 I)^{-1} [k Sign(sigma) + C x2 + f].
 template <class Factory>
 std::unique_ptr<ly::Property> make_regularized(const TomlSection& root, const TomlSection& law,
@@ -202,12 +285,113 @@ std::unique_ptr<ly::Property> make_regularized(const TomlSection& root, const To
   P.c = f.c;
   P.x1_target = f.x1_target;
   P.rho = k;
-  P.replay.reset();
-  P.no_replay =
-      "the simulator's regularized_smc takes its gain from (2.26), not a fixed k; simulate the "
-      "counterexample's state with [controller] type = \"regularized_smc\"";
+  set_replay(P, smc_replay(n, [c = f.c, t = f.x1_target, n](const Eigen::VectorXd& x) {
+               return regularized_controller(c, t, x(3 * n), x(3 * n + 1));
+             }));
   return std::make_unique<ly::MarginProperty<ly::RegularizedSmcMargins<Factory>>>(
       f, P.name, ly::smc_variable_names(n, {"k", "eps"}, coords), domain, true);
+}
+
+/// The conventional law's gain keys: gain = "bound_plus_rho" (rho, L; k = L + rho) or
+/// "fixed" (k); cancel_known. Appends the parameter names and ranges.
+void read_smc_gain(const TomlSection& law, ly::SmcLawData& d, std::vector<std::string>& params,
+                   std::vector<Interval>& values) {
+  d.c = positive_slopes(law, static_cast<int>(d.x1_target.size()));
+  const std::string gain = law.choice("gain", {"bound_plus_rho", "fixed"}, "bound_plus_rho");
+  d.gain_from_bound = gain == "bound_plus_rho";
+  d.cancel_known = law.boolean("cancel_known", true);
+  d.gain_param = static_cast<int>(params.size());
+  if (d.gain_from_bound) {
+    params.insert(params.end(), {"rho", "L"});
+    values.push_back(positive_range(law, "rho"));
+    values.push_back(range(law, "L"));
+    if (!(values.back().lower() >= 0)) law.fail("L", "disturbance bound must be >= 0");
+    d.bound_param = d.gain_param + 1;
+  } else {
+    params.push_back("k");
+    values.push_back(positive_range(law, "k"));
+  }
+}
+
+/// The [box] of an SMC problem: x1, x2 and xi (default [-L, L] with L the gain's bound, or 0).
+IntervalVector smc_domain(const TomlSection& root, int n, const ly::SmcLawData& d,
+                          const std::vector<Interval>& values) {
+  const auto box = root.section("box");
+  const IntervalVector x1 = rows(box, "x1", n), x2 = rows(box, "x2", n);
+  IntervalVector xi(n);
+  if (box.has("xi")) {
+    xi = rows(box, "xi", n);
+  } else {
+    const double L = d.gain_from_bound && d.bound_param >= 0 ? values[d.bound_param].upper() : 0.0;
+    for (int i = 0; i < n; ++i) xi(i) = Interval(-L, L);
+  }
+  IntervalVector domain(3 * n + static_cast<int>(values.size()));
+  domain << x1, x2, xi, Eigen::Map<const IntervalVector>(values.data(), values.size());
+  return domain;
+}
+
+/// Sliding existence certified with an interval lower bound on sigma_min(g) (plants with a
+/// near-singular g, the hexapod): lyapunov/sigma_min_sliding.hpp. Reports the bound.
+template <class Factory>
+std::unique_ptr<ly::Property> make_sigma_min(const TomlSection& root, const TomlSection& law,
+                                             Factory factory, int n,
+                                             const std::vector<std::string>& coords,
+                                             bool regularized, Problem& P) {
+  ly::SigmaMinSlidingMargins<Factory> f(std::move(factory));
+  f.n = n;
+  f.smc.x1_target = law.vector("x1_target", n);
+  std::vector<std::string> params;
+  std::vector<Interval> values;
+  if (regularized) {
+    f.law = ly::SmcLaw::Regularized;
+    f.smc.c = positive_slopes(law, n);
+    f.smc.gain_from_bound = false;
+    params = {"k", "eps"};
+    values = {positive_range(law, "k"), range(law, "eps")};
+    if (!(values[1].lower() >= 0)) law.fail("eps", "must be >= 0");
+    f.smc.gain_param = 0;
+    f.eps_param = 1;
+  } else {
+    read_smc_gain(law, f.smc, params, values);
+  }
+  const IntervalVector domain = smc_domain(root, n, f.smc, values);
+  f.scale.resize(2 * n);
+  for (int i = 0; i < 2 * n; ++i) f.scale(i) = boost::numeric::width(domain(i));
+  P.c = f.smc.c;
+  P.x1_target = f.smc.x1_target;
+  P.rho = values[0];
+  if (regularized)
+    set_replay(P, smc_replay(n, [c = f.smc.c, t = f.smc.x1_target, n](const Eigen::VectorXd& x) {
+                 return regularized_controller(c, t, x(3 * n), x(3 * n + 1));
+               }));
+  else
+    set_replay(P, smc_replay(n, [law = f.smc, n](const Eigen::VectorXd& x) {
+                 return smc_controller(n, law, x);
+               }));
+  P.extra_key = "sigma_min";
+  P.extra = [f, n, regularized](const ly::BnbResult& r) {
+    // the certified lower bound on sigma_min(g) over the whole box: the least over the
+    // final boxes (they cover the domain), and the largest m(eps) of (2.25) it allows
+    double lower = std::numeric_limits<double>::infinity(), m_upper = 0;
+    for (const auto& leaf : r.leaves) {
+      const IntervalVector P = leaf.box.tail(leaf.box.size() - 3 * n);
+      const auto g = f.plant(P).input_matrix(VecN<Interval>(leaf.box.head(n)), Interval(0.0));
+      const Interval s = ly::enclose_sigma_min(g);
+      lower = std::min(lower, s.lower());
+      if (regularized) {
+        const Interval e = boost::numeric::square(P(1));
+        m_upper = std::max(m_upper, (e / (boost::numeric::square(s) + e)).upper());
+      }
+    }
+    json j = {{"sigma_min_g_lower", lower},
+              {"what",
+               "a lower bound on the smallest singular value of g over the whole box "
+               "(singularity/singular_value_bound.hpp), the least over the final boxes"}};
+    if (regularized) j["m_eps_upper"] = m_upper;
+    return j;
+  };
+  return std::make_unique<ly::MarginProperty<ly::SigmaMinSlidingMargins<Factory>>>(
+      f, P.name, ly::smc_variable_names(n, params, coords), domain, true);
 }
 
 template <class Factory>
@@ -215,30 +399,22 @@ std::unique_ptr<ly::Property> make_smc(const TomlSection& root, Factory factory,
                                        const std::vector<std::string>& coords, ly::SmcClaim claim,
                                        Problem& P) {
   const auto law = root.section("law");
-  if (law.choice("type", {"conventional", "regularized"}, "conventional") == "regularized")
-    return make_regularized(root, law, std::move(factory), n, coords, claim, P);
+  const bool regularized =
+      law.choice("type", {"conventional", "regularized"}, "conventional") == "regularized";
+  if (law.choice("certificate", {"closed_loop", "sigma_min"}, "closed_loop") == "sigma_min") {
+    if (claim != ly::SmcClaim::SlidingExistence)
+      law.fail("certificate", "sigma_min certifies property = \"sliding_existence\" only");
+    return make_sigma_min(root, law, std::move(factory), n, coords, regularized, P);
+  }
+  if (regularized) return make_regularized(root, law, std::move(factory), n, coords, claim, P);
   ly::SmcMargins<Factory> f;
   f.n = n;
   f.claim = claim;
   f.plant = std::move(factory);
-  f.law.c = positive_slopes(law, n);
   f.law.x1_target = law.vector("x1_target", n);
-  const std::string gain = law.choice("gain", {"bound_plus_rho", "fixed"}, "bound_plus_rho");
-  f.law.gain_from_bound = gain == "bound_plus_rho";
-  f.law.cancel_known = law.boolean("cancel_known", true);
   std::vector<std::string> params;
   std::vector<Interval> values;
-  if (f.law.gain_from_bound) {
-    params = {"rho", "L"};
-    values = {positive_range(law, "rho"), range(law, "L")};
-    if (!(values[1].lower() >= 0)) law.fail("L", "disturbance bound must be >= 0");
-    f.law.gain_param = 0;
-    f.law.bound_param = 1;
-  } else {
-    params = {"k"};
-    values = {positive_range(law, "k")};
-    f.law.gain_param = 0;
-  }
+  read_smc_gain(law, f.law, params, values);
   if (claim == ly::SmcClaim::LyapunovDecrease) {
     if (law.has("rate")) {
       params.push_back("rate");
@@ -248,27 +424,13 @@ std::unique_ptr<ly::Property> make_smc(const TomlSection& root, Factory factory,
       law.fail("rate", "the claimed rho of (2.5) is needed with gain = \"fixed\"");
     }
   }
-  const auto box = root.section("box");
-  const IntervalVector x1 = rows(box, "x1", n), x2 = rows(box, "x2", n);
-  IntervalVector xi(n);
-  if (box.has("xi")) {
-    xi = rows(box, "xi", n);
-  } else {
-    const double L = f.law.gain_from_bound ? values[1].upper() : 0.0;
-    for (int i = 0; i < n; ++i) xi(i) = Interval(-L, L);
-  }
-  IntervalVector domain(3 * n + static_cast<int>(values.size()));
-  domain << x1, x2, xi, Eigen::Map<IntervalVector>(values.data(), values.size());
+  const IntervalVector domain = smc_domain(root, n, f.law, values);
   P.c = f.law.c;
   P.x1_target = f.law.x1_target;
   P.rho = f.law.rate_param >= 0 ? values[f.law.rate_param] : values[0];
-  if (P.replay) {
-    P.replay->n = n;
-    P.replay->c = f.law.c;
-    P.replay->x1_target = f.law.x1_target;
-    P.replay->gain_from_bound = f.law.gain_from_bound;
-    P.replay->cancel_known = f.law.cancel_known;
-  }
+  set_replay(P, smc_replay(n, [law = f.law, n](const Eigen::VectorXd& x) {
+               return smc_controller(n, law, x);
+             }));
   const bool strict = claim == ly::SmcClaim::SlidingExistence;
   return std::make_unique<ly::MarginProperty<ly::SmcMargins<Factory>>>(
       f, P.name, ly::smc_variable_names(n, params, coords), domain, strict);
@@ -339,6 +501,23 @@ std::unique_ptr<ly::Property> make_adaptive(const TomlSection& root, Factory fac
       f, P.name, ly::adaptive_condition_variable_names(n, coords), domain, true);
 }
 
+/// [controller] of the observer-controller (3.10)-(3.13) with the problem's law, the observer
+/// started at (x1_hat0, x2_hat0).
+std::string observer_controller(const asmc::SuperTwistingParams<double>& q,
+                                const Eigen::VectorXd& x1_hat0, const Eigen::VectorXd& x2_hat0) {
+  std::ostringstream t;
+  t << "[controller]\ntype = \"adaptive_smc_observer\"\nc = " << toml_vector(q.c)
+    << "\nx1_target = " << toml_vector(q.x1_target);
+  const std::pair<const char*, double> keys[] = {
+      {"p0", q.p0},       {"p1", q.p1},          {"p2", q.p2},   {"alpha", q.alpha},
+      {"gamma", q.gamma}, {"rho", q.rho},        {"eps", q.eps}, {"e2_plus", q.e2_plus},
+      {"L_f", q.L_f},     {"xi_plus", q.xi_plus}};
+  for (const auto& [key, value] : keys) t << "\n" << key << " = " << toml_number(value);
+  t << "\ngain_form = \"" << (q.seed_gain ? "seed" : "derived")
+    << "\"\nx1_hat0 = " << toml_vector(x1_hat0) << "\nx2_hat0 = " << toml_vector(x2_hat0) << "\n";
+  return t.str();
+}
+
 /// sup of ||v|| over a box (its farthest corner).
 double sup_norm(const IntervalVector& b) {
   double s = 0;
@@ -375,7 +554,18 @@ std::unique_ptr<ly::Property> make_observer(const TomlSection& root, Factory fac
       names.push_back(part + (coords.size() == static_cast<std::size_t>(n)
                                   ? coords[i]
                                   : std::to_string(i + 1)));
-  P.no_replay = "the observer-controller replay is not written yet (issue 6)";
+  ReplaySpec replay;
+  replay.tables = [n, q](const Eigen::VectorXd& x) {
+    const Eigen::VectorXd x1h = x.segment(0, n), x2h = x.segment(n, n);
+    return initial_tables(x1h + x.segment(2 * n, n), x2h + x.segment(3 * n, n),
+                          x.segment(4 * n, n)) +
+           observer_controller(q, x1h, x2h);
+  };
+  replay.what =
+      "the true state x_hat + e as the initial condition, the observer started at x_hat "
+      "(x1_hat0, x2_hat0), xi held constant, the observer-controller (3.11)-(3.13) with the "
+      "problem's law; sampled at 1e-4 s for 0.01 s";
+  set_replay(P, std::move(replay));
   P.extra_key = "observer_storage";
   P.extra = [f](const ly::BnbResult& r) {
     double upper = 0;
@@ -422,10 +612,12 @@ std::shared_ptr<VerifyProblem> load_verify_problem(const Options& o) {
         ly::make_formula_property(P.name, vars, box, claims, strict, fs.where("claim")));
   } else if (P.property == "observer_storage") {
     P.equations = "(3.11)-(3.14), (3.19)-(3.27)";
-    with_plant(
-        root, [&](auto factory, int n, const std::vector<std::string>& coords, const std::string&) {
-          P.prop = make_observer(root, std::move(factory), n, coords, P);
-        });
+    with_plant(root, [&](auto factory, int n, const std::vector<std::string>& coords,
+                         const std::string& plant_toml) {
+      P.replay = ReplaySpec{};
+      P.replay->plant_toml = plant_toml;
+      P.prop = make_observer(root, std::move(factory), n, coords, P);
+    });
   } else if (P.property == "adaptive_condition") {
     P.equations = "(2.17)-(2.20), section 2.3.2";
     with_plant(
@@ -436,12 +628,27 @@ std::shared_ptr<VerifyProblem> load_verify_problem(const Options& o) {
     const auto claim = P.property == "sliding_existence" ? ly::SmcClaim::SlidingExistence
                                                          : ly::SmcClaim::LyapunovDecrease;
     P.equations = claim == ly::SmcClaim::SlidingExistence ? "(2.4)-(2.6)" : "(2.3)-(2.5)";
-    with_plant(root, [&](auto factory, int n, const std::vector<std::string>& coords,
-                         const std::string& plant_toml) {
-      P.replay = ReplaySpec{};
-      P.replay->plant_toml = plant_toml;
-      P.prop = make_smc(root, std::move(factory), n, coords, claim, P);
-    });
+    if (plant_model(root) == "hexapod") {
+      if (claim != ly::SmcClaim::SlidingExistence)
+        root.fail("property", "the hexapod is verified for property = \"sliding_existence\"");
+      with_hexapod(root, [&](auto factory, int n, const std::vector<std::string>& coords,
+                             const std::string& plant_toml) {
+        P.replay = ReplaySpec{};
+        P.replay->plant_toml = plant_toml;
+        const auto law = root.section("law");
+        const bool reg =
+            law.choice("type", {"conventional", "regularized"}, "conventional") == "regularized";
+        law.choice("certificate", {"sigma_min"}, "sigma_min");
+        P.prop = make_sigma_min(root, law, std::move(factory), n, coords, reg, P);
+      });
+    } else {
+      with_plant(root, [&](auto factory, int n, const std::vector<std::string>& coords,
+                           const std::string& plant_toml) {
+        P.replay = ReplaySpec{};
+        P.replay->plant_toml = plant_toml;
+        P.prop = make_smc(root, std::move(factory), n, coords, claim, P);
+      });
+    }
     if (P.property == "reaching_time") {
       P.equations = "(2.5)";
       P.reaching = true;
@@ -489,30 +696,19 @@ json point_json(const std::vector<std::string>& names, const Eigen::VectorXd& x)
 }
 
 /// The counterexample as an `asmc simulate` scenario: the plant, the law with the
-/// counterexample's gains, the state as the initial condition, its disturbance value held
-/// constant. A short sampled run: at t = 0 the recorded sigma moves as the verifier found.
+/// counterexample's gains, its state as the initial condition, its disturbance value held
+/// constant. A short sampled run: at t = 0 the recorded signals move as the verifier found.
 std::string replay_scenario(const Problem& P, const ly::Counterexample& cx) {
   const ReplaySpec& R = *P.replay;
-  const int n = R.n;
-  const Eigen::VectorXd& x = cx.point;
   std::ostringstream t;
   t << "# Written by asmc verify: the counterexample of " << P.options.problem.string() << " ("
     << P.prop->name() << ") as a simulation (docs/verification.md, \"Replay\").\n"
     << "name = \"" << P.name << "-replay\"\n"
     << "description = \"counterexample of " << P.equations << " " << P.property << ", margin "
     << toml_number(cx.margin_double) << " at t = 0\"\n\n[plant]\n"
-    << R.plant_toml << "\n[initial]\nx1 = " << toml_vector(x.segment(0, n))
-    << "\nx2 = " << toml_vector(x.segment(n, n))
-    << "\n\n[disturbance]\ntype = \"constant\"\nvalue = " << toml_vector(x.segment(2 * n, n))
-    << "\n\n[controller]\ntype = \"smc\"\nc = " << toml_vector(R.c)
-    << "\nx1_target = " << toml_vector(R.x1_target) << "\n";
-  if (R.gain_from_bound)
-    t << "gain = \"bound\"\nrho = " << toml_number(x(3 * n))
-      << "\nL = " << toml_number(x(3 * n + 1)) << "\n";
-  else
-    t << "gain = \"fixed\"\nk = " << toml_number(x(3 * n)) << "\n";
-  t << "cancel_known = " << (R.cancel_known ? "true" : "false")
-    << "\n\n[sim]\nmode = \"sampled\"\nstepper = \"rk4\"\nt_end = 0.01\nh = 1e-4\n";
+    << R.plant_toml << "\n"
+    << R.tables(cx.point)
+    << "\n[sim]\nmode = \"sampled\"\nstepper = \"rk4\"\nt_end = 0.01\nh = 1e-4\n";
   return t.str();
 }
 
@@ -590,9 +786,7 @@ nlohmann::json run_verify(const VerifyProblem& problem, OutputDir& out, const st
       report["replay"] = {
           {"scenario", scenario},
           {"command", "asmc simulate " + scenario + " --out " + (where / "replay").string()},
-          {"what",
-           "the counterexample's state as the initial condition, its disturbance held "
-           "constant, the law with its gains; sampled at 1e-4 s for 0.01 s"}};
+          {"what", P.replay->what}};
     } else {
       report["replay"] = {{"unavailable", P.no_replay}};
     }

@@ -63,20 +63,34 @@ Scalar compute_mu_zone(const SuperTwistingParams<Scalar>& p, int n) {
          Scalar(4) / Scalar(27) * p.eps * p.eps * (compute_eta1(p) + sqrt(p.p1 / two));
 }
 
+/// max(r, eps) for any scalar: exact on each side; where the side is not certain (an
+/// interval r around eps) r + [eps - r]_+, whose AutoDiff derivative r' (1 - [0, 1]) encloses
+/// the generalized gradient of the kink (a one-sided choice would not be sound).
+template <class Scalar>
+Scalar compute_floor(const Scalar& r, const Scalar& eps) {
+  const Scalar d = r - eps;
+  const Tri below = is_negative(d);
+  if (below == Tri::True) return eps;
+  if (below == Tri::False) return r;
+  const Scalar lift = pos(Scalar(eps - r));
+  return Scalar(r + lift);
+}
+
 /// lambda of (3.13).
 template <class Scalar>
 Scalar compute_observer_lambda(const SuperTwistingParams<Scalar>& p, const VecN<Scalar>& e1) {
   using std::sqrt;
   const Scalar r = sqrt(e1.norm());
-  const Scalar den = certainly(is_negative(r - p.eps)) ? p.eps : r;
-  return (compute_eta1(p) + sqrt(p.p1 / Scalar(2))) / (p.p1 * den);
+  const Scalar den = compute_floor(r, p.eps);
+  return Scalar((compute_eta1(p) + sqrt(Scalar(p.p1 / Scalar(2)))) / Scalar(p.p1 * den));
 }
 
 /// lambda ||e1||^{1/2} Sign(e1): the output injection of the first observer equation.
 template <class Scalar>
 VecN<Scalar> compute_injection(const Scalar& lambda, const VecN<Scalar>& e1) {
   using std::sqrt;
-  return (lambda * sqrt(e1.norm())) * compute_sign(e1);
+  const Scalar scale = lambda * Scalar(sqrt(e1.norm()));
+  return scale * compute_sign(e1);
 }
 
 /// kappa of (3.12).
@@ -93,7 +107,8 @@ template <class Scalar>
 Scalar compute_observer_smc_gain(const SuperTwistingParams<Scalar>& p, const Scalar& kappa) {
   using std::sqrt;
   const Scalar extra = p.gamma * sqrt(p.p0 / Scalar(2));
-  return p.seed_gain ? (p.rho + kappa + extra) / p.p0 : kappa + (p.rho + extra) / p.p0;
+  if (p.seed_gain) return Scalar((p.rho + kappa + extra) / p.p0);
+  return Scalar(kappa + Scalar(p.rho + extra) / p.p0);
 }
 
 /// Observer right-hand side (3.11): (x1_hat', x2_hat') given f_hat = f(x_hat), g_hat u.
@@ -118,7 +133,7 @@ Scalar compute_storage(const SuperTwistingParams<Scalar>& p, const VecN<Scalar>&
 template <class Scalar>
 Scalar compute_zone_distance(const Scalar& V, const Scalar& mu) {
   using std::sqrt;
-  const Scalar d = pos(sqrt(V) - mu);
+  const Scalar d = pos(Scalar(sqrt(V) - mu));
   return d * d;
 }
 

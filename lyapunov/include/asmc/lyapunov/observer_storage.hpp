@@ -15,9 +15,13 @@
 ///
 /// Variables, in this order: x1_hat (n), x2_hat (n), e1 (n), e2 (n), xi (n). The set-valued
 /// signs Sign(sigma_hat) and Sign(e1) enter as the interval hull [-1, 1] where they are not
-/// definite (a superset of the Filippov set: sound).
+/// definite (a superset of the Filippov set: sound). Enclosures: natural and mean-value
+/// forms, the tighter per box (the laws compile on AutoDiff over intervals: where Sign or
+/// sqrt||e1|| is not differentiable on a box its derivative enclosure is unbounded and only
+/// the natural form is used there); the engine splits on sigma_hat_i = 0 and e1_i = 0.
 #include "asmc/control/super_twisting.hpp"
 #include "asmc/lyapunov/property.hpp"
+#include "asmc/lyapunov/smc_properties.hpp"
 
 namespace asmc::lyapunov {
 
@@ -35,9 +39,6 @@ SuperTwistingParams<S> cast_params(const SuperTwistingParams<double>& p) {
 
 template <class PlantFactory>
 struct ObserverStorageMargins {
-  /// The laws of super_twisting.hpp do not compile on AutoDiff over intervals yet (expression
-  /// templates in ?: and returns): natural form only.
-  static constexpr bool natural_only = true;
   int n = 0;
   SuperTwistingParams<double> params;
   double mu = 0;           // zone radius for sqrt(V); set with compute_mu_zone(params, n)
@@ -76,7 +77,16 @@ struct ObserverStorageMargins {
                    q.p2 * e2.dot(de2);
     const S m(mu);
     const S rate(claim_gamma > 0 ? claim_gamma : params.gamma);
-    out.add(vdot + rate * sqrt(V), is_positive(V - m * m), Role::Both);
+    out.add(vdot + rate * sqrt(V), is_positive(S(V - m * m)), Role::Both);
+  }
+
+  /// Split where Sign jumps: sigma_hat_i = 0 (on x2_hat_i), else e1_i = 0.
+  SplitHint hint(const IntervalVector& box) const {
+    const SplitHint h = sigma_sign_hint(box, n, params.c, params.x1_target);
+    if (h.index >= 0) return h;
+    for (int i = 0; i < n; ++i)
+      if (box(2 * n + i).lower() < 0.0 && box(2 * n + i).upper() > 0.0) return {2 * n + i, 0.0};
+    return {};
   }
 };
 

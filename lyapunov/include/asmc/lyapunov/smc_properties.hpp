@@ -50,6 +50,18 @@ inline IntervalAutoDiff restrict_sign(const IntervalAutoDiff& x, int) {
   return x;
 }
 
+/// Split x2_i where sigma_i = x2_i + c_i (x1_i - x1*_i) = 0 crosses the box's middle (only
+/// when sigma_i straddles 0); boxes are (x1, x2, ...) with n coordinates each.
+inline SplitHint sigma_sign_hint(const IntervalVector& box, int n, const Eigen::VectorXd& c,
+                                 const Eigen::VectorXd& x1_target) {
+  for (int i = 0; i < n; ++i) {
+    const Interval sig = box(n + i) + Interval(c(i)) * (box(i) - Interval(x1_target(i)));
+    if (sig.lower() < 0.0 && sig.upper() > 0.0)
+      return {n + i, -c(i) * (value_of(box(i)) - x1_target(i))};
+  }
+  return {};
+}
+
 enum class SmcClaim { SlidingExistence, LyapunovDecrease };
 
 /// The law's data that are not variables (double coefficients, exact when written so).
@@ -131,16 +143,8 @@ struct SmcMargins {
     }
   }
 
-  /// Split x2_i where sigma_i = 0 crosses the box's middle (only when sigma_i straddles 0).
   SplitHint hint(const IntervalVector& box) const {
-    for (int i = 0; i < n; ++i) {
-      const Interval sig = box(n + i) + Interval(law.c(i)) * (box(i) - Interval(law.x1_target(i)));
-      if (sig.lower() < 0.0 && sig.upper() > 0.0) {
-        const double v = -law.c(i) * (value_of(box(i)) - law.x1_target(i));
-        return {n + i, v};
-      }
-    }
-    return {};
+    return sigma_sign_hint(box, n, law.c, law.x1_target);
   }
 };
 

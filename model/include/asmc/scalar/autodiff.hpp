@@ -20,6 +20,12 @@ Eigen::AutoDiffScalar<D> sign(const Eigen::AutoDiffScalar<D>& x) {
   Der zero = Der::Zero(x.derivatives().size());
   return Eigen::AutoDiffScalar<D>(sign(x.value()), zero);
 }
+/// [x]_+ with derivative 1 where x > 0 and 0 elsewhere (a one-sided choice at the kink x = 0,
+/// fine in double; intervals enclose both sides, interval.hpp).
+inline AutoDiff pos(const AutoDiff& x) {
+  if (x.value() > 0.0) return x;
+  return AutoDiff(0.0, Eigen::VectorXd::Zero(x.derivatives().size()));
+}
 template <class D>
 Tri is_positive(const Eigen::AutoDiffScalar<D>& x) {
   return is_positive(x.value());

@@ -1,0 +1,214 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Property 1 of issue 6 on the telescope hexapod of section 4.2 / 5.2: sliding existence
+// sigma_i sigma_i' < 0 for the conventional SMC (2.4)-(2.6) and the regularized SMC
+// (2.23)-(2.26), certified with the interval bound on sigma_min(G) of (4.9) from
+// singularity/ (lyapunov/sigma_min_sliding.hpp), checked against sampled closed loops.
+#include <Eigen/SVD>
+#include <boost/numeric/odeint/external/eigen/eigen_algebra.hpp>
+#include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
+#include <cmath>
+#include <random>
+
+#include "asmc/lyapunov/branch_and_bound.hpp"
+#include "asmc/lyapunov/sigma_min_sliding.hpp"
+#include "asmc/singularity/analyser.hpp"
+#include "asmc_test/rc.hpp"
+
+using namespace asmc;
+using namespace asmc::lyapunov;
+
+namespace {
+
+using Factory = CastPlant<Hexapod>;
+using Prop = MarginProperty<SigmaMinSlidingMargins<Factory>>;
+
+const Eigen::VectorXd kHome = (Eigen::VectorXd(6) << 0, 0, 0.4036, 0, 0, 0).finished();
+
+/// The box: x1 = centre +- half, x2 in [-v, v], xi in [-xi_plus, xi_plus], then params.
+IntervalVector domain(const Eigen::VectorXd& centre, const Eigen::VectorXd& half, double v,
+                      double xi_plus, std::vector<Interval> params) {
+  IntervalVector d(18 + params.size());
+  for (int i = 0; i < 6; ++i) {
+    d(i) = Interval(centre(i) - half(i), centre(i) + half(i));
+    d(6 + i) = Interval(-v, v);
+    d(12 + i) = Interval(-xi_plus, xi_plus);
+  }
+  for (std::size_t j = 0; j < params.size(); ++j) d(18 + j) = params[j];
+  return d;
+}
+
+SigmaMinSlidingMargins<Factory> margins(SmcLaw law) {
+  // Tait-Bryan angles: E regular here
+  SigmaMinSlidingMargins<Factory> f(Factory{Hexapod(HexapodParameters{})});
+  f.n = 6;
+  f.law = law;
+  f.smc.c = Eigen::VectorXd::Constant(6, 2.0);
+  f.smc.x1_target = kHome;
+  if (law == SmcLaw::Regularized) {
+    f.smc.gain_from_bound = false;
+    f.smc.gain_param = 0;
+    f.eps_param = 1;
+  } else {
+    f.smc.gain_from_bound = true;  // k = L + rho
+    f.smc.gain_param = 0;
+    f.smc.bound_param = 1;
+  }
+  return f;
+}
+
+Prop conventional(const IntervalVector& d) {
+  auto f = margins(SmcLaw::Conventional);
+  f.scale.resize(12);
+  for (int i = 0; i < 12; ++i) f.scale(i) = boost::numeric::width(d(i));
+  return Prop(f, "(2.4)-(2.6) hexapod", std::vector<std::string>(d.size(), "v"), d, true);
+}
+Prop regularized(const IntervalVector& d) {
+  auto f = margins(SmcLaw::Regularized);
+  f.scale.resize(12);
+  for (int i = 0; i < 12; ++i) f.scale(i) = boost::numeric::width(d(i));
+  return Prop(f, "(2.23) hexapod", std::vector<std::string>(d.size(), "v"), d, true);
+}
+
+Eigen::VectorXd sample(const IntervalVector& d, std::mt19937_64& gen) {
+  Eigen::VectorXd x(d.size());
+  for (Eigen::Index i = 0; i < d.size(); ++i)
+    x(i) = std::uniform_real_distribution<double>(d(i).lower(), d(i).upper())(gen);
+  return x;
+}
+
+/// The closed loop x'' = f + G u + xi with u held over each period h (zero-order hold, the
+/// sampled mode of chapter 5), integrated by odeint's RK4 with 10 substeps; returns sigma
+/// at t = 0, h, 2h, ..., steps h.
+std::vector<Eigen::VectorXd> sampled_sigma(const Hexapod& hex, const Eigen::VectorXd& x0,
+                                           const Eigen::VectorXd& xi, double k, double h,
+                                           int steps) {
+  namespace odeint = boost::numeric::odeint;
+  const Eigen::VectorXd c = Eigen::VectorXd::Constant(6, 2.0);
+  Eigen::VectorXd x = x0;
+  std::vector<Eigen::VectorXd> out;
+  odeint::runge_kutta4<Eigen::VectorXd, double, Eigen::VectorXd, double,
+                       odeint::vector_space_algebra>
+      rk;
+  for (int s = 0; s <= steps; ++s) {
+    const VecN<double> x1 = x.head(6), x2 = x.tail(6);
+    out.push_back(compute_sigma<double>(x1, x2, VecN<double>(c), VecN<double>(kHome)));
+    if (s == steps) break;
+    ConventionalSmcParams<double> p;
+    p.c = c;
+    p.x1_target = kHome;  // VecN<double> from the dynamic vectors
+    p.k = k;
+    const VecN<double> u =
+        compute_conventional_smc(p, x1, x2, hex.drift(x1, x2, 0.0), hex.input_matrix(x1, 0.0));
+    auto rhs = [&](const Eigen::VectorXd& y, Eigen::VectorXd& dy, double) {
+      const Eigen::VectorXd q = y.head(6), dq = y.tail(6);
+      dy.resize(12);
+      dy << dq, hex.drift(q, dq, 0.0) + hex.input_matrix(q, 0.0) * u + xi;
+    };
+    for (int j = 0; j < 10; ++j) rk.do_step(rhs, x, 0.0, h / 10);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "(2.4)-(2.6) hexapod sliding existence: certified on a singular-free pose box, "
+    "consistent with sampled closed loops inside it",
+    "[eq2.4][eq2.6][eq4.9][hexapod][lyapunov]") {
+  const Eigen::VectorXd half =
+      (Eigen::VectorXd(6) << 5e-3, 5e-3, 5e-3, 0.01, 0.01, 0.02).finished();
+  const IntervalVector d = domain(kHome, half, 0.05, 0.1, {Interval(0.2), Interval(0.1)});
+  const Prop prop = conventional(d);
+  BnbSettings s;
+  s.max_boxes = 4000;
+  const auto r = verify(prop, s);
+  INFO("boxes " << r.boxes << " certified " << r.certified_fraction);
+  REQUIRE(r.verdict == Verdict::Certified);
+  CHECK(!r.counterexample);
+  // sampled closed loops from random states in the box: the claim in double at the start,
+  // and every |sigma_i| that starts clear of the sampling's chattering band (k + xi+) h
+  // shrinks over each of 20 periods of h = 1e-4 s
+  const Hexapod hex{HexapodParameters{}};
+  std::mt19937_64 gen(2026);
+  int shrinking = 0, checked = 0;
+  for (int n = 0; n < 40; ++n) {
+    const Eigen::VectorXd x = sample(d, gen);
+    CHECK(prop.margin_at(x) < 0.0);
+    const double h = 1e-4, band = 2 * (0.3 + 0.1) * h * 20;
+    const auto sig = sampled_sigma(hex, x.head(12), x.segment(12, 6), 0.3, h, 20);
+    for (int i = 0; i < 6; ++i) {
+      if (std::abs(sig[0](i)) < band) continue;
+      ++checked;
+      bool ok = true;
+      for (std::size_t t = 1; t < sig.size(); ++t)
+        ok = ok && std::abs(sig[t](i)) < std::abs(sig[t - 1](i));
+      shrinking += ok;
+    }
+  }
+  CHECK(checked > 100);
+  CHECK(shrinking == checked);
+}
+
+TEST_CASE(
+    "(2.4) hexapod sliding existence: a box crossing a mechanism singular pose is not "
+    "certified",
+    "[eq2.4][eq4.9][hexapod][lyapunov]") {
+  const Hexapod hex{HexapodParameters{}};
+  const double L = HexapodParameters{}.geometry.characteristic_length();
+  Eigen::VectorXd start = kHome, dir = Eigen::VectorXd::Zero(6);
+  start(3) = 0.55;
+  dir(3) = 1.0;
+  const double t = singularity::distance_to_singularity(hex, start, dir, L, 0.3);
+  REQUIRE(t > 0.0);
+  const Eigen::VectorXd singular = start + t * dir;
+  const Eigen::VectorXd half = Eigen::VectorXd::Constant(6, 1e-3);
+  const IntervalVector d = domain(singular, half, 0.01, 0.1, {Interval(0.2), Interval(0.1)});
+  auto f = margins(SmcLaw::Conventional);
+  f.smc.x1_target = singular;
+  f.scale.resize(12);
+  for (int i = 0; i < 12; ++i) f.scale(i) = boost::numeric::width(d(i));
+  const Prop prop(f, "(2.4) near singular", std::vector<std::string>(d.size(), "v"), d, true);
+  BnbSettings s;
+  s.max_boxes = 1500;
+  const auto r = verify(prop, s);
+  INFO("boxes " << r.boxes << " certified " << r.certified_fraction);
+  CHECK(r.verdict == Verdict::Undecided);
+  CHECK(r.certified_fraction < 1.0);
+  CHECK(r.undecided_fraction > 0.0);
+  // the law is still sliding wherever it is defined: nothing is refuted
+  CHECK(!r.counterexample);
+  CHECK(r.refuted_fraction == 0.0);
+}
+
+TEST_CASE(
+    "(2.23)-(2.26) regularized SMC on the hexapod: refuted for a large eps with a "
+    "counterexample of the closed loop",
+    "[eq2.23][eq2.25][eq2.26][eq4.9][hexapod][lyapunov]") {
+  const Eigen::VectorXd half =
+      (Eigen::VectorXd(6) << 5e-3, 5e-3, 5e-3, 0.01, 0.01, 0.02).finished();
+  BnbSettings s;
+  s.max_boxes = 6000;
+  const IntervalVector d = domain(kHome, half, 0.05, 0.1, {Interval(1.0), Interval(0.05)});
+  const Prop prop = regularized(d);
+  s.stop_at_counterexample = true;
+  const auto r = verify(prop, s);
+  INFO("large eps: boxes " << r.boxes);
+  REQUIRE(r.verdict == Verdict::Refuted);
+  REQUIRE(r.counterexample);
+  CHECK(r.counterexample->rechecked);
+  // by hand at the counterexample: sigma' = C x2 + f + G u + xi with u of (2.23)
+  const Eigen::VectorXd x = r.counterexample->point;
+  const Hexapod hex{HexapodParameters{}};
+  const VecN<double> x1 = x.head(6), x2 = x.segment(6, 6), xi = x.segment(12, 6);
+  const VecN<double> c = VecN<double>::Constant(6, 2.0);
+  const VecN<double> known = c.cwiseProduct(x2) + hex.drift(x1, x2, 0.0);
+  const Eigen::MatrixXd G = hex.input_matrix(x1, 0.0);
+  const VecN<double> sigma = compute_sigma<double>(x1, x2, c, VecN<double>(kHome));
+  const VecN<double> s_ = compute_sign(sigma);
+  const Eigen::MatrixXd A = G * G.transpose() + 0.05 * 0.05 * Eigen::MatrixXd::Identity(6, 6);
+  const Eigen::VectorXd u = -G.transpose() * A.ldlt().solve(Eigen::VectorXd(1.0 * s_ + known));
+  const Eigen::VectorXd sigma_dot = known + G * u + xi;
+  double worst = -1e300;
+  for (int i = 0; i < 6; ++i) worst = std::max(worst, sigma(i) * sigma_dot(i));
+  CHECK(worst >= 0.0);
+}
