@@ -92,12 +92,18 @@ TEST_CASE(
   const IntervalVector box =
       pose_box(pose(0, 0, 0.4036, 0, 0, 0), pose(0.01, 0.01, 0.01, 0.01, 0.01, 0.02));
   const Interval w = sg::enclose_line_matrix_sigma_min(h, box, L);
-  const Interval g = sg::enclose_input_matrix_sigma_min(h, box);
+  // G = M^-1 L^T is wider over a box (E^-1, 1/m, 1/J): a 10x smaller box for it (the
+  // verifier gets there by splitting; over `box` itself its lower bound is 0)
+  const IntervalVector gbox =
+      pose_box(pose(0, 0, 0.4036, 0, 0, 0), pose(1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 2e-3));
+  const Interval g = sg::enclose_input_matrix_sigma_min(h, gbox);
   double w_min = 1e300, g_min = 1e300, w_max = 0, g_max = 0;
   for (const auto& q : samples(box, 4000)) {
     const double sw = sigma_min(sg::leg_line_matrix<double>(h, q, sg::LineForm::UnitConsistent, L));
-    const double sgm = sigma_min(h.input_matrix(q, 0.0));
     w_min = std::min(w_min, sw), w_max = std::max(w_max, sw);
+  }
+  for (const auto& q : samples(gbox, 4000)) {
+    const double sgm = sigma_min(h.input_matrix(q, 0.0));
     g_min = std::min(g_min, sgm), g_max = std::max(g_max, sgm);
   }
   INFO("W: [" << w.lower() << ", " << w.upper() << "] sampled [" << w_min << ", " << w_max
