@@ -19,7 +19,7 @@ int run(const std::string& args) {
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 std::string scenario(const std::string& name) {
-  return std::string(ASMC_SOURCE_DIR) + "/scenarios/singularity/" + name;
+  return (fs::path(ASMC_SOURCE_DIR) / "scenarios" / "singularity" / name).string();
 }
 fs::path fresh(const std::string& name) {
   const fs::path p = fs::path(ASMC_BINARY_DIR) / "test_singularity_out" / name;
