@@ -83,12 +83,7 @@ struct SigmaMinSlidingMargins {
   template <class S>
   void operator()(const Eigen::Matrix<S, Eigen::Dynamic, 1>& v, MarginSet<S>& out) const {
     using std::sqrt;
-    const VecN<S> x1 = v.segment(0, n), x2 = v.segment(n, n), xi = v.segment(2 * n, n);
-    const Eigen::Matrix<S, Eigen::Dynamic, 1> P = v.tail(v.size() - 3 * n);
-    const auto pl = plant(P);
-    const S t(0);
-    const VecN<S> f = pl.drift(x1, x2, t);
-    const MatN<S> g = pl.input_matrix(x1, t);
+    const auto [x1, x2, xi, P, f, g] = unpack_smc_point(v, n, plant);
     const VecN<S> cc = smc.c.cast<S>();
     const VecN<S> known = cc.cwiseProduct(x2) + f;
     const VecN<S> sigma = compute_sigma(x1, x2, cc, VecN<S>(smc.x1_target.cast<S>()));

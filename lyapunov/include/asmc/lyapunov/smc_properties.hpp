@@ -62,6 +62,26 @@ inline SplitHint sigma_sign_hint(const IntervalVector& box, int n, const Eigen::
   return {};
 }
 
+/// A point of an SMC box v = (x1, x2, xi, P) (n coordinates each, then the parameters) with
+/// the plant's drift f and input matrix g there (t = 0: the verified plants are autonomous).
+template <class S>
+struct SmcBoxPoint {
+  VecN<S> x1, x2, xi;
+  Eigen::Matrix<S, Eigen::Dynamic, 1> P;
+  VecN<S> f;
+  MatN<S> g;
+};
+template <class S, class PlantFactory>
+SmcBoxPoint<S> unpack_smc_point(const Eigen::Matrix<S, Eigen::Dynamic, 1>& v, int n,
+                                const PlantFactory& plant) {
+  SmcBoxPoint<S> q{
+      v.segment(0, n), v.segment(n, n), v.segment(2 * n, n), v.tail(v.size() - 3 * n), {}, {}};
+  const auto pl = plant(q.P);
+  q.f = pl.drift(q.x1, q.x2, S(0));
+  q.g = pl.input_matrix(q.x1, S(0));
+  return q;
+}
+
 enum class SmcClaim { SlidingExistence, LyapunovDecrease };
 
 /// The law's data that are not variables (double coefficients, exact when written so).
@@ -87,12 +107,7 @@ struct SmcMargins {
   template <class S>
   void operator()(const Eigen::Matrix<S, Eigen::Dynamic, 1>& v, MarginSet<S>& out) const {
     using std::sqrt;
-    const VecN<S> x1 = v.segment(0, n), x2 = v.segment(n, n), xi = v.segment(2 * n, n);
-    const Eigen::Matrix<S, Eigen::Dynamic, 1> P = v.tail(v.size() - 3 * n);
-    const auto pl = plant(P);
-    const S t(0);
-    const VecN<S> f = pl.drift(x1, x2, t);
-    const MatN<S> g = pl.input_matrix(x1, t);
+    const auto [x1, x2, xi, P, f, g] = unpack_smc_point(v, n, plant);
     ConventionalSmcParams<S> p;
     p.c = law.c.cast<S>();
     p.x1_target = law.x1_target.cast<S>();
@@ -161,13 +176,9 @@ struct RegularizedSmcMargins {
 
   template <class S>
   void operator()(const Eigen::Matrix<S, Eigen::Dynamic, 1>& v, MarginSet<S>& out) const {
-    const VecN<S> x1 = v.segment(0, n), x2 = v.segment(n, n), xi = v.segment(2 * n, n);
-    const Eigen::Matrix<S, Eigen::Dynamic, 1> P = v.tail(v.size() - 3 * n);
-    const auto pl = plant(P);
-    const S t(0);
+    const auto [x1, x2, xi, P, f, g] = unpack_smc_point(v, n, plant);
     const VecN<S> cc = c.cast<S>();
-    const VecN<S> known = cc.cwiseProduct(x2) + pl.drift(x1, x2, t);
-    const MatN<S> g = pl.input_matrix(x1, t);
+    const VecN<S> known = cc.cwiseProduct(x2) + f;
     const S k = P(gain_param), e = P(eps_param) * P(eps_param);
     const VecN<S> sigma = compute_sigma(x1, x2, cc, VecN<S>(x1_target.cast<S>()));
     for (int m = 0; m < (1 << n); ++m) {
