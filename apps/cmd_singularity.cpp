@@ -204,8 +204,8 @@ void map_figure(const Job& j, const std::string& un, const std::string& vn,
      << "set xrange [" << j.map.lower[0] << ":" << j.map.upper[0] << "]\n"
      << "set yrange [" << j.map.lower[1] << ":" << j.map.upper[1] << "]\n"
      << "plot '" << t.image.filename().string() << "' binary array=(" << j.map.points[0] << ","
-     << j.map.points[1] << ") format='%float' origin=(" << j.map.lower[0] << ","
-     << j.map.lower[1] << ") dx=" << (j.map.upper[0] - j.map.lower[0]) / (j.map.points[0] - 1)
+     << j.map.points[1] << ") format='%float' origin=(" << j.map.lower[0] << "," << j.map.lower[1]
+     << ") dx=" << (j.map.upper[0] - j.map.lower[0]) / (j.map.points[0] - 1)
      << " dy=" << (j.map.upper[1] - j.map.lower[1]) / (j.map.points[1] - 1)
      << " with image title 'log10 sigma_min'";
   if (t.locus_cells > 0)
