@@ -56,6 +56,16 @@ long long switching_events_after(const SimResult& r, double t) {
   return n;
 }
 
+/// The (2.5) reaching claim of an ideal run: the surface is reached within `bound`, then
+/// no event leaves it and the motion stays on it to 1e-9.
+void assert_reaches_within_and_slides(const SimResult& r, double bound) {
+  RC_ASSERT(!r.diverged);
+  RC_ASSERT(r.ideal.reaching_time >= 0.0);
+  RC_ASSERT(r.ideal.reaching_time <= bound * (1 + 1e-9));
+  RC_ASSERT(switching_events_after(r, r.ideal.reaching_time) == 0);
+  RC_ASSERT(r.ideal.max_surface_drift <= 1e-9);
+}
+
 }  // namespace
 
 TEST_CASE("(2.5) ideal mode: double integrator reaches sigma = 0 at the closed-form time",
@@ -121,11 +131,7 @@ TEST_CASE("(2.5) ideal mode: conventional SMC on the TSS slides on both surfaces
     const double bound = sigma0.norm() / rho;
     SimProblem p{plant.get(), &smc, xi, {}, x0};
     const SimResult r = simulate(p, ideal_settings(bound + 1.0, 1e-2));
-    RC_ASSERT(!r.diverged);
-    RC_ASSERT(r.ideal.reaching_time >= 0.0);
-    RC_ASSERT(r.ideal.reaching_time <= bound * (1 + 1e-9));
-    RC_ASSERT(switching_events_after(r, r.ideal.reaching_time) == 0);
-    RC_ASSERT(r.ideal.max_surface_drift <= 1e-9);
+    assert_reaches_within_and_slides(r, bound);
     const auto& rec = r.recording;
     for (std::size_t i = 0; i < rec.rows(); ++i) {
       const double t = rec.at(i, rec.index("t"));
@@ -247,11 +253,7 @@ TEST_CASE("(2.17)-(2.18) ideal mode: adaptive SMC slides exactly, k stays in [mu
         SimProblem p{&plant, &law, xi, {}, a.x0};
         const double bound = std::abs(sigma0) / (a.mu - a.A);
         const SimResult r = simulate(p, ideal_settings(bound + 1.0, 1e-2));
-        RC_ASSERT(!r.diverged);
-        RC_ASSERT(r.ideal.reaching_time >= 0.0);
-        RC_ASSERT(r.ideal.reaching_time <= bound * (1 + 1e-9));
-        RC_ASSERT(switching_events_after(r, r.ideal.reaching_time) == 0);
-        RC_ASSERT(r.ideal.max_surface_drift <= 1e-9);
+        assert_reaches_within_and_slides(r, bound);
         const auto& rec = r.recording;
         const Eigen::Index ik = rec.index("k1"), iv = rec.index("v1");  // the states k, v
         for (std::size_t i = 0; i < rec.rows(); ++i) {
