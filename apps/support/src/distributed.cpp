@@ -76,28 +76,28 @@ void test_interrupt_tick() {
 bool run_parallel(std::size_t n, const std::function<json(std::size_t)>& work, int threads,
                   std::vector<json>& results, const std::function<void(std::size_t)>& done) {
   results.resize(n);
-  std::atomic<std::size_t> next{0};
-  std::size_t finished = 0;
+  std::size_t next = 0, finished = 0;
   for (const auto& r : results) finished += r.is_null() ? 0 : 1;
   std::exception_ptr error;
-  std::mutex mutex;  // guards error, finished and the `done` callback
+  // One lock guards next, error, finished, `done` and the test hook's tick, so an interrupt
+  // raised after the N-th finished index is seen before any further index starts (a worker
+  // preempted between finishing and raising cannot let the others run to the end).
+  std::mutex mutex;
   auto worker = [&] {
     for (;;) {
-      if (g_interrupt != 0) return;
+      std::size_t i = 0;
       {
         std::lock_guard<std::mutex> lock(mutex);
-        if (error) return;
+        if (g_interrupt != 0 || error) return;
+        i = next++;
       }
-      const std::size_t i = next.fetch_add(1);
       if (i >= n) return;
       if (!results[i].is_null()) continue;
       try {
         results[i] = work(i);
-        {
-          std::lock_guard<std::mutex> lock(mutex);
-          ++finished;
-          if (done) done(finished);
-        }
+        std::lock_guard<std::mutex> lock(mutex);
+        ++finished;
+        if (done) done(finished);
         test_interrupt_tick();
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);
