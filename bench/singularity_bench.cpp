@@ -3,6 +3,7 @@
 // 2 cores) and the cost of one full analysis.
 #include <benchmark/benchmark.h>
 
+#include <Eigen/Eigenvalues>
 #include <vector>
 
 #include "asmc/singularity/analyser.hpp"
@@ -40,10 +41,8 @@ BENCHMARK(BM_MapPoses)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
-/// The kernel alone along one map row (400 line matrices of an X row at Y = 0.1): arg 0 =
-/// cold (Eigen's symmetric QR solver per pose, eigenvalues only: the session-2 kernel),
-/// 1 = Jacobi sweeps warm-started from the previous pose.
-void BM_KernelRow(benchmark::State& state) {
+/// 400 line matrices of an X row at Y = 0.1 (telescope hexapod, yaw 0.35).
+std::vector<sg::Mat6<double>> kernel_row() {
   const asmc::HexapodParameters p;
   const asmc::Hexapod h(p);
   const double L = p.geometry.characteristic_length();
@@ -53,9 +52,15 @@ void BM_KernelRow(benchmark::State& state) {
     q << -0.3 + 0.6 * i / 399.0, 0.1, 0.4036, 0, 0, 0.35;
     row.push_back(sg::leg_line_matrix<double>(h, q, sg::LineForm::UnitConsistent, L));
   }
+  return row;
+}
+
+/// The kernel alone along one map row: LU, W^T W, Eigen's tridiagonalization + LAPACK
+/// dsterf.
+void BM_KernelRow(benchmark::State& state) {
+  const auto row = kernel_row();
   for (auto _ : state) {
     sg::FastWorkspace ws;
-    ws.warm_start = state.range(0) == 1;
     for (const auto& W : row) {
       auto a = sg::analyse_fast_lines(W, ws);
       benchmark::DoNotOptimize(a);
@@ -63,7 +68,24 @@ void BM_KernelRow(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * 400);
 }
-BENCHMARK(BM_KernelRow)->Arg(0)->Arg(1);
+BENCHMARK(BM_KernelRow);
+
+/// The same row through the session-2 kernel: LU, W^T W and Eigen's SelfAdjointEigenSolver
+/// (eigenvalues only; tridiagonalization + Eigen's implicit symmetric QR), for comparison.
+void BM_KernelRowEigenSolver(benchmark::State& state) {
+  const auto row = kernel_row();
+  for (auto _ : state) {
+    for (const auto& W : row) {
+      const double det = W.partialPivLu().determinant();
+      const Eigen::SelfAdjointEigenSolver<sg::Mat6<double>> eig(W.transpose() * W,
+                                                                Eigen::EigenvaluesOnly);
+      benchmark::DoNotOptimize(det);
+      benchmark::DoNotOptimize(eig.eigenvalues());
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * 400);
+}
+BENCHMARK(BM_KernelRowEigenSolver);
 
 void BM_AnalyseFast(benchmark::State& state) {
   const asmc::HexapodParameters p;

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The map's fast kernel (Gram matrix + warm-started Jacobi sweeps, JacobiSVD below
-// fast_gram_ratio) against the full analysis (JacobiSVD of W), cold and warm, on
-// well-conditioned and near-singular poses.
+// The map's fast kernel (Gram matrix, Eigen's tridiagonalization + LAPACK dsterf, JacobiSVD
+// below fast_gram_ratio) against the full analysis (JacobiSVD of W), on well-conditioned and
+// near-singular poses.
 #include <cmath>
 #include <numbers>
 
@@ -44,7 +44,7 @@ double check_against_svd(const Hexapod& h, const VecN<double>& q, double L, sg::
 
 }  // namespace
 
-TEST_CASE("SPEC 5: fast kernel agrees with JacobiSVD to 1e-9 on well-conditioned poses, warm",
+TEST_CASE("SPEC 5: fast kernel agrees with JacobiSVD to 1e-9 on well-conditioned poses",
           "[singularity][fast]") {
   const HexapodParameters p;
   const Hexapod h(p);
@@ -58,7 +58,6 @@ TEST_CASE("SPEC 5: fast kernel agrees with JacobiSVD to 1e-9 on well-conditioned
       RC_PRE(ratio > 10 * sg::fast_gram_ratio);  // well-conditioned poses only
     }
     RC_ASSERT(ws.fallbacks == 0);  // the Gram branch answered
-    RC_ASSERT(ws.sweeps > 0);      // warm Jacobi sweeps ran after the first pose
   });
 }
 
@@ -69,7 +68,7 @@ TEST_CASE("SPEC 5: fast kernel near a singular pose: JacobiSVD below fast_gram_r
   const Hexapod h(p);
   const double L = p.geometry.characteristic_length();
   // a row towards the Fichter singularity (yaw pi/2): sigma_min / sigma_max from ~0.1 to 1e-12
-  rc::prop("warm row ending at a singular pose", [&] {
+  rc::prop("a row ending at a singular pose", [&] {
     const Eigen::VectorXd d = *asmc_test::vector_in(6, -0.02, 0.02);
     const double end = *asmc_test::in_range(0, 1e-10);
     sg::FastWorkspace ws;

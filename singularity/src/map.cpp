@@ -55,7 +55,7 @@ std::vector<MapPoint> compute_map_rows(const Hexapod& h, double length, const Ma
   VecN<double> q = s.pose;
   for (int j = row_begin; j < row_end; ++j) {
     const double v = map_coordinate(s, 1, j);
-    FastWorkspace ws;  // warm starts along one row only: the same result for any split
+    FastWorkspace ws;
     for (int i = 0; i < nu; ++i) {
       const double u = map_coordinate(s, 0, i);
       q(s.axes[0]) = u;

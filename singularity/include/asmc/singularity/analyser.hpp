@@ -75,29 +75,25 @@ struct FastAnalysis {
   double det, sigma_min, sigma_max, rate_map_det;
 };
 
-/// State carried by analyse_fast from one pose to the next (a map row): the eigenvectors of
-/// W^T W at the previous pose start the Jacobi sweeps at this one (docs/singularity.md).
+/// Counters of analyse_fast over a run of poses (a map row). The kernel itself carries no
+/// state from one pose to the next: every pose gets the same answer in any order.
 struct FastWorkspace {
-  /// false: every pose goes to Eigen's symmetric QR solver (eigenvalues only), cold
-  bool warm_start = true;
-  Mat6<double> V = Mat6<double>::Identity();
-  bool warm = false;   ///< V holds the previous pose's eigenvectors
   long fallbacks = 0;  ///< poses handed to JacobiSVD (ill-conditioned or not converged)
-  long sweeps = 0;     ///< Jacobi sweeps done
 };
 
 /// The fast kernel on a given unit-consistent line matrix W (no allocation). sigma_min and
-/// sigma_max from the eigenvalues of W^T W by cyclic Jacobi sweeps, warm-started from
-/// ws.V; when sigma_min / sigma_max < fast_gram_ratio (W^T W squares the condition number) or
-/// the sweeps do not converge, from JacobiSVD of W. det W from its LU factorization.
-/// Agrees with JacobiSVD to ~1e-9 relative (tested). rate_map_det is left 0.
+/// sigma_max from the extreme eigenvalues of W^T W (Eigen's Householder tridiagonalization,
+/// then LAPACK dsterf on the tridiagonal); when sigma_min / sigma_max < fast_gram_ratio
+/// (W^T W squares the condition number) or dsterf does not converge, from JacobiSVD of W.
+/// det W from its LU factorization. Agrees with JacobiSVD to ~1e-9 relative (tested).
+/// rate_map_det is left 0.
 FastAnalysis analyse_fast_lines(const Mat6<double>& W, FastWorkspace& ws);
 
 /// Below this sigma_min / sigma_max the fast kernel uses JacobiSVD.
 inline constexpr double fast_gram_ratio = 1e-3;
 
 /// analyse_fast_lines at pose q, with the rate-map determinant; the overload without a
-/// workspace is cold (warm_start = false).
+/// workspace discards the counters.
 FastAnalysis analyse_fast(const Hexapod& h, const VecN<double>& q, double length,
                           FastWorkspace& ws);
 FastAnalysis analyse_fast(const Hexapod& h, const VecN<double>& q, double length);
