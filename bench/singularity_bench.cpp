@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Singularity map rate (det + smallest singular value per pose; target >= 1e6 poses/s on
-// 2 cores) and the cost of one full analysis.
+// 2 cores), the map's kernel along one row against the session-2 kernel (Eigen's
+// SelfAdjointEigenSolver), and the cost of one full analysis.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Eigenvalues>
