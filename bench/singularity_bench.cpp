@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Singularity map rate (det + smallest singular value per pose; target >= 1e6 poses/s on
-// 2 cores), the map's kernel along one row against the session-2 kernel (Eigen's
-// SelfAdjointEigenSolver), and the cost of one full analysis.
+// 2 cores), the map's kernel along one row and its parts (LU, tridiagonalization,
+// symmetric eigenvalue solver), and the cost of one full analysis.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Eigenvalues>
@@ -56,8 +56,8 @@ std::vector<sg::Mat6<double>> kernel_row() {
   return row;
 }
 
-/// The kernel alone along one map row: LU, W^T W, Eigen's tridiagonalization + LAPACK
-/// dsterf.
+/// The kernel alone along one map row: LU, W^T W and Eigen's SelfAdjointEigenSolver
+/// (eigenvalues only), JacobiSVD below fast_gram_ratio (not reached on this row).
 void BM_KernelRow(benchmark::State& state) {
   const auto row = kernel_row();
   for (auto _ : state) {
@@ -71,22 +71,30 @@ void BM_KernelRow(benchmark::State& state) {
 }
 BENCHMARK(BM_KernelRow);
 
-/// The same row through the session-2 kernel: LU, W^T W and Eigen's SelfAdjointEigenSolver
-/// (eigenvalues only; tridiagonalization + Eigen's implicit symmetric QR), for comparison.
-void BM_KernelRowEigenSolver(benchmark::State& state) {
+/// The parts of the kernel on the same row: arg 0 = det W by LU, 1 = W^T W and its
+/// Householder tridiagonalization (Eigen::Tridiagonalization), 2 = W^T W and
+/// SelfAdjointEigenSolver, eigenvalues only (tridiagonalization + implicit symmetric QR).
+void BM_KernelRowPart(benchmark::State& state) {
   const auto row = kernel_row();
+  const auto part = state.range(0);
   for (auto _ : state) {
     for (const auto& W : row) {
-      const double det = W.partialPivLu().determinant();
-      const Eigen::SelfAdjointEigenSolver<sg::Mat6<double>> eig(W.transpose() * W,
-                                                                Eigen::EigenvaluesOnly);
-      benchmark::DoNotOptimize(det);
-      benchmark::DoNotOptimize(eig.eigenvalues());
+      if (part == 0) {
+        const double det = W.partialPivLu().determinant();
+        benchmark::DoNotOptimize(det);
+      } else if (part == 1) {
+        const Eigen::Tridiagonalization<sg::Mat6<double>> tri(W.transpose() * W);
+        benchmark::DoNotOptimize(tri.packedMatrix().data());
+      } else {
+        const Eigen::SelfAdjointEigenSolver<sg::Mat6<double>> eig(W.transpose() * W,
+                                                                  Eigen::EigenvaluesOnly);
+        benchmark::DoNotOptimize(eig.eigenvalues().data());
+      }
     }
   }
   state.SetItemsProcessed(state.iterations() * 400);
 }
-BENCHMARK(BM_KernelRowEigenSolver);
+BENCHMARK(BM_KernelRowPart)->Arg(0)->Arg(1)->Arg(2);
 
 void BM_AnalyseFast(benchmark::State& state) {
   const asmc::HexapodParameters p;

@@ -8,9 +8,6 @@ find_package(CGAL REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
-# LAPACK (liblapack-dev: reference LAPACK + BLAS, or any liblapack.so.3 alternative):
-# dsterf in the singularity map's kernel, called through its Fortran symbol (no LAPACKE).
-find_package(LAPACK REQUIRED)
 # SuiteSparse on Debian 12 ships no CMake config: headers in <suitesparse/...>.
 find_library(ASMC_CHOLMOD_LIB cholmod)
 find_library(ASMC_UMFPACK_LIB umfpack)

@@ -5,31 +5,21 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <cmath>
-#include <cstddef>
 
 #include "asmc/singularity/analyser.hpp"
-
-// LAPACK (Debian liblapack-dev, the reference implementation or any liblapack.so.3
-// alternative): all eigenvalues of a symmetric tridiagonal matrix by the Pal-Walker-Kahan
-// root-free QL/QR algorithm. d (n) is overwritten by the eigenvalues in ascending order, e
-// (n - 1) is destroyed; info > 0: not converged within 30 n iterations.
-extern "C" void dsterf_(const int* n, double* d, double* e, int* info);
 
 namespace asmc::singularity {
 namespace {
 
-/// Extreme eigenvalues of the symmetric G: Eigen's Householder tridiagonalization, then
-/// LAPACK dsterf on the tridiagonal (eigenvalues only). False: dsterf did not converge.
+/// Extreme eigenvalues of the symmetric G by Eigen's symmetric QR solver, eigenvalues only
+/// (Householder tridiagonalization, then implicit QR with Wilkinson shifts). False: not
+/// converged.
 bool gram_extremes(const Mat6<double>& G, double& lmin, double& lmax) {
-  const Eigen::Tridiagonalization<Mat6<double>> tri(G);
-  Eigen::Matrix<double, 6, 1> d = tri.diagonal();
-  Eigen::Matrix<double, 5, 1> e = tri.subDiagonal();
-  const int n = 6;
-  int info = 0;
-  dsterf_(&n, d.data(), e.data(), &info);
-  lmin = d(0);
-  lmax = d(5);
-  return info == 0;
+  const Eigen::SelfAdjointEigenSolver<Mat6<double>> eig(G, Eigen::EigenvaluesOnly);
+  if (eig.info() != Eigen::Success) return false;
+  lmin = eig.eigenvalues()(0);
+  lmax = eig.eigenvalues()(5);
+  return true;
 }
 
 }  // namespace
