@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The map's fast kernel (Gram matrix, Eigen's tridiagonalization + LAPACK dsterf, JacobiSVD
-// below fast_gram_ratio) against the full analysis (JacobiSVD of W), on well-conditioned and
+// The map's fast kernel (Gram matrix + Eigen's SelfAdjointEigenSolver, JacobiSVD below
+// fast_gram_ratio) against the full analysis (JacobiSVD of W), on well-conditioned and
 // near-singular poses.
 #include <cmath>
 #include <numbers>
