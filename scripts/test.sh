@@ -6,4 +6,7 @@ cd "$(dirname "$0")/.."
 scripts/install_deps.sh
 cmake --preset release >/dev/null
 cmake --build --preset release -j "$(nproc)"
+# RapidCheck draws its cases from one fixed seed, so a run here predicts CI exactly; explore
+# other seeds with RC_PARAMS="seed=N" scripts/test.sh (docs/contributing.md, "Property seeds")
+export RC_PARAMS="${RC_PARAMS:-seed=20261215}"
 ctest --preset release -j "$(nproc)" "$@"

@@ -258,8 +258,10 @@ TEST_CASE("(2.17)-(2.18) ideal mode: adaptive SMC slides exactly, k stays in [mu
         const Eigen::Index ik = rec.index("k1"), iv = rec.index("v1");  // the states k, v
         for (std::size_t i = 0; i < rec.rows(); ++i) {
           const double t = rec.at(i, rec.index("t")), k = rec.at(i, ik);
-          RC_ASSERT(k >= a.mu * (1 - 1e-9));
-          RC_ASSERT(k <= a.k_plus * (1 + 1e-9));
+          // rows between step ends are dense-output interpolants across the projection's
+          // kink of k' (docs/simulate.md): 1e-7, not the tolerance (seen: 5e-9 relative)
+          RC_ASSERT(k >= a.mu * (1 - 1e-7));
+          RC_ASSERT(k <= a.k_plus * (1 + 1e-7));
           RC_ASSERT(std::abs(rec.at(i, iv)) <= 1.0 + 1e-9);
           if (t <= r.ideal.reaching_time + 1e-9) continue;
           RC_ASSERT(std::abs(rec.at(i, rec.index("sigma1"))) <= 1e-9);

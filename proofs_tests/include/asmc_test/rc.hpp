@@ -27,12 +27,16 @@ inline rc::Gen<Eigen::VectorXd> vector_in(int n, double lo, double hi) {
 }
 
 /// rc::prop with an explicit number of cases (simulation-heavy properties keep the executable
-/// well under a minute). Seeded from RapidCheck's configuration, so runs are reproducible.
+/// well under a minute). Seeded from RapidCheck's configuration, so runs are reproducible;
+/// not shrunk.
 template <class Testable>
 void prop_cases(const std::string& description, int cases, Testable&& testable) {
   SECTION(description) {
     rc::detail::TestParams params = rc::detail::configuration().testParams;
     params.maxSuccess = cases;
+    // a failing simulation case is reported as found (seed in the message): shrinking would
+    // rerun hundreds of simulations, long enough to turn a clear failure into a ctest timeout
+    params.disableShrinking = true;
     const auto result = rc::detail::checkTestable(std::forward<Testable>(testable),
                                                   rc::detail::TestMetadata{}, params);
     std::ostringstream ss;
