@@ -254,7 +254,10 @@ int run_map(const CommonOptions& o, int threads, bool resume) {
   asmc::app::OutputDir& out = *staged;
   const std::string un = kCoordinates[static_cast<std::size_t>(j.map.axes[0])],
                     vn = kCoordinates[static_cast<std::size_t>(j.map.axes[1])];
-  const auto t = asmc::app::write_map_tables(out, j.map, {un, vn}, results, complete);
+  // the figure (gnuplot) is drawn while map.csv is being written
+  const auto t = asmc::app::write_map_tables(
+      out, j.map, {un, vn}, results, complete,
+      [&](const asmc::app::MapTables& tables) { map_figure(j, un, vn, tables, out); });
   const double smin = t.sigma_min_lo, smax = t.sigma_min_hi;
   nlohmann::json summary;
   summary["command"] = "singularity map";
@@ -270,7 +273,6 @@ int run_map(const CommonOptions& o, int threads, bool resume) {
       complete ? nlohmann::json(t.coordinate_cells) : nlohmann::json();
   summary["fixed_pose"] = vec(j.map.pose);
   std::ofstream(out.file("summary.json")) << summary.dump(2) << "\n";
-  if (complete) map_figure(j, un, vn, t, out);
   const int rc = asmc::app::commit_resumable(out, complete, fp, results, "singularity map");
   std::cout << "asmc singularity map: " << t.rows_done * static_cast<std::size_t>(j.map.points[0])
             << " poses, " << t.locus_cells << " singular cells, sigma_min in [" << smin << ", "

@@ -12,6 +12,7 @@
 #include <exception>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -45,17 +46,44 @@ void finalize() {
 }
 #endif
 
-/// A rank's results (or its error) as one JSON text, and back into `results`.
-json packet_of(const std::vector<json>& local, const std::exception_ptr& error) {
-  if (!error) return {{"results", local}};
-  try {
-    std::rethrow_exception(error);
-  } catch (const std::exception& e) {
-    return {{"error", e.what()}, {"input", dynamic_cast<const InputError*>(&e) != nullptr}};
-  } catch (...) {
-  }
-  return {{"error", "unknown error"}, {"input", false}};
+/// An upper bound of the CBOR size of `j` (9 bytes of header per item at most).
+std::size_t cbor_size_hint(const json& j) {
+  std::size_t n = 9;
+  if (j.is_string()) return n + j.get_ref<const std::string&>().size();
+  if (j.is_object())
+    for (const auto& [key, value] : j.items()) n += 9 + key.size() + cbor_size_hint(value);
+  if (j.is_array())
+    for (const auto& value : j) n += cbor_size_hint(value);
+  return n;
 }
+
+/// A rank's results (or its error) as one CBOR packet (binary JSON: strings travel as raw
+/// bytes, doubles bit for bit, no text to format or parse), and back into `results`.
+std::string packet_of(std::vector<json>&& local, const std::exception_ptr& error) {
+  json p;
+  if (!error) {
+    p["results"] = std::move(local);
+  } else {
+    try {
+      std::rethrow_exception(error);
+    } catch (const std::exception& e) {
+      p = {{"error", e.what()}, {"input", dynamic_cast<const InputError*>(&e) != nullptr}};
+    } catch (...) {
+      p = {{"error", "unknown error"}, {"input", false}};
+    }
+  }
+  std::string bytes;
+  bytes.reserve(cbor_size_hint(p));  // one allocation, no regrowth copies of tens of MB
+  json::to_cbor(p, bytes);
+  return bytes;
+}
+
+/// Every rank's bytes on rank 0, in rank order, in one buffer (other ranks: nothing).
+struct Gathered {
+  std::unique_ptr<char[]> bytes;
+  std::vector<std::size_t> offsets, lengths;
+};
+Gathered gather_to_root(const std::string& mine);  // below, with or without MPI
 
 }  // namespace
 
@@ -154,6 +182,35 @@ std::vector<std::string> all_gather(const std::string& mine) {
   return out;
 }
 
+namespace {
+Gathered gather_to_root(const std::string& mine) {
+  const Ranks ranks = mpi_ranks();
+  const auto size = static_cast<std::size_t>(ranks.size);
+  Gathered g;
+  if (size == 1) {
+    g.bytes.reset(new char[mine.size()]);
+    std::memcpy(g.bytes.get(), mine.data(), mine.size());
+    g.offsets = {0};
+    g.lengths = {mine.size()};
+    return g;
+  }
+  int len = static_cast<int>(mine.size());
+  std::vector<int> lens(ranks.root() ? size : 0), offsets(lens.size());
+  MPI_Gather(&len, 1, MPI_INT, lens.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  std::size_t total = 0;
+  for (std::size_t r = 0; r < lens.size(); ++r) {
+    offsets[r] = static_cast<int>(total);
+    total += static_cast<std::size_t>(lens[r]);
+    g.offsets.push_back(static_cast<std::size_t>(offsets[r]));
+    g.lengths.push_back(static_cast<std::size_t>(lens[r]));
+  }
+  g.bytes.reset(new char[std::max<std::size_t>(total, 1)]);  // not zeroed: MPI fills it
+  MPI_Gatherv(mine.data(), len, MPI_CHAR, g.bytes.get(), lens.data(), offsets.data(), MPI_CHAR, 0,
+              MPI_COMM_WORLD);
+  return g;
+}
+}  // namespace
+
 bool interrupt_requested_anywhere() {
   if (mpi_ranks().size == 1) return interrupt_requested();
   int mine = interrupt_requested() ? 1 : 0, any = 0;
@@ -169,6 +226,16 @@ Ranks mpi_ranks() {
 std::vector<std::string> all_gather(const std::string& mine) {
   return {mine};
 }
+namespace {
+Gathered gather_to_root(const std::string& mine) {
+  Gathered g;
+  g.bytes.reset(new char[mine.size()]);
+  std::memcpy(g.bytes.get(), mine.data(), mine.size());
+  g.offsets = {0};
+  g.lengths = {mine.size()};
+  return g;
+}
+}  // namespace
 bool interrupt_requested_anywhere() {
   return interrupt_requested();
 }
@@ -194,23 +261,31 @@ bool run_distributed(std::size_t n, const std::function<json(std::size_t)>& work
   } catch (...) {
     error = std::current_exception();
   }
-  const auto texts = all_gather(packet_of(local, error).dump());
+  // rank 0 keeps its own results; the others send theirs to it (an empty packet from rank 0)
+  const Gathered packets =
+      gather_to_root(ranks.root() ? std::string() : packet_of(std::move(local), error));
   if (!ranks.root()) {
     if (error) std::rethrow_exception(error);
     return true;
   }
+  if (error) std::rethrow_exception(error);  // rank 0 is the first rank
   bool complete = true;
-  for (std::size_t r = 0; r < size; ++r) {
-    const json p = json::parse(texts[r]);
+  for (std::size_t k = 0; k < local.size(); ++k) {
+    if (local[k].is_null()) complete = false;
+    results[k * size] = std::move(local[k]);
+  }
+  for (std::size_t r = 1; r < size; ++r) {
+    const char* at = packets.bytes.get() + packets.offsets[r];
+    json p = json::from_cbor(at, at + packets.lengths[r]);
     if (p.contains("error")) {
       const std::string what = p["error"];
       if (p["input"].get<bool>()) throw InputError("", what);
       throw NumericalFailure(what);
     }
-    const auto& res = p["results"];
+    auto& res = p["results"];
     for (std::size_t k = 0; k < res.size(); ++k) {
-      results[r + k * size] = res[k];
       if (res[k].is_null()) complete = false;
+      results[r + k * size] = std::move(res[k]);
     }
   }
   return complete;
@@ -299,6 +374,12 @@ std::vector<json> load_checkpoint(const fs::path& dir, const std::string& fp, st
 int commit_resumable(OutputDir& out, bool complete, const std::string& fp, const json& state,
                      const std::string& command) {
   if (!complete) write_checkpoint(out, fp, state);
+  return commit_resumable(out, complete, command);
+}
+
+int commit_resumable(OutputDir& out, bool complete, const std::string& fp,
+                     const std::vector<json>& units, const std::string& command) {
+  if (!complete) write_checkpoint(out, fp, units);
   return commit_resumable(out, complete, command);
 }
 

@@ -5,7 +5,11 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <exception>
 #include <fstream>
+#include <thread>
+
+#include "asmc/common/errors.hpp"
 
 namespace sg = asmc::singularity;
 using nlohmann::json;
@@ -48,60 +52,10 @@ std::pair<int, int> block_rows(const sg::MapSpec& s, std::size_t b) {
   return {begin, std::min(begin + rows, s.points[1])};
 }
 
-}  // namespace
-
-int map_block_rows(const sg::MapSpec& s) {
-  const int by_count = (s.points[1] + 63) / 64;
-  return std::max(1, std::min(by_count, 4096 / s.points[0]));
-}
-
-std::size_t map_blocks(const sg::MapSpec& s) {
-  const int rows = map_block_rows(s);
-  return static_cast<std::size_t>((s.points[1] + rows - 1) / rows);
-}
-
-json map_block(const Hexapod& h, double length, const sg::MapSpec& s, std::size_t b) {
-  const auto [begin, end] = block_rows(s, b);
-  const auto points = sg::compute_map_rows(h, length, s, begin, end);
-  std::string csv, det, rate, image;
-  csv.reserve(points.size() * 140);
-  double lo = INFINITY, hi = 0;
-  for (const auto& p : points) {
-    for (double v : {p.u, p.v, p.det, p.sigma_min, p.condition}) {
-      append_number(csv, v);
-      csv += ',';
-    }
-    csv += std::to_string(p.rank) + ',';
-    append_number(csv, p.rate_map_det);
-    csv += '\n';
-    append_pixel(image, p.sigma_min);
-    det += sign_char(p.det);
-    rate += sign_char(p.rate_map_det);
-    lo = std::min(lo, p.sigma_min);
-    hi = std::max(hi, p.sigma_min);
-  }
-  return {{"csv", csv}, {"det", det}, {"rate", rate}, {"image", image}, {"sigma_min", {lo, hi}}};
-}
-
-MapTables write_map_tables(OutputDir& out, const sg::MapSpec& s,
-                           const std::array<std::string, 2>& names, const std::vector<json>& blocks,
-                           bool complete) {
-  MapTables t;
-  t.sigma_min_lo = INFINITY;
-  const std::string header = names[0] + "," + names[1];
-  {
-    std::ofstream f(out.file("map.csv"));
-    f << header << ",det,sigma_min,condition,rank,rate_map_det\n";
-    for (std::size_t b = 0; b < blocks.size(); ++b) {
-      if (blocks[b].is_null()) continue;
-      f << blocks[b]["csv"].get_ref<const std::string&>();
-      const auto [begin, end] = block_rows(s, b);
-      t.rows_done += static_cast<std::size_t>(end - begin);
-      t.sigma_min_lo = std::min(t.sigma_min_lo, blocks[b]["sigma_min"][0].get<double>());
-      t.sigma_min_hi = std::max(t.sigma_min_hi, blocks[b]["sigma_min"][1].get<double>());
-    }
-  }
-  if (!complete) return t;
+/// The loci and the figure's pixel file of a complete map, then the figure.
+void write_loci_and_figure(OutputDir& out, const sg::MapSpec& s, const std::string& header,
+                           const std::vector<json>& blocks, MapTables& t,
+                           const std::function<void(const MapTables&)>& figure) {
   // the loci from the sign strings: points with the grid's u, v and det = -1, 0, 1
   const int nu = s.points[0], nv = s.points[1];
   std::vector<sg::MapPoint> points;
@@ -149,6 +103,86 @@ MapTables write_map_tables(OutputDir& out, const sg::MapSpec& s,
   }
   t.locus_cells = write_cells("locus.csv", &sg::MapPoint::det);
   t.coordinate_cells = write_cells("coordinate_locus.csv", &sg::MapPoint::rate_map_det);
+  if (figure) figure(t);
+}
+
+}  // namespace
+
+int map_block_rows(const sg::MapSpec& s) {
+  const int by_count = (s.points[1] + 63) / 64;
+  return std::max(1, std::min(by_count, 4096 / s.points[0]));
+}
+
+std::size_t map_blocks(const sg::MapSpec& s) {
+  const int rows = map_block_rows(s);
+  return static_cast<std::size_t>((s.points[1] + rows - 1) / rows);
+}
+
+json map_block(const Hexapod& h, double length, const sg::MapSpec& s, std::size_t b) {
+  const auto [begin, end] = block_rows(s, b);
+  const auto points = sg::compute_map_rows(h, length, s, begin, end);
+  std::string csv, det, rate, image;
+  csv.reserve(points.size() * 140);
+  double lo = INFINITY, hi = 0;
+  for (const auto& p : points) {
+    for (double v : {p.u, p.v, p.det, p.sigma_min, p.condition}) {
+      append_number(csv, v);
+      csv += ',';
+    }
+    csv += std::to_string(p.rank) + ',';
+    append_number(csv, p.rate_map_det);
+    csv += '\n';
+    append_pixel(image, p.sigma_min);
+    det += sign_char(p.det);
+    rate += sign_char(p.rate_map_det);
+    lo = std::min(lo, p.sigma_min);
+    hi = std::max(hi, p.sigma_min);
+  }
+  json j;  // moved in: an initializer list would copy the ~100 KB strings
+  j["csv"] = std::move(csv);
+  j["det"] = std::move(det);
+  j["rate"] = std::move(rate);
+  j["image"] = std::move(image);
+  j["sigma_min"] = {lo, hi};
+  return j;
+}
+
+MapTables write_map_tables(OutputDir& out, const sg::MapSpec& s,
+                           const std::array<std::string, 2>& names, const std::vector<json>& blocks,
+                           bool complete, const std::function<void(const MapTables&)>& figure) {
+  MapTables t;
+  t.sigma_min_lo = INFINITY;
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    if (blocks[b].is_null()) continue;
+    const auto [begin, end] = block_rows(s, b);
+    t.rows_done += static_cast<std::size_t>(end - begin);
+    t.sigma_min_lo = std::min(t.sigma_min_lo, blocks[b]["sigma_min"][0].get<double>());
+    t.sigma_min_hi = std::max(t.sigma_min_hi, blocks[b]["sigma_min"][1].get<double>());
+  }
+  const std::string header = names[0] + "," + names[1];
+  // map.csv on its own thread (only this thread touches `out`): the loci, the pixels and
+  // the figure meanwhile; joined before returning, also on an exception
+  std::exception_ptr csv_error;
+  std::thread csv([&, file = out.file("map.csv")] {
+    try {
+      std::ofstream f(file);
+      f << header << ",det,sigma_min,condition,rank,rate_map_det\n";
+      for (const auto& b : blocks)
+        if (!b.is_null()) f << b["csv"].get_ref<const std::string&>();
+      f.close();
+      if (!f) throw NumericalFailure("cannot write " + file.string());
+    } catch (...) {
+      csv_error = std::current_exception();
+    }
+  });
+  try {
+    if (complete) write_loci_and_figure(out, s, header, blocks, t, figure);
+  } catch (...) {
+    csv.join();
+    throw;
+  }
+  csv.join();
+  if (csv_error) std::rethrow_exception(csv_error);
   return t;
 }
 

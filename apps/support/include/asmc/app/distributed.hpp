@@ -36,7 +36,8 @@ struct Ranks {
 };
 Ranks mpi_ranks();
 /// run_parallel over the ranks: rank r takes the indices i with i % size == r (threaded
-/// within the rank), then rank 0 gathers every result. On rank 0 `results` is complete
+/// within the rank), then rank 0 gathers every result (CBOR packets: binary JSON, strings as
+/// raw bytes, doubles bit for bit; rank 0's own stay in memory). On rank 0 `results` is complete
 /// (null entries only for an interrupt); other ranks must not write outputs. An error on any
 /// rank is rethrown on rank 0 (InputError stays InputError).
 bool run_distributed(std::size_t n, const std::function<nlohmann::json(std::size_t)>& work,
@@ -74,6 +75,10 @@ std::vector<nlohmann::json> load_checkpoint(const std::filesystem::path& dir,
 /// by an earlier interrupted one. Returns 0, or 130 after telling stderr how to continue.
 int commit_resumable(OutputDir& out, bool complete, const std::string& fingerprint,
                      const nlohmann::json& state, const std::string& command);
+/// The same with the state as an array of units: the array is built only for a partial run
+/// (a complete map's blocks hold tens of MB of CSV text: no copy of them on the way out).
+int commit_resumable(OutputDir& out, bool complete, const std::string& fingerprint,
+                     const std::vector<nlohmann::json>& units, const std::string& command);
 /// The same when the caller staged the checkpoint itself (write_checkpoint).
 int commit_resumable(OutputDir& out, bool complete, const std::string& command);
 

@@ -37,8 +37,12 @@ struct MapTables {
 
 /// Writes map.csv (the finished blocks, in grid order) and, for a complete map, locus.csv
 /// (det W changes sign) and coordinate_locus.csv (det E changes sign). `names`: the axes.
+/// `figure` (complete maps; may be empty) is called with the tables once the loci and the
+/// pixel file are written, while map.csv (the bulk: ~100 bytes a pose) is still being
+/// written by another thread: the figure (gnuplot) and the CSV overlap.
 MapTables write_map_tables(OutputDir& out, const singularity::MapSpec& spec,
                            const std::array<std::string, 2>& names,
-                           const std::vector<nlohmann::json>& blocks, bool complete);
+                           const std::vector<nlohmann::json>& blocks, bool complete,
+                           const std::function<void(const MapTables&)>& figure = {});
 
 }  // namespace asmc::app
