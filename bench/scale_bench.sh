@@ -2,9 +2,14 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # Speed-up of the four long workloads (docs/check.md, "Speed-ups"): `asmc check`, `asmc sweep`,
 # `asmc singularity map` and `asmc verify`, wall time of the whole command (start-up, work,
-# outputs) on 1 thread, 2 threads, and 2 MPI ranks of 1 thread each.
+# outputs) on 1 thread, 2 threads, and 2 MPI ranks of 1 thread each. The workloads are sized
+# so that one thread takes several seconds (a fixed start-up is then a small share); every
+# run writes into a fresh --out folder (replacing a previous run's 100 MB map.csv would time
+# the file system's unlink, not asmc).
 #   bench/scale_bench.sh [ASMC] [REPEATS]    (default: build/bench/apps/asmc, best of 2)
-# Needs an MPI build (ASMC_WITH_MPI, OpenMPI's mpirun) for the ranks column.
+# Needs an MPI build (ASMC_WITH_MPI, OpenMPI's mpirun) for the ranks column; MPIRUN overrides
+# the launcher (default: mpirun --allow-run-as-root --oversubscribe -n 2), e.g. with
+# `--mca pml ob1 --mca btl self,vader` (shared memory only, no network transports probed).
 set -eu
 here=$(cd "$(dirname "$0")/.." && pwd)
 asmc=${1:-$here/build/bench/apps/asmc}
@@ -18,7 +23,7 @@ metrics = ["total_variation_per_second", "sigma_rms"]
 key = "sim.h"
 low = 1e-3
 high = 1e-2
-steps = 8
+steps = 40
 scale = "log"
 [[series]]
 label = "explicit"
@@ -31,6 +36,7 @@ best() {
   b=""
   i=0
   while [ $i -lt "$repeats" ]; do
+    rm -rf "$work/o"
     t0=$(date +%s.%N)
     "$@" > /dev/null 2>&1 || [ $? -eq 1 ] || { echo "failed: $*" >&2; exit 2; }
     t=$(echo "$(date +%s.%N) - $t0" | bc)
@@ -39,28 +45,50 @@ best() {
   done
   echo "$b"
 }
-mpi="mpirun --allow-run-as-root --oversubscribe -n 2"
-printf '| workload | 1 thread [s] | 2 threads [s] | 2 ranks [s] | 2 threads / 1 | 2 ranks / 1 |\n'
-printf '|---|---|---|---|---|---|\n'
+mpi=${MPIRUN:-mpirun --allow-run-as-root --oversubscribe -n 2}
+map="$here/scenarios/singularity/semi_regular_yaw.toml"
+echo "load before: $(uptime)"
+has_mpi=0
+if command -v mpirun > /dev/null; then
+  has_mpi=1
+  # what every ranks entry pays before any work: mpirun alone, and asmc's MPI start-up and
+  # finalization on a map of 11 x 11 poses (one thread of asmc on the same map beside it)
+  bare=$(best $mpi true)
+  tiny=$(best $mpi "$asmc" singularity map "$map" --set "singularity.map.points=[11,11]" \
+    --out "$work/o" --threads 1)
+  tiny1=$(best "$asmc" singularity map "$map" --set "singularity.map.points=[11,11]" \
+    --out "$work/o" --threads 1)
+  printf 'start-up: `%s true` %.3f s; 11 x 11 map: %.3f s on 2 ranks, %.3f s on 1 thread\n\n' \
+    "$mpi" "$bare" "$tiny" "$tiny1"
+fi
+printf '| workload | 1 thread [s] | 2 threads [s] | 2 ranks [s] | 2 threads / 1 | 2 ranks / 1 | 2 ranks / 1, start-up excluded |\n'
+printf '|---|---|---|---|---|---|---|\n'
 row() {
   name=$1
   shift
-  one=$(best "$asmc" "$@" --out "$work/o1" --threads 1)
-  two=$(best "$asmc" "$@" --out "$work/o2" --threads 2)
-  if command -v mpirun > /dev/null; then
-    ranks=$(printf '%.3f' "$(best $mpi "$asmc" "$@" --out "$work/o3" --threads 1)")
-    rr=$(printf '%.2f' "$(echo "scale=3; $one / $ranks" | bc)")
+  one=$(best "$asmc" "$@" --out "$work/o" --threads 1)
+  two=$(best "$asmc" "$@" --out "$work/o" --threads 2)
+  if [ $has_mpi -eq 1 ]; then
+    r=$(best $mpi "$asmc" "$@" --out "$work/o" --threads 1)
+    ranks=$(printf '%.3f' "$r")
+    rr=$(printf '%.2fx' "$(echo "scale=3; $one / $r" | bc)")
+    # the fixed MPI cost (tiny map on 2 ranks minus on 1 thread) taken off both columns
+    fixed=$(echo "$tiny - $tiny1" | bc)
+    rx=$(printf '%.2fx' "$(echo "scale=3; $one / ($r - $fixed)" | bc)")
   else
     ranks="-"
     rr="-"
+    rx="-"
   fi
-  printf '| %s | %.3f | %.3f | %s | %.2fx | %sx |\n' "$name" "$one" "$two" "$ranks" \
-    "$(echo "scale=3; $one / $two" | bc)" "$rr"
+  printf '| %s | %.3f | %.3f | %s | %.2fx | %s | %s |\n' "$name" "$one" "$two" "$ranks" \
+    "$(echo "scale=3; $one / $two" | bc)" "$rr" "$rx"
 }
-row "check (32 cases, 2-s TSS runs)" check "$here/scenarios/suites/tss_smc_reaching.toml" \
-  --set cases=32
-row "sweep (16 runs, 10-s TSS)" sweep "$work/sweep.toml"
-row "singularity map (601 x 601 poses)" singularity map \
-  "$here/scenarios/singularity/semi_regular_yaw.toml" --set "singularity.map.points=[601,601]"
-row "verify (TSS sliding existence)" verify "$here/scenarios/verify/tss_sliding_existence.toml"
-echo "load: $(uptime)"
+row "check (192 cases, 2-s TSS runs)" check "$here/scenarios/suites/tss_smc_reaching.toml" \
+  --set cases=192
+row "sweep (80 runs, 10-s TSS)" sweep "$work/sweep.toml"
+row "singularity map (1201 x 1201 poses)" singularity map "$map" \
+  --set "singularity.map.points=[1201,1201]"
+row "verify (TSS sliding existence, 13743 boxes)" verify \
+  "$here/scenarios/verify/tss_sliding_existence.toml"
+echo
+echo "load after: $(uptime)"
