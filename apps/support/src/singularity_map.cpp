@@ -42,9 +42,6 @@ int hex_value(char c) {
 char sign_char(double v) {
   return v < 0 ? 'n' : (v == 0 ? 'z' : 'p');
 }
-double sign_value(char c) {
-  return c == 'n' ? -1.0 : (c == 'z' ? 0.0 : 1.0);
-}
 
 std::pair<int, int> block_rows(const sg::MapSpec& s, std::size_t b) {
   const int rows = map_block_rows(s);
@@ -56,38 +53,41 @@ std::pair<int, int> block_rows(const sg::MapSpec& s, std::size_t b) {
 void write_loci_and_figure(OutputDir& out, const sg::MapSpec& s, const std::string& header,
                            const std::vector<json>& blocks, MapTables& t,
                            const std::function<void(const MapTables&)>& figure) {
-  // the loci from the sign strings: points with the grid's u, v and det = -1, 0, 1
+  // the loci from the sign strings of the blocks, joined in grid order (u fastest)
   const int nu = s.points[0], nv = s.points[1];
-  std::vector<sg::MapPoint> points;
-  points.reserve(static_cast<std::size_t>(nu) * static_cast<std::size_t>(nv));
-  std::size_t k = 0;
+  std::string det, rate;
+  det.reserve(static_cast<std::size_t>(nu) * static_cast<std::size_t>(nv));
+  rate.reserve(det.capacity());
   for (const auto& b : blocks) {
-    const std::string &det = b["det"].get_ref<const std::string&>(),
-                      &rate = b["rate"].get_ref<const std::string&>();
-    for (std::size_t m = 0; m < det.size(); ++m, ++k) {
-      sg::MapPoint p;
-      const int i = static_cast<int>(k % static_cast<std::size_t>(nu)),
-                j = static_cast<int>(k / static_cast<std::size_t>(nu));
-      p.u = sg::map_coordinate(s, 0, i);
-      p.v = sg::map_coordinate(s, 1, j);
-      p.det = sign_value(det[m]);
-      p.rate_map_det = sign_value(rate[m]);
-      points.push_back(p);
-    }
+    det += b["det"].get_ref<const std::string&>();
+    rate += b["rate"].get_ref<const std::string&>();
   }
-  auto write_cells = [&](const std::string& file, double sg::MapPoint::*field) {
-    const auto cells = sg::sign_change_cells(points, nu, nv, field);
+  std::vector<double> u(static_cast<std::size_t>(nu)), v(static_cast<std::size_t>(nv));
+  for (int i = 0; i < nu; ++i) u[static_cast<std::size_t>(i)] = sg::map_coordinate(s, 0, i);
+  for (int j = 0; j < nv; ++j) v[static_cast<std::size_t>(j)] = sg::map_coordinate(s, 1, j);
+  auto write_cells = [&](const std::string& file, const std::string& signs) {
+    // singularity::sign_change_cells on the signs alone (no 56-byte MapPoint per pose): a
+    // cell whose corners do not share the sign of det < 0, or whose first corner is 0
     std::ofstream f(out.file(file));
     f << header << "\n";
+    std::size_t cells = 0;
     std::string line;
-    for (const auto& c : cells) {
-      line.clear();
-      append_number(line, c[0]);
-      line += ',';
-      append_number(line, c[1]);
-      f << line << '\n';
-    }
-    return cells.size();
+    const auto row = static_cast<std::size_t>(nu);
+    for (std::size_t j = 0; j + 1 < static_cast<std::size_t>(nv); ++j)
+      for (std::size_t i = 0; i + 1 < row; ++i) {
+        const std::size_t k = j * row + i;
+        const bool sa = signs[k] == 'n';
+        if (sa != (signs[k + 1] == 'n') || sa != (signs[k + row] == 'n') ||
+            sa != (signs[k + row + 1] == 'n') || signs[k] == 'z') {
+          line.clear();
+          append_number(line, 0.5 * (u[i] + u[i + 1]));
+          line += ',';
+          append_number(line, 0.5 * (v[j] + v[j + 1]));
+          f << line << '\n';
+          ++cells;
+        }
+      }
+    return cells;
   };
   {  // the figure's pixels: float32 log10 sigma_min, u fastest (gnuplot `binary array`)
     t.image = out.staging() / ".map-image.bin";
@@ -101,8 +101,8 @@ void write_loci_and_figure(OutputDir& out, const sg::MapSpec& s, const std::stri
       f << bytes;
     }
   }
-  t.locus_cells = write_cells("locus.csv", &sg::MapPoint::det);
-  t.coordinate_cells = write_cells("coordinate_locus.csv", &sg::MapPoint::rate_map_det);
+  t.locus_cells = write_cells("locus.csv", det);
+  t.coordinate_cells = write_cells("coordinate_locus.csv", rate);
   if (figure) figure(t);
 }
 
