@@ -31,20 +31,25 @@ label = "explicit"
 label = "implicit"
 set = ["controller.discretization=implicit"]
 TOML
-# best wall time [s] of REPEATS runs of "$@" (exit codes 0 and 1 are results, not failures)
+# wall time [s] of one run of "$@" in a fresh --out folder (exit codes 0 and 1 are results)
+once() {
+  rm -rf "$work/o"
+  t0=$(date +%s.%N)
+  "$@" > /dev/null 2>&1 || [ $? -eq 1 ] || { echo "failed: $*" >&2; exit 2; }
+  echo "$(date +%s.%N) - $t0" | bc
+}
+min() { if [ -z "$1" ] || [ "$(echo "$2 < $1" | bc)" -eq 1 ]; then echo "$2"; else echo "$1"; fi; }
+# best wall time [s] of REPEATS runs of "$@"
 best() {
   b=""
   i=0
   while [ $i -lt "$repeats" ]; do
-    rm -rf "$work/o"
-    t0=$(date +%s.%N)
-    "$@" > /dev/null 2>&1 || [ $? -eq 1 ] || { echo "failed: $*" >&2; exit 2; }
-    t=$(echo "$(date +%s.%N) - $t0" | bc)
-    if [ -z "$b" ] || [ "$(echo "$t < $b" | bc)" -eq 1 ]; then b=$t; fi
+    b=$(min "$b" "$(once "$@")")
     i=$((i + 1))
   done
   echo "$b"
 }
+load() { cut -d' ' -f1 /proc/loadavg; }
 mpi=${MPIRUN:-mpirun --allow-run-as-root --oversubscribe -n 2}
 map="$here/scenarios/singularity/semi_regular_yaw.toml"
 echo "load before: $(uptime)"
@@ -61,18 +66,29 @@ if command -v mpirun > /dev/null; then
   printf 'start-up: `%s true` %.3f s; 11 x 11 map: %.3f s on 2 ranks, %.3f s on 1 thread\n\n' \
     "$mpi" "$bare" "$tiny" "$tiny1"
 fi
-printf '| workload | 1 thread [s] | 2 threads [s] | 2 ranks [s] | 2 threads / 1 | 2 ranks / 1 | 2 ranks / 1, start-up excluded |\n'
-printf '|---|---|---|---|---|---|---|\n'
+printf '| workload | 1 thread [s] | 2 threads [s] | 2 ranks [s] | 2 threads / 1 | 2 ranks / 1 | 2 ranks / 1, start-up excluded | load |\n'
+printf '|---|---|---|---|---|---|---|---|\n'
 row() {
   name=$1
   shift
-  one=$(best "$asmc" "$@" --out "$work/o" --threads 1)
-  two=$(best "$asmc" "$@" --out "$work/o" --threads 2)
+  # the three runs of a repeat one after the other (a burst of load from elsewhere then
+  # hits one repeat of every column rather than every repeat of one column); best of each
+  one=""
+  two=""
+  r=""
+  i=0
+  while [ $i -lt "$repeats" ]; do
+    one=$(min "$one" "$(once "$asmc" "$@" --out "$work/o" --threads 1)")
+    two=$(min "$two" "$(once "$asmc" "$@" --out "$work/o" --threads 2)")
+    if [ $has_mpi -eq 1 ]; then
+      r=$(min "$r" "$(once $mpi "$asmc" "$@" --out "$work/o" --threads 1)")
+    fi
+    i=$((i + 1))
+  done
   if [ $has_mpi -eq 1 ]; then
-    r=$(best $mpi "$asmc" "$@" --out "$work/o" --threads 1)
     ranks=$(printf '%.3f' "$r")
     rr=$(printf '%.2fx' "$(echo "scale=3; $one / $r" | bc)")
-    # the fixed MPI cost (tiny map on 2 ranks minus on 1 thread) taken off both columns
+    # the fixed MPI cost (tiny map on 2 ranks minus on 1 thread) taken off the ranks time
     fixed=$(echo "$tiny - $tiny1" | bc)
     rx=$(printf '%.2fx' "$(echo "scale=3; $one / ($r - $fixed)" | bc)")
   else
@@ -80,8 +96,8 @@ row() {
     rr="-"
     rx="-"
   fi
-  printf '| %s | %.3f | %.3f | %s | %.2fx | %s | %s |\n' "$name" "$one" "$two" "$ranks" \
-    "$(echo "scale=3; $one / $two" | bc)" "$rr" "$rx"
+  printf '| %s | %.3f | %.3f | %s | %.2fx | %s | %s | %s |\n' "$name" "$one" "$two" "$ranks" \
+    "$(echo "scale=3; $one / $two" | bc)" "$rr" "$rx" "$(load)"
 }
 row "check (192 cases, 2-s TSS runs)" check "$here/scenarios/suites/tss_smc_reaching.toml" \
   --set cases=192
