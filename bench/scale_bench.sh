@@ -9,7 +9,8 @@
 #   bench/scale_bench.sh [ASMC] [REPEATS]    (default: build/bench/apps/asmc, best of 2)
 # Needs an MPI build (ASMC_WITH_MPI, OpenMPI's mpirun) for the ranks column; MPIRUN overrides
 # the launcher (default: mpirun --allow-run-as-root --oversubscribe -n 2), e.g. with
-# `--mca pml ob1 --mca btl self,vader` (shared memory only, no network transports probed).
+# `--mca pml ob1 --mca btl self,vader` (shared memory only, no network transports probed);
+# ONLY="map verify" times only the rows whose names contain one of those words.
 set -eu
 here=$(cd "$(dirname "$0")/.." && pwd)
 asmc=${1:-$here/build/bench/apps/asmc}
@@ -71,6 +72,11 @@ printf '|---|---|---|---|---|---|---|---|\n'
 row() {
   name=$1
   shift
+  if [ -n "${ONLY:-}" ]; then
+    hit=0
+    for w in $ONLY; do case "$name" in *"$w"*) hit=1 ;; esac; done
+    [ $hit -eq 1 ] || return 0
+  fi
   # the three runs of a repeat one after the other (a burst of load from elsewhere then
   # hits one repeat of every column rather than every repeat of one column); best of each
   one=""
