@@ -46,44 +46,58 @@ void finalize() {
 }
 #endif
 
-/// An upper bound of the CBOR size of `j` (9 bytes of header per item at most).
-std::size_t cbor_size_hint(const json& j) {
-  std::size_t n = 9;
-  if (j.is_string()) return n + j.get_ref<const std::string&>().size();
-  if (j.is_object())
-    for (const auto& [key, value] : j.items()) n += 9 + key.size() + cbor_size_hint(value);
-  if (j.is_array())
-    for (const auto& value : j) n += cbor_size_hint(value);
-  return n;
-}
-
-/// A rank's results (or its error) as one CBOR packet (binary JSON: strings travel as raw
-/// bytes, doubles bit for bit, no text to format or parse), and back into `results`.
-std::string packet_of(std::vector<json>&& local, const std::exception_ptr& error) {
+/// A rank's results (or its error) as one JSON packet for rank 0.
+json packet_of(std::vector<json>&& local, const std::exception_ptr& error) {
   json p;
   if (!error) {
     p["results"] = std::move(local);
-  } else {
-    try {
-      std::rethrow_exception(error);
-    } catch (const std::exception& e) {
-      p = {{"error", e.what()}, {"input", dynamic_cast<const InputError*>(&e) != nullptr}};
-    } catch (...) {
-      p = {{"error", "unknown error"}, {"input", false}};
-    }
+    return p;
   }
-  std::string bytes;
-  bytes.reserve(cbor_size_hint(p));  // one allocation, no regrowth copies of tens of MB
-  json::to_cbor(p, bytes);
-  return bytes;
+  try {
+    std::rethrow_exception(error);
+  } catch (const std::exception& e) {
+    return {{"error", e.what()}, {"input", dynamic_cast<const InputError*>(&e) != nullptr}};
+  } catch (...) {
+  }
+  return {{"error", "unknown error"}, {"input", false}};
 }
 
-/// Every rank's bytes on rank 0, in rank order, in one buffer (other ranks: nothing).
-struct Gathered {
-  std::unique_ptr<char[]> bytes;
-  std::vector<std::size_t> offsets, lengths;
-};
-Gathered gather_to_root(const std::string& mine);  // below, with or without MPI
+#ifdef ASMC_WITH_MPI
+// A packet travels as binary: a CBOR skeleton (binary JSON: doubles bit for bit, nothing
+// formatted or parsed as text) in which every string of kBlobBytes or more (a map block's
+// CSV text, ~100 bytes a pose) is replaced by {"asmc-blob": length}, then those strings as
+// raw bytes, in depth-first order, sent from and received into their own memory (no copy).
+constexpr std::size_t kBlobBytes = std::size_t{1} << 14;
+const char* const kBlobKey = "asmc-blob";
+
+/// Moves the long strings of `j` into `blobs` (depth first), leaving placeholders.
+void take_blobs(json& j, std::vector<std::string>& blobs) {
+  if (j.is_string()) {
+    if (j.get_ref<const std::string&>().size() < kBlobBytes) return;
+    blobs.push_back(std::move(j.get_ref<std::string&>()));
+    j = json{{kBlobKey, blobs.back().size()}};
+  } else if (j.is_structured()) {
+    for (auto& v : j) take_blobs(v, blobs);
+  }
+}
+
+/// Puts the long strings back, in the order take_blobs took them; `receive` fills one.
+void put_blobs(json& j, const std::function<void(std::string&)>& receive) {
+  if (j.is_object() && j.size() == 1 && j.contains(kBlobKey)) {
+    std::string text(j[kBlobKey].get<std::size_t>(), '\0');
+    receive(text);
+    j = std::move(text);
+  } else if (j.is_structured()) {
+    for (auto& v : j) put_blobs(v, receive);
+  }
+}
+
+#endif
+
+/// Rank r > 0: sends its packet to rank 0. Rank 0: every other rank's packet, in rank order.
+/// (Collective in effect: every rank calls one of them once per run_distributed.)
+void send_to_root(json packet);
+std::vector<json> receive_from_ranks();
 
 }  // namespace
 
@@ -183,31 +197,38 @@ std::vector<std::string> all_gather(const std::string& mine) {
 }
 
 namespace {
-Gathered gather_to_root(const std::string& mine) {
-  const Ranks ranks = mpi_ranks();
-  const auto size = static_cast<std::size_t>(ranks.size);
-  Gathered g;
-  if (size == 1) {
-    g.bytes.reset(new char[mine.size()]);
-    std::memcpy(g.bytes.get(), mine.data(), mine.size());
-    g.offsets = {0};
-    g.lengths = {mine.size()};
-    return g;
+constexpr int kPacketTag = 7101;
+
+void send_bytes(const char* data, std::size_t size) {
+  MPI_Send(data, static_cast<int>(size), MPI_CHAR, 0, kPacketTag, MPI_COMM_WORLD);
+}
+
+void send_to_root(json packet) {
+  std::vector<std::string> blobs;
+  take_blobs(packet, blobs);
+  std::string skeleton;
+  json::to_cbor(packet, skeleton);
+  send_bytes(skeleton.data(), skeleton.size());
+  for (const auto& b : blobs) send_bytes(b.data(), b.size());  // in order (MPI keeps it)
+}
+
+std::vector<json> receive_from_ranks() {
+  std::vector<json> packets;
+  for (int r = 1; r < mpi_ranks().size; ++r) {
+    MPI_Status status;
+    MPI_Probe(r, kPacketTag, MPI_COMM_WORLD, &status);
+    int size = 0;
+    MPI_Get_count(&status, MPI_CHAR, &size);
+    std::string skeleton(static_cast<std::size_t>(size), '\0');
+    MPI_Recv(skeleton.data(), size, MPI_CHAR, r, kPacketTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    json p = json::from_cbor(skeleton);
+    put_blobs(p, [r](std::string& text) {
+      MPI_Recv(text.data(), static_cast<int>(text.size()), MPI_CHAR, r, kPacketTag, MPI_COMM_WORLD,
+               MPI_STATUS_IGNORE);
+    });
+    packets.push_back(std::move(p));
   }
-  int len = static_cast<int>(mine.size());
-  std::vector<int> lens(ranks.root() ? size : 0), offsets(lens.size());
-  MPI_Gather(&len, 1, MPI_INT, lens.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-  std::size_t total = 0;
-  for (std::size_t r = 0; r < lens.size(); ++r) {
-    offsets[r] = static_cast<int>(total);
-    total += static_cast<std::size_t>(lens[r]);
-    g.offsets.push_back(static_cast<std::size_t>(offsets[r]));
-    g.lengths.push_back(static_cast<std::size_t>(lens[r]));
-  }
-  g.bytes.reset(new char[std::max<std::size_t>(total, 1)]);  // not zeroed: MPI fills it
-  MPI_Gatherv(mine.data(), len, MPI_CHAR, g.bytes.get(), lens.data(), offsets.data(), MPI_CHAR, 0,
-              MPI_COMM_WORLD);
-  return g;
+  return packets;
 }
 }  // namespace
 
@@ -227,13 +248,10 @@ std::vector<std::string> all_gather(const std::string& mine) {
   return {mine};
 }
 namespace {
-Gathered gather_to_root(const std::string& mine) {
-  Gathered g;
-  g.bytes.reset(new char[mine.size()]);
-  std::memcpy(g.bytes.get(), mine.data(), mine.size());
-  g.offsets = {0};
-  g.lengths = {mine.size()};
-  return g;
+// without MPI there is one rank: run_distributed never gets here
+void send_to_root(json) {}
+std::vector<json> receive_from_ranks() {
+  return {};
 }
 }  // namespace
 bool interrupt_requested_anywhere() {
@@ -261,22 +279,21 @@ bool run_distributed(std::size_t n, const std::function<json(std::size_t)>& work
   } catch (...) {
     error = std::current_exception();
   }
-  // rank 0 keeps its own results; the others send theirs to it (an empty packet from rank 0)
-  const Gathered packets =
-      gather_to_root(ranks.root() ? std::string() : packet_of(std::move(local), error));
+  // rank 0 keeps its own results; the others send theirs to it
   if (!ranks.root()) {
+    send_to_root(packet_of(std::move(local), error));
     if (error) std::rethrow_exception(error);
     return true;
   }
-  if (error) std::rethrow_exception(error);  // rank 0 is the first rank
+  std::vector<json> packets = receive_from_ranks();  // every rank's, before any error is thrown
+  if (error) std::rethrow_exception(error);          // rank 0 is the first rank
   bool complete = true;
   for (std::size_t k = 0; k < local.size(); ++k) {
     if (local[k].is_null()) complete = false;
     results[k * size] = std::move(local[k]);
   }
   for (std::size_t r = 1; r < size; ++r) {
-    const char* at = packets.bytes.get() + packets.offsets[r];
-    json p = json::from_cbor(at, at + packets.lengths[r]);
+    json& p = packets[r - 1];
     if (p.contains("error")) {
       const std::string what = p["error"];
       if (p["input"].get<bool>()) throw InputError("", what);
