@@ -12,6 +12,7 @@
 #include <exception>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -45,9 +46,13 @@ void finalize() {
 }
 #endif
 
-/// A rank's results (or its error) as one JSON text, and back into `results`.
-json packet_of(const std::vector<json>& local, const std::exception_ptr& error) {
-  if (!error) return {{"results", local}};
+/// A rank's results (or its error) as one JSON packet for rank 0.
+json packet_of(std::vector<json>&& local, const std::exception_ptr& error) {
+  json p;
+  if (!error) {
+    p["results"] = std::move(local);
+    return p;
+  }
   try {
     std::rethrow_exception(error);
   } catch (const std::exception& e) {
@@ -56,6 +61,43 @@ json packet_of(const std::vector<json>& local, const std::exception_ptr& error) 
   }
   return {{"error", "unknown error"}, {"input", false}};
 }
+
+#ifdef ASMC_WITH_MPI
+// A packet travels as binary: a CBOR skeleton (binary JSON: doubles bit for bit, nothing
+// formatted or parsed as text) in which every string of kBlobBytes or more (a map block's
+// CSV text, ~100 bytes a pose) is replaced by {"asmc-blob": length}, then those strings as
+// raw bytes, in depth-first order, sent from and received into their own memory (no copy).
+constexpr std::size_t kBlobBytes = std::size_t{1} << 14;
+const char* const kBlobKey = "asmc-blob";
+
+/// Moves the long strings of `j` into `blobs` (depth first), leaving placeholders.
+void take_blobs(json& j, std::vector<std::string>& blobs) {
+  if (j.is_string()) {
+    if (j.get_ref<const std::string&>().size() < kBlobBytes) return;
+    blobs.push_back(std::move(j.get_ref<std::string&>()));
+    j = json{{kBlobKey, blobs.back().size()}};
+  } else if (j.is_structured()) {
+    for (auto& v : j) take_blobs(v, blobs);
+  }
+}
+
+/// Puts the long strings back, in the order take_blobs took them; `receive` fills one.
+void put_blobs(json& j, const std::function<void(std::string&)>& receive) {
+  if (j.is_object() && j.size() == 1 && j.contains(kBlobKey)) {
+    std::string text(j[kBlobKey].get<std::size_t>(), '\0');
+    receive(text);
+    j = std::move(text);
+  } else if (j.is_structured()) {
+    for (auto& v : j) put_blobs(v, receive);
+  }
+}
+
+#endif
+
+/// Rank r > 0: sends its packet to rank 0. Rank 0: every other rank's packet, in rank order.
+/// (Collective in effect: every rank calls one of them once per run_distributed.)
+void send_to_root(json packet);
+std::vector<json> receive_from_ranks();
 
 }  // namespace
 
@@ -154,6 +196,42 @@ std::vector<std::string> all_gather(const std::string& mine) {
   return out;
 }
 
+namespace {
+constexpr int kPacketTag = 7101;
+
+void send_bytes(const char* data, std::size_t size) {
+  MPI_Send(data, static_cast<int>(size), MPI_CHAR, 0, kPacketTag, MPI_COMM_WORLD);
+}
+
+void send_to_root(json packet) {
+  std::vector<std::string> blobs;
+  take_blobs(packet, blobs);
+  std::string skeleton;
+  json::to_cbor(packet, skeleton);
+  send_bytes(skeleton.data(), skeleton.size());
+  for (const auto& b : blobs) send_bytes(b.data(), b.size());  // in order (MPI keeps it)
+}
+
+std::vector<json> receive_from_ranks() {
+  std::vector<json> packets;
+  for (int r = 1; r < mpi_ranks().size; ++r) {
+    MPI_Status status;
+    MPI_Probe(r, kPacketTag, MPI_COMM_WORLD, &status);
+    int size = 0;
+    MPI_Get_count(&status, MPI_CHAR, &size);
+    std::string skeleton(static_cast<std::size_t>(size), '\0');
+    MPI_Recv(skeleton.data(), size, MPI_CHAR, r, kPacketTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    json p = json::from_cbor(skeleton);
+    put_blobs(p, [r](std::string& text) {
+      MPI_Recv(text.data(), static_cast<int>(text.size()), MPI_CHAR, r, kPacketTag, MPI_COMM_WORLD,
+               MPI_STATUS_IGNORE);
+    });
+    packets.push_back(std::move(p));
+  }
+  return packets;
+}
+}  // namespace
+
 bool interrupt_requested_anywhere() {
   if (mpi_ranks().size == 1) return interrupt_requested();
   int mine = interrupt_requested() ? 1 : 0, any = 0;
@@ -169,6 +247,13 @@ Ranks mpi_ranks() {
 std::vector<std::string> all_gather(const std::string& mine) {
   return {mine};
 }
+namespace {
+// without MPI there is one rank: run_distributed never gets here
+void send_to_root(json) {}
+std::vector<json> receive_from_ranks() {
+  return {};
+}
+}  // namespace
 bool interrupt_requested_anywhere() {
   return interrupt_requested();
 }
@@ -194,23 +279,30 @@ bool run_distributed(std::size_t n, const std::function<json(std::size_t)>& work
   } catch (...) {
     error = std::current_exception();
   }
-  const auto texts = all_gather(packet_of(local, error).dump());
+  // rank 0 keeps its own results; the others send theirs to it
   if (!ranks.root()) {
+    send_to_root(packet_of(std::move(local), error));
     if (error) std::rethrow_exception(error);
     return true;
   }
+  std::vector<json> packets = receive_from_ranks();  // every rank's, before any error is thrown
+  if (error) std::rethrow_exception(error);          // rank 0 is the first rank
   bool complete = true;
-  for (std::size_t r = 0; r < size; ++r) {
-    const json p = json::parse(texts[r]);
+  for (std::size_t k = 0; k < local.size(); ++k) {
+    if (local[k].is_null()) complete = false;
+    results[k * size] = std::move(local[k]);
+  }
+  for (std::size_t r = 1; r < size; ++r) {
+    json& p = packets[r - 1];
     if (p.contains("error")) {
       const std::string what = p["error"];
       if (p["input"].get<bool>()) throw InputError("", what);
       throw NumericalFailure(what);
     }
-    const auto& res = p["results"];
+    auto& res = p["results"];
     for (std::size_t k = 0; k < res.size(); ++k) {
-      results[r + k * size] = res[k];
       if (res[k].is_null()) complete = false;
+      results[r + k * size] = std::move(res[k]);
     }
   }
   return complete;
@@ -299,6 +391,12 @@ std::vector<json> load_checkpoint(const fs::path& dir, const std::string& fp, st
 int commit_resumable(OutputDir& out, bool complete, const std::string& fp, const json& state,
                      const std::string& command) {
   if (!complete) write_checkpoint(out, fp, state);
+  return commit_resumable(out, complete, command);
+}
+
+int commit_resumable(OutputDir& out, bool complete, const std::string& fp,
+                     const std::vector<json>& units, const std::string& command) {
+  if (!complete) write_checkpoint(out, fp, units);
   return commit_resumable(out, complete, command);
 }
 

@@ -5,7 +5,11 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <exception>
 #include <fstream>
+#include <thread>
+
+#include "asmc/common/errors.hpp"
 
 namespace sg = asmc::singularity;
 using nlohmann::json;
@@ -38,14 +42,68 @@ int hex_value(char c) {
 char sign_char(double v) {
   return v < 0 ? 'n' : (v == 0 ? 'z' : 'p');
 }
-double sign_value(char c) {
-  return c == 'n' ? -1.0 : (c == 'z' ? 0.0 : 1.0);
-}
 
 std::pair<int, int> block_rows(const sg::MapSpec& s, std::size_t b) {
   const int rows = map_block_rows(s);
   const int begin = static_cast<int>(b) * rows;
   return {begin, std::min(begin + rows, s.points[1])};
+}
+
+/// The loci and the figure's pixel file of a complete map, then the figure.
+void write_loci_and_figure(OutputDir& out, const sg::MapSpec& s, const std::string& header,
+                           const std::vector<json>& blocks, MapTables& t,
+                           const std::function<void(const MapTables&)>& figure) {
+  // the loci from the sign strings of the blocks, joined in grid order (u fastest)
+  const int nu = s.points[0], nv = s.points[1];
+  std::string det, rate;
+  det.reserve(static_cast<std::size_t>(nu) * static_cast<std::size_t>(nv));
+  rate.reserve(det.capacity());
+  for (const auto& b : blocks) {
+    det += b["det"].get_ref<const std::string&>();
+    rate += b["rate"].get_ref<const std::string&>();
+  }
+  std::vector<double> u(static_cast<std::size_t>(nu)), v(static_cast<std::size_t>(nv));
+  for (int i = 0; i < nu; ++i) u[static_cast<std::size_t>(i)] = sg::map_coordinate(s, 0, i);
+  for (int j = 0; j < nv; ++j) v[static_cast<std::size_t>(j)] = sg::map_coordinate(s, 1, j);
+  auto write_cells = [&](const std::string& file, const std::string& signs) {
+    // singularity::sign_change_cells on the signs alone (no 56-byte MapPoint per pose): a
+    // cell whose corners do not share the sign of det < 0, or whose first corner is 0
+    std::ofstream f(out.file(file));
+    f << header << "\n";
+    std::size_t cells = 0;
+    std::string line;
+    const auto row = static_cast<std::size_t>(nu);
+    for (std::size_t j = 0; j + 1 < static_cast<std::size_t>(nv); ++j)
+      for (std::size_t i = 0; i + 1 < row; ++i) {
+        const std::size_t k = j * row + i;
+        const bool sa = signs[k] == 'n';
+        if (sa != (signs[k + 1] == 'n') || sa != (signs[k + row] == 'n') ||
+            sa != (signs[k + row + 1] == 'n') || signs[k] == 'z') {
+          line.clear();
+          append_number(line, 0.5 * (u[i] + u[i + 1]));
+          line += ',';
+          append_number(line, 0.5 * (v[j] + v[j + 1]));
+          f << line << '\n';
+          ++cells;
+        }
+      }
+    return cells;
+  };
+  {  // the figure's pixels: float32 log10 sigma_min, u fastest (gnuplot `binary array`)
+    t.image = out.staging() / ".map-image.bin";
+    std::ofstream f(t.image, std::ios::binary);
+    std::string bytes;
+    for (const auto& b : blocks) {
+      const std::string& hex = b["image"].get_ref<const std::string&>();
+      bytes.resize(hex.size() / 2);
+      for (std::size_t i = 0; i < bytes.size(); ++i)
+        bytes[i] = static_cast<char>(16 * hex_value(hex[2 * i]) + hex_value(hex[2 * i + 1]));
+      f << bytes;
+    }
+  }
+  t.locus_cells = write_cells("locus.csv", det);
+  t.coordinate_cells = write_cells("coordinate_locus.csv", rate);
+  if (figure) figure(t);
 }
 
 }  // namespace
@@ -80,75 +138,51 @@ json map_block(const Hexapod& h, double length, const sg::MapSpec& s, std::size_
     lo = std::min(lo, p.sigma_min);
     hi = std::max(hi, p.sigma_min);
   }
-  return {{"csv", csv}, {"det", det}, {"rate", rate}, {"image", image}, {"sigma_min", {lo, hi}}};
+  json j;  // moved in: an initializer list would copy the ~100 KB strings
+  j["csv"] = std::move(csv);
+  j["det"] = std::move(det);
+  j["rate"] = std::move(rate);
+  j["image"] = std::move(image);
+  j["sigma_min"] = {lo, hi};
+  return j;
 }
 
 MapTables write_map_tables(OutputDir& out, const sg::MapSpec& s,
                            const std::array<std::string, 2>& names, const std::vector<json>& blocks,
-                           bool complete) {
+                           bool complete, const std::function<void(const MapTables&)>& figure) {
   MapTables t;
   t.sigma_min_lo = INFINITY;
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    if (blocks[b].is_null()) continue;
+    const auto [begin, end] = block_rows(s, b);
+    t.rows_done += static_cast<std::size_t>(end - begin);
+    t.sigma_min_lo = std::min(t.sigma_min_lo, blocks[b]["sigma_min"][0].get<double>());
+    t.sigma_min_hi = std::max(t.sigma_min_hi, blocks[b]["sigma_min"][1].get<double>());
+  }
   const std::string header = names[0] + "," + names[1];
-  {
-    std::ofstream f(out.file("map.csv"));
-    f << header << ",det,sigma_min,condition,rank,rate_map_det\n";
-    for (std::size_t b = 0; b < blocks.size(); ++b) {
-      if (blocks[b].is_null()) continue;
-      f << blocks[b]["csv"].get_ref<const std::string&>();
-      const auto [begin, end] = block_rows(s, b);
-      t.rows_done += static_cast<std::size_t>(end - begin);
-      t.sigma_min_lo = std::min(t.sigma_min_lo, blocks[b]["sigma_min"][0].get<double>());
-      t.sigma_min_hi = std::max(t.sigma_min_hi, blocks[b]["sigma_min"][1].get<double>());
+  // map.csv on its own thread (only this thread touches `out`): the loci, the pixels and
+  // the figure meanwhile; joined before returning, also on an exception
+  std::exception_ptr csv_error;
+  std::thread csv([&, file = out.file("map.csv")] {
+    try {
+      std::ofstream f(file);
+      f << header << ",det,sigma_min,condition,rank,rate_map_det\n";
+      for (const auto& b : blocks)
+        if (!b.is_null()) f << b["csv"].get_ref<const std::string&>();
+      f.close();
+      if (!f) throw NumericalFailure("cannot write " + file.string());
+    } catch (...) {
+      csv_error = std::current_exception();
     }
+  });
+  try {
+    if (complete) write_loci_and_figure(out, s, header, blocks, t, figure);
+  } catch (...) {
+    csv.join();
+    throw;
   }
-  if (!complete) return t;
-  // the loci from the sign strings: points with the grid's u, v and det = -1, 0, 1
-  const int nu = s.points[0], nv = s.points[1];
-  std::vector<sg::MapPoint> points;
-  points.reserve(static_cast<std::size_t>(nu) * static_cast<std::size_t>(nv));
-  std::size_t k = 0;
-  for (const auto& b : blocks) {
-    const std::string &det = b["det"].get_ref<const std::string&>(),
-                      &rate = b["rate"].get_ref<const std::string&>();
-    for (std::size_t m = 0; m < det.size(); ++m, ++k) {
-      sg::MapPoint p;
-      const int i = static_cast<int>(k % static_cast<std::size_t>(nu)),
-                j = static_cast<int>(k / static_cast<std::size_t>(nu));
-      p.u = sg::map_coordinate(s, 0, i);
-      p.v = sg::map_coordinate(s, 1, j);
-      p.det = sign_value(det[m]);
-      p.rate_map_det = sign_value(rate[m]);
-      points.push_back(p);
-    }
-  }
-  auto write_cells = [&](const std::string& file, double sg::MapPoint::*field) {
-    const auto cells = sg::sign_change_cells(points, nu, nv, field);
-    std::ofstream f(out.file(file));
-    f << header << "\n";
-    std::string line;
-    for (const auto& c : cells) {
-      line.clear();
-      append_number(line, c[0]);
-      line += ',';
-      append_number(line, c[1]);
-      f << line << '\n';
-    }
-    return cells.size();
-  };
-  {  // the figure's pixels: float32 log10 sigma_min, u fastest (gnuplot `binary array`)
-    t.image = out.staging() / ".map-image.bin";
-    std::ofstream f(t.image, std::ios::binary);
-    std::string bytes;
-    for (const auto& b : blocks) {
-      const std::string& hex = b["image"].get_ref<const std::string&>();
-      bytes.resize(hex.size() / 2);
-      for (std::size_t i = 0; i < bytes.size(); ++i)
-        bytes[i] = static_cast<char>(16 * hex_value(hex[2 * i]) + hex_value(hex[2 * i + 1]));
-      f << bytes;
-    }
-  }
-  t.locus_cells = write_cells("locus.csv", &sg::MapPoint::det);
-  t.coordinate_cells = write_cells("coordinate_locus.csv", &sg::MapPoint::rate_map_det);
+  csv.join();
+  if (csv_error) std::rethrow_exception(csv_error);
   return t;
 }
 
