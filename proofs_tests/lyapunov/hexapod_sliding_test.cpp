@@ -212,3 +212,35 @@ TEST_CASE(
   for (int i = 0; i < 6; ++i) worst = std::max(worst, sigma(i) * sigma_dot(i));
   CHECK(worst >= 0.0);
 }
+
+TEST_CASE(
+    "(2.23)-(2.26) regularized SMC on the hexapod, eps = 1e-4: the property holds on the "
+    "+-5 mm box and is certified once only poses are split",
+    "[eq2.23][eq2.25][eq2.26][eq4.9][hexapod][lyapunov]") {
+  const Eigen::VectorXd half =
+      (Eigen::VectorXd(6) << 5e-3, 5e-3, 5e-3, 0.01, 0.01, 0.02).finished();
+  const IntervalVector d = domain(kHome, half, 0.05, 0.1, {Interval(1.0), Interval(1e-4)});
+  const Prop prop = regularized(d);
+  // the claim in double, densely sampled (corners included): s_i sigma_i' of the closed
+  // loop stays near -k + xi+ = -0.9 (m(eps) ~ 7e-4 with sigma_min(G) ~ 0.0038)
+  std::mt19937_64 gen(7);
+  double worst = -1e300;
+  for (int n = 0; n < 4000; ++n) {
+    Eigen::VectorXd x = sample(d, gen);
+    if (n % 4 == 0)
+      for (int i = 0; i < 18; ++i) x(i) = gen() & 1 ? d(i).upper() : d(i).lower();
+    worst = std::max(worst, prop.margin_at(x));
+  }
+  CHECK(worst < -0.85);
+  // the certificate needs sigma_min(G) >= ~4e-4 per box, which a pose box of +-1/4 of the
+  // domain gives: the search must split poses only (splitting the velocities as well, as it
+  // once did, left it undecided with 0% certified after 20000 boxes)
+  BnbSettings s;
+  s.max_boxes = 4000;
+  const auto r = verify(prop, s);
+  INFO("boxes " << r.boxes);
+  REQUIRE(r.verdict == Verdict::Certified);
+  CHECK(r.boxes < 4000);
+  for (const auto& leaf : r.leaves)
+    for (int i = 6; i < 12; ++i) CHECK(leaf.box(i).lower() == d(i).lower());
+}

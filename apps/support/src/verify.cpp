@@ -269,6 +269,7 @@ std::unique_ptr<ly::Property> make_regularized(const TomlSection& root, const To
                                                ly::SmcClaim claim, Problem& P) {
   if (claim != ly::SmcClaim::SlidingExistence)
     law.fail("type", "the regularized SMC is verified for property = \"sliding_existence\"");
+  P.equations = "(2.23)-(2.26)";
   ly::RegularizedSmcMargins<Factory> f;
   f.n = n;
   f.plant = std::move(factory);
@@ -345,6 +346,7 @@ std::unique_ptr<ly::Property> make_sigma_min(const TomlSection& root, const Toml
   std::vector<std::string> params;
   std::vector<Interval> values;
   if (regularized) {
+    P.equations = "(2.23)-(2.26)";
     f.law = ly::SmcLaw::Regularized;
     f.smc.c = positive_slopes(law, n);
     f.smc.gain_from_bound = false;

@@ -25,6 +25,7 @@
 /// Variables: x1 (n), x2 (n), xi (n), then the parameters: conventional (rho, L) with
 /// k = L + rho, or (k); regularized (k, eps).
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <type_traits>
 
@@ -111,18 +112,36 @@ struct SigmaMinSlidingMargins {
   Eigen::VectorXd scale;
 
   /// Where to split: while sigma_min(g) > 0 is not certain, the widest x1 (g depends on x1
-  /// only); then, for the regularized law, the widest x1 or x2 (the coupling term); else
-  /// where sigma_i = 0 crosses the box (cancel_known = false makes the margins sign-dependent).
+  /// only). For the regularized law, also while the coupling m (k sqrt(n) + ||known||) of
+  /// (2.26) would pass with sigma_min(g) at its enclosure's upper end (then only a tighter
+  /// sigma_min bound, i.e. a smaller pose box, can certify: velocities enter through
+  /// ||C x2 + f|| alone, and splitting them too costs a factor 2^n of boxes for nothing);
+  /// else the widest x1 or x2. The conventional law then splits where sigma_i = 0 crosses
+  /// the box (cancel_known = false makes the margins sign-dependent).
   SplitHint hint(const IntervalVector& box) const {
     const bool regularized = law == SmcLaw::Regularized;
-    bool invertible = false;
+    bool invertible = false, poses_only = false;
     try {
       const IntervalVector P = box.tail(box.size() - 3 * n);
-      const MatN<Interval> g = plant(P).input_matrix(VecN<Interval>(box.head(n)), Interval(0.0));
-      invertible = enclose_sigma_min(g).lower() > 0.0;
+      const auto pl = plant(P);
+      const VecN<Interval> x1 = box.head(n), x2 = box.segment(n, n);
+      const Interval smin = enclose_sigma_min(pl.input_matrix(x1, Interval(0.0)));
+      invertible = smin.lower() > 0.0;
+      if (regularized && invertible) {
+        const Interval k = P(smc.gain_param), e = boost::numeric::square(P(eps_param));
+        const VecN<Interval> known = VecN<Interval>(smc.c.cast<Interval>()).cwiseProduct(x2) +
+                                     pl.drift(x1, x2, Interval(0.0));
+        const Interval best(smin.upper());
+        const Interval coupling =
+            e / (best * best + e) * (k * boost::numeric::sqrt(Interval(n)) + known.norm());
+        double xi_max = 0;
+        for (int i = 0; i < n; ++i) xi_max = std::max(xi_max, boost::numeric::norm(box(2 * n + i)));
+        poses_only = (-k + Interval(xi_max) + coupling).upper() < 0.0;
+      }
     } catch (const std::exception&) {
     }
-    if (!invertible || regularized) return widest(box, invertible ? 2 * n : n);
+    if (!invertible || poses_only) return widest(box, n);
+    if (regularized) return widest(box, 2 * n);
     return sigma_sign_hint(box, n, smc.c, smc.x1_target);
   }
 
