@@ -82,6 +82,93 @@ TEST_CASE("(2.25) sigma_min enclosure of interval matrices: every member's sigma
   });
 }
 
+TEST_CASE("(2.25) mean-value sigma_min enclosure: every member's sigma_min inside",
+          "[eq2.25][interval][singularity]") {
+  // A(q) = A0 + sum_k q_k A_k + q_k^2 Q_k over a box of q around c: the slopes over the box
+  // are A_k + (q_k + c_k) Q_k (exact for a quadratic), offsets q_k - c_k
+  rc::prop("no A(q), q in the box, falls outside", [] {
+    const int n = *rc::gen::inRange(1, 7), m = *rc::gen::inRange(1, 4);
+    const Eigen::VectorXd a0 = *asmc_test::vector_in(n * n, -2.0, 2.0);
+    std::vector<Eigen::MatrixXd> Ak, Qk;
+    for (int k = 0; k < m; ++k) {
+      const Eigen::VectorXd a = *asmc_test::vector_in(n * n, -1.0, 1.0);
+      const Eigen::VectorXd b = *asmc_test::vector_in(n * n, -1.0, 1.0);
+      Ak.push_back(Eigen::Map<const Eigen::MatrixXd>(a.data(), n, n));
+      Qk.push_back(Eigen::Map<const Eigen::MatrixXd>(b.data(), n, n));
+    }
+    const Eigen::VectorXd c = *asmc_test::vector_in(m, -1.0, 1.0);
+    const Eigen::VectorXd r = *asmc_test::vector_in(m, 0.0, 0.05);
+    const auto value = [&](const Eigen::VectorXd& q) {
+      Eigen::MatrixXd A = Eigen::Map<const Eigen::MatrixXd>(a0.data(), n, n);
+      for (int k = 0; k < m; ++k) A += q(k) * Ak[k] + q(k) * q(k) * Qk[k];
+      return A;
+    };
+    MatN<Interval> at_c = value(c).cast<Interval>();  // entries rounded: widen by an ulp
+    for (int i = 0; i < n * n; ++i)
+      at_c(i) =
+          Interval(std::nextafter(at_c(i).lower(), -1e300), std::nextafter(at_c(i).upper(), 1e300));
+    std::vector<MatN<Interval>> slopes;
+    IntervalVector off(m);
+    for (int k = 0; k < m; ++k) {
+      const Interval qk(c(k) - r(k), c(k) + r(k));
+      off(k) = qk - Interval(c(k));
+      slopes.push_back(MatN<Interval>(Ak[k].cast<Interval>()) +
+                       MatN<Interval>(Qk[k].cast<Interval>()) * (qk + Interval(c(k))));
+    }
+    const Interval s = sg::enclose_smallest_singular_value(at_c, slopes, off);
+    RC_ASSERT(s.lower() >= 0.0);
+    std::mt19937_64 gen(*rc::gen::arbitrary<std::uint32_t>());
+    int misses = 0;
+    for (int t = 0; t < 200; ++t) {
+      Eigen::VectorXd q(m);
+      for (int k = 0; k < m; ++k)
+        q(k) = t < 2 ? c(k) + (t == 0 ? -r(k) : r(k))
+                     : std::uniform_real_distribution<double>(c(k) - r(k), c(k) + r(k))(gen);
+      const Eigen::MatrixXd M = value(q);
+      const double v = sigma_min(M);
+      const double slack = 64 * n * 2.3e-16 * (M.norm() + 1);
+      misses += v < s.lower() - slack || v > s.upper() + slack;
+    }
+    RC_ASSERT(misses == 0);
+  });
+}
+
+TEST_CASE("(4.9) sigma_min of W and G over random hexapod pose boxes: every pose inside",
+          "[eq4.9][interval][singularity]") {
+  const HexapodParameters p;
+  const Hexapod h(p);
+  const double L = p.geometry.characteristic_length();
+  rc::prop("every sampled pose's sigma_min lies in each form's enclosure", [&] {
+    const Eigen::VectorXd dc = *asmc_test::vector_in(6, -1.0, 1.0);
+    const Eigen::VectorXd fr = *asmc_test::vector_in(6, 0.0, 1.0);
+    VecN<double> centre = pose(0.03 * dc(0), 0.03 * dc(1), 0.4036 + 0.03 * dc(2), 0.05 * dc(3),
+                               0.05 * dc(4), 0.05 * dc(5));
+    VecN<double> half =
+        pose(0.02 * fr(0), 0.02 * fr(1), 0.02 * fr(2), 0.05 * fr(3), 0.05 * fr(4), 0.05 * fr(5));
+    const IntervalVector box = pose_box(centre, half);
+    std::mt19937_64 gen(*rc::gen::arbitrary<std::uint32_t>());
+    for (const auto form :
+         {sg::PoseEnclosure::Natural, sg::PoseEnclosure::MeanValue, sg::PoseEnclosure::Best}) {
+      const Interval w = sg::enclose_line_matrix_sigma_min(h, box, L, form);
+      const Interval g = sg::enclose_input_matrix_sigma_min(h, box, form);
+      for (int t = 0; t < 40; ++t) {
+        VecN<double> q(6);
+        for (int k = 0; k < 6; ++k)
+          q(k) = t < 2
+                     ? (t == 0 ? box(k).lower() : box(k).upper())
+                     : std::uniform_real_distribution<double>(box(k).lower(), box(k).upper())(gen);
+        const double sw =
+            sigma_min(sg::leg_line_matrix<double>(h, q, sg::LineForm::UnitConsistent, L));
+        const double sgm = sigma_min(h.input_matrix(q, 0.0));
+        RC_ASSERT(w.lower() <= sw * (1 + 1e-12));
+        RC_ASSERT(sw <= w.upper() * (1 + 1e-12));
+        RC_ASSERT(g.lower() <= sgm * (1 + 1e-12));
+        RC_ASSERT(sgm <= g.upper() * (1 + 1e-12));
+      }
+    }
+  });
+}
+
 TEST_CASE(
     "(4.9) telescope hexapod: a singular-free pose box has a positive sigma_min bound "
     "below the sampled minimum, for W and for G",
@@ -92,11 +179,23 @@ TEST_CASE(
   const IntervalVector box =
       pose_box(pose(0, 0, 0.4036, 0, 0, 0), pose(0.01, 0.01, 0.01, 0.01, 0.01, 0.02));
   const Interval w = sg::enclose_line_matrix_sigma_min(h, box, L);
-  // G = M^-1 L^T is wider over a box (E^-1, 1/m, 1/J): a 10x smaller box for it (the
-  // verifier gets there by splitting; over `box` itself its lower bound is 0)
+  // G = M^-1 L^T is wider over a box (E^-1, 1/m, 1/J): also on a 10x smaller box
   const IntervalVector gbox =
       pose_box(pose(0, 0, 0.4036, 0, 0, 0), pose(1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 2e-3));
   const Interval g = sg::enclose_input_matrix_sigma_min(h, gbox);
+  // before/after on `box` itself (docs/verification.md): the natural extension gives G no
+  // positive bound; the mean-value form with the preconditioned Cholesky and the product
+  // bound sigma_min(L) / sigma_max(M) does
+  const Interval w_nat = sg::enclose_line_matrix_sigma_min(h, box, L, sg::PoseEnclosure::Natural);
+  const Interval g_nat = sg::enclose_input_matrix_sigma_min(h, box, sg::PoseEnclosure::Natural);
+  const Interval g_box = sg::enclose_input_matrix_sigma_min(h, box);
+  INFO("+-10 mm: W natural [" << w_nat.lower() << ", " << w_nat.upper() << "] best [" << w.lower()
+                              << ", " << w.upper() << "]; G natural [" << g_nat.lower() << ", "
+                              << g_nat.upper() << "] best [" << g_box.lower() << ", "
+                              << g_box.upper() << "]");
+  CHECK(g_nat.lower() == 0.0);
+  CHECK(g_box.lower() > 0.5 * 0.00378);  // sampled minimum 0.00378
+  CHECK(w.lower() > w_nat.lower());
   double w_min = 1e300, g_min = 1e300, w_max = 0, g_max = 0;
   for (const auto& q : samples(box, 4000)) {
     const double sw = sigma_min(sg::leg_line_matrix<double>(h, q, sg::LineForm::UnitConsistent, L));
@@ -105,6 +204,11 @@ TEST_CASE(
   for (const auto& q : samples(gbox, 4000)) {
     const double sgm = sigma_min(h.input_matrix(q, 0.0));
     g_min = std::min(g_min, sgm), g_max = std::max(g_max, sgm);
+  }
+  for (const auto& q : samples(box, 4000)) {
+    const double sgm = sigma_min(h.input_matrix(q, 0.0));
+    CHECK(g_box.lower() <= sgm);
+    CHECK(sgm <= g_box.upper());
   }
   INFO("W: [" << w.lower() << ", " << w.upper() << "] sampled [" << w_min << ", " << w_max
               << "]; G: [" << g.lower() << ", " << g.upper() << "] sampled [" << g_min << ", "
