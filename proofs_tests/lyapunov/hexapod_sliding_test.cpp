@@ -19,7 +19,7 @@ using namespace asmc::lyapunov;
 
 namespace {
 
-using Factory = CastPlant<Hexapod>;
+using Factory = HexapodPlant;
 using Prop = MarginProperty<SigmaMinSlidingMargins<Factory>>;
 
 const Eigen::VectorXd kHome = (Eigen::VectorXd(6) << 0, 0, 0.4036, 0, 0, 0).finished();
@@ -243,4 +243,116 @@ TEST_CASE(
   CHECK(r.boxes < 4000);
   for (const auto& leaf : r.leaves)
     for (int i = 6; i < 12; ++i) CHECK(leaf.box(i).lower() == d(i).lower());
+}
+
+namespace {
+
+/// The conventional law of study 5.2.1 (c = 2, k = L + rho) with the platform's true mass in
+/// `mass` and its inertia scaled by `inertia` (each a range), the law at the nominal values.
+Prop mismatched(const IntervalVector& base, Interval mass, Interval inertia, double rho) {
+  auto f = margins(SmcLaw::Conventional);
+  const HexapodParameters p;
+  IntervalVector d(base.size() + 6);
+  d.head(18) = base.head(18);
+  d(18) = Interval(rho);
+  d(19) = Interval(0.1);
+  d(20) = mass;
+  for (int i = 0; i < 3; ++i) d(21 + i) = inertia * Interval(p.inertia(i));
+  f.plant.mass_param = 2;
+  f.plant.inertia_param = 3;
+  f.scale.resize(12);
+  for (int i = 0; i < 12; ++i) f.scale(i) = boost::numeric::width(d(i));
+  f.param_scale = Eigen::VectorXd::Zero(6);
+  for (int j = 2; j < 6; ++j) f.param_scale(j) = boost::numeric::width(d(18 + j));
+  return Prop(f, "(2.4) hexapod, mass/inertia mismatch", std::vector<std::string>(d.size(), "v"), d,
+              true);
+}
+
+}  // namespace
+
+TEST_CASE(
+    "(2.4)-(2.6) hexapod with a mass/inertia mismatch: +-1% certified with study 5.2.1's "
+    "gains, +-10% refuted (the gravity feed-forward is off by 10%), certified with rho = 1.5",
+    "[eq2.4][eq2.6][eq4.9][hexapod][mismatch][lyapunov]") {
+  const Eigen::VectorXd half =
+      (Eigen::VectorXd(6) << 5e-3, 5e-3, 5e-3, 0.01, 0.01, 0.02).finished();
+  const IntervalVector base = domain(kHome, half, 0.05, 0.1, {});
+  BnbSettings s;
+  s.max_boxes = 6000;
+  {
+    const auto r = verify(mismatched(base, Interval(247.5, 252.5), Interval(0.99, 1.01), 0.2), s);
+    INFO("+-1%: boxes " << r.boxes);
+    CHECK(r.verdict == Verdict::Certified);
+  }
+  {
+    s.stop_at_counterexample = true;
+    const Prop prop = mismatched(base, Interval(225.0, 275.0), Interval(0.9, 1.1), 0.2);
+    const auto r = verify(prop, s);
+    INFO("+-10%: boxes " << r.boxes);
+    REQUIRE(r.verdict == Verdict::Refuted);
+    REQUIRE(r.counterexample);
+    CHECK(r.counterexample->rechecked);
+    // by hand: u from the nominal model, sigma' of the true one
+    const Eigen::VectorXd x = r.counterexample->point;
+    HexapodParameters tp;
+    tp.mass = x(20);
+    tp.inertia = x.segment(21, 3);
+    const Hexapod truth(tp), nominal{HexapodParameters{}};
+    const VecN<double> x1 = x.head(6), x2 = x.segment(6, 6), xi = x.segment(12, 6);
+    const VecN<double> c = VecN<double>::Constant(6, 2.0);
+    const VecN<double> sigma = compute_sigma<double>(x1, x2, c, VecN<double>(kHome));
+    ConventionalSmcParams<double> p;
+    p.c = c;
+    p.x1_target = kHome;
+    p.k = 0.3;
+    const VecN<double> u = compute_conventional_smc(p, x1, x2, nominal.drift(x1, x2, 0.0),
+                                                    nominal.input_matrix(x1, 0.0));
+    const VecN<double> sd =
+        c.cwiseProduct(x2) + truth.drift(x1, x2, 0.0) + truth.input_matrix(x1, 0.0) * u + xi;
+    double worst = -1e300;
+    for (int i = 0; i < 6; ++i) worst = std::max(worst, sigma(i) * sd(i));
+    CHECK(worst >= 0.0);
+    s.stop_at_counterexample = false;
+  }
+  {
+    s.max_boxes = 20000;
+    const auto r = verify(mismatched(base, Interval(225.0, 275.0), Interval(0.9, 1.1), 1.5), s);
+    INFO("+-10%, rho = 1.5: boxes " << r.boxes << " certified " << r.certified_fraction);
+    CHECK(r.verdict == Verdict::Certified);
+  }
+}
+
+TEST_CASE(
+    "(2.3)-(2.5) hexapod Lyapunov decrease V' <= -rate sqrt(2V) with the sigma_min "
+    "certificate: rate = rho / 2 certified, rate = 2 (rho + L) refuted",
+    "[eq2.3][eq2.5][eq4.9][hexapod][lyapunov]") {
+  const Eigen::VectorXd half =
+      (Eigen::VectorXd(6) << 5e-3, 5e-3, 5e-3, 0.01, 0.01, 0.02).finished();
+  const auto prop = [&](double rate) {
+    const IntervalVector d =
+        domain(kHome, half, 0.05, 0.1, {Interval(0.2), Interval(0.1), Interval(rate)});
+    auto f = margins(SmcLaw::Conventional);
+    f.claim = SmcClaim::LyapunovDecrease;
+    f.smc.rate_param = 2;
+    f.scale.resize(12);
+    for (int i = 0; i < 12; ++i) f.scale(i) = boost::numeric::width(d(i));
+    return Prop(f, "(2.3)-(2.5) hexapod", std::vector<std::string>(d.size(), "v"), d, false);
+  };
+  BnbSettings s;
+  s.max_boxes = 6000;
+  const auto ok = verify(prop(0.1), s);
+  INFO("rate 0.1: boxes " << ok.boxes);
+  CHECK(ok.verdict == Verdict::Certified);
+  s.stop_at_counterexample = true;
+  const auto bad = verify(prop(0.6), s);
+  INFO("rate 0.6: boxes " << bad.boxes);
+  REQUIRE(bad.verdict == Verdict::Refuted);
+  REQUIRE(bad.counterexample);
+  // V' + rate ||sigma|| > 0 there: with sigma' = -k s + xi, V' = -k ||sigma||_1 + sigma.xi
+  const Eigen::VectorXd x = bad.counterexample->point;
+  const VecN<double> c = VecN<double>::Constant(6, 2.0);
+  const VecN<double> sigma =
+      compute_sigma<double>(x.head(6), x.segment(6, 6), c, VecN<double>(kHome));
+  const double vdot = -0.3 * sigma.lpNorm<1>() + sigma.dot(x.segment(12, 6));
+  CHECK(vdot + 0.6 * sigma.norm() > 0.0);
 }

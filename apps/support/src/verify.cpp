@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
+#include <type_traits>
 
 #include "asmc/app/controller_factory.hpp"
 #include "asmc/app/distributed.hpp"
@@ -204,7 +205,7 @@ std::string hexapod_plant_toml(const asmc::HexapodParameters& p) {
 template <class Fn>
 void with_hexapod(const TomlSection& root, Fn&& fn) {
   const asmc::HexapodParameters p = read_hexapod_parameters(root.section("plant"));
-  fn(ly::CastPlant<asmc::Hexapod>{asmc::Hexapod(p)}, 6,
+  fn(ly::HexapodPlant{asmc::Hexapod(p)}, 6,
      std::vector<std::string>{"X", "Y", "Z", "phi1", "phi2", "phi3"}, hexapod_plant_toml(p));
 }
 
@@ -214,7 +215,9 @@ void with_plant(const TomlSection& root, Fn&& fn) {
   const auto plant = root.section("plant");
   const std::string model = plant_model(root);
   if (model == "hexapod")
-    plant.fail("model", "the hexapod is verified for property = \"sliding_existence\" only");
+    plant.fail("model",
+               "the hexapod is verified for property = \"sliding_existence\" or "
+               "\"lyapunov_decrease\" only");
   std::ostringstream t;
   if (model == "tss") {
     const asmc::TssParameters p = read_tss_parameters(plant);
@@ -339,14 +342,16 @@ template <class Factory>
 std::unique_ptr<ly::Property> make_sigma_min(const TomlSection& root, const TomlSection& law,
                                              Factory factory, int n,
                                              const std::vector<std::string>& coords,
-                                             bool regularized, Problem& P) {
+                                             bool regularized, ly::SmcClaim claim, Problem& P) {
   ly::SigmaMinSlidingMargins<Factory> f(std::move(factory));
   f.n = n;
+  f.claim = claim;
   f.smc.x1_target = law.vector("x1_target", n);
   std::vector<std::string> params;
   std::vector<Interval> values;
   if (regularized) {
-    P.equations = "(2.23)-(2.26)";
+    P.equations =
+        claim == ly::SmcClaim::SlidingExistence ? "(2.23)-(2.26)" : "(2.3)-(2.5), (2.23)-(2.26)";
     f.law = ly::SmcLaw::Regularized;
     f.smc.c = positive_slopes(law, n);
     f.smc.gain_from_bound = false;
@@ -358,9 +363,50 @@ std::unique_ptr<ly::Property> make_sigma_min(const TomlSection& root, const Toml
   } else {
     read_smc_gain(law, f.smc, params, values);
   }
+  if (claim == ly::SmcClaim::LyapunovDecrease) {
+    if (law.has("rate")) {
+      params.push_back("rate");
+      values.push_back(positive_range(law, "rate"));
+      f.smc.rate_param = static_cast<int>(params.size()) - 1;
+    } else if (regularized || !f.smc.gain_from_bound) {
+      law.fail("rate", "the claimed rho of (2.5) is needed with a fixed gain");
+    }
+  }
+  // [box] mass, inertia (hexapod): the plant's true values, the law keeps [plant]'s
+  std::vector<int> mismatch_params;
+  if constexpr (std::is_same_v<Factory, ly::HexapodPlant>) {
+    const auto box = root.section("box");
+    if (box.has("mass")) {
+      if (regularized)
+        box.fail("mass", "a mass/inertia mismatch is verified for the conventional law");
+      f.plant.mass_param = static_cast<int>(params.size());
+      mismatch_params.push_back(f.plant.mass_param);
+      params.push_back("mass");
+      values.push_back(positive_range(box, "mass"));
+    }
+    if (box.has("inertia")) {
+      if (regularized)
+        box.fail("inertia", "a mass/inertia mismatch is verified for the conventional law");
+      const IntervalVector J = rows(box, "inertia", 3);
+      for (int i = 0; i < 3; ++i)
+        if (!(J(i).lower() > 0)) box.fail("inertia", "principal moments must be positive");
+      f.plant.inertia_param = static_cast<int>(params.size());
+      for (int i = 0; i < 3; ++i) {
+        mismatch_params.push_back(f.plant.inertia_param + i);
+        params.push_back(std::string("J") + "xyz"[i]);
+        values.push_back(J(i));
+      }
+    }
+    if (f.plant.has_mismatch())
+      P.no_replay =
+          "the simulator's controller uses the plant's own mass and inertia: a counterexample "
+          "with a mass/inertia mismatch is not replayed";
+  }
   const IntervalVector domain = smc_domain(root, n, f.smc, values);
   f.scale.resize(2 * n);
   for (int i = 0; i < 2 * n; ++i) f.scale(i) = boost::numeric::width(domain(i));
+  f.param_scale = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(params.size()));
+  for (const int j : mismatch_params) f.param_scale(j) = boost::numeric::width(domain(3 * n + j));
   P.c = f.smc.c;
   P.x1_target = f.smc.x1_target;
   P.rho = values[0];
@@ -372,6 +418,7 @@ std::unique_ptr<ly::Property> make_sigma_min(const TomlSection& root, const Toml
     set_replay(P, smc_replay(n, [law = f.smc, n](const Eigen::VectorXd& x) {
                  return smc_controller(n, law, x);
                }));
+  if (!P.no_replay.empty()) P.replay.reset();
   P.extra_key = "sigma_min";
   P.extra = [f, n, regularized](const ly::BnbResult& r) {
     // the certified lower bound on sigma_min(g) over the whole box: the least over the
@@ -379,8 +426,7 @@ std::unique_ptr<ly::Property> make_sigma_min(const TomlSection& root, const Toml
     double lower = std::numeric_limits<double>::infinity(), m_upper = 0;
     for (const auto& leaf : r.leaves) {
       const IntervalVector P = leaf.box.tail(leaf.box.size() - 3 * n);
-      const auto g = f.plant(P).input_matrix(VecN<Interval>(leaf.box.head(n)), Interval(0.0));
-      const Interval s = ly::enclose_sigma_min(g);
+      const Interval s = f.law_sigma_min(leaf.box);
       lower = std::min(lower, s.lower());
       if (regularized) {
         const Interval e = boost::numeric::square(P(1));
@@ -395,7 +441,8 @@ std::unique_ptr<ly::Property> make_sigma_min(const TomlSection& root, const Toml
     return j;
   };
   return std::make_unique<ly::MarginProperty<ly::SigmaMinSlidingMargins<Factory>>>(
-      f, P.name, ly::smc_variable_names(n, params, coords), domain, true);
+      f, P.name, ly::smc_variable_names(n, params, coords), domain,
+      claim == ly::SmcClaim::SlidingExistence);
 }
 
 template <class Factory>
@@ -406,9 +453,10 @@ std::unique_ptr<ly::Property> make_smc(const TomlSection& root, Factory factory,
   const bool regularized =
       law.choice("type", {"conventional", "regularized"}, "conventional") == "regularized";
   if (law.choice("certificate", {"closed_loop", "sigma_min"}, "closed_loop") == "sigma_min") {
-    if (claim != ly::SmcClaim::SlidingExistence)
-      law.fail("certificate", "sigma_min certifies property = \"sliding_existence\" only");
-    return make_sigma_min(root, law, std::move(factory), n, coords, regularized, P);
+    if (P.property == "reaching_time")
+      law.fail("certificate",
+               "sigma_min certifies property = \"sliding_existence\" or \"lyapunov_decrease\"");
+    return make_sigma_min(root, law, std::move(factory), n, coords, regularized, claim, P);
   }
   if (regularized) return make_regularized(root, law, std::move(factory), n, coords, claim, P);
   ly::SmcMargins<Factory> f;
@@ -633,8 +681,10 @@ std::shared_ptr<VerifyProblem> load_verify_problem(const Options& o) {
                                                          : ly::SmcClaim::LyapunovDecrease;
     P.equations = claim == ly::SmcClaim::SlidingExistence ? "(2.4)-(2.6)" : "(2.3)-(2.5)";
     if (plant_model(root) == "hexapod") {
-      if (claim != ly::SmcClaim::SlidingExistence)
-        root.fail("property", "the hexapod is verified for property = \"sliding_existence\"");
+      if (P.property == "reaching_time")
+        root.fail("property",
+                  "the hexapod is verified for property = \"sliding_existence\" or "
+                  "\"lyapunov_decrease\"");
       with_hexapod(root, [&](auto factory, int n, const std::vector<std::string>& coords,
                              const std::string& plant_toml) {
         P.replay = ReplaySpec{};
@@ -643,7 +693,7 @@ std::shared_ptr<VerifyProblem> load_verify_problem(const Options& o) {
         const bool reg =
             law.choice("type", {"conventional", "regularized"}, "conventional") == "regularized";
         law.choice("certificate", {"sigma_min"}, "sigma_min");
-        P.prop = make_sigma_min(root, law, std::move(factory), n, coords, reg, P);
+        P.prop = make_sigma_min(root, law, std::move(factory), n, coords, reg, claim, P);
       });
     } else {
       with_plant(root, [&](auto factory, int n, const std::vector<std::string>& coords,
