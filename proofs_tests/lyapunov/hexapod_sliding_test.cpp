@@ -243,6 +243,25 @@ TEST_CASE(
   CHECK(r.boxes < 4000);
   for (const auto& leaf : r.leaves)
     for (int i = 6; i < 12; ++i) CHECK(leaf.box(i).lower() == d(i).lower());
+  // the split rule on its own: with only the natural enclosure of the interval matrix G
+  // (CastPlant, no pose-box enclosure) the certificate needs pose boxes of about +-1/4 of the
+  // domain; splitting poses only, that is ~2000 boxes (it was 0% certified after 20000 when
+  // the velocities were split as well)
+  SigmaMinSlidingMargins<CastPlant<Hexapod>> nat(CastPlant<Hexapod>{Hexapod(HexapodParameters{})});
+  const auto& f = prop.functor();
+  nat.n = f.n;
+  nat.law = f.law;
+  nat.smc = f.smc;
+  nat.eps_param = f.eps_param;
+  nat.scale = f.scale;
+  const MarginProperty<SigmaMinSlidingMargins<CastPlant<Hexapod>>> natural_prop(
+      nat, "(2.23) hexapod, natural G", std::vector<std::string>(d.size(), "v"), d, true);
+  const auto rn = verify(natural_prop, s);
+  INFO("natural enclosure: boxes " << rn.boxes);
+  CHECK(rn.verdict == Verdict::Certified);
+  CHECK(rn.boxes > 100);
+  for (const auto& leaf : rn.leaves)
+    for (int i = 6; i < 12; ++i) CHECK(leaf.box(i).lower() == d(i).lower());
 }
 
 namespace {
