@@ -79,17 +79,16 @@ std::vector<MapPoint> compute_map_rows(const Hexapod& h, double length, const Ma
 std::vector<std::array<double, 2>> sign_change_cells(const std::vector<MapPoint>& points, int nu,
                                                      int nv, double MapPoint::*field) {
   std::vector<std::array<double, 2>> cells;
-  auto at = [&](int i, int j) -> const MapPoint& {
-    return points[static_cast<std::size_t>(j) * static_cast<std::size_t>(nu) +
-                  static_cast<std::size_t>(i)];
-  };
-  for (int j = 0; j + 1 < nv; ++j)
-    for (int i = 0; i + 1 < nu; ++i) {
-      const MapPoint &a = at(i, j), &b = at(i + 1, j), &c = at(i, j + 1), &d = at(i + 1, j + 1);
-      const bool sa = a.*field < 0;
-      if (sa != (b.*field < 0) || sa != (c.*field < 0) || sa != (d.*field < 0) || a.*field == 0)
-        cells.push_back({0.5 * (a.u + b.u), 0.5 * (a.v + c.v)});
-    }
+  auto value = [&](std::size_t k) { return points[k].*field; };
+  for_each_sign_change_cell(
+      nu, nv, [&](std::size_t k) { return value(k) < 0; },
+      [&](std::size_t k) { return value(k) == 0; },
+      [&](int i, int j) {
+        const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(nu) +
+                              static_cast<std::size_t>(i);
+        cells.push_back({0.5 * (points[k].u + points[k + 1].u),
+                         0.5 * (points[k].v + points[k + static_cast<std::size_t>(nu)].v)});
+      });
   return cells;
 }
 

@@ -66,27 +66,23 @@ void write_loci_and_figure(OutputDir& out, const sg::MapSpec& s, const std::stri
   for (int i = 0; i < nu; ++i) u[static_cast<std::size_t>(i)] = sg::map_coordinate(s, 0, i);
   for (int j = 0; j < nv; ++j) v[static_cast<std::size_t>(j)] = sg::map_coordinate(s, 1, j);
   auto write_cells = [&](const std::string& file, const std::string& signs) {
-    // singularity::sign_change_cells on the signs alone (no 56-byte MapPoint per pose): a
-    // cell whose corners do not share the sign of det < 0, or whose first corner is 0
+    // singularity's locus rule on the signs alone (no 56-byte MapPoint per pose)
     std::ofstream f(out.file(file));
     f << header << "\n";
     std::size_t cells = 0;
     std::string line;
-    const auto row = static_cast<std::size_t>(nu);
-    for (std::size_t j = 0; j + 1 < static_cast<std::size_t>(nv); ++j)
-      for (std::size_t i = 0; i + 1 < row; ++i) {
-        const std::size_t k = j * row + i;
-        const bool sa = signs[k] == 'n';
-        if (sa != (signs[k + 1] == 'n') || sa != (signs[k + row] == 'n') ||
-            sa != (signs[k + row + 1] == 'n') || signs[k] == 'z') {
+    sg::for_each_sign_change_cell(
+        nu, nv, [&](std::size_t k) { return signs[k] == 'n'; },
+        [&](std::size_t k) { return signs[k] == 'z'; },
+        [&](int i, int j) {
+          const auto iu = static_cast<std::size_t>(i), jv = static_cast<std::size_t>(j);
           line.clear();
-          append_number(line, 0.5 * (u[i] + u[i + 1]));
+          append_number(line, 0.5 * (u[iu] + u[iu + 1]));
           line += ',';
-          append_number(line, 0.5 * (v[j] + v[j + 1]));
+          append_number(line, 0.5 * (v[jv] + v[jv + 1]));
           f << line << '\n';
           ++cells;
-        }
-      }
+        });
     return cells;
   };
   {  // the figure's pixels: float32 log10 sigma_min, u fastest (gnuplot `binary array`)

@@ -51,6 +51,22 @@ double map_coordinate(const MapSpec& spec, int axis, int index);
 std::vector<MapPoint> compute_map_rows(const Hexapod& h, double length, const MapSpec& spec,
                                        int row_begin, int row_end);
 
+/// The locus rule on a row-major nu x nv grid: visit(i, j) for every cell (i, j) whose four
+/// corners do not all share `negative(k)` (k = j nu + i, the grid index), or whose lower-left
+/// corner has `zero(k)`. Shared by sign_change_cells and drivers holding only the signs.
+template <class Negative, class Zero, class Visit>
+void for_each_sign_change_cell(int nu, int nv, Negative&& negative, Zero&& zero, Visit&& visit) {
+  const auto row = static_cast<std::size_t>(nu);
+  for (int j = 0; j + 1 < nv; ++j)
+    for (int i = 0; i + 1 < nu; ++i) {
+      const std::size_t k = static_cast<std::size_t>(j) * row + static_cast<std::size_t>(i);
+      const bool sa = negative(k);
+      if (sa != negative(k + 1) || sa != negative(k + row) || sa != negative(k + row + 1) ||
+          zero(k))
+        visit(i, j);
+    }
+}
+
 /// Grid cells (of a row-major nu x nv grid) whose four corners do not share the sign of
 /// `field` (or where it is 0 at the lower-left corner), as cell centres: det for the
 /// mechanism locus, rate_map_det for the orientation-coordinate locus.
