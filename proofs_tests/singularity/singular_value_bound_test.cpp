@@ -26,6 +26,20 @@ double sigma_min(const Eigen::MatrixXd& A) {
   return Eigen::JacobiSVD<Eigen::MatrixXd>(A).singularValues().minCoeff();
 }
 
+/// How many of 200 members sample(k) of an interval matrix (k = 0, 1: two corners) have a
+/// sigma_min outside s; the double SVD is accurate to ~n eps ||M||: that much slack, no more.
+template <class Sample>
+int misses_outside(const Interval& s, Sample&& sample) {
+  int misses = 0;
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::MatrixXd M = sample(k);
+    const double v = sigma_min(M);
+    const double slack = 64 * static_cast<double>(M.rows()) * 2.3e-16 * (M.norm() + 1);
+    misses += v < s.lower() - slack || v > s.upper() + slack;
+  }
+  return misses;
+}
+
 IntervalVector pose_box(const VecN<double>& centre, const VecN<double>& half) {
   IntervalVector b(6);
   for (int k = 0; k < 6; ++k) b(k) = Interval(centre(k) - half(k), centre(k) + half(k));
@@ -67,18 +81,14 @@ TEST_CASE("(2.25) sigma_min enclosure of interval matrices: every member's sigma
     const Interval s = sg::enclose_smallest_singular_value(A);
     RC_ASSERT(s.lower() >= 0.0);
     std::mt19937_64 gen(*rc::gen::arbitrary<std::uint32_t>());
-    int misses = 0;
-    for (int k = 0; k < 200; ++k) {
-      Eigen::MatrixXd M(n, n);
-      for (int i = 0; i < n * n; ++i)
-        M(i) = k < 2 ? (k == 0 ? A(i).lower() : A(i).upper())
-                     : std::uniform_real_distribution<double>(A(i).lower(), A(i).upper())(gen);
-      const double v = sigma_min(M);
-      // the double SVD is accurate to ~n eps ||M||: allow that much, no more
-      const double slack = 64 * n * 2.3e-16 * (M.norm() + 1);
-      misses += v < s.lower() - slack || v > s.upper() + slack;
-    }
-    RC_ASSERT(misses == 0);
+    RC_ASSERT(misses_outside(s, [&](int k) {
+                Eigen::MatrixXd M(n, n);
+                for (int i = 0; i < n * n; ++i)
+                  M(i) = k < 2 ? (k == 0 ? A(i).lower() : A(i).upper())
+                               : std::uniform_real_distribution<double>(A(i).lower(),
+                                                                        A(i).upper())(gen);
+                return M;
+              }) == 0);
   });
 }
 
@@ -118,18 +128,14 @@ TEST_CASE("(2.25) mean-value sigma_min enclosure: every member's sigma_min insid
     const Interval s = sg::enclose_smallest_singular_value(at_c, slopes, off);
     RC_ASSERT(s.lower() >= 0.0);
     std::mt19937_64 gen(*rc::gen::arbitrary<std::uint32_t>());
-    int misses = 0;
-    for (int t = 0; t < 200; ++t) {
-      Eigen::VectorXd q(m);
-      for (int k = 0; k < m; ++k)
-        q(k) = t < 2 ? c(k) + (t == 0 ? -r(k) : r(k))
-                     : std::uniform_real_distribution<double>(c(k) - r(k), c(k) + r(k))(gen);
-      const Eigen::MatrixXd M = value(q);
-      const double v = sigma_min(M);
-      const double slack = 64 * n * 2.3e-16 * (M.norm() + 1);
-      misses += v < s.lower() - slack || v > s.upper() + slack;
-    }
-    RC_ASSERT(misses == 0);
+    RC_ASSERT(misses_outside(s, [&](int t) {
+                Eigen::VectorXd q(m);
+                for (int k = 0; k < m; ++k)
+                  q(k) =
+                      t < 2 ? c(k) + (t == 0 ? -r(k) : r(k))
+                            : std::uniform_real_distribution<double>(c(k) - r(k), c(k) + r(k))(gen);
+                return value(q);
+              }) == 0);
   });
 }
 
