@@ -37,9 +37,12 @@ IntervalVector domain(const Eigen::VectorXd& centre, const Eigen::VectorXd& half
   return d;
 }
 
-SigmaMinSlidingMargins<Factory> margins(SmcLaw law) {
+/// Study 5.2.1's law on the box d; the state scale is the widths of d's x1 and x2.
+SigmaMinSlidingMargins<Factory> margins(SmcLaw law, const IntervalVector& d) {
   // Tait-Bryan angles: E regular here
   SigmaMinSlidingMargins<Factory> f(Factory{Hexapod(HexapodParameters{})});
+  f.scale.resize(12);
+  for (int i = 0; i < 12; ++i) f.scale(i) = boost::numeric::width(d(i));
   f.n = 6;
   f.law = law;
   f.smc.c = Eigen::VectorXd::Constant(6, 2.0);
@@ -56,16 +59,29 @@ SigmaMinSlidingMargins<Factory> margins(SmcLaw law) {
   return f;
 }
 
+/// A counterexample x = (x1, x2, xi, ...) of study 5.2.1's surface (c = 2, x1* = home).
+struct CounterexamplePoint {
+  VecN<double> x1, x2, xi, c, sigma;
+  explicit CounterexamplePoint(const Eigen::VectorXd& x)
+      : x1(x.head(6)),
+        x2(x.segment(6, 6)),
+        xi(x.segment(12, 6)),
+        c(VecN<double>::Constant(6, 2.0)),
+        sigma(compute_sigma<double>(x1, x2, c, VecN<double>(kHome))) {}
+  /// max_i sigma_i sigma_i': >= 0 where sliding existence (2.4) fails
+  double worst(const VecN<double>& sigma_dot) const {
+    double w = -1e300;
+    for (int i = 0; i < 6; ++i) w = std::max(w, sigma(i) * sigma_dot(i));
+    return w;
+  }
+};
+
 Prop conventional(const IntervalVector& d) {
-  auto f = margins(SmcLaw::Conventional);
-  f.scale.resize(12);
-  for (int i = 0; i < 12; ++i) f.scale(i) = boost::numeric::width(d(i));
+  auto f = margins(SmcLaw::Conventional, d);
   return Prop(f, "(2.4)-(2.6) hexapod", std::vector<std::string>(d.size(), "v"), d, true);
 }
 Prop regularized(const IntervalVector& d) {
-  auto f = margins(SmcLaw::Regularized);
-  f.scale.resize(12);
-  for (int i = 0; i < 12; ++i) f.scale(i) = boost::numeric::width(d(i));
+  auto f = margins(SmcLaw::Regularized, d);
   return Prop(f, "(2.23) hexapod", std::vector<std::string>(d.size(), "v"), d, true);
 }
 
@@ -163,10 +179,8 @@ TEST_CASE(
   const Eigen::VectorXd singular = start + t * dir;
   const Eigen::VectorXd half = Eigen::VectorXd::Constant(6, 1e-3);
   const IntervalVector d = domain(singular, half, 0.01, 0.1, {Interval(0.2), Interval(0.1)});
-  auto f = margins(SmcLaw::Conventional);
+  auto f = margins(SmcLaw::Conventional, d);
   f.smc.x1_target = singular;
-  f.scale.resize(12);
-  for (int i = 0; i < 12; ++i) f.scale(i) = boost::numeric::width(d(i));
   const Prop prop(f, "(2.4) near singular", std::vector<std::string>(d.size(), "v"), d, true);
   BnbSettings s;
   s.max_boxes = 1500;
@@ -197,20 +211,14 @@ TEST_CASE(
   REQUIRE(r.counterexample);
   CHECK(r.counterexample->rechecked);
   // by hand at the counterexample: sigma' = C x2 + f + G u + xi with u of (2.23)
-  const Eigen::VectorXd x = r.counterexample->point;
+  const CounterexamplePoint pt(r.counterexample->point);
   const Hexapod hex{HexapodParameters{}};
-  const VecN<double> x1 = x.head(6), x2 = x.segment(6, 6), xi = x.segment(12, 6);
-  const VecN<double> c = VecN<double>::Constant(6, 2.0);
-  const VecN<double> known = c.cwiseProduct(x2) + hex.drift(x1, x2, 0.0);
-  const Eigen::MatrixXd G = hex.input_matrix(x1, 0.0);
-  const VecN<double> sigma = compute_sigma<double>(x1, x2, c, VecN<double>(kHome));
-  const VecN<double> s_ = compute_sign(sigma);
+  const VecN<double> known = pt.c.cwiseProduct(pt.x2) + hex.drift(pt.x1, pt.x2, 0.0);
+  const Eigen::MatrixXd G = hex.input_matrix(pt.x1, 0.0);
+  const VecN<double> s_ = compute_sign(pt.sigma);
   const Eigen::MatrixXd A = G * G.transpose() + 0.05 * 0.05 * Eigen::MatrixXd::Identity(6, 6);
   const Eigen::VectorXd u = -G.transpose() * A.ldlt().solve(Eigen::VectorXd(1.0 * s_ + known));
-  const Eigen::VectorXd sigma_dot = known + G * u + xi;
-  double worst = -1e300;
-  for (int i = 0; i < 6; ++i) worst = std::max(worst, sigma(i) * sigma_dot(i));
-  CHECK(worst >= 0.0);
+  CHECK(pt.worst(known + G * u + pt.xi) >= 0.0);
 }
 
 TEST_CASE(
@@ -269,7 +277,6 @@ namespace {
 /// The conventional law of study 5.2.1 (c = 2, k = L + rho) with the platform's true mass in
 /// `mass` and its inertia scaled by `inertia` (each a range), the law at the nominal values.
 Prop mismatched(const IntervalVector& base, Interval mass, Interval inertia, double rho) {
-  auto f = margins(SmcLaw::Conventional);
   const HexapodParameters p;
   IntervalVector d(base.size() + 6);
   d.head(18) = base.head(18);
@@ -277,10 +284,9 @@ Prop mismatched(const IntervalVector& base, Interval mass, Interval inertia, dou
   d(19) = Interval(0.1);
   d(20) = mass;
   for (int i = 0; i < 3; ++i) d(21 + i) = inertia * Interval(p.inertia(i));
+  auto f = margins(SmcLaw::Conventional, d);
   f.plant.mass_param = 2;
   f.plant.inertia_param = 3;
-  f.scale.resize(12);
-  for (int i = 0; i < 12; ++i) f.scale(i) = boost::numeric::width(d(i));
   f.param_scale = Eigen::VectorXd::Zero(6);
   for (int j = 2; j < 6; ++j) f.param_scale(j) = boost::numeric::width(d(18 + j));
   return Prop(f, "(2.4) hexapod, mass/inertia mismatch", std::vector<std::string>(d.size(), "v"), d,
@@ -313,24 +319,19 @@ TEST_CASE(
     CHECK(r.counterexample->rechecked);
     // by hand: u from the nominal model, sigma' of the true one
     const Eigen::VectorXd x = r.counterexample->point;
+    const CounterexamplePoint pt(x);
     HexapodParameters tp;
     tp.mass = x(20);
     tp.inertia = x.segment(21, 3);
     const Hexapod truth(tp), nominal{HexapodParameters{}};
-    const VecN<double> x1 = x.head(6), x2 = x.segment(6, 6), xi = x.segment(12, 6);
-    const VecN<double> c = VecN<double>::Constant(6, 2.0);
-    const VecN<double> sigma = compute_sigma<double>(x1, x2, c, VecN<double>(kHome));
     ConventionalSmcParams<double> p;
-    p.c = c;
+    p.c = pt.c;
     p.x1_target = kHome;
     p.k = 0.3;
-    const VecN<double> u = compute_conventional_smc(p, x1, x2, nominal.drift(x1, x2, 0.0),
-                                                    nominal.input_matrix(x1, 0.0));
-    const VecN<double> sd =
-        c.cwiseProduct(x2) + truth.drift(x1, x2, 0.0) + truth.input_matrix(x1, 0.0) * u + xi;
-    double worst = -1e300;
-    for (int i = 0; i < 6; ++i) worst = std::max(worst, sigma(i) * sd(i));
-    CHECK(worst >= 0.0);
+    const VecN<double> u = compute_conventional_smc(
+        p, pt.x1, pt.x2, nominal.drift(pt.x1, pt.x2, 0.0), nominal.input_matrix(pt.x1, 0.0));
+    CHECK(pt.worst(pt.c.cwiseProduct(pt.x2) + truth.drift(pt.x1, pt.x2, 0.0) +
+                   truth.input_matrix(pt.x1, 0.0) * u + pt.xi) >= 0.0);
     s.stop_at_counterexample = false;
   }
   {
@@ -350,11 +351,9 @@ TEST_CASE(
   const auto prop = [&](double rate) {
     const IntervalVector d =
         domain(kHome, half, 0.05, 0.1, {Interval(0.2), Interval(0.1), Interval(rate)});
-    auto f = margins(SmcLaw::Conventional);
+    auto f = margins(SmcLaw::Conventional, d);
     f.claim = SmcClaim::LyapunovDecrease;
     f.smc.rate_param = 2;
-    f.scale.resize(12);
-    for (int i = 0; i < 12; ++i) f.scale(i) = boost::numeric::width(d(i));
     return Prop(f, "(2.3)-(2.5) hexapod", std::vector<std::string>(d.size(), "v"), d, false);
   };
   BnbSettings s;
