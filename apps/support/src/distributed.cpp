@@ -388,12 +388,6 @@ std::vector<json> load_checkpoint(const fs::path& dir, const std::string& fp, st
   return r.get<std::vector<json>>();
 }
 
-int commit_resumable(OutputDir& out, bool complete, const std::string& fp, const json& state,
-                     const std::string& command) {
-  if (!complete) write_checkpoint(out, fp, state);
-  return commit_resumable(out, complete, command);
-}
-
 int commit_resumable(OutputDir& out, bool complete, const std::string& fp,
                      const std::vector<json>& units, const std::string& command) {
   if (!complete) write_checkpoint(out, fp, units);

@@ -73,10 +73,8 @@ std::vector<nlohmann::json> load_checkpoint(const std::filesystem::path& dir,
 /// The end of an interruptible run: a partial one (complete = false) also stages its
 /// checkpoint; then the outputs are committed, and a complete run removes a checkpoint left
 /// by an earlier interrupted one. Returns 0, or 130 after telling stderr how to continue.
-int commit_resumable(OutputDir& out, bool complete, const std::string& fingerprint,
-                     const nlohmann::json& state, const std::string& command);
-/// The same with the state as an array of units: the array is built only for a partial run
-/// (a complete map's blocks hold tens of MB of CSV text: no copy of them on the way out).
+/// The state is the array of units, built only for a partial run (a complete map's blocks
+/// hold tens of MB of CSV text: no copy of them on the way out).
 int commit_resumable(OutputDir& out, bool complete, const std::string& fingerprint,
                      const std::vector<nlohmann::json>& units, const std::string& command);
 /// The same when the caller staged the checkpoint itself (write_checkpoint).
