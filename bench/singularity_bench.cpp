@@ -1,13 +1,15 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Singularity map rate (det + smallest singular value per pose; target >= 1e6 poses/s on
-// 2 cores), the map's kernel along one row and its parts (LU, tridiagonalization,
-// symmetric eigenvalue solver), and the cost of one full analysis.
+// 2 cores), the map's kernel along one row and its parts (LU, tridiagonalization, Eigen's
+// symmetric eigenvalue solver, the certified extreme eigenvalues), and the cost of one full
+// analysis.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Eigenvalues>
 #include <vector>
 
 #include "asmc/singularity/analyser.hpp"
+#include "asmc/singularity/extreme_eigenvalues.hpp"
 #include "asmc/singularity/map.hpp"
 
 namespace {
@@ -56,24 +58,30 @@ std::vector<sg::Mat6<double>> kernel_row() {
   return row;
 }
 
-/// The kernel alone along one map row: LU, W^T W and Eigen's SelfAdjointEigenSolver
-/// (eigenvalues only), JacobiSVD below fast_gram_ratio (not reached on this row).
+/// The kernel alone along one map row: LU, W^T W and its certified extreme eigenvalues
+/// (Eigen's SelfAdjointEigenSolver when not certified: qr_share), JacobiSVD below
+/// fast_gram_ratio (svd_share; not reached on this row).
 void BM_KernelRow(benchmark::State& state) {
   const auto row = kernel_row();
+  sg::FastWorkspace ws;
   for (auto _ : state) {
-    sg::FastWorkspace ws;
     for (const auto& W : row) {
       auto a = sg::analyse_fast_lines(W, ws);
       benchmark::DoNotOptimize(a);
     }
   }
   state.SetItemsProcessed(state.iterations() * 400);
+  // share of poses that needed Eigen's QR or JacobiSVD after the Newton extremes
+  const double poses = static_cast<double>(state.iterations()) * 400;
+  state.counters["qr_share"] = static_cast<double>(ws.qr_solves) / poses;
+  state.counters["svd_share"] = static_cast<double>(ws.fallbacks) / poses;
 }
 BENCHMARK(BM_KernelRow);
 
 /// The parts of the kernel on the same row: arg 0 = det W by LU, 1 = W^T W and its
 /// Householder tridiagonalization (Eigen::Tridiagonalization), 2 = W^T W and
-/// SelfAdjointEigenSolver, eigenvalues only (tridiagonalization + implicit symmetric QR).
+/// SelfAdjointEigenSolver, eigenvalues only (tridiagonalization + implicit symmetric QR: the
+/// kernel's fallback), 3 = W^T W and extreme_eigenvalues (the kernel's first choice).
 void BM_KernelRowPart(benchmark::State& state) {
   const auto row = kernel_row();
   const auto part = state.range(0);
@@ -85,16 +93,19 @@ void BM_KernelRowPart(benchmark::State& state) {
       } else if (part == 1) {
         const Eigen::Tridiagonalization<sg::Mat6<double>> tri(W.transpose() * W);
         benchmark::DoNotOptimize(tri.packedMatrix().data());
-      } else {
+      } else if (part == 2) {
         const Eigen::SelfAdjointEigenSolver<sg::Mat6<double>> eig(W.transpose() * W,
                                                                   Eigen::EigenvaluesOnly);
         benchmark::DoNotOptimize(eig.eigenvalues().data());
+      } else {
+        const auto e = sg::extreme_eigenvalues(W.transpose() * W);
+        benchmark::DoNotOptimize(e);
       }
     }
   }
   state.SetItemsProcessed(state.iterations() * 400);
 }
-BENCHMARK(BM_KernelRowPart)->Arg(0)->Arg(1)->Arg(2);
+BENCHMARK(BM_KernelRowPart)->Arg(0)->Arg(1)->Arg(2)->Arg(3);
 
 void BM_AnalyseFast(benchmark::State& state) {
   const asmc::HexapodParameters p;

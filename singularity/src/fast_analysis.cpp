@@ -7,14 +7,20 @@
 #include <cmath>
 
 #include "asmc/singularity/analyser.hpp"
+#include "asmc/singularity/extreme_eigenvalues.hpp"
 
 namespace asmc::singularity {
 namespace {
 
-/// Extreme eigenvalues of the symmetric G by Eigen's symmetric QR solver, eigenvalues only
-/// (Householder tridiagonalization, then implicit QR with Wilkinson shifts). False: not
+/// Extreme eigenvalues of the symmetric G: Halley's iteration with Sturm certificates
+/// (extreme_eigenvalues), else Eigen's symmetric QR solver, eigenvalues only. False: not
 /// converged.
-bool gram_extremes(const Mat6<double>& G, double& lmin, double& lmax) {
+bool gram_extremes(const Mat6<double>& G, double& lmin, double& lmax, FastWorkspace& ws) {
+  const ExtremeEigenvalues e = extreme_eigenvalues(G);
+  lmin = e.min;
+  lmax = e.max;
+  if (e.certified) return true;
+  ++ws.qr_solves;
   const Eigen::SelfAdjointEigenSolver<Mat6<double>> eig(G, Eigen::EigenvaluesOnly);
   if (eig.info() != Eigen::Success) return false;
   lmin = eig.eigenvalues()(0);
@@ -28,7 +34,7 @@ FastAnalysis analyse_fast_lines(const Mat6<double>& W, FastWorkspace& ws) {
   FastAnalysis r{};
   r.det = W.partialPivLu().determinant();
   double lmin = 0, lmax = 0;
-  const bool ok = gram_extremes(W.transpose() * W, lmin, lmax);
+  const bool ok = gram_extremes(W.transpose() * W, lmin, lmax, ws);
   r.sigma_min = std::sqrt(std::max(lmin, 0.0));
   r.sigma_max = std::sqrt(std::max(lmax, 0.0));
   if (ok && !(r.sigma_min < fast_gram_ratio * r.sigma_max)) return r;

@@ -79,12 +79,14 @@ struct FastAnalysis {
 /// state from one pose to the next: every pose gets the same answer in any order.
 struct FastWorkspace {
   long fallbacks = 0;  ///< poses handed to JacobiSVD (ill-conditioned or not converged)
+  long qr_solves = 0;  ///< poses whose extremes were not certified (Eigen's QR)
 };
 
 /// The fast kernel on a given unit-consistent line matrix W (no allocation). sigma_min and
-/// sigma_max from the extreme eigenvalues of W^T W (Eigen's SelfAdjointEigenSolver,
-/// eigenvalues only); when sigma_min / sigma_max < fast_gram_ratio (W^T W squares the
-/// condition number) or the solver does not converge, from JacobiSVD of W.
+/// sigma_max from the extreme eigenvalues of W^T W (extreme_eigenvalues; Eigen's
+/// SelfAdjointEigenSolver when those are not certified); when sigma_min / sigma_max <
+/// fast_gram_ratio (W^T W squares the condition number) or the solver does not converge,
+/// from JacobiSVD of W.
 /// det W from its LU factorization. Agrees with JacobiSVD to ~1e-9 relative (tested).
 /// rate_map_det is left 0.
 FastAnalysis analyse_fast_lines(const Mat6<double>& W, FastWorkspace& ws);
