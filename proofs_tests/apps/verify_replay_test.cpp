@@ -43,15 +43,14 @@ Csv read_csv(const fs::path& p) {
   return csv;
 }
 
-// The i-th ```toml verify block of docs/verification.md.
-std::string verify_block(int i) {
+// The ```toml verify block of docs/verification.md whose first line is name = "<name>".
+std::string verify_block(const std::string& name) {
   const std::string doc = asmc_test::read_file(asmc_test::source("docs/verification.md"));
-  const std::string open = "```toml verify\n";
-  auto a = doc.find(open);
-  for (int k = 0; k < i && a != std::string::npos; ++k) a = doc.find(open, a + open.size());
+  const std::string fence = "```toml verify\n";
+  const auto a = doc.find(fence + "name = \"" + name + "\"\n");
   REQUIRE(a != std::string::npos);
-  const auto b = doc.find("```", a + open.size());
-  return doc.substr(a + open.size(), b - a - open.size());
+  const auto start = a + fence.size();
+  return doc.substr(start, doc.find("```", start) - start);
 }
 
 }  // namespace
@@ -138,7 +137,7 @@ TEST_CASE("asmc verify: the documented adaptation-condition example, boundary ga
           "[eq2.13][apps][cli][docs][lyapunov]") {
   const auto out = scratch_dir("verify-adaptive-doc");
   const auto file = out / "adaptive.toml";
-  std::ofstream(file) << verify_block(0);
+  std::ofstream(file) << verify_block("adaptive-scalar");
   auto r = run_asmc("verify " + file.string() + " --out " + (out / "ok").string());
   INFO(r.output);
   CHECK(r.exit_code == 0);
@@ -157,7 +156,7 @@ TEST_CASE("asmc verify: (2.23) regularized SMC on the double integrator, boundar
           "[eq2.23][eq2.26][apps][cli][docs][lyapunov]") {
   const auto out = scratch_dir("verify-regularized-doc");
   const auto file = out / "regularized.toml";
-  std::ofstream(file) << verify_block(1);
+  std::ofstream(file) << verify_block("regularized-double-integrator");
   auto r = run_asmc("verify " + file.string() + " --out " + (out / "ok").string());
   INFO(r.output);
   CHECK(r.exit_code == 0);
@@ -192,7 +191,7 @@ TEST_CASE("asmc verify: a refuted (3.14) storage decrease replays as an observer
           "[eq3.14][eq3.11][apps][cli][docs][lyapunov]") {
   const auto out = scratch_dir("verify-observer-replay");
   const auto file = out / "observer.toml";
-  std::ofstream(file) << verify_block(2);
+  std::ofstream(file) << verify_block("observer-rate-too-high");
   auto r = run_asmc("verify " + file.string() + " --out " + (out / "v").string());
   INFO(r.output);
   REQUIRE(r.exit_code == 1);
@@ -260,4 +259,23 @@ TEST_CASE("asmc reproduce --only verify: the manifest's [[verification]] verdict
   CHECK(bad.exit_code == 2);
   CHECK(bad.output.find("verification[0].problem") != std::string::npos);
   CHECK(!fs::exists(dir / "bad" / "report.md"));
+}
+
+TEST_CASE("asmc verify: (2.4)-(2.6) hexapod with the true mass +-1% certified, +-10% refuted",
+          "[eq2.4][eq2.6][apps][cli][docs][lyapunov]") {
+  const auto out = scratch_dir("verify-mass-mismatch-doc");
+  const auto file = out / "mass.toml";
+  std::ofstream(file) << verify_block("hexapod-mass-mismatch");
+  auto r = run_asmc("verify " + file.string() + " --out " + (out / "ok").string());
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  r = run_asmc("verify " + file.string() + " --out " + (out / "no").string() +
+               " --set 'box.mass=[225.0, 275.0]'");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 1);
+  const auto j = nlohmann::json::parse(asmc_test::read_file(out / "no" / "report.json"));
+  CHECK(j["verdict"] == "refuted");
+  // k (1 - d) > L + d ||C x2 + f0|| fails only past d = 0.2 / (0.3 + 9.91) (docs/verification.md)
+  const double m = j["counterexample"]["point"]["mass"].get<double>();
+  CHECK(std::abs(m / 250.0 - 1) > 0.2 / (0.3 + 9.91));
 }
