@@ -2,6 +2,7 @@
 // `asmc verify` end to end: the example of docs/verification.md (refuted, then certified with
 // a smaller box), the seed's TSS scenarios, and bad input (exit 2, nothing written).
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "asmc_test/cli.hpp"
@@ -72,6 +73,33 @@ TEST_CASE("asmc verify: TSS with Table 1 parameters, (2.4)-(2.6) certified, the 
   const double sigma2 = p["dbeta"].get<double>() + 6.0 * p["beta"].get<double>();
   CHECK(sigma2 != 0.0);
   CHECK(j["counterexample"]["rechecked_in_double"] == true);
+}
+
+TEST_CASE("asmc verify: (2.5) hexapod reaching time from the certified decrease, within t_max",
+          "[eq2.5][eq2.3][apps][cli][lyapunov]") {
+  const auto out = scratch_dir("verify-hexapod-reaching");
+  const std::string problem =
+      asmc_test::source("scenarios/verify/hexapod_reaching_time.toml").string();
+  auto r = run_asmc("verify " + problem + " --out " + (out / "a").string());
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  auto j = nlohmann::json::parse(asmc_test::read_file(out / "a" / "report.json"));
+  CHECK(j["verdict"] == "certified");
+  // by hand: sup ||sigma(0)|| over the initial box is at the corner where every
+  // |c (x1 - x1_target) + x2| is largest: 2 * 0.001 + 0.005 (X, Y, Z), 2 * 0.002 + 0.005
+  const double bound = std::sqrt(3 * 0.007 * 0.007 + 3 * 0.009 * 0.009) / 0.1;
+  CHECK(j["reaching_time"]["bound_upper"].get<double>() == Approx(bound).epsilon(1e-9));
+  CHECK(j["reaching_time"]["within_t_max"] == true);
+  // a t_max below the bound is not met; a claimed rate the decrease does not have is refuted
+  r = run_asmc("verify " + problem + " --out " + (out / "b").string() +
+               " --set reaching.t_max=0.15");
+  INFO(r.output);
+  CHECK(r.exit_code == 1);
+  j = nlohmann::json::parse(asmc_test::read_file(out / "b" / "report.json"));
+  CHECK(j["reaching_time"]["within_t_max"] == false);
+  r = run_asmc("verify " + problem + " --out " + (out / "c").string() + " --set law.rate=0.6");
+  INFO(r.output);
+  CHECK(r.exit_code == 1);
 }
 
 TEST_CASE("asmc verify: bad input names file and key, exits 2, writes nothing",

@@ -409,7 +409,7 @@ std::unique_ptr<ly::Property> make_sigma_min(const TomlSection& root, const Toml
   for (const int j : mismatch_params) f.param_scale(j) = boost::numeric::width(domain(3 * n + j));
   P.c = f.smc.c;
   P.x1_target = f.smc.x1_target;
-  P.rho = values[0];
+  P.rho = f.smc.rate_param >= 0 ? values[f.smc.rate_param] : values[0];
   if (regularized)
     set_replay(P, smc_replay(n, [c = f.smc.c, t = f.smc.x1_target, n](const Eigen::VectorXd& x) {
                  return regularized_controller(c, t, x(3 * n), x(3 * n + 1));
@@ -453,9 +453,6 @@ std::unique_ptr<ly::Property> make_smc(const TomlSection& root, Factory factory,
   const bool regularized =
       law.choice("type", {"conventional", "regularized"}, "conventional") == "regularized";
   if (law.choice("certificate", {"closed_loop", "sigma_min"}, "closed_loop") == "sigma_min") {
-    if (P.property == "reaching_time")
-      law.fail("certificate",
-               "sigma_min certifies property = \"sliding_existence\" or \"lyapunov_decrease\"");
     return make_sigma_min(root, law, std::move(factory), n, coords, regularized, claim, P);
   }
   if (regularized) return make_regularized(root, law, std::move(factory), n, coords, claim, P);
@@ -681,10 +678,6 @@ std::shared_ptr<VerifyProblem> load_verify_problem(const Options& o) {
                                                          : ly::SmcClaim::LyapunovDecrease;
     P.equations = claim == ly::SmcClaim::SlidingExistence ? "(2.4)-(2.6)" : "(2.3)-(2.5)";
     if (plant_model(root) == "hexapod") {
-      if (P.property == "reaching_time")
-        root.fail("property",
-                  "the hexapod is verified for property = \"sliding_existence\" or "
-                  "\"lyapunov_decrease\"");
       with_hexapod(root, [&](auto factory, int n, const std::vector<std::string>& coords,
                              const std::string& plant_toml) {
         P.replay = ReplaySpec{};
