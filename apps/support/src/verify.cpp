@@ -216,8 +216,8 @@ void with_plant(const TomlSection& root, Fn&& fn) {
   const std::string model = plant_model(root);
   if (model == "hexapod")
     plant.fail("model",
-               "the hexapod is verified for property = \"sliding_existence\" or "
-               "\"lyapunov_decrease\" only");
+               "the hexapod is verified for property = \"sliding_existence\", "
+               "\"lyapunov_decrease\" or \"reaching_time\" only");
   std::ostringstream t;
   if (model == "tss") {
     const asmc::TssParameters p = read_tss_parameters(plant);
