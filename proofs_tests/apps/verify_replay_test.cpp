@@ -276,6 +276,22 @@ TEST_CASE("asmc verify: (2.4)-(2.6) hexapod with the true mass +-1% certified, +
   const auto j = nlohmann::json::parse(asmc_test::read_file(out / "no" / "report.json"));
   CHECK(j["verdict"] == "refuted");
   // k (1 - d) > L + d ||C x2 + f0|| fails only past d = 0.2 / (0.3 + 9.91) (docs/verification.md)
-  const double m = j["counterexample"]["point"]["mass"].get<double>();
+  const auto& p = j["counterexample"]["point"];
+  const double m = p["mass"].get<double>();
   CHECK(std::abs(m / 250.0 - 1) > 0.2 / (0.3 + 9.91));
+  // the replay: the point's mass in [plant], the law's 250 kg in [controller.model]
+  const std::string replay = asmc_test::read_file(out / "no" / "replay.toml");
+  CHECK(replay.find("[controller.model]\nmass = 250.0") != std::string::npos);
+  r = run_asmc(j["replay"]["command"].get<std::string>().substr(5));
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const Csv csv = read_csv(out / "no" / "replay" / "trajectory.csv");
+  REQUIRE(csv.rows.size() >= 2);
+  // some sigma_i moves away from 0 over the first sample, as the counterexample says
+  bool grows = false;
+  for (int i = 1; i <= 6; ++i) {
+    const int c = csv.column("sigma" + std::to_string(i));
+    grows = grows || (csv.rows[0][c] != 0 && std::abs(csv.rows[1][c]) > std::abs(csv.rows[0][c]));
+  }
+  CHECK(grows);
 }

@@ -174,7 +174,12 @@ Scenario load_scenario(const std::filesystem::path& file,
   sc.controller_type = ctrl.string("type", "none");
   SingularitySetup sing = read_singularity_setup(root, sc.plant_type, sc.controller_type);
   sc.monitor = std::move(sing.monitor);
-  sc.controller = make_controller(ctrl, *sc.plant, sc.disturbance_bound, sing.epsilon);
+  if (const auto model = ctrl.optional_section("model")) {
+    if (model->has("type")) model->fail("type", "the controller's model has the plant's type");
+    sc.controller_model = make_plant(root.section("plant").overlaid_by(*model));
+  }
+  sc.controller = make_controller(ctrl, sc.controller_model ? *sc.controller_model : *sc.plant,
+                                  sc.disturbance_bound, sing.epsilon);
   sc.x1_target = ctrl.has("x1_target") ? ctrl.vector("x1_target", n) : Eigen::VectorXd::Zero(n);
   if (sc.monitor) sc.monitor->path_target = sc.x1_target;  // the path: x1(0) -> x1*
   const TomlSection sim = root.section("sim");

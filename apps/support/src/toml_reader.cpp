@@ -3,6 +3,7 @@
 
 #include <toml++/toml.h>
 #include <cmath>
+#include <list>
 #include <set>
 #include <sstream>
 
@@ -15,6 +16,7 @@ struct TomlState {
   std::string file;
   std::filesystem::path path;
   std::set<std::string> read;
+  std::list<toml::table> overlays;  // tables made by overlaid_by (stable addresses)
 };
 
 namespace {
@@ -117,6 +119,11 @@ std::vector<std::string> TomlSection::keys() const {
   std::vector<std::string> out;
   for (const auto& [k, v] : *as_table(table_)) out.emplace_back(k.str());
   return out;
+}
+TomlSection TomlSection::overlaid_by(const TomlSection& over) const {
+  toml::table& t = state_->overlays.emplace_back(*as_table(table_));
+  for (const auto& [k, v] : *as_table(over.table_)) t.insert_or_assign(k, v);
+  return TomlSection(state_, over.prefix_, &t);
 }
 const void* TomlSection::node(const std::string& key) const {
   const toml::node* n = as_table(table_)->get(key);

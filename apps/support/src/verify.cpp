@@ -110,6 +110,11 @@ struct ReplaySpec {
   std::string plant_toml;
   std::function<std::string(const Eigen::VectorXd&)> tables;
   std::string what;  // one line for report.json
+  /// Hexapod problems: the [plant] table with a given mass and inertia.
+  std::function<std::string(double, const Eigen::Vector3d&)> hexapod_plant;
+  /// The [plant] table at the point when the point holds the plant's true parameters (a
+  /// mass/inertia mismatch); empty: plant_toml.
+  std::function<std::string(const Eigen::VectorXd&)> plant_at;
 };
 
 std::string initial_tables(const Eigen::VectorXd& x1, const Eigen::VectorXd& x2,
@@ -260,8 +265,31 @@ Eigen::VectorXd positive_slopes(const TomlSection& law, int n) {
 
 /// Keeps the [plant] table the caller stored in P.replay and sets the rest from `r`.
 void set_replay(Problem& P, ReplaySpec r) {
-  if (P.replay) r.plant_toml = P.replay->plant_toml;
+  if (P.replay) {
+    r.plant_toml = P.replay->plant_toml;
+    r.hexapod_plant = P.replay->hexapod_plant;
+  }
   P.replay = std::move(r);
+}
+
+/// A mismatch counterexample (x1, x2, xi, parameters...) replays with the point's mass and
+/// inertia in [plant] and the law's nominal ones in [controller.model] (docs/scenarios.md).
+void replay_mismatch(ReplaySpec& R, const asmc::Hexapod& nominal, int base, int mass_param,
+                     int inertia_param) {
+  const double m0 = nominal.mass();
+  const Eigen::Vector3d J0 = nominal.inertia();
+  R.tables = [tables = R.tables, m0, J0](const Eigen::VectorXd& x) {
+    return tables(x) + "\n[controller.model]\nmass = " + toml_number(m0) +
+           "\ninertia = " + toml_vector(J0) + "\n";
+  };
+  R.plant_at = [plant = R.hexapod_plant, m0, J0, base, mass_param,
+                inertia_param](const Eigen::VectorXd& x) {
+    const double m = mass_param >= 0 ? x(base + mass_param) : m0;
+    const Eigen::Vector3d J =
+        inertia_param >= 0 ? Eigen::Vector3d(x.segment<3>(base + inertia_param)) : J0;
+    return plant(m, J);
+  };
+  R.what += "; the true mass and inertia in [plant], the law's in [controller.model]";
 }
 
 /// The regularized SMC (2.23)-(2.26): u = -g^T (g g^T + eps^2 I)^{-1} [k Sign(sigma) + C x2 + f].
@@ -397,10 +425,6 @@ std::unique_ptr<ly::Property> make_sigma_min(const TomlSection& root, const Toml
         values.push_back(J(i));
       }
     }
-    if (f.plant.has_mismatch())
-      P.no_replay =
-          "the simulator's controller uses the plant's own mass and inertia: a counterexample "
-          "with a mass/inertia mismatch is not replayed";
   }
   const IntervalVector domain = smc_domain(root, n, f.smc, values);
   f.scale.resize(2 * n);
@@ -418,7 +442,9 @@ std::unique_ptr<ly::Property> make_sigma_min(const TomlSection& root, const Toml
     set_replay(P, smc_replay(n, [law = f.smc, n](const Eigen::VectorXd& x) {
                  return smc_controller(n, law, x);
                }));
-  if (!P.no_replay.empty()) P.replay.reset();
+  if constexpr (std::is_same_v<Factory, ly::HexapodPlant>)
+    if (f.plant.has_mismatch())
+      replay_mismatch(*P.replay, f.plant.nominal, 3 * n, f.plant.mass_param, f.plant.inertia_param);
   P.extra_key = "sigma_min";
   P.extra = [f, n, regularized](const ly::BnbResult& r) {
     // the certified lower bound on sigma_min(g) over the whole box: the least over the
@@ -682,6 +708,13 @@ std::shared_ptr<VerifyProblem> load_verify_problem(const Options& o) {
                              const std::string& plant_toml) {
         P.replay = ReplaySpec{};
         P.replay->plant_toml = plant_toml;
+        P.replay->hexapod_plant = [p = read_hexapod_parameters(root.section("plant"))](
+                                      double mass, const Eigen::Vector3d& inertia) {
+          asmc::HexapodParameters q = p;
+          q.mass = mass;
+          q.inertia = inertia;
+          return hexapod_plant_toml(q);
+        };
         const auto law = root.section("law");
         const bool reg =
             law.choice("type", {"conventional", "regularized"}, "conventional") == "regularized";
@@ -753,7 +786,7 @@ std::string replay_scenario(const Problem& P, const ly::Counterexample& cx) {
     << "name = \"" << P.name << "-replay\"\n"
     << "description = \"counterexample of " << P.equations << " " << P.property << ", margin "
     << toml_number(cx.margin_double) << " at t = 0\"\n\n[plant]\n"
-    << R.plant_toml << "\n"
+    << (R.plant_at ? R.plant_at(cx.point) : R.plant_toml) << "\n"
     << R.tables(cx.point)
     << "\n[sim]\nmode = \"sampled\"\nstepper = \"rk4\"\nt_end = 0.01\nh = 1e-4\n";
   return t.str();

@@ -26,6 +26,9 @@ struct Scenario {
   std::string file;
   std::string plant_type;
   std::unique_ptr<Plant> plant;
+  /// [controller.model]: the plant as the controller believes it to be ([plant] with those
+  /// keys replaced: a parameter mismatch); null when the controller knows the plant.
+  std::unique_ptr<Plant> controller_model;
   std::unique_ptr<Controller> controller;
   std::string controller_type;
   Disturbance disturbance = NoDisturbance{};

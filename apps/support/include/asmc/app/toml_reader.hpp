@@ -53,6 +53,10 @@ class TomlSection {
   /// Array of tables `[[key]]`.
   std::vector<TomlSection> sections(const std::string& key) const;
 
+  /// This table with every key of `over` replacing or adding to its own, read as `over`:
+  /// messages name over's keys, and a key of `over` that nobody reads fails finish().
+  TomlSection overlaid_by(const TomlSection& over) const;
+
   /// "file: prefix.key", for messages.
   std::string where(const std::string& key) const;
   [[noreturn]] void fail(const std::string& key, const std::string& message) const;
