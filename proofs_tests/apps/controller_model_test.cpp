@@ -53,3 +53,23 @@ TEST_CASE("scenario [controller.model]: a key no plant reads, or a type, is refu
   const auto type = linear_scenario("type", "[controller.model]\ntype = \"tss\"\n");
   CHECK_THROWS_WITH(asmc::app::load_scenario(type), Catch::Contains("controller.model.type"));
 }
+
+TEST_CASE(
+    "scenario [controller.model]: a hexapod controller that believes the platform 5 % "
+    "lighter loses the target height",
+    "[eq2.4][apps][scenario][hexapod]") {
+  // docs/scenarios.md's example: the gravity feed-forward is 5 % short, more than the
+  // margin k = 0.3 can hold (docs/verification.md: sliding needs a mass error below 1.96 %)
+  const auto run = [](const std::string& model) {
+    const auto file = asmc_test::scratch_dir("controller-model") / "hexapod.toml";
+    std::ofstream(file) << "[plant]\ntype = \"hexapod\"\n[initial]\nx1 = [0.0, 0.0, 0.4036, "
+                        << "0.0, 0.0, 0.0]\n[controller]\ntype = \"smc\"\nx1_target = [0.0, "
+                        << "0.0, 0.4036, 0.0, 0.0, 0.0]\nc = 2.0\ngain = \"bound\"\nrho = 0.2\n"
+                        << model << "[sim]\nt_end = 0.5\nh = 1e-3\n";
+    const auto r = asmc::app::simulate_scenario(asmc::app::load_scenario(file));
+    return r.x_final(2) - 0.4036;  // height error [m]
+  };
+  const double known = run(""), lighter = run("[controller.model]\nmass = 237.5\n");
+  CHECK(std::abs(known) < 1e-4);
+  CHECK(lighter < -0.01);  // it sags: less than the platform's weight is fed forward
+}
