@@ -53,6 +53,16 @@ std::string verify_block(const std::string& name) {
   return doc.substr(start, doc.find("```", start) - start);
 }
 
+/// Whether some nonzero sigma_i (columns sigma1..sigman) does not shrink over the first
+/// recorded sample: sigma_i sigma_i' >= 0 there, which a certified law never allows.
+bool some_sigma_moves_away(const Csv& csv, int n) {
+  for (int i = 1; i <= n; ++i) {
+    const int c = csv.column("sigma" + std::to_string(i));
+    if (csv.rows[0][c] != 0 && std::abs(csv.rows[1][c]) >= std::abs(csv.rows[0][c])) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 TEST_CASE("asmc verify: the counterexample of the pure law (2.4) replays in simulation",
@@ -79,12 +89,7 @@ TEST_CASE("asmc verify: the counterexample of the pure law (2.4) replays in simu
   CHECK(csv.rows[0][csv.column("dbeta")] == Approx(p["dbeta"].get<double>()).margin(1e-12));
   // and some sigma_i moves away from 0 over the first sample: sigma_i sigma_i' >= 0 there,
   // which a certified law would never do
-  bool grows = false;
-  for (const char* s : {"sigma1", "sigma2"}) {
-    const int c = csv.column(s);
-    grows = grows || std::abs(csv.rows[1][c]) >= std::abs(csv.rows[0][c]);
-  }
-  CHECK(grows);
+  CHECK(some_sigma_moves_away(csv, 2));
 }
 
 TEST_CASE("asmc verify: the certified law's replay is absent and sigma decreases in simulation",
@@ -288,10 +293,5 @@ TEST_CASE("asmc verify: (2.4)-(2.6) hexapod with the true mass +-1% certified, +
   const Csv csv = read_csv(out / "no" / "replay" / "trajectory.csv");
   REQUIRE(csv.rows.size() >= 2);
   // some sigma_i moves away from 0 over the first sample, as the counterexample says
-  bool grows = false;
-  for (int i = 1; i <= 6; ++i) {
-    const int c = csv.column("sigma" + std::to_string(i));
-    grows = grows || (csv.rows[0][c] != 0 && std::abs(csv.rows[1][c]) > std::abs(csv.rows[0][c]));
-  }
-  CHECK(grows);
+  CHECK(some_sigma_moves_away(csv, 6));
 }
