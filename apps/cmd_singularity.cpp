@@ -272,6 +272,7 @@ int run_map(const CommonOptions& o, int threads, bool resume) {
   summary["coordinate_locus_cells"] =
       complete ? nlohmann::json(t.coordinate_cells) : nlohmann::json();
   summary["fixed_pose"] = vec(j.map.pose);
+  summary["kernel"] = {{"qr_solves", t.qr_solves}, {"svd_fallbacks", t.svd_fallbacks}};
   std::ofstream(out.file("summary.json")) << summary.dump(2) << "\n";
   const int rc = asmc::app::commit_resumable(out, complete, fp, results, "singularity map");
   std::cout << "asmc singularity map: " << t.rows_done * static_cast<std::size_t>(j.map.points[0])

@@ -9,6 +9,8 @@
 #include <sstream>
 #include <string>
 
+#include "asmc/singularity/analyser.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -157,6 +159,27 @@ TEST_CASE("docs/singularity.md: map example, same files for 1 and 2 threads",
   CHECK(fs::file_size(a / "map.png") > 1000);
   // yaw range [-2, 2] crosses -pi/2 and +pi/2: one locus cell per Z column each
   CHECK(load(a / "summary.json")["locus_cells"] == 2 * 30);
+  // the kernel's JacobiSVD fallbacks are exactly the poses with condition > 1 /
+  // fast_gram_ratio: here the rows at yaw = +-pi/2 (the Fichter singularity), 2 x 31 poses
+  const auto c = fresh("map_ill");
+  REQUIRE(run("singularity map " + scenario("semi_regular_yaw.toml") + small +
+              " --set 'singularity.map.v_range=[-1.5707963267948966, 1.5707963267948966]'" +
+              " --out " + c.string()) == 0);
+  std::ifstream csv(c / "map.csv");
+  std::string line;
+  std::getline(csv, line);
+  long ill = 0, poses = 0;
+  for (; std::getline(csv, line); ++poses) {
+    std::istringstream row(line);
+    std::string cell;
+    for (int k = 0; k < 5; ++k) std::getline(row, cell, ',');  // u, v, det, sigma_min, condition
+    ill += std::stod(cell) > 1 / asmc::singularity::fast_gram_ratio;
+  }
+  const auto kernel = load(c / "summary.json")["kernel"];
+  CHECK(poses == 31 * 61);
+  CHECK(ill == 2 * 31);
+  CHECK(kernel["svd_fallbacks"] == ill);
+  CHECK(kernel["qr_solves"].get<long>() <= poses / 100);
 }
 
 TEST_CASE("docs/singularity.md: certify examples and refused input", "[singularity][apps]") {

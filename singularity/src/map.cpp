@@ -34,7 +34,7 @@ double map_coordinate(const MapSpec& s, int axis, int index) {
 }
 
 std::vector<MapPoint> compute_map_rows(const Hexapod& h, double length, const MapSpec& s,
-                                       int row_begin, int row_end) {
+                                       int row_begin, int row_end, FastWorkspace* kernel) {
   const int nu = s.points[0];
   std::vector<MapPoint> out;
   out.reserve(static_cast<std::size_t>(nu) * static_cast<std::size_t>(row_end - row_begin));
@@ -53,9 +53,9 @@ std::vector<MapPoint> compute_map_rows(const Hexapod& h, double length, const Ma
     return a;
   };
   VecN<double> q = s.pose;
+  FastWorkspace ws;
   for (int j = row_begin; j < row_end; ++j) {
     const double v = map_coordinate(s, 1, j);
-    FastWorkspace ws;
     for (int i = 0; i < nu; ++i) {
       const double u = map_coordinate(s, 0, i);
       q(s.axes[0]) = u;
@@ -72,6 +72,10 @@ std::vector<MapPoint> compute_map_rows(const Hexapod& h, double length, const Ma
       p.rank = a.sigma_min > s.rank_tolerance * a.sigma_max ? 6 : 5;
       out.push_back(p);
     }
+  }
+  if (kernel) {
+    kernel->fallbacks += ws.fallbacks;
+    kernel->qr_solves += ws.qr_solves;
   }
   return out;
 }

@@ -116,7 +116,8 @@ std::size_t map_blocks(const sg::MapSpec& s) {
 
 json map_block(const Hexapod& h, double length, const sg::MapSpec& s, std::size_t b) {
   const auto [begin, end] = block_rows(s, b);
-  const auto points = sg::compute_map_rows(h, length, s, begin, end);
+  sg::FastWorkspace kernel;
+  const auto points = sg::compute_map_rows(h, length, s, begin, end, &kernel);
   std::string csv, det, rate, image;
   csv.reserve(points.size() * 140);
   double lo = INFINITY, hi = 0;
@@ -140,6 +141,7 @@ json map_block(const Hexapod& h, double length, const sg::MapSpec& s, std::size_
   j["rate"] = std::move(rate);
   j["image"] = std::move(image);
   j["sigma_min"] = {lo, hi};
+  j["kernel"] = {kernel.qr_solves, kernel.fallbacks};
   return j;
 }
 
@@ -154,6 +156,10 @@ MapTables write_map_tables(OutputDir& out, const sg::MapSpec& s,
     t.rows_done += static_cast<std::size_t>(end - begin);
     t.sigma_min_lo = std::min(t.sigma_min_lo, blocks[b]["sigma_min"][0].get<double>());
     t.sigma_min_hi = std::max(t.sigma_min_hi, blocks[b]["sigma_min"][1].get<double>());
+    // blocks of a checkpoint written before the counters existed carry none
+    const json kernel = blocks[b].value("kernel", json::array({0, 0}));
+    t.qr_solves += kernel[0].get<std::size_t>();
+    t.svd_fallbacks += kernel[1].get<std::size_t>();
   }
   const std::string header = names[0] + "," + names[1];
   // map.csv on its own thread (only this thread touches `out`): the loci, the pixels and

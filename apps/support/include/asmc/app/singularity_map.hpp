@@ -29,6 +29,9 @@ nlohmann::json map_block(const Hexapod& h, double length, const singularity::Map
 
 struct MapTables {
   std::size_t rows_done = 0, locus_cells = 0, coordinate_cells = 0;
+  /// Poses whose extreme eigenvalues Eigen's QR gave (not certified) and poses handed to
+  /// JacobiSVD (ill-conditioned) by the fast kernel (docs/singularity.md).
+  std::size_t qr_solves = 0, svd_fallbacks = 0;
   double sigma_min_lo = 0, sigma_min_hi = 0;
   /// Complete maps: float32 log10 sigma_min per pose (u fastest) in the staging folder, for
   /// the figure (gnuplot reads it as a binary array, far faster than map.csv); not an output.
