@@ -17,6 +17,14 @@ set(mpi ${MPIEXEC} --allow-run-as-root --oversubscribe -n 2)
 set(small_map --set "singularity.map.points=[41,61]")
 run(0 ${ASMC} check ${suite} --out ${WORK}/check1 --threads 1)
 run(0 ${mpi} ${ASMC} check ${suite} --out ${WORK}/check2 --threads 1)
+# interrupted on 2 ranks (the hook raises SIGINT on each rank at its 3rd finished case), then
+# resumed on 2 ranks of 2 threads: the cases dealt but not started stay for --resume
+run(130 ${CMAKE_COMMAND} -E env ASMC_TEST_INTERRUPT_AFTER=3
+    ${mpi} -x ASMC_TEST_INTERRUPT_AFTER ${ASMC} check ${suite} --out ${WORK}/check3 --threads 1)
+if(NOT EXISTS ${WORK}/check3/checkpoint.json)
+  message(FATAL_ERROR "an interrupted run on 2 ranks left no checkpoint")
+endif()
+run(0 ${mpi} ${ASMC} check ${suite} --out ${WORK}/check3 --threads 2 --resume)
 run(0 ${ASMC} sweep ${sweep} --out ${WORK}/sweep1 --threads 2)
 run(0 ${mpi} ${ASMC} sweep ${sweep} --out ${WORK}/sweep2 --threads 1)
 run(0 ${ASMC} singularity map ${map} ${small_map} --out ${WORK}/map1 --threads 2)
@@ -33,6 +41,7 @@ foreach(dir verify1 verify2)
   file(WRITE ${WORK}/${dir}/report-untimed.json "${text}")
 endforeach()
 foreach(pair "check1;check2;report.json" "check1;check2;cases.csv" "check1;check2;report.md"
+             "check1;check3;report.json" "check1;check3;cases.csv" "check1;check3;report.md"
              "sweep1;sweep2;metrics.csv" "sweep1;sweep2;report.json"
              "map1;map2;map.csv" "map1;map2;locus.csv" "map1;map2;coordinate_locus.csv"
              "map1;map2;summary.json" "verify1;verify2;paving.dat"

@@ -3,17 +3,22 @@
 // shared by check, sweep, singularity map and verify (asmc/app/distributed.hpp).
 #include "asmc/app/distributed.hpp"
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <deque>
 #include <exception>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "asmc/common/errors.hpp"
@@ -46,13 +51,10 @@ void finalize() {
 }
 #endif
 
-/// A rank's results (or its error) as one JSON packet for rank 0.
-json packet_of(std::vector<json>&& local, const std::exception_ptr& error) {
-  json p;
-  if (!error) {
-    p["results"] = std::move(local);
-    return p;
-  }
+#ifdef ASMC_WITH_MPI
+/// An error as JSON for rank 0: {"error": what, "input": is an InputError}; {} for none.
+json error_fields(const std::exception_ptr& error) {
+  if (!error) return json::object();
   try {
     std::rethrow_exception(error);
   } catch (const std::exception& e) {
@@ -62,7 +64,6 @@ json packet_of(std::vector<json>&& local, const std::exception_ptr& error) {
   return {{"error", "unknown error"}, {"input", false}};
 }
 
-#ifdef ASMC_WITH_MPI
 // A packet travels as binary: a CBOR skeleton (binary JSON: doubles bit for bit, nothing
 // formatted or parsed as text) in which every string of kBlobBytes or more (a map block's
 // CSV text, ~100 bytes a pose) is replaced by {"asmc-blob": length}, then those strings as
@@ -94,10 +95,90 @@ void put_blobs(json& j, const std::function<void(std::string&)>& receive) {
 
 #endif
 
-/// Rank r > 0: sends its packet to rank 0. Rank 0: every other rank's packet, in rank order.
-/// (Collective in effect: every rank calls one of them once per run_distributed.)
-void send_to_root(json packet);
-std::vector<json> receive_from_ranks();
+/// Worker threads evaluating indices: `take` hands out the next one (none: the worker
+/// leaves; it may wait on `wake`), `store` keeps a result. Both run under `mutex`, as does the
+/// test hook's tick, so an interrupt raised after the N-th finished index is seen before any
+/// further index starts (a worker preempted between finishing and raising cannot let the
+/// others run on). The first exception stops every worker.
+class Pool {
+ public:
+  using Take = std::function<std::optional<std::size_t>(std::unique_lock<std::mutex>&)>;
+  using Store = std::function<void(std::size_t, json&&)>;
+  Pool(const std::function<json(std::size_t)>& work, Take take, Store store)
+      : work_(work), take_(std::move(take)), store_(std::move(store)) {}
+  ~Pool() { join(); }
+  Pool(const Pool&) = delete;
+  Pool& operator=(const Pool&) = delete;
+
+  /// Starts `threads` workers (the caller may work too: work()).
+  void start(int threads) {
+    alive = threads;
+    for (int t = 0; t < threads; ++t)
+      threads_.emplace_back([this] {
+        work();
+        std::lock_guard<std::mutex> lock(mutex);
+        --alive;
+        changed.notify_all();
+      });
+  }
+  void work() {
+    std::unique_lock<std::mutex> lock(mutex);
+    for (;;) {
+      if (g_interrupt != 0 || error) return;
+      const std::optional<std::size_t> i = take_(lock);
+      if (!i || g_interrupt != 0 || error) return;
+      ++busy;
+      lock.unlock();
+      const auto t0 = std::chrono::steady_clock::now();
+      try {
+        json r = work_(*i);
+        const std::chrono::duration<double> took = std::chrono::steady_clock::now() - t0;
+        lock.lock();
+        seconds_ += took.count();
+        ++units_;
+        store_(*i, std::move(r));
+        test_interrupt_tick();
+      } catch (...) {
+        if (!lock.owns_lock()) lock.lock();
+        if (!error) error = std::current_exception();
+      }
+      --busy;
+      changed.notify_all();
+    }
+  }
+  void join() {
+    for (auto& t : threads_)
+      if (t.joinable()) t.join();
+  }
+  /// Mean duration of a unit on this rank so far (0 before the first).
+  double mean_seconds() const { return units_ > 0 ? seconds_ / static_cast<double>(units_) : 0; }
+
+  std::mutex mutex;
+  std::condition_variable wake, changed;  // to workers; to the thread that feeds them
+  int alive = 0, busy = 0;                // started workers still running; workers computing
+  std::exception_ptr error;
+
+ private:
+  const std::function<json(std::size_t)>& work_;
+  Take take_;
+  Store store_;
+  std::vector<std::thread> threads_;
+  double seconds_ = 0;
+  long units_ = 0;
+};
+
+/// The first index from `next` on whose result is still null (advancing `next` past it).
+std::optional<std::size_t> next_unfinished(const std::vector<json>& results, std::size_t& next) {
+  while (next < results.size() && !results[next].is_null()) ++next;
+  if (next >= results.size()) return std::nullopt;
+  return next++;
+}
+
+bool complete(const std::vector<json>& results) {
+  for (const auto& r : results)
+    if (r.is_null()) return false;
+  return true;
+}
 
 }  // namespace
 
@@ -120,42 +201,18 @@ bool run_parallel(std::size_t n, const std::function<json(std::size_t)>& work, i
   results.resize(n);
   std::size_t next = 0, finished = 0;
   for (const auto& r : results) finished += r.is_null() ? 0 : 1;
-  std::exception_ptr error;
-  // One lock guards next, error, finished, `done` and the test hook's tick, so an interrupt
-  // raised after the N-th finished index is seen before any further index starts (a worker
-  // preempted between finishing and raising cannot let the others run to the end).
-  std::mutex mutex;
-  auto worker = [&] {
-    for (;;) {
-      std::size_t i = 0;
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (g_interrupt != 0 || error) return;
-        i = next++;
-      }
-      if (i >= n) return;
-      if (!results[i].is_null()) continue;
-      try {
-        results[i] = work(i);
-        std::lock_guard<std::mutex> lock(mutex);
+  Pool pool(
+      work, [&](std::unique_lock<std::mutex>&) { return next_unfinished(results, next); },
+      [&](std::size_t i, json&& r) {
+        results[i] = std::move(r);
         ++finished;
         if (done) done(finished);
-        test_interrupt_tick();
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!error) error = std::current_exception();
-      }
-    }
-  };
-  const int k = std::max(1, std::min(threads, static_cast<int>(n)));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < k; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
-  for (const auto& r : results)
-    if (r.is_null()) return false;
-  return true;
+      });
+  pool.start(std::max(1, std::min(threads, static_cast<int>(n))) - 1);
+  pool.work();  // the calling thread is a worker too
+  pool.join();
+  if (pool.error) std::rethrow_exception(pool.error);
+  return complete(results);
 }
 
 #ifdef ASMC_WITH_MPI
@@ -197,38 +254,188 @@ std::vector<std::string> all_gather(const std::string& mine) {
 }
 
 namespace {
-constexpr int kPacketTag = 7101;
+// A report (rank r > 0 to rank 0): the results finished since its last report, and how many
+// more indices it wants or that it has finished (with its error or interrupt, if any). A deal
+// (0 to r): the indices to evaluate, none when there are no more.
+constexpr int kReportTag = 7101;
+constexpr int kBlobTag = 7102;  // the long strings of a report, right after it
+constexpr int kDealTag = 7103;
 
-void send_bytes(const char* data, std::size_t size) {
-  MPI_Send(data, static_cast<int>(size), MPI_CHAR, 0, kPacketTag, MPI_COMM_WORLD);
-}
-
-void send_to_root(json packet) {
+void send_report(json report) {
   std::vector<std::string> blobs;
-  take_blobs(packet, blobs);
+  take_blobs(report, blobs);
   std::string skeleton;
-  json::to_cbor(packet, skeleton);
-  send_bytes(skeleton.data(), skeleton.size());
-  for (const auto& b : blobs) send_bytes(b.data(), b.size());  // in order (MPI keeps it)
+  json::to_cbor(report, skeleton);
+  MPI_Send(skeleton.data(), static_cast<int>(skeleton.size()), MPI_CHAR, 0, kReportTag,
+           MPI_COMM_WORLD);
+  for (const auto& b : blobs)  // in order (MPI keeps it)
+    MPI_Send(b.data(), static_cast<int>(b.size()), MPI_CHAR, 0, kBlobTag, MPI_COMM_WORLD);
 }
 
-std::vector<json> receive_from_ranks() {
-  std::vector<json> packets;
-  for (int r = 1; r < mpi_ranks().size; ++r) {
+/// The report of rank `source` that MPI_Iprobe found (`status`), its blobs put back.
+json receive_report(const MPI_Status& status) {
+  const int source = status.MPI_SOURCE;
+  int size = 0;
+  MPI_Get_count(&status, MPI_CHAR, &size);
+  std::string skeleton(static_cast<std::size_t>(size), '\0');
+  MPI_Recv(skeleton.data(), size, MPI_CHAR, source, kReportTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  json report = json::from_cbor(skeleton);
+  put_blobs(report, [source](std::string& text) {
+    MPI_Recv(text.data(), static_cast<int>(text.size()), MPI_CHAR, source, kBlobTag, MPI_COMM_WORLD,
+             MPI_STATUS_IGNORE);
+  });
+  return report;
+}
+
+/// How long a main thread sleeps between looks for MPI messages: waking costs ~20-30 us of
+/// CPU that a worker sharing the core pays, so a quarter of this rank's mean unit (a rank
+/// holds one index ahead per worker, so a reply within a unit keeps it busy), in [0.1, 5] ms.
+std::chrono::microseconds poll_period(const Pool& pool) {
+  const double us = pool.mean_seconds() * 1e6 / 4;
+  if (us <= 0) return std::chrono::microseconds(1000);
+  return std::chrono::microseconds(static_cast<long>(std::clamp(us, 100.0, 5000.0)));
+}
+
+/// Rank 0: deals the indices of `results` still null in order (its own workers take them directly,
+/// the other ranks on request), keeps every rank's results and serves reports until every rank has
+/// finished. Stops dealing at an interrupt or error on any rank.
+bool lead(const std::function<json(std::size_t)>& work, int workers, std::vector<json>& results,
+          const std::function<void(std::size_t)>& done) {
+  std::size_t next = 0, finished = 0;
+  for (const auto& r : results) finished += r.is_null() ? 0 : 1;
+  bool stopping = false;
+  auto store = [&](std::size_t i, json&& r) {
+    results[i] = std::move(r);
+    ++finished;
+    if (done) done(finished);
+  };
+  auto deal = [&]() -> std::optional<std::size_t> {
+    if (stopping) return std::nullopt;
+    return next_unfinished(results, next);
+  };
+  Pool pool(
+      work, [&](std::unique_lock<std::mutex>&) { return deal(); }, store);
+  pool.start(workers);
+  int open = mpi_ranks().size - 1;  // ranks that have not sent their final report
+  std::vector<json> errors(static_cast<std::size_t>(open) + 1);  // by rank
+  std::unique_lock<std::mutex> lock(pool.mutex);
+  for (;;) {
+    if (g_interrupt != 0 || pool.error) stopping = true;
+    lock.unlock();
+    int arrived = 0;
     MPI_Status status;
-    MPI_Probe(r, kPacketTag, MPI_COMM_WORLD, &status);
-    int size = 0;
-    MPI_Get_count(&status, MPI_CHAR, &size);
-    std::string skeleton(static_cast<std::size_t>(size), '\0');
-    MPI_Recv(skeleton.data(), size, MPI_CHAR, r, kPacketTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-    json p = json::from_cbor(skeleton);
-    put_blobs(p, [r](std::string& text) {
-      MPI_Recv(text.data(), static_cast<int>(text.size()), MPI_CHAR, r, kPacketTag, MPI_COMM_WORLD,
-               MPI_STATUS_IGNORE);
-    });
-    packets.push_back(std::move(p));
+    MPI_Iprobe(MPI_ANY_SOURCE, kReportTag, MPI_COMM_WORLD, &arrived, &status);
+    json report = arrived != 0 ? receive_report(status) : json();
+    lock.lock();
+    if (arrived == 0) {
+      if (open == 0 && pool.alive == 0) break;
+      pool.changed.wait_for(lock, poll_period(pool));
+      continue;
+    }
+    const auto& index = report["index"];
+    auto& result = report["results"];
+    for (std::size_t k = 0; k < index.size(); ++k)
+      store(index[k].get<std::size_t>(), std::move(result[k]));
+    if (report.contains("error")) errors[static_cast<std::size_t>(status.MPI_SOURCE)] = report;
+    if (report.contains("error") || report["interrupted"].get<bool>()) stopping = true;
+    if (report["final"].get<bool>()) {
+      --open;
+      continue;
+    }
+    std::vector<unsigned long long> dealt;
+    for (int w = report["want"].get<int>(); w > 0; --w)
+      if (const auto i = deal()) dealt.push_back(*i);
+    lock.unlock();
+    MPI_Send(dealt.data(), static_cast<int>(dealt.size()), MPI_UNSIGNED_LONG_LONG,
+             status.MPI_SOURCE, kDealTag, MPI_COMM_WORLD);
+    lock.lock();
   }
-  return packets;
+  lock.unlock();
+  pool.join();
+  if (pool.error) std::rethrow_exception(pool.error);  // rank 0's first, then in rank order
+  for (const json& e : errors) {
+    if (e.is_null()) continue;
+    const std::string what = e["error"];
+    if (e["input"].get<bool>()) throw InputError("", what);
+    throw NumericalFailure(what);
+  }
+  return complete(results);
+}
+
+/// Rank r > 0: asks rank 0 for indices (one ahead per worker), evaluates them on its workers
+/// and reports their results, until rank 0 has no more (or an interrupt or error here).
+void follow(const std::function<json(std::size_t)>& work, int workers) {
+  std::deque<std::size_t> queue;
+  bool closed = false;  // rank 0 has no more indices for us
+  json index = json::array(), result = json::array();
+  Pool pool(
+      work,
+      [&](std::unique_lock<std::mutex>& lock) -> std::optional<std::size_t> {
+        pool.wake.wait(lock, [&] {
+          return !queue.empty() || closed || g_interrupt != 0 || pool.error != nullptr;
+        });
+        if (queue.empty()) return std::nullopt;
+        const std::size_t i = queue.front();
+        queue.pop_front();
+        return i;
+      },
+      [&](std::size_t i, json&& r) {
+        index.push_back(i);
+        result.push_back(std::move(r));
+      });
+  pool.start(workers);
+  std::vector<unsigned long long> dealt;
+  MPI_Request request = MPI_REQUEST_NULL;
+  std::unique_lock<std::mutex> lock(pool.mutex);
+  for (;;) {
+    if (request != MPI_REQUEST_NULL) {
+      lock.unlock();
+      int arrived = 0;
+      MPI_Status status;
+      MPI_Test(&request, &arrived, &status);
+      lock.lock();
+      if (arrived != 0) {
+        int count = 0;
+        MPI_Get_count(&status, MPI_UNSIGNED_LONG_LONG, &count);
+        if (count == 0) closed = true;
+        queue.insert(queue.end(), dealt.begin(), dealt.begin() + count);
+      }
+    }
+    const bool stop = closed || g_interrupt != 0 || pool.error;
+    pool.wake.notify_all();
+    if (request == MPI_REQUEST_NULL && pool.alive == 0) break;
+    const int want = 2 * workers - pool.busy - static_cast<int>(queue.size());
+    if (request == MPI_REQUEST_NULL && !stop && want > 0) {
+      json report{{"index", std::move(index)},
+                  {"results", std::move(result)},
+                  {"want", want},
+                  {"final", false},
+                  {"interrupted", false}};
+      index = json::array();
+      result = json::array();
+      lock.unlock();
+      dealt.assign(static_cast<std::size_t>(want), 0);
+      MPI_Irecv(dealt.data(), want, MPI_UNSIGNED_LONG_LONG, 0, kDealTag, MPI_COMM_WORLD, &request);
+      send_report(std::move(report));
+      lock.lock();
+      continue;
+    }
+    // waiting for a deal: look again soon; else a worker's finish (or an interrupt) wakes us
+    const auto nothing_asked = std::chrono::milliseconds(20);
+    pool.changed.wait_for(
+        lock, request != MPI_REQUEST_NULL
+                  ? poll_period(pool)
+                  : std::chrono::duration_cast<std::chrono::microseconds>(nothing_asked));
+  }
+  lock.unlock();
+  pool.join();
+  json report = error_fields(pool.error);
+  report["index"] = std::move(index);
+  report["results"] = std::move(result);
+  report["final"] = true;
+  report["interrupted"] = g_interrupt != 0;
+  send_report(std::move(report));
+  if (pool.error) std::rethrow_exception(pool.error);
 }
 }  // namespace
 
@@ -249,10 +456,11 @@ std::vector<std::string> all_gather(const std::string& mine) {
 }
 namespace {
 // without MPI there is one rank: run_distributed never gets here
-void send_to_root(json) {}
-std::vector<json> receive_from_ranks() {
-  return {};
+bool lead(const std::function<json(std::size_t)>&, int, std::vector<json>&,
+          const std::function<void(std::size_t)>&) {
+  return false;
 }
+void follow(const std::function<json(std::size_t)>&, int) {}
 }  // namespace
 bool interrupt_requested_anywhere() {
   return interrupt_requested();
@@ -265,47 +473,11 @@ bool run_distributed(std::size_t n, const std::function<json(std::size_t)>& work
   const Ranks ranks = mpi_ranks();
   if (ranks.size == 1) return run_parallel(n, work, threads, results, done);
   results.resize(n);
-  const auto size = static_cast<std::size_t>(ranks.size);
-  // the indices of this rank, in order; the others are not ours
-  std::vector<std::size_t> mine;
-  for (std::size_t i = static_cast<std::size_t>(ranks.rank); i < n; i += size) mine.push_back(i);
-  std::vector<json> local(mine.size());
-  for (std::size_t k = 0; k < mine.size(); ++k) local[k] = results[mine[k]];
-  std::exception_ptr error;
-  try {
-    run_parallel(
-        mine.size(), [&](std::size_t k) { return work(mine[k]); }, threads, local,
-        ranks.root() ? done : std::function<void(std::size_t)>{});
-  } catch (...) {
-    error = std::current_exception();
-  }
-  // rank 0 keeps its own results; the others send theirs to it
-  if (!ranks.root()) {
-    send_to_root(packet_of(std::move(local), error));
-    if (error) std::rethrow_exception(error);
-    return true;
-  }
-  std::vector<json> packets = receive_from_ranks();  // every rank's, before any error is thrown
-  if (error) std::rethrow_exception(error);          // rank 0 is the first rank
-  bool complete = true;
-  for (std::size_t k = 0; k < local.size(); ++k) {
-    if (local[k].is_null()) complete = false;
-    results[k * size] = std::move(local[k]);
-  }
-  for (std::size_t r = 1; r < size; ++r) {
-    json& p = packets[r - 1];
-    if (p.contains("error")) {
-      const std::string what = p["error"];
-      if (p["input"].get<bool>()) throw InputError("", what);
-      throw NumericalFailure(what);
-    }
-    auto& res = p["results"];
-    for (std::size_t k = 0; k < res.size(); ++k) {
-      if (res[k].is_null()) complete = false;
-      results[r + k * size] = std::move(res[k]);
-    }
-  }
-  return complete;
+  // every rank's main thread talks MPI (MPI_THREAD_FUNNELED) while `threads` workers compute
+  const int workers = std::max(1, threads);
+  if (ranks.root()) return lead(work, workers, results, done);
+  follow(work, workers);
+  return true;
 }
 
 std::vector<std::vector<double>> all_gather_packets(std::size_t count,

@@ -35,11 +35,16 @@ struct Ranks {
   bool root() const { return rank == 0; }
 };
 Ranks mpi_ranks();
-/// run_parallel over the ranks: rank r takes the indices i with i % size == r (threaded
-/// within the rank), then rank 0 gathers every result (CBOR packets: binary JSON, strings as
-/// raw bytes, doubles bit for bit; rank 0's own stay in memory). On rank 0 `results` is complete
-/// (null entries only for an interrupt); other ranks must not write outputs. An error on any
-/// rank is rethrown on rank 0 (InputError stays InputError).
+/// run_parallel over the ranks: rank 0 deals the indices in order on demand (its own
+/// workers take the next one; every other rank asks for one index ahead per worker and sends
+/// back its results with each request), so a rank that draws cheap indices takes more of
+/// them. Every rank's main thread talks MPI while `threads` workers compute (MPI calls come
+/// from the main thread only: MPI_THREAD_FUNNELED). Results travel as CBOR packets (binary
+/// JSON, strings as raw bytes, doubles bit for bit) and land by index, so `results` on rank 0
+/// does not depend on who computed what: it is complete (null entries only for an interrupt);
+/// other ranks must not write outputs. An interrupt or error on any rank stops the dealing; an
+/// error is rethrown on rank 0 (InputError stays InputError). `done` is called on rank 0 with
+/// the number of indices finished on all ranks.
 bool run_distributed(std::size_t n, const std::function<nlohmann::json(std::size_t)>& work,
                      int threads, std::vector<nlohmann::json>& results,
                      const std::function<void(std::size_t)>& done = {});
