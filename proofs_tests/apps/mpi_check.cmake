@@ -26,6 +26,17 @@ if(NOT EXISTS ${WORK}/check3/checkpoint.json)
 endif()
 run(0 ${mpi} ${ASMC} check ${suite} --out ${WORK}/check3 --threads 2 --resume)
 run(0 ${ASMC} sweep ${sweep} --out ${WORK}/sweep1 --threads 2)
+# an input error in one run (rho < 0 in run 8), on whichever rank computes it: exit 2 with
+# the run's message on rank 0, as on one rank
+file(WRITE ${WORK}/bad_sweep.toml
+     "name = \"bad\"\nscenario = \"${SRC}/scenarios/chapter5/tss_5_1_1_smc.toml\"\n"
+     "method = \"grid\"\nset = [\"sim.t_end=0.2\"]\nmetrics = [\"sigma_rms\"]\n"
+     "[[parameter]]\nkey = \"controller.rho\"\nvalues = [5, 4, 3, 2, 1, 2, 3, 4, -1, 3, 4]\n")
+execute_process(COMMAND ${mpi} ${ASMC} sweep ${WORK}/bad_sweep.toml --out ${WORK}/bad --threads 1
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "run 8: .*controller.rho")
+  message(FATAL_ERROR "an input error on 2 ranks: exit ${rc}, expected 2 naming run 8\n${err}")
+endif()
 run(0 ${mpi} ${ASMC} sweep ${sweep} --out ${WORK}/sweep2 --threads 1)
 run(0 ${ASMC} singularity map ${map} ${small_map} --out ${WORK}/map1 --threads 2)
 run(0 ${mpi} ${ASMC} singularity map ${map} ${small_map} --out ${WORK}/map2 --threads 1)
