@@ -272,9 +272,13 @@ BnbRun verify(const Property& property, const BnbSettings& s, const BnbDistribut
     if (size == 1) {
       pool.run(work.size(), [&](std::size_t k) { out[k] = evaluate(work[k]); });
     } else {  // this process's share, then every process gets every outcome
-      const std::size_t mine = work.size() > rank ? (work.size() - rank + size - 1) / size : 0;
-      std::vector<std::vector<double>> packets(mine);
-      pool.run(mine, [&](std::size_t m) { packets[m] = pack(evaluate(work[rank + m * size])); });
+      std::vector<std::size_t> mine;
+      if (dist.share)
+        mine = dist.share(work.size());
+      else
+        for (std::size_t k = rank; k < work.size(); k += size) mine.push_back(k);
+      std::vector<std::vector<double>> packets(mine.size());
+      pool.run(mine.size(), [&](std::size_t m) { packets[m] = pack(evaluate(work[mine[m]])); });
       const auto all = dist.all_gather(work.size(), packets);
       for (std::size_t k = 0; k < work.size(); ++k) out[k] = unpack(all.at(k));
     }

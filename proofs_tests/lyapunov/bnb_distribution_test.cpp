@@ -4,6 +4,7 @@
 // from its state, and a search whose batches are split over several replicas that exchange
 // their packets, give exactly the one-process result.
 #include <condition_variable>
+#include <functional>
 #include <mutex>
 #include <thread>
 
@@ -60,10 +61,21 @@ void same_result(const BnbResult& a, const BnbResult& b) {
   }
 }
 
-/// `size` replicas in threads; all_gather is a barrier at which they swap packets.
+/// `size` replicas in threads; all_gather is a barrier at which they swap packets. Box k of
+/// a batch belongs to replica owner(k) (k % size by default).
 class Exchange {
  public:
-  explicit Exchange(int size) : size_(static_cast<std::size_t>(size)), mine_(size_) {}
+  explicit Exchange(int size, std::function<std::size_t(std::size_t)> owner = {})
+      : size_(static_cast<std::size_t>(size)), mine_(size_), owner_(std::move(owner)) {
+    if (!owner_) owner_ = [this](std::size_t k) { return k % size_; };
+  }
+  /// Replica `rank`'s boxes of a batch of `count` (the BnbDistribution::share of the owners).
+  std::vector<std::size_t> share(int rank, std::size_t count) const {
+    std::vector<std::size_t> mine;
+    for (std::size_t k = 0; k < count; ++k)
+      if (owner_(k) == static_cast<std::size_t>(rank)) mine.push_back(k);
+    return mine;
+  }
   std::vector<std::vector<double>> all_gather(int rank, std::size_t count,
                                               const std::vector<std::vector<double>>& mine) {
     std::unique_lock<std::mutex> lk(m_);
@@ -71,8 +83,11 @@ class Exchange {
     mine_[static_cast<std::size_t>(rank)] = mine;
     if (++arrived_ == size_) {
       all_.assign(count, {});
-      for (std::size_t r = 0; r < size_; ++r)
-        for (std::size_t m = 0; m < mine_[r].size(); ++m) all_[r + m * size_] = mine_[r][m];
+      std::vector<std::size_t> next(size_, 0);
+      for (std::size_t k = 0; k < count; ++k) {
+        const std::size_t r = owner_(k);
+        all_[k] = mine_[r].at(next[r]++);
+      }
       arrived_ = 0;
       ++round_;
       cv_.notify_all();
@@ -87,6 +102,7 @@ class Exchange {
   std::uint64_t round_ = 0;
   std::vector<std::vector<std::vector<double>>> mine_;
   std::vector<std::vector<double>> all_;
+  std::function<std::size_t(std::size_t)> owner_;
   std::mutex m_;
   std::condition_variable cv_;
 };
@@ -125,22 +141,29 @@ TEST_CASE("branch and bound: batches split over 2 or 3 replicas give the one-pro
           "[lyapunov][bnb][mpi]") {
   const auto p = cubic();
   const BnbResult one = verify(p, settings(1));
-  for (int size : {2, 3}) {
-    Exchange ex(size);
+  // round robin over 2 and 3 replicas, and an uneven split given by `share` (replica 1
+  // checks every third box, as a slower rank of asmc verify would)
+  const std::function<std::size_t(std::size_t)> third = [](std::size_t k) {
+    return k % 3 == 2 ? std::size_t{1} : std::size_t{0};
+  };
+  for (const auto& [size, owner] : {std::pair{2, std::function<std::size_t(std::size_t)>{}},
+                                    std::pair{3, decltype(third){}}, std::pair{2, third}}) {
+    Exchange ex(size, owner);
     std::vector<BnbRun> runs(static_cast<std::size_t>(size));
     std::vector<std::thread> replicas;
     for (int r = 0; r < size; ++r)
-      replicas.emplace_back([&, r] {
+      replicas.emplace_back([&, r, uneven = static_cast<bool>(owner)] {
         BnbDistribution d;
         d.rank = r;
         d.size = size;
+        if (uneven) d.share = [&, r](std::size_t count) { return ex.share(r, count); };
         d.all_gather = [&, r](std::size_t count, const std::vector<std::vector<double>>& mine) {
           return ex.all_gather(r, count, mine);
         };
         runs[static_cast<std::size_t>(r)] = verify(p, settings(1), d, nullptr);
       });
     for (auto& t : replicas) t.join();
-    INFO(size << " replicas");
+    INFO(size << " replicas" << (owner ? ", uneven split" : ""));
     for (const auto& run : runs) same_result(run.result, one);
   }
 }

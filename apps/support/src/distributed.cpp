@@ -480,27 +480,69 @@ bool run_distributed(std::size_t n, const std::function<json(std::size_t)>& work
   return true;
 }
 
-std::vector<std::vector<double>> all_gather_packets(std::size_t count,
-                                                    const std::vector<std::vector<double>>& mine) {
-  // one text per rank: for each packet its length, then its doubles, all as raw bytes
-  std::string text;
+std::vector<std::size_t> RankShares::share(std::size_t count) {
+  const auto size = static_cast<std::size_t>(mpi_ranks().size);
+  const auto rank = static_cast<std::size_t>(mpi_ranks().rank);
+  if (rate_.size() != size) rate_.assign(size, 0.0);
+  // unmeasured ranks count as the fastest; none below 1/16 of it, so that every rank keeps a
+  // share to be measured on (a core busy for a while recovers)
+  const double fastest = std::max(1.0, *std::max_element(rate_.begin(), rate_.end()));
+  std::vector<double> speed(size);
+  for (std::size_t r = 0; r < size; ++r)
+    speed[r] = rate_[r] > 0 ? std::max(rate_[r], fastest / 16) : fastest;
+  // index k to the rank that would finish its share + 1 first (ties: the lower rank): an
+  // interleaved split, so costs that drift along the batch fall on every rank
+  std::vector<std::size_t> held(size, 0), mine;
+  owner_.assign(count, 0);
+  for (std::size_t k = 0; k < count; ++k) {
+    std::size_t best = 0;
+    for (std::size_t r = 1; r < size; ++r)
+      if (static_cast<double>(held[r] + 1) / speed[r] <
+          static_cast<double>(held[best] + 1) / speed[best])
+        best = r;
+    owner_[k] = static_cast<int>(best);
+    ++held[best];
+    if (best == rank) mine.push_back(k);
+  }
+  start_ = std::chrono::steady_clock::now();
+  return mine;
+}
+
+std::vector<std::vector<double>> RankShares::all_gather(
+    std::size_t count, const std::vector<std::vector<double>>& mine) {
+  // one text per rank: the seconds its share took, then for each packet its length and its
+  // doubles, all as raw bytes
+  const double took =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  std::string text(reinterpret_cast<const char*>(&took), sizeof took);
   for (const auto& p : mine) {
     const double len = static_cast<double>(p.size());
     text.append(reinterpret_cast<const char*>(&len), sizeof len);
     text.append(reinterpret_cast<const char*>(p.data()), p.size() * sizeof(double));
   }
-  const auto texts = all_gather(text);
-  const std::size_t size = texts.size();
+  const auto texts = asmc::app::all_gather(text);
   std::vector<std::vector<double>> out(count);
-  for (std::size_t r = 0; r < size; ++r) {
-    std::size_t at = 0;
-    for (std::size_t k = r; k < count; k += size) {
-      double len = 0;
-      std::memcpy(&len, texts[r].data() + at, sizeof len);
-      at += sizeof len;
-      out[k].resize(static_cast<std::size_t>(len));
-      std::memcpy(out[k].data(), texts[r].data() + at, out[k].size() * sizeof(double));
+  for (std::size_t r = 0; r < texts.size(); ++r) {
+    const char* at = texts[r].data();
+    auto read = [&at] {
+      double v = 0;
+      std::memcpy(&v, at, sizeof v);
+      at += sizeof v;
+      return v;
+    };
+    const double seconds = read();
+    std::size_t held = 0;
+    for (std::size_t k = 0; k < count; ++k) {
+      if (owner_[k] != static_cast<int>(r)) continue;
+      out[k].resize(static_cast<std::size_t>(read()));
+      std::memcpy(out[k].data(), at, out[k].size() * sizeof(double));
       at += out[k].size() * sizeof(double);
+      ++held;
+    }
+    // the same doubles on every rank, so the same speeds and the same next split
+    if (held > 0 && seconds > 0) {
+      const double measured = static_cast<double>(held) / seconds;
+      rate_[r] = rate_[r] > 0 ? (rate_[r] + measured) / 2 : measured;
     }
   }
   return out;

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "asmc/app/verify_search.hpp"
 
+#include <memory>
+
 #include "asmc/app/distributed.hpp"
 
 namespace ly = asmc::lyapunov;
@@ -85,7 +87,11 @@ ly::BnbRun search(const ly::Property& property, const ly::BnbSettings& settings,
   ly::BnbDistribution d;
   d.rank = ranks.rank;
   d.size = ranks.size;
-  d.all_gather = all_gather_packets;
+  auto shares = std::make_shared<RankShares>();
+  d.share = [shares](std::size_t count) { return shares->share(count); };
+  d.all_gather = [shares](std::size_t count, const std::vector<std::vector<double>>& mine) {
+    return shares->all_gather(count, mine);
+  };
   if (interruptible)
     d.stop = [] {
       test_interrupt_tick();  // a tick per batch on every rank: the same batch everywhere

@@ -85,13 +85,16 @@ struct BnbState {
 };
 
 /// How a search is spread over processes and stopped (apps/ supplies MPI and SIGINT).
-/// Every process runs the same search: process `rank` of `size` checks the boxes k of a
-/// batch with k % size == rank (on its own threads), then `all_gather` hands every process
-/// the packets of all boxes, so all of them merge the same outcomes in the same order and
-/// the result does not depend on `size`. `stop` is asked before every batch and must give
+/// Every process runs the same search: process `rank` of `size` checks its share of the
+/// boxes k of a batch (on its own threads), then `all_gather` hands every process the packets
+/// of all boxes, so all of them merge the same outcomes in the same order and the result does
+/// not depend on `size` nor on the shares. `stop` is asked before every batch and must give
 /// the same answer on every process.
 struct BnbDistribution {
   int rank = 0, size = 1;
+  /// This process's boxes k of a batch of `count`, increasing; the shares of all processes
+  /// partition [0, count). Empty: the boxes with k % size == rank.
+  std::function<std::vector<std::size_t>(std::size_t count)> share;
   /// `mine`: this process's packets, in k order; returns the `count` packets of the batch.
   std::function<std::vector<std::vector<double>>(std::size_t count,
                                                  const std::vector<std::vector<double>>& mine)>

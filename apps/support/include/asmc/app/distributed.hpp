@@ -6,6 +6,7 @@
 /// do not depend on the number of threads, the split of its indices over MPI ranks,
 /// interruption by SIGINT/SIGTERM, and a checkpoint in the --out folder that `--resume`
 /// continues from.
+#include <chrono>
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -50,10 +51,25 @@ bool run_distributed(std::size_t n, const std::function<nlohmann::json(std::size
                      const std::function<void(std::size_t)>& done = {});
 /// Every rank's `mine`, in rank order, on every rank (one rank: {mine}).
 std::vector<std::string> all_gather(const std::string& mine);
-/// Packets of `count` indices dealt round-robin (rank r holds k % size == r, in k order):
-/// every index's packet, in k order, on every rank. Doubles travel bit for bit.
-std::vector<std::vector<double>> all_gather_packets(std::size_t count,
-                                                    const std::vector<std::vector<double>>& mine);
+/// Batches of indices split over the ranks in proportion to each rank's speed (indices per
+/// second of its work in the batches so far, exchanged with the packets, so every rank
+/// computes the same split): a rank slowed by a busy core or by costly indices takes fewer
+/// next time. The split decides only who computes what; every rank receives every packet.
+class RankShares {
+ public:
+  /// This rank's indices of a batch of `count`, increasing (equal speeds: k % size == rank);
+  /// starts timing this rank's work on them.
+  std::vector<std::size_t> share(std::size_t count);
+  /// `mine`: the packets of share(count), in order. Every index's packet, in order, on every
+  /// rank; doubles travel bit for bit (a collective call: every rank makes it).
+  std::vector<std::vector<double>> all_gather(std::size_t count,
+                                              const std::vector<std::vector<double>>& mine);
+
+ private:
+  std::vector<double> rate_;  ///< indices per second by rank, 0 before the first measure
+  std::vector<int> owner_;    ///< the rank of each index of the current batch
+  std::chrono::steady_clock::time_point start_;
+};
 
 /// SIGINT/SIGTERM set a flag that run_parallel polls (a second signal kills as usual).
 void install_interrupt_handlers();
