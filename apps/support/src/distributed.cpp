@@ -261,16 +261,53 @@ constexpr int kReportTag = 7101;
 constexpr int kBlobTag = 7102;  // the long strings of a report, right after it
 constexpr int kDealTag = 7103;
 
-void send_report(json report) {
-  std::vector<std::string> blobs;
-  take_blobs(report, blobs);
-  std::string skeleton;
-  json::to_cbor(report, skeleton);
-  MPI_Send(skeleton.data(), static_cast<int>(skeleton.size()), MPI_CHAR, 0, kReportTag,
-           MPI_COMM_WORLD);
-  for (const auto& b : blobs)  // in order (MPI keeps it)
-    MPI_Send(b.data(), static_cast<int>(b.size()), MPI_CHAR, 0, kBlobTag, MPI_COMM_WORLD);
-}
+/// Reports on their way to rank 0, sent without waiting: a blocking send of a map block's CSV
+/// text would spin in MPI until rank 0 looks, on a core that a worker needs. Each report's
+/// bytes stay here until MPI is done with them.
+class Outbox {
+ public:
+  Outbox() = default;
+  Outbox(const Outbox&) = delete;
+  Outbox& operator=(const Outbox&) = delete;
+  ~Outbox() { flush(); }
+
+  void send(json report) {
+    Parcel& p = parcels_.emplace_back();  // a deque: earlier parcels stay where they are
+    take_blobs(report, p.blobs);
+    json::to_cbor(report, p.skeleton);
+    p.requests.resize(1 + p.blobs.size());
+    MPI_Isend(p.skeleton.data(), static_cast<int>(p.skeleton.size()), MPI_CHAR, 0, kReportTag,
+              MPI_COMM_WORLD, &p.requests[0]);
+    for (std::size_t b = 0; b < p.blobs.size(); ++b)  // in order (MPI keeps it)
+      MPI_Isend(p.blobs[b].data(), static_cast<int>(p.blobs[b].size()), MPI_CHAR, 0, kBlobTag,
+                MPI_COMM_WORLD, &p.requests[b + 1]);
+  }
+  /// Lets MPI move the parcels on; drops those that arrived.
+  void progress() {
+    while (!parcels_.empty()) {
+      Parcel& p = parcels_.front();
+      int sent = 0;
+      MPI_Testall(static_cast<int>(p.requests.size()), p.requests.data(), &sent,
+                  MPI_STATUSES_IGNORE);
+      if (sent == 0) return;
+      parcels_.pop_front();
+    }
+  }
+  bool empty() const { return parcels_.empty(); }
+  void flush() {
+    for (Parcel& p : parcels_)
+      MPI_Waitall(static_cast<int>(p.requests.size()), p.requests.data(), MPI_STATUSES_IGNORE);
+    parcels_.clear();
+  }
+
+ private:
+  struct Parcel {
+    std::string skeleton;
+    std::vector<std::string> blobs;
+    std::vector<MPI_Request> requests;
+  };
+  std::deque<Parcel> parcels_;
+};
 
 /// The report of rank `source` that MPI_Iprobe found (`status`), its blobs put back.
 json receive_report(const MPI_Status& status) {
@@ -386,8 +423,12 @@ void follow(const std::function<json(std::size_t)>& work, int workers) {
   pool.start(workers);
   std::vector<unsigned long long> dealt;
   MPI_Request request = MPI_REQUEST_NULL;
+  Outbox outbox;
   std::unique_lock<std::mutex> lock(pool.mutex);
   for (;;) {
+    lock.unlock();
+    outbox.progress();
+    lock.lock();
     if (request != MPI_REQUEST_NULL) {
       lock.unlock();
       int arrived = 0;
@@ -416,14 +457,15 @@ void follow(const std::function<json(std::size_t)>& work, int workers) {
       lock.unlock();
       dealt.assign(static_cast<std::size_t>(want), 0);
       MPI_Irecv(dealt.data(), want, MPI_UNSIGNED_LONG_LONG, 0, kDealTag, MPI_COMM_WORLD, &request);
-      send_report(std::move(report));
+      outbox.send(std::move(report));
       lock.lock();
       continue;
     }
-    // waiting for a deal: look again soon; else a worker's finish (or an interrupt) wakes us
+    // waiting for a deal or a send: look again soon; else a worker's finish (or, within
+    // 20 ms, an interrupt) wakes us
     const auto nothing_asked = std::chrono::milliseconds(20);
     pool.changed.wait_for(
-        lock, request != MPI_REQUEST_NULL
+        lock, request != MPI_REQUEST_NULL || !outbox.empty()
                   ? poll_period(pool)
                   : std::chrono::duration_cast<std::chrono::microseconds>(nothing_asked));
   }
@@ -434,7 +476,8 @@ void follow(const std::function<json(std::size_t)>& work, int workers) {
   report["results"] = std::move(result);
   report["final"] = true;
   report["interrupted"] = g_interrupt != 0;
-  send_report(std::move(report));
+  outbox.send(std::move(report));
+  outbox.flush();
   if (pool.error) std::rethrow_exception(pool.error);
 }
 }  // namespace
