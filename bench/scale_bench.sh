@@ -7,9 +7,11 @@
 # run writes into a fresh --out folder (replacing a previous run's 100 MB map.csv would time
 # the file system's unlink, not asmc).
 #   bench/scale_bench.sh [ASMC] [REPEATS]    (default: build/bench/apps/asmc, best of 2)
-# Needs an MPI build (ASMC_WITH_MPI, OpenMPI's mpirun) for the ranks column; MPIRUN overrides
-# the launcher (default: mpirun --allow-run-as-root --oversubscribe -n 2), e.g. with
-# `--mca pml ob1 --mca btl self,vader` (shared memory only, no network transports probed);
+# Needs an MPI build (ASMC_WITH_MPI, OpenMPI's mpirun) for the ranks column. The default
+# launcher, mpirun --allow-run-as-root --oversubscribe --mca pml ob1 --mca btl self,vader -n 2,
+# uses shared memory only: OpenMPI 4.1's defaults probe the network transports (UCX, OFI) in
+# every rank's MPI_Init, ~0.3 s that one machine does not need (docs/check.md "Speed-ups");
+# MPIRUN overrides it (MPIRUN="mpirun --allow-run-as-root --oversubscribe -n 2": the defaults).
 # ONLY="map verify" times only the rows whose names contain one of those words.
 set -eu
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -51,9 +53,10 @@ best() {
   echo "$b"
 }
 load() { cut -d' ' -f1 /proc/loadavg; }
-mpi=${MPIRUN:-mpirun --allow-run-as-root --oversubscribe -n 2}
+mpi=${MPIRUN:-mpirun --allow-run-as-root --oversubscribe --mca pml ob1 --mca btl self,vader -n 2}
 map="$here/scenarios/singularity/semi_regular_yaw.toml"
 echo "load before: $(uptime)"
+echo "asmc: $asmc; launcher: $mpi; best of $repeats"
 has_mpi=0
 if command -v mpirun > /dev/null; then
   has_mpi=1
