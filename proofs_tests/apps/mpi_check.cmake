@@ -17,7 +17,26 @@ set(mpi ${MPIEXEC} --allow-run-as-root --oversubscribe -n 2)
 set(small_map --set "singularity.map.points=[41,61]")
 run(0 ${ASMC} check ${suite} --out ${WORK}/check1 --threads 1)
 run(0 ${mpi} ${ASMC} check ${suite} --out ${WORK}/check2 --threads 1)
+# interrupted on 2 ranks (the hook raises SIGINT on each rank at its 3rd finished case), then
+# resumed on 2 ranks of 2 threads: the cases dealt but not started stay for --resume
+run(130 ${CMAKE_COMMAND} -E env ASMC_TEST_INTERRUPT_AFTER=3
+    ${mpi} -x ASMC_TEST_INTERRUPT_AFTER ${ASMC} check ${suite} --out ${WORK}/check3 --threads 1)
+if(NOT EXISTS ${WORK}/check3/checkpoint.json)
+  message(FATAL_ERROR "an interrupted run on 2 ranks left no checkpoint")
+endif()
+run(0 ${mpi} ${ASMC} check ${suite} --out ${WORK}/check3 --threads 2 --resume)
 run(0 ${ASMC} sweep ${sweep} --out ${WORK}/sweep1 --threads 2)
+# an input error in one run (rho < 0 in run 8), on whichever rank computes it: exit 2 with
+# the run's message on rank 0, as on one rank
+file(WRITE ${WORK}/bad_sweep.toml
+     "name = \"bad\"\nscenario = \"${SRC}/scenarios/chapter5/tss_5_1_1_smc.toml\"\n"
+     "method = \"grid\"\nset = [\"sim.t_end=0.2\"]\nmetrics = [\"sigma_rms\"]\n"
+     "[[parameter]]\nkey = \"controller.rho\"\nvalues = [5, 4, 3, 2, 1, 2, 3, 4, -1, 3, 4]\n")
+execute_process(COMMAND ${mpi} ${ASMC} sweep ${WORK}/bad_sweep.toml --out ${WORK}/bad --threads 1
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "run 8: .*controller.rho")
+  message(FATAL_ERROR "an input error on 2 ranks: exit ${rc}, expected 2 naming run 8\n${err}")
+endif()
 run(0 ${mpi} ${ASMC} sweep ${sweep} --out ${WORK}/sweep2 --threads 1)
 run(0 ${ASMC} singularity map ${map} ${small_map} --out ${WORK}/map1 --threads 2)
 run(0 ${mpi} ${ASMC} singularity map ${map} ${small_map} --out ${WORK}/map2 --threads 1)
@@ -33,6 +52,7 @@ foreach(dir verify1 verify2)
   file(WRITE ${WORK}/${dir}/report-untimed.json "${text}")
 endforeach()
 foreach(pair "check1;check2;report.json" "check1;check2;cases.csv" "check1;check2;report.md"
+             "check1;check3;report.json" "check1;check3;cases.csv" "check1;check3;report.md"
              "sweep1;sweep2;metrics.csv" "sweep1;sweep2;report.json"
              "map1;map2;map.csv" "map1;map2;locus.csv" "map1;map2;coordinate_locus.csv"
              "map1;map2;summary.json" "verify1;verify2;paving.dat"
