@@ -203,11 +203,15 @@ void map_figure(const Job& j, const std::string& un, const std::string& vn,
      << "set palette rgbformulae 33,13,10\nset size ratio -1\nset size noratio\n"
      << "set xrange [" << j.map.lower[0] << ":" << j.map.upper[0] << "]\n"
      << "set yrange [" << j.map.lower[1] << ":" << j.map.upper[1] << "]\n"
-     << "plot '" << t.image.filename().string() << "' binary array=(" << j.map.points[0] << ","
-     << j.map.points[1] << ") format='%float' origin=(" << j.map.lower[0] << "," << j.map.lower[1]
-     << ") dx=" << (j.map.upper[0] - j.map.lower[0]) / (j.map.points[0] - 1)
-     << " dy=" << (j.map.upper[1] - j.map.lower[1]) / (j.map.points[1] - 1)
-     << " with image title 'log10 sigma_min'";
+     << "plot '" << t.image.filename().string() << "' binary array=(" << t.image_points[0] << ","
+     << t.image_points[1] << ") format='%float' ";
+  // a pixel pools image_stride grid points per axis: its centre is the middle of its block
+  const double k = t.image_stride;
+  const double du = (j.map.upper[0] - j.map.lower[0]) / (j.map.points[0] - 1),
+               dv = (j.map.upper[1] - j.map.lower[1]) / (j.map.points[1] - 1);
+  gp << "origin=(" << j.map.lower[0] + 0.5 * (k - 1) * du << ","
+     << j.map.lower[1] + 0.5 * (k - 1) * dv << ") dx=" << k * du << " dy=" << k * dv;
+  gp << " with image title 'log10 sigma_min'";
   if (t.locus_cells > 0)
     gp << ", 'locus.csv' using 1:2 with points pt 7 ps 0.5 lc rgb 'black' title 'mechanism "
           "singular (det W = 0)'";

@@ -49,6 +49,43 @@ std::pair<int, int> block_rows(const sg::MapSpec& s, std::size_t b) {
   return {begin, std::min(begin + rows, s.points[1])};
 }
 
+/// The figure's pixels (float32 log10 sigma_min, u fastest: gnuplot `binary array`), pooled
+/// over stride x stride grid points by their least value, so a thin near-singular band shows
+/// at any grid size; the stride keeps the image within kFigurePixels per axis (the PNG has
+/// fewer pixels than that, so a finer image only slows gnuplot down).
+void write_figure_pixels(OutputDir& out, const sg::MapSpec& s, const std::vector<json>& blocks,
+                         MapTables& t) {
+  const int nu = s.points[0], nv = s.points[1];
+  t.image_stride = std::max(1, (std::max(nu, nv) + kFigurePixels - 1) / kFigurePixels);
+  const int k = t.image_stride;
+  t.image_points = {(nu + k - 1) / k, (nv + k - 1) / k};
+  std::vector<float> pooled(
+      static_cast<std::size_t>(t.image_points[0]) * static_cast<std::size_t>(t.image_points[1]),
+      INFINITY);
+  std::size_t grid = 0;  // grid index j nu + i of the next pixel, over the blocks in order
+  for (const auto& b : blocks) {
+    const std::string& hex = b["image"].get_ref<const std::string&>();
+    for (std::size_t p = 0; p + 8 <= hex.size(); p += 8, ++grid) {
+      unsigned char bytes[4];
+      for (std::size_t c = 0; c < 4; ++c)
+        bytes[c] = static_cast<unsigned char>(16 * hex_value(hex[p + 2 * c]) +
+                                              hex_value(hex[p + 2 * c + 1]));
+      float value;
+      std::memcpy(&value, bytes, sizeof value);
+      const std::size_t i = grid % static_cast<std::size_t>(nu),
+                        j = grid / static_cast<std::size_t>(nu);
+      float& cell =
+          pooled[(j / static_cast<std::size_t>(k)) * static_cast<std::size_t>(t.image_points[0]) +
+                 i / static_cast<std::size_t>(k)];
+      cell = std::min(cell, value);
+    }
+  }
+  t.image = out.staging() / ".map-image.bin";
+  std::ofstream f(t.image, std::ios::binary);
+  f.write(reinterpret_cast<const char*>(pooled.data()),
+          static_cast<std::streamsize>(pooled.size() * sizeof(float)));
+}
+
 /// The loci and the figure's pixel file of a complete map, then the figure.
 void write_loci_and_figure(OutputDir& out, const sg::MapSpec& s, const std::string& header,
                            const std::vector<json>& blocks, MapTables& t,
@@ -85,18 +122,7 @@ void write_loci_and_figure(OutputDir& out, const sg::MapSpec& s, const std::stri
         });
     return cells;
   };
-  {  // the figure's pixels: float32 log10 sigma_min, u fastest (gnuplot `binary array`)
-    t.image = out.staging() / ".map-image.bin";
-    std::ofstream f(t.image, std::ios::binary);
-    std::string bytes;
-    for (const auto& b : blocks) {
-      const std::string& hex = b["image"].get_ref<const std::string&>();
-      bytes.resize(hex.size() / 2);
-      for (std::size_t i = 0; i < bytes.size(); ++i)
-        bytes[i] = static_cast<char>(16 * hex_value(hex[2 * i]) + hex_value(hex[2 * i + 1]));
-      f << bytes;
-    }
-  }
+  write_figure_pixels(out, s, blocks, t);
   t.locus_cells = write_cells("locus.csv", det);
   t.coordinate_cells = write_cells("coordinate_locus.csv", rate);
   if (figure) figure(t);

@@ -27,15 +27,22 @@ std::size_t map_blocks(const singularity::MapSpec& spec);
 nlohmann::json map_block(const Hexapod& h, double length, const singularity::MapSpec& spec,
                          std::size_t b);
 
+/// The most pixels per axis of the map figure's image (docs/singularity.md, map.png).
+inline constexpr int kFigurePixels = 600;
+
 struct MapTables {
   std::size_t rows_done = 0, locus_cells = 0, coordinate_cells = 0;
   /// Poses whose extreme eigenvalues Eigen's QR gave (not certified) and poses handed to
   /// JacobiSVD (ill-conditioned) by the fast kernel (docs/singularity.md).
   std::size_t qr_solves = 0, svd_fallbacks = 0;
   double sigma_min_lo = 0, sigma_min_hi = 0;
-  /// Complete maps: float32 log10 sigma_min per pose (u fastest) in the staging folder, for
-  /// the figure (gnuplot reads it as a binary array, far faster than map.csv); not an output.
+  /// Complete maps: float32 log10 sigma_min (u fastest) in the staging folder, for the
+  /// figure (gnuplot reads it as a binary array, far faster than map.csv); not an output.
+  /// Each pixel is the least over image_stride x image_stride grid points (at most
+  /// kFigurePixels per axis); image_points: the pixels per axis.
   std::filesystem::path image;
+  int image_stride = 1;
+  std::array<int, 2> image_points{0, 0};
 };
 
 /// Writes map.csv (the finished blocks, in grid order) and, for a complete map, locus.csv
