@@ -26,7 +26,7 @@ metrics = ["total_variation_per_second", "sigma_rms"]
 key = "sim.h"
 low = 1e-3
 high = 1e-2
-steps = 40
+steps = 60
 scale = "log"
 [[series]]
 label = "explicit"
@@ -108,12 +108,13 @@ row() {
   printf '| %s | %.3f | %.3f | %s | %.2fx | %s | %s | %s |\n' "$name" "$one" "$two" "$ranks" \
     "$(echo "scale=3; $one / $two" | bc)" "$rr" "$rx" "$(load)"
 }
-row "check (192 cases, 2-s TSS runs)" check "$here/scenarios/suites/tss_smc_reaching.toml" \
-  --set cases=192
-row "sweep (80 runs, 10-s TSS)" sweep "$work/sweep.toml"
-row "singularity map (1201 x 1201 poses)" singularity map "$map" \
-  --set "singularity.map.points=[1201,1201]"
-row "verify (TSS sliding existence, 13743 boxes)" verify \
-  "$here/scenarios/verify/tss_sliding_existence.toml"
+row "check (288 cases, 2-s TSS runs)" check "$here/scenarios/suites/tss_smc_reaching.toml" \
+  --set cases=288
+row "sweep (120 runs, 10-s TSS)" sweep "$work/sweep.toml"
+row "singularity map (1601 x 1601 poses)" singularity map "$map" \
+  --set "singularity.map.points=[1601,1601]"
+row "verify (TSS sliding existence, x2 in +-1.5, 29089 boxes)" verify \
+  "$here/scenarios/verify/tss_sliding_existence.toml" \
+  --set "box.x2=[[-1.5,1.5],[-1.5,1.5]]" --set search.max_boxes=200000
 echo
 echo "load after: $(uptime)"
