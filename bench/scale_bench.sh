@@ -111,8 +111,8 @@ row() {
 row "check (288 cases, 2-s TSS runs)" check "$here/scenarios/suites/tss_smc_reaching.toml" \
   --set cases=288
 row "sweep (120 runs, 10-s TSS)" sweep "$work/sweep.toml"
-row "singularity map (1601 x 1601 poses)" singularity map "$map" \
-  --set "singularity.map.points=[1601,1601]"
+row "singularity map (1201 x 1201 poses)" singularity map "$map" \
+  --set "singularity.map.points=[1201,1201]"
 row "verify (TSS sliding existence, x2 in +-1.5, 29089 boxes)" verify \
   "$here/scenarios/verify/tss_sliding_existence.toml" \
   --set "box.x2=[[-1.5,1.5],[-1.5,1.5]]" --set search.max_boxes=200000
