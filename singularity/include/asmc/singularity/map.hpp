@@ -50,8 +50,7 @@ double map_coordinate(const MapSpec& spec, int axis, int index);
 /// work unit a driver hands to threads or processes (apps/ splits rows over MPI ranks).
 /// `kernel` (optional) accumulates the kernel's fallback counters over the rows.
 std::vector<MapPoint> compute_map_rows(const Hexapod& h, double length, const MapSpec& spec,
-                                       int row_begin, int row_end,
-                                       FastWorkspace* kernel = nullptr);
+                                       int row_begin, int row_end, FastWorkspace* kernel = nullptr);
 
 /// The locus rule on a row-major nu x nv grid: visit(i, j) for every cell (i, j) whose four
 /// corners do not all share `negative(k)` (k = j nu + i, the grid index), or whose lower-left
