@@ -53,6 +53,24 @@ std::string verify_block(const std::string& name) {
   return doc.substr(start, doc.find("```", start) - start);
 }
 
+/// The named docs/verification.md block, verified as written (certified: exit 0, in out/ok)
+/// and with `refuting_set` (refuted: exit 1, in out/no); the refuted run's report.json.
+nlohmann::json certified_then_refuted(const fs::path& out, const std::string& block,
+                                      const std::string& refuting_set) {
+  const auto file = out / (block + ".toml");
+  std::ofstream(file) << verify_block(block);
+  auto r = run_asmc("verify " + file.string() + " --out " + (out / "ok").string());
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  r = run_asmc("verify " + file.string() + " --out " + (out / "no").string() + " --set " +
+               refuting_set);
+  INFO(r.output);
+  REQUIRE(r.exit_code == 1);
+  auto j = nlohmann::json::parse(asmc_test::read_file(out / "no" / "report.json"));
+  CHECK(j["verdict"] == "refuted");
+  return j;
+}
+
 /// Whether some nonzero sigma_i (columns sigma1..sigman) does not shrink over the first
 /// recorded sample: sigma_i sigma_i' >= 0 there, which a certified law never allows.
 bool some_sigma_moves_away(const Csv& csv, int n) {
@@ -141,17 +159,7 @@ TEST_CASE("asmc verify: (2.13) adaptation condition for the 5.1.1.1 parameters i
 TEST_CASE("asmc verify: the documented adaptation-condition example, boundary gamma0 = 2",
           "[eq2.13][apps][cli][docs][lyapunov]") {
   const auto out = scratch_dir("verify-adaptive-doc");
-  const auto file = out / "adaptive.toml";
-  std::ofstream(file) << verify_block("adaptive-scalar");
-  auto r = run_asmc("verify " + file.string() + " --out " + (out / "ok").string());
-  INFO(r.output);
-  CHECK(r.exit_code == 0);
-  r = run_asmc("verify " + file.string() + " --out " + (out / "no").string() +
-               " --set law.gamma0=1.5");
-  INFO(r.output);
-  REQUIRE(r.exit_code == 1);
-  const auto j = nlohmann::json::parse(asmc_test::read_file(out / "no" / "report.json"));
-  CHECK(j["verdict"] == "refuted");
+  const auto j = certified_then_refuted(out, "adaptive-scalar", "law.gamma0=1.5");
   CHECK(std::abs(j["counterexample"]["point"]["x2_1"].get<double>()) >= 0.75);
   CHECK(j["adaptive_condition"]["required_gamma0"]["upper"].get<double>() ==
         Approx(2.0).epsilon(1e-12));
@@ -160,16 +168,7 @@ TEST_CASE("asmc verify: the documented adaptation-condition example, boundary ga
 TEST_CASE("asmc verify: (2.23) regularized SMC on the double integrator, boundary k = c a eps^2",
           "[eq2.23][eq2.26][apps][cli][docs][lyapunov]") {
   const auto out = scratch_dir("verify-regularized-doc");
-  const auto file = out / "regularized.toml";
-  std::ofstream(file) << verify_block("regularized-double-integrator");
-  auto r = run_asmc("verify " + file.string() + " --out " + (out / "ok").string());
-  INFO(r.output);
-  CHECK(r.exit_code == 0);
-  r = run_asmc("verify " + file.string() + " --out " + (out / "no").string() + " --set law.k=0.2");
-  INFO(r.output);
-  REQUIRE(r.exit_code == 1);
-  const auto j = nlohmann::json::parse(asmc_test::read_file(out / "no" / "report.json"));
-  CHECK(j["verdict"] == "refuted");
+  const auto j = certified_then_refuted(out, "regularized-double-integrator", "law.k=0.2");
   const auto& p = j["counterexample"]["point"];
   const double x2 = p["x2_1"].get<double>(), sigma = x2 + p["x1_1"].get<double>();
   CHECK(std::abs(x2) >= 0.8);
@@ -179,7 +178,7 @@ TEST_CASE("asmc verify: (2.23) regularized SMC on the double integrator, boundar
   REQUIRE(command.rfind("asmc simulate ", 0) == 0);
   const std::string replay = asmc_test::read_file(out / "no" / "replay.toml");
   CHECK(replay.find("type = \"regularized_smc\"") != std::string::npos);
-  r = run_asmc(command.substr(5));
+  const auto r = run_asmc(command.substr(5));
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   const Csv csv = read_csv(out / "no" / "replay" / "trajectory.csv");
@@ -269,17 +268,7 @@ TEST_CASE("asmc reproduce --only verify: the manifest's [[verification]] verdict
 TEST_CASE("asmc verify: (2.4)-(2.6) hexapod with the true mass +-1% certified, +-10% refuted",
           "[eq2.4][eq2.6][apps][cli][docs][lyapunov]") {
   const auto out = scratch_dir("verify-mass-mismatch-doc");
-  const auto file = out / "mass.toml";
-  std::ofstream(file) << verify_block("hexapod-mass-mismatch");
-  auto r = run_asmc("verify " + file.string() + " --out " + (out / "ok").string());
-  INFO(r.output);
-  CHECK(r.exit_code == 0);
-  r = run_asmc("verify " + file.string() + " --out " + (out / "no").string() +
-               " --set 'box.mass=[225.0, 275.0]'");
-  INFO(r.output);
-  REQUIRE(r.exit_code == 1);
-  const auto j = nlohmann::json::parse(asmc_test::read_file(out / "no" / "report.json"));
-  CHECK(j["verdict"] == "refuted");
+  const auto j = certified_then_refuted(out, "hexapod-mass-mismatch", "'box.mass=[225.0, 275.0]'");
   // k (1 - d) > L + d ||C x2 + f0|| fails only past d = 0.2 / (0.3 + 9.91) (docs/verification.md)
   const auto& p = j["counterexample"]["point"];
   const double m = p["mass"].get<double>();
@@ -287,7 +276,7 @@ TEST_CASE("asmc verify: (2.4)-(2.6) hexapod with the true mass +-1% certified, +
   // the replay: the point's mass in [plant], the law's 250 kg in [controller.model]
   const std::string replay = asmc_test::read_file(out / "no" / "replay.toml");
   CHECK(replay.find("[controller.model]\nmass = 250.0") != std::string::npos);
-  r = run_asmc(j["replay"]["command"].get<std::string>().substr(5));
+  const auto r = run_asmc(j["replay"]["command"].get<std::string>().substr(5));
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   const Csv csv = read_csv(out / "no" / "replay" / "trajectory.csv");
