@@ -205,13 +205,13 @@ std::string hexapod_plant_toml(const asmc::HexapodParameters& p) {
   return t.str();
 }
 
-/// Calls fn(factory, n, coordinate names, [plant] table of a replay scenario) for the
-/// hexapod of section 4.2 (the [plant] keys of `asmc simulate`'s hexapod, docs/hexapod.md).
+/// Calls fn(factory, n, coordinate names, parameters) for the hexapod of section 4.2 (the
+/// [plant] keys of `asmc simulate`'s hexapod, docs/hexapod.md).
 template <class Fn>
 void with_hexapod(const TomlSection& root, Fn&& fn) {
   const asmc::HexapodParameters p = read_hexapod_parameters(root.section("plant"));
   fn(ly::HexapodPlant{asmc::Hexapod(p)}, 6,
-     std::vector<std::string>{"X", "Y", "Z", "phi1", "phi2", "phi3"}, hexapod_plant_toml(p));
+     std::vector<std::string>{"X", "Y", "Z", "phi1", "phi2", "phi3"}, p);
 }
 
 /// Calls fn(factory, n, coordinate names, [plant] table of a replay scenario).
@@ -705,11 +705,10 @@ std::shared_ptr<VerifyProblem> load_verify_problem(const Options& o) {
     P.equations = claim == ly::SmcClaim::SlidingExistence ? "(2.4)-(2.6)" : "(2.3)-(2.5)";
     if (plant_model(root) == "hexapod") {
       with_hexapod(root, [&](auto factory, int n, const std::vector<std::string>& coords,
-                             const std::string& plant_toml) {
+                             const asmc::HexapodParameters& p) {
         P.replay = ReplaySpec{};
-        P.replay->plant_toml = plant_toml;
-        P.replay->hexapod_plant = [p = read_hexapod_parameters(root.section("plant"))](
-                                      double mass, const Eigen::Vector3d& inertia) {
+        P.replay->plant_toml = hexapod_plant_toml(p);
+        P.replay->hexapod_plant = [p](double mass, const Eigen::Vector3d& inertia) {
           asmc::HexapodParameters q = p;
           q.mass = mass;
           q.inertia = inertia;
