@@ -12,7 +12,8 @@
 # uses shared memory only: OpenMPI 4.1's defaults probe the network transports (UCX, OFI) in
 # every rank's MPI_Init, ~0.3 s that one machine does not need (docs/check.md "Speed-ups");
 # MPIRUN overrides it (MPIRUN="mpirun --allow-run-as-root --oversubscribe -n 2": the defaults).
-# ONLY="map verify" times only the rows whose names contain one of those words.
+# ONLY="map verify" times only the rows whose names contain one of those words; MAP_POINTS=N
+# times an N x N map (default 1801).
 set -eu
 here=$(cd "$(dirname "$0")/.." && pwd)
 asmc=${1:-$here/build/bench/apps/asmc}
@@ -41,6 +42,8 @@ once() {
   "$@" > /dev/null 2>&1 || [ $? -eq 1 ] || { echo "failed: $*" >&2; exit 2; }
   echo "$(date +%s.%N) - $t0" | bc
 }
+# the median of the arguments (numbers)
+median() { printf '%s\n' "$@" | sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 min() { if [ -z "$1" ] || [ "$(echo "$2 < $1" | bc)" -eq 1 ]; then echo "$2"; else echo "$1"; fi; }
 # best wall time [s] of REPEATS runs of "$@"
 best() {
@@ -70,7 +73,7 @@ if command -v mpirun > /dev/null; then
   printf 'start-up: `%s true` %.3f s; 11 x 11 map: %.3f s on 2 ranks, %.3f s on 1 thread\n\n' \
     "$mpi" "$bare" "$tiny" "$tiny1"
 fi
-printf '| workload | 1 thread [s] | 2 threads [s] | 2 ranks [s] | 2 threads / 1 | 2 ranks / 1 | 2 ranks / 1, start-up excluded | load |\n'
+printf '| workload | 1 thread [s] | 2 threads [s] | 2 ranks [s] | 2 threads / 1 (median of repeats) | 2 ranks / 1 (median of repeats) | 2 ranks / 1, start-up excluded | load |\n'
 printf '|---|---|---|---|---|---|---|---|\n'
 row() {
   name=$1
@@ -81,22 +84,32 @@ row() {
     [ $hit -eq 1 ] || return 0
   fi
   # the three runs of a repeat one after the other (a burst of load from elsewhere then
-  # hits one repeat of every column rather than every repeat of one column); best of each
+  # hits one repeat of every column rather than every repeat of one column); best of each,
+  # and the median over the repeats of each repeat's own ratios (the VM's speed drifts by
+  # 20 % over minutes: a ratio within one repeat is steadier than one of two bests)
   one=""
   two=""
   r=""
+  pt=""
+  pr=""
   i=0
   while [ $i -lt "$repeats" ]; do
-    one=$(min "$one" "$(once "$asmc" "$@" --out "$work/o" --threads 1)")
-    two=$(min "$two" "$(once "$asmc" "$@" --out "$work/o" --threads 2)")
+    a=$(once "$asmc" "$@" --out "$work/o" --threads 1)
+    b=$(once "$asmc" "$@" --out "$work/o" --threads 2)
+    one=$(min "$one" "$a")
+    two=$(min "$two" "$b")
+    pt="$pt $(echo "scale=3; $a / $b" | bc)"
     if [ $has_mpi -eq 1 ]; then
-      r=$(min "$r" "$(once $mpi "$asmc" "$@" --out "$work/o" --threads 1)")
+      c=$(once $mpi "$asmc" "$@" --out "$work/o" --threads 1)
+      r=$(min "$r" "$c")
+      pr="$pr $(echo "scale=3; $a / $c" | bc)"
     fi
     i=$((i + 1))
   done
+  tt=$(printf '%.2fx (%.2fx)' "$(echo "scale=3; $one / $two" | bc)" "$(median $pt)")
   if [ $has_mpi -eq 1 ]; then
     ranks=$(printf '%.3f' "$r")
-    rr=$(printf '%.2fx' "$(echo "scale=3; $one / $r" | bc)")
+    rr=$(printf '%.2fx (%.2fx)' "$(echo "scale=3; $one / $r" | bc)" "$(median $pr)")
     # the fixed MPI cost (tiny map on 2 ranks minus on 1 thread) taken off the ranks time
     fixed=$(echo "$tiny - $tiny1" | bc)
     rx=$(printf '%.2fx' "$(echo "scale=3; $one / ($r - $fixed)" | bc)")
@@ -105,14 +118,15 @@ row() {
     rr="-"
     rx="-"
   fi
-  printf '| %s | %.3f | %.3f | %s | %.2fx | %s | %s | %s |\n' "$name" "$one" "$two" "$ranks" \
-    "$(echo "scale=3; $one / $two" | bc)" "$rr" "$rx" "$(load)"
+  printf '| %s | %.3f | %.3f | %s | %s | %s | %s | %s |\n' "$name" "$one" "$two" "$ranks" \
+    "$tt" "$rr" "$rx" "$(load)"
 }
 row "check (288 cases, 2-s TSS runs)" check "$here/scenarios/suites/tss_smc_reaching.toml" \
   --set cases=288
 row "sweep (120 runs, 10-s TSS)" sweep "$work/sweep.toml"
-row "singularity map (1201 x 1201 poses)" singularity map "$map" \
-  --set "singularity.map.points=[1201,1201]"
+n=${MAP_POINTS:-1801}
+row "singularity map ($n x $n poses)" singularity map "$map" \
+  --set "singularity.map.points=[$n,$n]"
 row "verify (TSS sliding existence, x2 in +-1.5, 29089 boxes)" verify \
   "$here/scenarios/verify/tss_sliding_existence.toml" \
   --set "box.x2=[[-1.5,1.5],[-1.5,1.5]]" --set search.max_boxes=200000

@@ -325,12 +325,24 @@ json receive_report(const MPI_Status& status) {
 }
 
 /// How long a main thread sleeps between looks for MPI messages: waking costs ~20-30 us of
-/// CPU that a worker sharing the core pays, so a quarter of this rank's mean unit (a rank
-/// holds one index ahead per worker, so a reply within a unit keeps it busy), in [0.1, 5] ms.
+/// CPU that a worker sharing the core pays, so a quarter of this rank's mean unit, in
+/// [0.1, 5] ms.
 std::chrono::microseconds poll_period(const Pool& pool) {
   const double us = pool.mean_seconds() * 1e6 / 4;
   if (us <= 0) return std::chrono::microseconds(1000);
   return std::chrono::microseconds(static_cast<long>(std::clamp(us, 100.0, 5000.0)));
+}
+
+/// Indices a rank asks to hold per worker beyond the one it computes: enough for ~30 ms of
+/// work, 1 to 8. One ahead would do if rank 0 always answered within a unit, but its main
+/// thread shares the cores with the workers: with units of ~8 ms (map blocks) a rank 1
+/// holding one ahead idled ~25 % of its run, holding four ~10 % (the rest is its start-up
+/// and the wait for rank 0's outputs). Long units (check cases, sweep runs) keep one, so the
+/// last indices still go to whichever rank is free.
+int indices_ahead(const Pool& pool) {
+  const double s = pool.mean_seconds();
+  if (s <= 0) return 1;
+  return static_cast<int>(std::clamp(std::ceil(0.03 / s), 1.0, 8.0));
 }
 
 /// Rank 0: deals the indices of `results` still null in order (its own workers take them directly,
@@ -399,7 +411,7 @@ bool lead(const std::function<json(std::size_t)>& work, int workers, std::vector
   return complete(results);
 }
 
-/// Rank r > 0: asks rank 0 for indices (one ahead per worker), evaluates them on its workers
+/// Rank r > 0: asks rank 0 for indices (indices_ahead per worker), evaluates them on its workers
 /// and reports their results, until rank 0 has no more (or an interrupt or error here).
 void follow(const std::function<json(std::size_t)>& work, int workers) {
   std::deque<std::size_t> queue;
@@ -445,7 +457,8 @@ void follow(const std::function<json(std::size_t)>& work, int workers) {
     const bool stop = closed || g_interrupt != 0 || pool.error;
     pool.wake.notify_all();
     if (request == MPI_REQUEST_NULL && pool.alive == 0) break;
-    const int want = 2 * workers - pool.busy - static_cast<int>(queue.size());
+    const int want =
+        (1 + indices_ahead(pool)) * workers - pool.busy - static_cast<int>(queue.size());
     if (request == MPI_REQUEST_NULL && !stop && want > 0) {
       json report{{"index", std::move(index)},
                   {"results", std::move(result)},

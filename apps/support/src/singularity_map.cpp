@@ -17,10 +17,11 @@ using nlohmann::json;
 namespace asmc::app {
 namespace {
 
-/// Appends v as printf's %.17g would (std::to_chars: the same text, much faster).
+/// Appends the shortest text that reads back as v exactly (0.3 rather than %.17g's
+/// 0.29999999999999999): ~10 % fewer bytes of map.csv to write.
 void append_number(std::string& s, double v) {
   char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
   s.append(buf, r.ptr);
 }
 
