@@ -2,6 +2,7 @@
 // The examples of docs/singularity.md, run through the built `asmc` binary.
 #ifdef ASMC_EXE
 #include <catch2/catch.hpp>
+#include <charconv>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,7 @@
 #include <string>
 
 #include "asmc/singularity/analyser.hpp"
+#include "asmc/singularity/map.hpp"
 
 namespace {
 
@@ -180,6 +182,37 @@ TEST_CASE("docs/singularity.md: map example, same files for 1 and 2 threads",
   CHECK(ill == 2 * 31);
   CHECK(kernel["svd_fallbacks"] == ill);
   CHECK(kernel["qr_solves"].get<long>() <= poses / 100);
+}
+
+TEST_CASE("docs/singularity.md: map.csv numbers are the shortest text that reads back exactly",
+          "[singularity][apps]") {
+  const auto out = fresh("map_digits");
+  REQUIRE(run("singularity map " + scenario("semi_regular_yaw.toml") +
+              " --set 'singularity.map.points=[31,61]' --out " + out.string()) == 0);
+  asmc::singularity::MapSpec spec;  // the grid of semi_regular_yaw.toml with those points
+  spec.lower = {0.3, -2.0};
+  spec.upper = {0.6, 2.0};
+  spec.points = {31, 61};
+  std::ifstream csv(out / "map.csv");
+  std::string line;
+  std::getline(csv, line);
+  long rows = 0, not_shortest = 0, off_grid = 0, fields = 0;
+  for (; std::getline(csv, line); ++rows) {
+    std::istringstream row(line);
+    std::string cell;
+    for (int k = 0; std::getline(row, cell, ','); ++k, ++fields) {
+      const double v = std::strtod(cell.c_str(), nullptr);
+      char shortest[32];
+      const auto r = std::to_chars(shortest, shortest + sizeof shortest, v);
+      not_shortest += std::string(shortest, r.ptr) != cell;
+      const int axis_index = k == 0 ? static_cast<int>(rows % 31) : static_cast<int>(rows / 31);
+      if (k < 2) off_grid += v != asmc::singularity::map_coordinate(spec, k, axis_index);
+    }
+  }
+  CHECK(rows == 31 * 61);
+  CHECK(fields == 7 * rows);
+  CHECK(not_shortest == 0);  // %.17g would print 0.3 as 0.29999999999999999
+  CHECK(off_grid == 0);      // u, v read back bit for bit
 }
 
 TEST_CASE("docs/singularity.md: certify examples and refused input", "[singularity][apps]") {

@@ -37,7 +37,7 @@ struct Ranks {
 };
 Ranks mpi_ranks();
 /// run_parallel over the ranks: rank 0 deals the indices in order on demand (its own
-/// workers take the next one; every other rank asks for one index ahead per worker and sends
+/// workers take the next one; every other rank asks for ~30 ms of work ahead per worker and sends
 /// back its results with each request), so a rank that draws cheap indices takes more of
 /// them. Every rank's main thread talks MPI while `threads` workers compute (MPI calls come
 /// from the main thread only: MPI_THREAD_FUNNELED). Results travel as CBOR packets (binary
