@@ -349,6 +349,10 @@ BnbRun verify(const Property& property, const BnbSettings& s, const BnbDistribut
     for (; !queue.empty(); queue.pop()) run.state.queue.push_back(queue.top());
     return run;
   }
+  // each fraction is a sum of volumes rounded one by one: over thousands of boxes it can end
+  // a few ulps above 1, which no share of the domain can be
+  for (double* f : {&r.certified_fraction, &r.refuted_fraction, &r.undecided_fraction})
+    *f = std::min(*f, 1.0);
   if (r.counterexample)
     r.verdict = Verdict::Refuted;
   else if (r.undecided_fraction == 0.0 && r.refuted_fraction == 0.0)

@@ -284,3 +284,27 @@ TEST_CASE(
     RC_ASSERT(sg * (e * c * p(1) + (gain * gain + e) * p(2)) >= gain * gain * p(3) * (1 - 1e-9));
   });
 }
+
+TEST_CASE("branch and bound: the fractions of the domain lie in [0, 1] and sum to 1",
+          "[lyapunov]") {
+  // each fraction is a sum of box volumes rounded one by one: thousands of them can add up to
+  // a hair above 1 (1.0000000000000029 was seen), which no fraction of a domain can be
+  rc::prop("any domain, budget and stop rule", [] {
+    const double lo = *asmc_test::in_range(-3.0, 0.9), width = *asmc_test::in_range(0.01, 4.0);
+    IntervalVector d(1);
+    d << Interval(lo, lo + width);
+    MarginProperty<CubicMargins> prop({}, "cubic", {"x"}, d, true);
+    BnbSettings s;
+    s.max_boxes = *rc::gen::inRange(1, 3000);
+    s.min_width = *asmc_test::in_range(1e-9, 1e-2);
+    s.stop_at_counterexample = *rc::gen::arbitrary<bool>();
+    s.keep_leaves = false;
+    const auto r = verify(prop, s);
+    for (double f : {r.certified_fraction, r.refuted_fraction, r.undecided_fraction}) {
+      RC_ASSERT(f >= 0.0);
+      RC_ASSERT(f <= 1.0);
+    }
+    RC_ASSERT(std::abs(r.certified_fraction + r.refuted_fraction + r.undecided_fraction - 1) <
+              1e-12);
+  });
+}
