@@ -25,6 +25,35 @@ if(NOT EXISTS ${WORK}/check3/checkpoint.json)
   message(FATAL_ERROR "an interrupted run on 2 ranks left no checkpoint")
 endif()
 run(0 ${mpi} ${ASMC} check ${suite} --out ${WORK}/check3 --threads 2 --resume)
+# SIGUSR1 to mpirun, which forwards it to both ranks at once (SIGINT/SIGTERM it answers
+# itself, SIGKILL 2 s later): a clean stop with a partial report and a checkpoint, then
+# --resume completes it. Sent 0.5 s after rank 0 has made its staging folder (both ranks
+# have read the suite and set their handlers by then).
+file(WRITE ${WORK}/usr1.sh [=[
+out=$1
+shift
+"$@" --out "$out" &
+p=$!
+while [ -z "$(ls -A "$out" 2>/dev/null)" ]; do sleep 0.05; done
+sleep 0.5
+kill -USR1 $p
+wait $p
+]=])
+run(130 sh ${WORK}/usr1.sh ${WORK}/check4 ${mpi} ${ASMC} check ${suite} --set cases=240
+    --threads 1)
+file(READ ${WORK}/check4/report.json text)
+string(JSON status GET "${text}" status)
+string(JSON finished GET "${text}" completed_cases)
+if(NOT status STREQUAL "partial" OR finished GREATER_EQUAL 240 OR
+   NOT EXISTS ${WORK}/check4/checkpoint.json)
+  message(FATAL_ERROR "SIGUSR1 on 2 ranks: status ${status}, ${finished} of 240 cases")
+endif()
+run(0 ${mpi} ${ASMC} check ${suite} --set cases=240 --out ${WORK}/check4 --threads 1 --resume)
+file(READ ${WORK}/check4/report.json text)
+string(JSON finished GET "${text}" completed_cases)
+if(NOT finished EQUAL 240 OR EXISTS ${WORK}/check4/checkpoint.json)
+  message(FATAL_ERROR "resumed after SIGUSR1: ${finished} of 240 cases")
+endif()
 run(0 ${ASMC} sweep ${sweep} --out ${WORK}/sweep1 --threads 2)
 # an input error in one run (rho < 0 in run 8), on whichever rank computes it: exit 2 with
 # the run's message on rank 0, as on one rank

@@ -96,6 +96,21 @@ std::function<std::size_t(const json&)> count(const std::string& key) {
   return [key](const json& j) { return j[key].get<std::size_t>(); };
 }
 
+/// Starts `asmc args...` in a child process (not waited for).
+pid_t start_asmc(const std::vector<std::string>& args) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<std::string> all{ASMC_EXE};
+    all.insert(all.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(ASMC_EXE, argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
 }  // namespace
 
 TEST_CASE("asmc check: SIGINT leaves a partial result and a checkpoint; --resume completes it",
@@ -189,18 +204,10 @@ TEST_CASE("asmc check and singularity map: a SIGKILLed run leaves the earlier fi
     REQUIRE(run_asmc(join(c.small) + "--out " + out.string()).exit_code == 0);
     REQUIRE(run_asmc(join(c.small) + "--out " + first.string()).exit_code == 0);
     for (int delay_ms : {50, 300, 900}) {
-      const pid_t pid = fork();
+      std::vector<std::string> args = c.big;
+      for (const char* a : {"--out", out.c_str(), "--threads", "2"}) args.emplace_back(a);
+      const pid_t pid = start_asmc(args);
       REQUIRE(pid >= 0);
-      if (pid == 0) {
-        std::vector<std::string> args{ASMC_EXE};
-        args.insert(args.end(), c.big.begin(), c.big.end());
-        for (const char* a : {"--out", out.c_str(), "--threads", "2"}) args.emplace_back(a);
-        std::vector<char*> argv;
-        for (auto& a : args) argv.push_back(a.data());
-        argv.push_back(nullptr);
-        execv(ASMC_EXE, argv.data());
-        _exit(127);
-      }
       std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
       kill(pid, SIGKILL);
       int status = 0;
@@ -213,4 +220,28 @@ TEST_CASE("asmc check and singularity map: a SIGKILLed run leaves the earlier fi
       CHECK_NOTHROW(json::parse(asmc_test::read_file(out / c.outputs[0])));  // the report
     }
   }
+}
+
+TEST_CASE("asmc check: SIGUSR1 stops it like SIGINT (a partial report and a checkpoint)",
+          "[apps][cli][check][resume]") {
+  // SIGUSR1 is what mpirun forwards to every rank and what batch systems send before a time
+  // limit (docs/check.md, "Interruption")
+  const auto dir = scratch_dir("usr1");
+  const auto out = dir / "out";
+  const std::string suite = asmc_test::write_text(dir, "big.toml", suite_text(400)).string();
+  const pid_t pid = start_asmc({"check", suite, "--out", out.string(), "--threads", "2"});
+  REQUIRE(pid >= 0);
+  // the staging folder exists once the suite is read; the handlers are set right after it
+  for (int i = 0; i < 200 && (!fs::exists(out) || fs::is_empty(out)); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  kill(pid, SIGUSR1);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 130);
+  const auto report = json::parse(asmc_test::read_file(out / "report.json"));
+  CHECK(report["status"] == "partial");
+  CHECK(report["completed_cases"].get<int>() < 400);
+  CHECK(fs::exists(out / "checkpoint.json"));
 }

@@ -608,6 +608,10 @@ void install_interrupt_handlers() {
   g_interrupt = 0;
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);
+  // what mpirun forwards to every rank at once without ending the job (it answers SIGINT and
+  // SIGTERM itself: SIGTERM to the ranks 1 s later, SIGKILL 1 s after that), and what batch
+  // systems send ahead of a time limit
+  std::signal(SIGUSR1, on_interrupt);
 }
 
 bool interrupt_requested() {

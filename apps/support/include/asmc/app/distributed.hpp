@@ -4,7 +4,7 @@
 /// What the four long workloads share (`asmc check`, `asmc sweep`, `asmc singularity map`,
 /// `asmc verify`; docs/check.md "Threads, MPI, interruption"): a threaded runner whose results
 /// do not depend on the number of threads, the split of its indices over MPI ranks,
-/// interruption by SIGINT/SIGTERM, and a checkpoint in the --out folder that `--resume`
+/// interruption by SIGINT/SIGTERM/SIGUSR1, and a checkpoint in the --out folder that `--resume`
 /// continues from.
 #include <chrono>
 #include <filesystem>
@@ -71,7 +71,8 @@ class RankShares {
   std::chrono::steady_clock::time_point start_;
 };
 
-/// SIGINT/SIGTERM set a flag that run_parallel polls (a second signal kills as usual).
+/// SIGINT, SIGTERM and SIGUSR1 set a flag that run_parallel polls (a second signal kills as
+/// usual).
 void install_interrupt_handlers();
 bool interrupt_requested();
 /// interrupt_requested() on any rank (a collective call: every rank must make it).
