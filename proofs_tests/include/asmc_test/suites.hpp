@@ -11,8 +11,12 @@ namespace asmc_test {
 
 /// `scenario = "<repo>/scenarios/chapter5/tss_5_1_1_smc.toml"`: the TSS of study 5.1.1.
 inline std::string tss_scenario_line() {
-  return std::string("scenario = \"") + ASMC_SOURCE_DIR +
-         "/scenarios/chapter5/tss_5_1_1_smc.toml\"\n";
+  // appended piece by piece: GCC 12 at -O2 takes literal + string + literal for an overflow
+  // (a false -Warray-bounds inside std::string's move)
+  std::string line = "scenario = \"";
+  line += ASMC_SOURCE_DIR;
+  line += "/scenarios/chapter5/tss_5_1_1_smc.toml\"\n";
+  return line;
 }
 
 /// A `[[parameter]]` table with a numeric range; `extra` adds keys (steps, scale, ...).
