@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "asmc/singularity/analyser.hpp"
 #include "asmc/singularity/map.hpp"
@@ -33,6 +34,19 @@ fs::path fresh(const std::string& name) {
 nlohmann::json load(const fs::path& p) {
   std::ifstream f(p);
   return nlohmann::json::parse(f);
+}
+/// The cells of map.csv's rows, its header left out.
+std::vector<std::vector<std::string>> map_rows(const fs::path& p) {
+  std::ifstream csv(p);
+  std::string line;
+  std::getline(csv, line);
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(csv, line)) {
+    std::istringstream row(line);
+    rows.emplace_back();
+    for (std::string cell; std::getline(row, cell, ',');) rows.back().push_back(cell);
+  }
+  return rows;
 }
 std::string slurp(const fs::path& p) {
   std::ifstream f(p);
@@ -167,16 +181,11 @@ TEST_CASE("docs/singularity.md: map example, same files for 1 and 2 threads",
   REQUIRE(run("singularity map " + scenario("semi_regular_yaw.toml") + small +
               " --set 'singularity.map.v_range=[-1.5707963267948966, 1.5707963267948966]'" +
               " --out " + c.string()) == 0);
-  std::ifstream csv(c / "map.csv");
-  std::string line;
-  std::getline(csv, line);
-  long ill = 0, poses = 0;
-  for (; std::getline(csv, line); ++poses) {
-    std::istringstream row(line);
-    std::string cell;
-    for (int k = 0; k < 5; ++k) std::getline(row, cell, ',');  // u, v, det, sigma_min, condition
-    ill += std::stod(cell) > 1 / asmc::singularity::fast_gram_ratio;
-  }
+  const auto rows = map_rows(c / "map.csv");
+  const long poses = static_cast<long>(rows.size());
+  long ill = 0;
+  for (const auto& row : rows)  // u, v, det, sigma_min, condition, ...
+    ill += std::stod(row.at(4)) > 1 / asmc::singularity::fast_gram_ratio;
   const auto kernel = load(c / "summary.json")["kernel"];
   CHECK(poses == 31 * 61);
   CHECK(ill == 2 * 31);
@@ -193,24 +202,22 @@ TEST_CASE("docs/singularity.md: map.csv numbers are the shortest text that reads
   spec.lower = {0.3, -2.0};
   spec.upper = {0.6, 2.0};
   spec.points = {31, 61};
-  std::ifstream csv(out / "map.csv");
-  std::string line;
-  std::getline(csv, line);
-  long rows = 0, not_shortest = 0, off_grid = 0, fields = 0;
-  for (; std::getline(csv, line); ++rows) {
-    std::istringstream row(line);
-    std::string cell;
-    for (int k = 0; std::getline(row, cell, ','); ++k, ++fields) {
+  const auto rows = map_rows(out / "map.csv");
+  long not_shortest = 0, off_grid = 0, fields = 0;
+  for (std::size_t n = 0; n < rows.size(); ++n) {
+    for (std::size_t k = 0; k < rows[n].size(); ++k, ++fields) {
+      const std::string& cell = rows[n][k];
       const double v = std::strtod(cell.c_str(), nullptr);
       char shortest[32];
       const auto r = std::to_chars(shortest, shortest + sizeof shortest, v);
       not_shortest += std::string(shortest, r.ptr) != cell;
-      const int axis_index = k == 0 ? static_cast<int>(rows % 31) : static_cast<int>(rows / 31);
-      if (k < 2) off_grid += v != asmc::singularity::map_coordinate(spec, k, axis_index);
+      const int axis_index = static_cast<int>(k == 0 ? n % 31 : n / 31);
+      if (k < 2)
+        off_grid += v != asmc::singularity::map_coordinate(spec, static_cast<int>(k), axis_index);
     }
   }
-  CHECK(rows == 31 * 61);
-  CHECK(fields == 7 * rows);
+  CHECK(rows.size() == 31 * 61);
+  CHECK(fields == static_cast<long>(7 * rows.size()));
   CHECK(not_shortest == 0);  // %.17g would print 0.3 as 0.29999999999999999
   CHECK(off_grid == 0);      // u, v read back bit for bit
 }
