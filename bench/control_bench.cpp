@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include "asmc/control/controllers.hpp"
+#include "asmc/control/metrics.hpp"
 #include "asmc/model/tss.hpp"
 #include "asmc/sim/simulate.hpp"
 
@@ -129,6 +130,23 @@ void BM_study_5_1_2(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_study_5_1_2)->Unit(benchmark::kMillisecond);
+
+// The chattering metrics of one recorded run (2 inputs) of N samples: the FFT's cost for a
+// power of two (131072), a prime (131071) and a 10-s run recorded at h = 1e-5 (1000001 samples).
+void BM_metrics(benchmark::State& state) {
+  const auto N = static_cast<Eigen::Index>(state.range(0));
+  const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(N, 0.0, 1e-5 * double(N - 1));
+  Eigen::MatrixXd u(N, 2), sigma(N, 2);
+  for (Eigen::Index j = 0; j < N; ++j) {
+    u(j, 0) = std::sin(3e4 * t(j)) + 0.1 * t(j);
+    u(j, 1) = std::cos(1e3 * t(j));
+    sigma(j, 0) = sigma(j, 1) = std::exp(-t(j));
+  }
+  asmc::MetricsOptions o;
+  o.sampling_period = 1e-4;
+  for (auto _ : state) benchmark::DoNotOptimize(asmc::compute_metrics(t, u, sigma, o));
+}
+BENCHMARK(BM_metrics)->Arg(131072)->Arg(131071)->Arg(1000001)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -1,12 +1,14 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "asmc/control/metrics.hpp"
 
+#include <fftw3.h>
+
 #include <algorithm>
 #include <cmath>
-#include <complex>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <sstream>
-#include <unsupported/Eigen/FFT>
 #include <vector>
 
 #include "asmc/common/errors.hpp"
@@ -16,12 +18,44 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-/// Linear interpolation of the rows of y (at times t) at time s.
-Eigen::RowVectorXd interpolate(const Eigen::VectorXd& t, const Eigen::MatrixXd& y, double s) {
-  const auto it = std::upper_bound(t.data(), t.data() + t.size(), s);
-  Eigen::Index j = std::clamp<Eigen::Index>(it - t.data(), 1, t.size() - 1);
-  const double a = (s - t(j - 1)) / (t(j) - t(j - 1));
-  return (1 - a) * y.row(j - 1) + a * y.row(j);
+/// Samples column `col` of y (at increasing times t) linearly at s_j = s0 + j dt, j < M, in
+/// one forward sweep (the sample times increase too).
+void resample(const Eigen::VectorXd& t, const Eigen::MatrixXd& y, Eigen::Index col, double s0,
+              double dt, double* out, Eigen::Index M) {
+  Eigen::Index j = 1;
+  for (Eigen::Index i = 0; i < M; ++i) {
+    const double s = s0 + double(i) * dt;
+    while (j < t.size() - 1 && t(j) <= s) ++j;
+    const double a = (s - t(j - 1)) / (t(j) - t(j - 1));
+    out[i] = (1 - a) * y(j - 1, col) + a * y(j, col);
+  }
+}
+
+/// Sum of |X_k|^2 over the two-sided frequencies min(k, M - k) / (M dt) >= f_c of the DFT X of
+/// the real sequence x (length M), from FFTW's half spectrum: O(M log M) for every M. Plans are
+/// made under a lock (FFTW's planner is not thread-safe; executing a plan is).
+double high_frequency_energy(std::vector<double>& x, double dt, double f_c) {
+  const auto M = static_cast<int>(x.size());
+  const int half = M / 2 + 1;
+  std::unique_ptr<fftw_complex, decltype(&fftw_free)> X(
+      static_cast<fftw_complex*>(fftw_malloc(sizeof(fftw_complex) * half)), &fftw_free);
+  static std::mutex planner;
+  fftw_plan plan;
+  {
+    const std::lock_guard<std::mutex> lock(planner);
+    plan = fftw_plan_dft_r2c_1d(M, x.data(), X.get(), FFTW_ESTIMATE);
+  }
+  fftw_execute(plan);
+  double sum = 0;
+  for (int k = 0; k < half; ++k) {
+    const double f = double(std::min(k, M - k)) / (double(M) * dt);
+    if (f < f_c) continue;
+    const double weight = (k == 0 || 2 * k == M) ? 1.0 : 2.0;  // X_{M-k} = conj(X_k)
+    sum += weight * (X.get()[k][0] * X.get()[k][0] + X.get()[k][1] * X.get()[k][1]);
+  }
+  const std::lock_guard<std::mutex> lock(planner);
+  fftw_destroy_plan(plan);
+  return sum;
 }
 
 }  // namespace
@@ -105,18 +139,14 @@ PerformanceMetrics compute_metrics(const Eigen::VectorXd& t, const Eigen::Matrix
   std::nth_element(dts.begin(), dts.begin() + dts.size() / 2, dts.end());
   const double dt = dts[dts.size() / 2];
   const auto M = static_cast<Eigen::Index>(std::floor(duration / dt)) + 1;
-  Eigen::FFT<double> fft;
+  if (M > std::numeric_limits<int>::max())
+    throw InputError("metrics",
+                     "steady window too long for the FFT (" + std::to_string(M) + " samples)");
   double hf2 = 0;
+  std::vector<double> x(static_cast<std::size_t>(M));
   for (Eigen::Index i = 0; i < u.cols(); ++i) {
-    const Eigen::MatrixXd column = u.col(i);
-    std::vector<double> x(M);
-    for (Eigen::Index j = 0; j < M; ++j) x[j] = interpolate(t, column, m.window_start + j * dt)(0);
-    std::vector<std::complex<double>> X;
-    fft.fwd(X, x);
-    for (Eigen::Index k = 0; k < M; ++k) {
-      const double f = std::min<double>(k, M - k) / (M * dt);  // two-sided frequency
-      if (f >= m.cutoff_frequency) hf2 += std::norm(X[k]);
-    }
+    resample(t, u, i, m.window_start, dt, x.data(), M);
+    hf2 += high_frequency_energy(x, dt, m.cutoff_frequency);
   }
   m.high_frequency_rms = std::sqrt(hf2) / double(M);
   return m;

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Chattering and performance metrics on signals whose values are known in closed form.
 #include <cmath>
+#include <cstdint>
+#include <random>
 
 #include "asmc/common/errors.hpp"
 #include "asmc/control/metrics.hpp"
@@ -51,6 +53,32 @@ TEST_CASE("metrics: high-frequency RMS sees a sinusoid above the cutoff and not 
     const auto m = asmc::compute_metrics(t, u, sigma, o);
     RC_ASSERT(m.cutoff_frequency == Approx(100.0));
     RC_ASSERT(std::abs(m.high_frequency_rms - A / std::sqrt(2.0)) <= 0.01 * A + 1e-3 * B);
+  });
+}
+
+TEST_CASE("metrics: with no cutoff the high-frequency RMS is the RMS (Parseval), any length",
+          "[control][metrics]") {
+  // f_c = 0 keeps every DFT bin, so by Parseval sum_k |X_k|^2 = M sum_j x_j^2 and the
+  // high-frequency RMS equals the plain RMS of u: pins the half-spectrum weights (k = 0 and, for
+  // even M, k = M/2 once; the others twice) for odd, even and prime lengths.
+  rc::prop("random samples, random length", [] {
+    const int M = *rc::gen::inRange(8, 20000);
+    std::mt19937 random(*rc::gen::arbitrary<std::uint32_t>());
+    std::uniform_real_distribution<double> sample(-3.0, 3.0);
+    const double dt = std::ldexp(1.0, -10);  // exact grid: the resampling is the identity
+    Eigen::VectorXd t(M);
+    Eigen::MatrixXd u(M, 1), sigma = Eigen::MatrixXd::Zero(M, 1);
+    for (int j = 0; j < M; ++j) {
+      t(j) = j * dt;
+      u(j, 0) = sample(random);
+    }
+    asmc::MetricsOptions o;
+    o.sampling_period = dt;
+    o.cutoff_fraction = 0.0;
+    o.window_start = 0.0;
+    const auto m = asmc::compute_metrics(t, u, sigma, o);
+    const double rms = std::sqrt(u.squaredNorm() / M);
+    RC_ASSERT(std::abs(m.high_frequency_rms - rms) <= 1e-9 * rms);
   });
 }
 
