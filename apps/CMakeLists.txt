@@ -24,3 +24,8 @@ target_link_libraries(asmc PRIVATE asmc::app_support asmc::sim asmc::lyapunov as
 asmc_project_flags(asmc)
 target_compile_definitions(asmc PRIVATE
   ASMC_DEFAULT_MANIFEST="${PROJECT_SOURCE_DIR}/scenarios/chapter5/studies.toml")
+# `asmc info` prints the build type and the flags the project code was compiled with.
+string(TOUPPER "${CMAKE_BUILD_TYPE}" ASMC_BUILD_TYPE_UPPER)
+string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${ASMC_BUILD_TYPE_UPPER}}" ASMC_BUILD_FLAGS)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/cmd_version.cpp PROPERTIES
+  COMPILE_DEFINITIONS "ASMC_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";ASMC_BUILD_FLAGS=\"${ASMC_BUILD_FLAGS} -frounding-math\"")

@@ -3,6 +3,7 @@
 // a smaller box), the seed's TSS scenarios, and bad input (exit 2, nothing written).
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "asmc_test/cli.hpp"
@@ -90,13 +91,33 @@ TEST_CASE("asmc verify: (2.5) hexapod reaching time from the certified decrease,
   const double bound = std::sqrt(3 * 0.007 * 0.007 + 3 * 0.009 * 0.009) / 0.1;
   CHECK(j["reaching_time"]["bound_upper"].get<double>() == Approx(bound).epsilon(1e-9));
   CHECK(j["reaching_time"]["within_t_max"] == true);
-  // a t_max below the bound is not met; a claimed rate the decrease does not have is refuted
+  CHECK(j["reason"].is_null());
+  // a t_max below the bound is not proved, but (2.5) is only an upper bound: undecided with
+  // the reason, never refuted without a counterexample
   r = run_asmc("verify " + problem + " --out " + (out / "b").string() +
                " --set reaching.t_max=0.15");
   INFO(r.output);
   CHECK(r.exit_code == 1);
   j = nlohmann::json::parse(asmc_test::read_file(out / "b" / "report.json"));
   CHECK(j["reaching_time"]["within_t_max"] == false);
+  CHECK(j["verdict"] == "undecided");
+  CHECK(j["counterexample"].is_null());
+  CHECK(j["reason"].get<std::string>().find("exceeds t_max = 0.15 s") != std::string::npos);
+  // t_max is optional, as documented: without it the certified bound is the answer
+  const auto no_t_max = out / "no_t_max.toml";
+  {
+    std::string text = asmc_test::read_file(problem);
+    const auto at = text.find("\nt_max") + 1;  // the key, not the comment
+    REQUIRE(at != 0);
+    text.erase(at, text.find('\n', at) - at);
+    std::ofstream(no_t_max) << text;
+  }
+  r = run_asmc("verify " + no_t_max.string() + " --out " + (out / "d").string());
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  j = nlohmann::json::parse(asmc_test::read_file(out / "d" / "report.json"));
+  CHECK(j["reaching_time"]["t_max"].is_null());
+  CHECK(j["reaching_time"]["bound_upper"].get<double>() == Approx(bound).epsilon(1e-9));
   r = run_asmc("verify " + problem + " --out " + (out / "c").string() + " --set law.rate=0.6");
   INFO(r.output);
   CHECK(r.exit_code == 1);

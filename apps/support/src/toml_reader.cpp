@@ -150,8 +150,9 @@ double TomlSection::positive(const std::string& key, double fallback) const {
   return has(key) ? positive(key) : fallback;
 }
 double TomlSection::nonnegative(const std::string& key, double fallback) const {
-  const double v = number(key, fallback);
-  if (v < 0) fail(key, "must be >= 0 (got " + std::to_string(v) + ")");
+  if (!has(key)) return fallback;  // the fallback may be a sentinel such as -1 ("not given")
+  const double v = number(key);
+  if (!(v >= 0)) fail(key, "must be >= 0 (got " + std::to_string(v) + ")");
   return v;
 }
 long long TomlSection::integer(const std::string& key, long long fallback) const {

@@ -7,6 +7,7 @@
 // Every key and output: docs/verification.md.
 #include "asmc/app/verify.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -184,6 +185,13 @@ struct VerifyProblem {
 };
 
 namespace {
+
+/// The shortest text that reads back as v exactly (for messages).
+std::string shortest_text(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
 
 using Problem = VerifyProblem;
 
@@ -810,6 +818,7 @@ nlohmann::json run_verify(const VerifyProblem& problem, OutputDir& out, const st
   const IntervalVector domain = P.prop->domain();
 
   ly::Verdict verdict = r.verdict;
+  std::string reason;  // why the verdict is undecided (empty otherwise)
   json reach = nullptr;
   if (P.reaching) {
     const auto b = ly::compute_reaching_time_bound(P.x1_0, P.x2_0, P.c, P.x1_target, P.rho);
@@ -822,8 +831,22 @@ nlohmann::json run_verify(const VerifyProblem& problem, OutputDir& out, const st
              {"premise",
               "V' <= -rho sqrt(2V) certified on the whole box and trajectories stay in it "
               "until sigma = 0"}};
-    if (verdict == ly::Verdict::Certified && !within) verdict = ly::Verdict::Refuted;
+    // (2.5) bounds the reaching time from above: a bound beyond t_max proves nothing either
+    // way, so it is undecided, never refuted (refuted means a counterexample exists).
+    if (verdict == ly::Verdict::Certified && !within) {
+      verdict = ly::Verdict::Undecided;
+      reason = "the certified bound " + shortest_text(b.upper) +
+               " s exceeds t_max = " + shortest_text(P.t_max) +
+               " s; (2.5) is an upper bound, so this is not a counterexample";
+    }
   }
+  if (verdict == ly::Verdict::Refuted && !r.counterexample) {
+    verdict = ly::Verdict::Undecided;
+    reason = "a box failed everywhere but no point counterexample was re-checked";
+  }
+  if (verdict == ly::Verdict::Undecided && reason.empty())
+    reason = r.budget_exhausted ? "the box budget (search.max_boxes) ran out"
+                                : "boxes reached search.min_width undecided";
 
   json vars = json::array();
   for (std::size_t i = 0; i < names.size(); ++i)
@@ -835,6 +858,7 @@ nlohmann::json run_verify(const VerifyProblem& problem, OutputDir& out, const st
                  {"claim", P.prop->name()},
                  {"strict", P.prop->strict()},
                  {"verdict", ly::to_string(verdict)},
+                 {"reason", reason.empty() ? json(nullptr) : json(reason)},
                  {"fractions",
                   {{"certified", r.certified_fraction},
                    {"refuted", r.refuted_fraction},
