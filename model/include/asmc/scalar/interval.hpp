@@ -4,10 +4,11 @@
 /// Interval backend of the generic scalar (SPEC 6): `asmc::Interval` is
 /// `boost::numeric::interval<double>` with
 ///
-/// - sound rounding of + - * / sqrt: Boost's hardware rounding (`rounded_arith_opp`, the
-///   FPU kept in upward mode and downward results computed by negation). The build uses
+/// - sound rounding of + - * / sqrt: correctly rounded directed results computed in
+///   round-to-nearest by error-free transformations (directed_rounding.hpp; the FPU's mode
+///   is never switched except on the rare overflow/underflow fallback). The build uses
 ///   `-frounding-math` (cmake/asmc_helpers.cmake) and never `-ffast-math`;
-///   `check_interval_rounding()` fails loudly when the rounding mode is not honoured.
+///   `check_interval_rounding()` fails loudly when directed rounding is not honoured.
 /// - transcendental functions with guaranteed enclosures: Boost's interval algorithms
 ///   (range reduction against an enclosure of pi, monotone pieces) over point functions
 ///   `exp_down/exp_up, ...` that call libm in round-to-nearest and widen the result outward
@@ -41,6 +42,7 @@
 #include <unsupported/Eigen/AutoDiff>
 
 #include "asmc/common/errors.hpp"
+#include "asmc/scalar/directed_rounding.hpp"
 #include "asmc/scalar/scalar.hpp"
 
 namespace asmc {
@@ -48,54 +50,69 @@ namespace asmc {
 /// Outward widening of libm results, in ulps (see the file comment).
 inline constexpr int kLibmUlps = 4;
 
-/// Rounding policy of asmc::Interval: Boost's sound hardware arithmetic plus transcendental
-/// point functions evaluated in round-to-nearest and widened by kLibmUlps ulps.
-struct IntervalRoundingPolicy : boost::numeric::interval_lib::rounded_arith_opp<double> {
+/// Rounding policy of asmc::Interval: directed rounding of + - * / sqrt without switching
+/// the FPU's mode (rounding::add etc., directed_rounding.hpp: exact, bit for bit the
+/// hardware's directed results), plus transcendental point functions evaluated by libm in
+/// round-to-nearest and widened by kLibmUlps ulps. No state: the FPU stays in
+/// round-to-nearest, so interval code and double code can interleave freely.
+struct IntervalRoundingPolicy {
+  void init() {}
+  template <class U>
+  double conv_down(const U& v) {
+    return convert(v, false);
+  }
+  template <class U>
+  double conv_up(const U& v) {
+    return convert(v, true);
+  }
+  double add_down(double x, double y) { return rounding::add(x, y, false); }
+  double add_up(double x, double y) { return rounding::add(x, y, true); }
+  double sub_down(double x, double y) { return rounding::add(x, -y, false); }
+  double sub_up(double x, double y) { return rounding::add(x, -y, true); }
+  double mul_down(double x, double y) { return rounding::mul(x, y, false); }
+  double mul_up(double x, double y) { return rounding::mul(x, y, true); }
+  double div_down(double x, double y) { return rounding::div(x, y, false); }
+  double div_up(double x, double y) { return rounding::div(x, y, true); }
+  double sqrt_down(double x) { return rounding::sqrt(x, false); }
+  double sqrt_up(double x) { return rounding::sqrt(x, true); }
+  double median(double x, double y) { return (x + y) / 2; }  // any point inside will do
+  double int_down(double x) { return std::floor(x); }
+  double int_up(double x) { return std::ceil(x); }
+
   static double widen_down(double r, double floor_value) {
     if (std::isnan(r)) return -std::numeric_limits<double>::infinity();
-    for (int i = 0; i < kLibmUlps; ++i)
-      r = std::nextafter(r, -std::numeric_limits<double>::infinity());
+    for (int i = 0; i < kLibmUlps; ++i) r = rounding::next_down(r);
     return r < floor_value ? floor_value : r;
   }
   static double widen_up(double r, double ceil_value) {
     if (std::isnan(r)) return std::numeric_limits<double>::infinity();
-    for (int i = 0; i < kLibmUlps; ++i)
-      r = std::nextafter(r, std::numeric_limits<double>::infinity());
+    for (int i = 0; i < kLibmUlps; ++i) r = rounding::next_up(r);
     return r > ceil_value ? ceil_value : r;
   }
-  template <class F>
-  double nearest(F f, double x) {
-    this->to_nearest();
-    const double r = f(x);
-    this->upward();
-    return r;
-  }
-#define ASMC_INTERVAL_TRANSC(name, lo, hi)                                    \
-  double name##_down(double x) {                                              \
-    return widen_down(nearest([](double v) { return std::name(v); }, x), lo); \
-  }                                                                           \
-  double name##_up(double x) {                                                \
-    return widen_up(nearest([](double v) { return std::name(v); }, x), hi);   \
-  }
   static constexpr double kInf = std::numeric_limits<double>::infinity();
-  /// sqrt in round-to-nearest, then one ulp outward unless the residual r*r - x is 0.
-  /// (Boost's sqrt_down/up rely on the FPU mode, but GCC folds sqrt of constants at
-  /// compile time in round-to-nearest even with -frounding-math: the self-test caught it.)
-  double sqrt_down(double x) {
-    if (x <= 0.0) return x == 0.0 ? 0.0 : std::numeric_limits<double>::quiet_NaN();
-    const double r = nearest([](double v) { return std::sqrt(v); }, x);
-    this->to_nearest();
-    const double e = std::fma(r, r, -x);
-    this->upward();
-    return e > 0.0 || e != e ? std::nextafter(r, -kInf) : r;
+
+ private:
+  template <class U>
+  static double convert(const U& v, bool up) {
+    if constexpr (std::is_same_v<U, double> || std::is_same_v<U, float> ||
+                  (std::is_integral_v<U> && sizeof(U) <= 4)) {
+      return static_cast<double>(v);  // exact
+    } else {
+      const int saved = std::fegetround();
+      std::fesetround(up ? FE_UPWARD : FE_DOWNWARD);
+      volatile double r = static_cast<double>(v);
+      std::fesetround(saved);
+      return r;
+    }
   }
-  double sqrt_up(double x) {
-    if (x <= 0.0) return x == 0.0 ? 0.0 : std::numeric_limits<double>::quiet_NaN();
-    const double r = nearest([](double v) { return std::sqrt(v); }, x);
-    this->to_nearest();
-    const double e = std::fma(r, r, -x);
-    this->upward();
-    return e < 0.0 || e != e ? std::nextafter(r, kInf) : r;
+
+ public:
+#define ASMC_INTERVAL_TRANSC(name, lo, hi) \
+  double name##_down(double x) {           \
+    return widen_down(std::name(x), lo);   \
+  }                                        \
+  double name##_up(double x) {             \
+    return widen_up(std::name(x), hi);     \
   }
   ASMC_INTERVAL_TRANSC(exp, 0.0, kInf)
   ASMC_INTERVAL_TRANSC(log, -kInf, kInf)
@@ -115,7 +132,7 @@ struct IntervalRoundingPolicy : boost::numeric::interval_lib::rounded_arith_opp<
 };
 
 using IntervalPolicies = boost::numeric::interval_lib::policies<
-    boost::numeric::interval_lib::save_state<IntervalRoundingPolicy>,
+    boost::numeric::interval_lib::save_state_nothing<IntervalRoundingPolicy>,
     boost::numeric::interval_lib::checking_strict<double>>;
 
 /// The verified scalar: a closed interval of doubles with outward rounding.
@@ -412,9 +429,9 @@ inline void check_interval_rounding() {
   const Interval r = boost::numeric::sqrt(Interval(2.0));
   if (!(r.lower() * r.lower() <= 2.0 && !(r.lower() == r.upper())))
     throw NumericalFailure("interval self-test: sqrt(2) enclosure is wrong");
-  // The rounding mode must be back to nearest for double code after interval work.
-  if (std::fegetround() != FE_TONEAREST && std::fegetround() != FE_UPWARD)
-    throw NumericalFailure("interval self-test: unexpected rounding mode");
+  // The error-free transformations of directed_rounding.hpp need round-to-nearest.
+  if (std::fegetround() != FE_TONEAREST)
+    throw NumericalFailure("interval self-test: the FPU is not in round-to-nearest mode");
 }
 
 }  // namespace asmc
