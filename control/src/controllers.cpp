@@ -475,6 +475,7 @@ void PidController::evaluate(const Measurement& m, const Eigen::VectorXd& z, Eig
   const int n = plant_.dof();
   const VecN<double> x1 = head(m, n), e = cfg_.x1_target - x1;
   u = compute_pid<double>(cfg_.kp, cfg_.ki, cfg_.kd, e, VecN<double>(z), tail(m, n));
+  if (cfg_.gravity_compensation) u -= plant_.drift(x1, VecN<double>::Zero(n), m.t);
   if (cfg_.invert_g) u = solve(plant_.input_matrix(x1, m.t), u);
   dz = e;
 }
@@ -522,6 +523,7 @@ void AdaptivePidController::evaluate(const Measurement& m, const Eigen::VectorXd
     u(i) = compute_neuron_pid<double>(cfg_.K, cfg_.eta, w, q, e(i), dw);
     dz.segment(n + 3 * i, 3) = dw;
   }
+  if (cfg_.gravity_compensation) u -= plant_.drift(x1, VecN<double>::Zero(n), m.t);
   if (cfg_.invert_g) u = solve(plant_.input_matrix(x1, m.t), u);
 }
 

@@ -244,6 +244,94 @@ MeasureValue ratio_column_max(const TomlSection& c, const std::map<std::string, 
   return {a.value / b.value, a.detail + " / " + b.detail};
 }
 
+/// The column's rows in [t_from, t_to] (default: the whole run).
+struct ColumnWindow {
+  const Recording* rec;
+  std::size_t col, a, b;
+  double t0, t1;
+};
+
+ColumnWindow column_window(const TomlSection& c, const std::map<std::string, RunData>& runs) {
+  const RunData& r = run_of(c, runs);
+  const Recording& rec = r.result.recording;
+  const std::string col = c.string("column");
+  if (!rec.has(col)) c.fail("column", "the run records no column '" + col + "'");
+  const double t0 = c.nonnegative("t_from", 0.0), t1 = c.number("t_to", r.result.t_final);
+  const auto [a, b] = window(rec, t0, t1);
+  return {&rec, rec.index(col), a, b, t0, t1};
+}
+
+std::string interval_text(const ColumnWindow& w) {
+  return "t in [" + fmt(w.t0) + ", " + fmt(w.t1) + "]";
+}
+
+/// "Keeps decreasing": the largest rise max_{i < j} (v_j - v_i) of a column over the window
+/// (0 for a non-increasing column; compare it with the stated tolerance in `expect`).
+MeasureValue largest_rise(const TomlSection& c, const std::map<std::string, RunData>& runs) {
+  const ColumnWindow w = column_window(c, runs);
+  double low = std::numeric_limits<double>::infinity(), rise = 0;
+  for (std::size_t i = w.a; i < w.b; ++i) {
+    const double v = w.rec->at(i, w.col);
+    rise = std::max(rise, v - low);
+    low = std::min(low, v);
+  }
+  return {rise, "largest rise max(v(t2) - v(t1), t1 < t2) of " + c.string("column") + " on " +
+                    interval_text(w) + " (0: monotone non-increasing)"};
+}
+
+/// |mean| / mean |.| of a column over the window: 1 for a signal of one sign (a constant),
+/// near 0 for a chattering about zero.
+MeasureValue mean_ratio(const TomlSection& c, const std::map<std::string, RunData>& runs) {
+  const ColumnWindow w = column_window(c, runs);
+  double s = 0, sa = 0;
+  for (std::size_t i = w.a; i < w.b; ++i) {
+    s += w.rec->at(i, w.col);
+    sa += std::abs(w.rec->at(i, w.col));
+  }
+  return {sa > 0 ? std::abs(s) / sa : 0.0,
+          "|mean| / mean |.| of " + c.string("column") + " on " + interval_text(w)};
+}
+
+/// (max - min) / max |.| of a column over the window: 0 for a constant ("does it adapt?").
+MeasureValue relative_range(const TomlSection& c, const std::map<std::string, RunData>& runs) {
+  const ColumnWindow w = column_window(c, runs);
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo, peak = 0;
+  for (std::size_t i = w.a; i < w.b; ++i) {
+    const double v = w.rec->at(i, w.col);
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+    peak = std::max(peak, std::abs(v));
+  }
+  return {peak > 0 ? (hi - lo) / peak : 0.0, "(max - min) / max |.| of " + c.string("column") +
+                                                 " on " + interval_text(w) + ": min " + fmt(lo) +
+                                                 ", max " + fmt(hi)};
+}
+
+/// Largest ||x_hat - x|| of the observer's estimates (columns x1_hat*, or x2_hat* with
+/// `which = "x2"`) against the plant state over the window.
+MeasureValue estimate_error(const TomlSection& c, const std::map<std::string, RunData>& runs) {
+  const RunData& r = run_of(c, runs);
+  const Recording& rec = r.result.recording;
+  const std::string which = c.string("which", "x1");
+  if (which != "x1" && which != "x2") c.fail("which", "must be \"x1\" or \"x2\"");
+  const auto hats = columns_with_prefix(rec, which + "_hat");  // the first n (states, then
+  const std::size_t n = static_cast<std::size_t>(r.scenario.plant->dof());  // signals again)
+  if (hats.size() < n) c.fail("run", "the run records no " + which + "_hat estimates");
+  const std::size_t first = which == "x1" ? 1 : 1 + n;  // t, x1 (n), x2 (n), ...
+  const double t0 = c.nonnegative("t_from", 0.0), t1 = c.number("t_to", 1e300);
+  const auto [a, b] = window(rec, t0, t1);
+  double worst = 0;
+  for (std::size_t i = a; i < b; ++i) {
+    double e2 = 0;
+    for (std::size_t j = 0; j < n; ++j) {
+      const double d = rec.at(i, hats[j]) - rec.at(i, first + j);
+      e2 += d * d;
+    }
+    worst = std::max(worst, std::sqrt(e2));
+  }
+  return {worst, "max ||" + which + "_hat - " + which + "|| over t in [" + fmt(t0) + ", end]"};
+}
+
 const std::map<std::string, Measure>& measures() {
   static const std::map<std::string, Measure> m{
       {"settling_time", settling_time},
@@ -262,6 +350,10 @@ const std::map<std::string, Measure>& measures() {
       {"ratio_final_error", ratio_final_error},
       {"metric", metric},
       {"ratio_metric", ratio_metric},
+      {"largest_rise", largest_rise},
+      {"mean_ratio", mean_ratio},
+      {"relative_range", relative_range},
+      {"estimate_error", estimate_error},
   };
   return m;
 }
@@ -276,6 +368,43 @@ double final_tracking_error(const RunData& run) {
 }
 std::vector<std::size_t> recorded_columns(const Recording& rec, const std::string& prefix) {
   return columns_with_prefix(rec, prefix);
+}
+
+double default_track_tolerance(const RunData& run) {
+  const int n = run.scenario.plant->dof();
+  const double e0 = (run.scenario.x0.head(n) - run.scenario.x1_target).norm();
+  return std::min(0.05, 0.1 * e0);
+}
+
+RunCheck check_run_tracks(const std::string& name, const RunData& run, double tolerance) {
+  if (run.result.diverged) return {false, name + " diverged: " + run.result.message};
+  const double e = final_error_of(run);
+  if (!(e <= tolerance))
+    return {false, name + " does not track its target: ||x1(t_end) - x1*|| = " + fmt(e) + " > " +
+                       fmt(tolerance)};
+  return {};
+}
+
+RunCheck check_claim_precondition(const TomlSection& claim,
+                                  const std::map<std::string, RunData>& runs) {
+  const std::string pre = claim.string("precondition", "tracks");
+  if (pre != "tracks" && pre != "run_tracks" && pre != "finishes" && pre != "none")
+    claim.fail("precondition", "must be tracks, run_tracks, finishes or none, not '" + pre + "'");
+  const bool tol_given = claim.has("track_tolerance");
+  const double tol = tol_given ? claim.positive("track_tolerance", 0.05) : 0.0;
+  if (pre == "none" || runs.empty()) return {};
+  std::vector<std::string> names{claim.string("run")};
+  if (claim.has("other")) names.push_back(claim.string("other"));
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const RunData& r = run_of(claim, runs, i == 0 ? "run" : "other");
+    if (pre == "finishes" || (pre == "run_tracks" && i > 0)) {
+      if (r.result.diverged) return {false, names[i] + " diverged: " + r.result.message};
+      continue;
+    }
+    const RunCheck ck = check_run_tracks(names[i], r, tol_given ? tol : default_track_tolerance(r));
+    if (!ck.ok) return ck;
+  }
+  return {};
 }
 
 std::vector<std::string> measure_names() {

@@ -162,6 +162,9 @@ std::unique_ptr<asmc::Controller> make_controller(const TomlSection& t, const as
     c.kd = per_axis(t, "kd", n, 5.0);
     c.x1_target = target(t, n);
     c.invert_g = t.boolean("invert_g", false);
+    c.gravity_compensation = t.boolean("gravity_compensation", false);
+    if (c.gravity_compensation && !c.invert_g)
+      t.fail("gravity_compensation", "needs invert_g = true (the compensation is g^-1 f(x1, 0))");
     return build(t, [&] { return std::make_unique<PidController>(plant, c); });
   }
 
@@ -174,6 +177,9 @@ std::unique_ptr<asmc::Controller> make_controller(const TomlSection& t, const as
     if ((c.eta.array() < 0.0).any()) t.fail("eta", "learning rates must be >= 0");
     if (!(c.w0.cwiseAbs().sum() > 0.0)) t.fail("w0", "must not be all zero");
     c.invert_g = t.boolean("invert_g", false);
+    c.gravity_compensation = t.boolean("gravity_compensation", false);
+    if (c.gravity_compensation && !c.invert_g)
+      t.fail("gravity_compensation", "needs invert_g = true (the compensation is g^-1 f(x1, 0))");
     return build(t, [&] { return std::make_unique<AdaptivePidController>(plant, c); });
   }
 

@@ -4,6 +4,7 @@
 #include "asmc/app/check.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -15,6 +16,7 @@
 #include "asmc/app/reproduce_verify.hpp"
 #include "asmc/app/run_report.hpp"
 #include "asmc/common/errors.hpp"
+#include "asmc/control/pareto.hpp"
 
 namespace fs = std::filesystem;
 
@@ -127,6 +129,8 @@ StudySpec parse_study(const TomlSection& s, const fs::path& base, bool quick) {
       if (c.has(key) && !known_run(c.string(key)) && std::string(key) != "column")
         c.fail(key, "unknown run '" + c.string(key) + "'");
     if (c.has("column")) (void)c.string("column");
+    if (c.has("which")) (void)c.string("which");
+    (void)check_claim_precondition(c, {});  // reads precondition, track_tolerance
     if (c.has("metric")) (void)c.string("metric");
     for (const char* key : {"tolerance", "t_from", "t_to"})
       if (c.has(key)) (void)c.number(key);
@@ -138,10 +142,29 @@ StudySpec parse_study(const TomlSection& s, const fs::path& base, bool quick) {
   return st;
 }
 
+/// v in [lo, hi], an end beyond 1e300 in magnitude standing for infinity (TOML numbers of
+/// a manifest are finite; a measure can be inf, e.g. "never slides").
+bool in_range(double v, double lo, double hi) {
+  return (v >= lo || lo <= -1e300) && (v <= hi || hi >= 1e300) && v == v;
+}
+
 std::string verdict(const ClaimSpec& c, double v) {
-  if (v >= c.lo && v <= c.hi) return "reproduced";
-  if (v >= c.partly_lo && v <= c.partly_hi) return "partly";
+  if (in_range(v, c.lo, c.hi)) return "reproduced";
+  if (in_range(v, c.partly_lo, c.partly_hi)) return "partly";
   return "not reproduced";
+}
+
+std::string fmt(double v);
+
+/// Why a claim is not (fully) reproduced, for its row: the failed precondition, or where the
+/// measured value lies against the range that reproduces it.
+std::string verdict_reason(const ClaimSpec& c, const RunCheck& pre, double v) {
+  if (!pre.ok) return "run failed: " + pre.reason;
+  const std::string range = "[" + fmt(c.lo) + ", " + fmt(c.hi) + "]";
+  if (in_range(v, c.lo, c.hi)) return "";
+  if (!(v == v)) return "the measure is undefined (NaN)";
+  return "measured " + fmt(v) + (v < c.lo ? " is below " : " is above ") + "the reproduced range " +
+         range;
 }
 
 /// A markdown table cell: '|' would end the cell.
@@ -163,7 +186,9 @@ void draw_figure(const FigureSpec& fig, const std::map<std::string, RunData>& ru
   gp << "set terminal pngcairo size 1000," << 250 * fig.panels.size() + 70 << " font 'sans,10'\n"
      << "set termoption noenhanced\nset output '" << fig.file
      << "'\nset datafile separator ','\nset grid\n"
-     << "set key outside right\n";
+     << "set key outside right\n"
+     // fixed margins: the panels of one figure share their time axis whatever the key widths
+     << "set lmargin at screen 0.09\nset rmargin at screen 0.76\n";
   if (fig.t_max > 0) gp << "set xrange [0:" << fig.t_max << "]\n";
   gp << "set multiplot layout " << fig.panels.size() << ",1 title \"" << fig.caption << "\"\n";
   for (std::size_t p = 0; p < fig.panels.size(); ++p) {
@@ -201,6 +226,70 @@ std::string metrics_row(const std::string& run, const Scenario& sc, const nlohma
   return row.str();
 }
 
+std::string settling_cell(const nlohmann::json& summary) {
+  const nlohmann::json m = summary.value("metrics", nlohmann::json::object());
+  return m.contains("settling_time") && m["settling_time"].is_number()
+             ? fmt(m["settling_time"].get<double>())
+             : "never";
+}
+
+/// A [[pareto]] entry of the manifest: the inputs of 3.2.3 and the optimum the seed prints.
+struct ParetoSpec {
+  std::string name;
+  ParetoParams params;
+  double seed_p1, seed_p2;
+};
+
+std::vector<ParetoSpec> parse_pareto(const TomlSection& root) {
+  std::vector<ParetoSpec> out;
+  if (!root.has("pareto")) return out;
+  for (const auto& t : root.sections("pareto")) {
+    ParetoSpec p;
+    p.name = t.string("name");
+    p.params.p0 = t.positive("p0", 0.2);
+    p.params.eps = t.positive("eps", 0.5);
+    p.params.alpha = t.positive("alpha", 50);
+    p.params.xi_plus = t.nonnegative("xi_plus", 10);
+    p.params.gamma = t.positive("gamma", 70);
+    p.params.L_f = t.nonnegative("L_f", 20);
+    p.params.n = static_cast<int>(t.positive_integer("n", 2));
+    p.seed_p1 = t.number("seed_p1", std::nan(""));
+    p.seed_p2 = t.number("seed_p2", std::nan(""));
+    out.push_back(p);
+  }
+  return out;
+}
+
+/// The Pareto optimum of 3.2.3 for each entry, in two readings of the printed r4 (E17).
+std::string pareto_table(const std::vector<ParetoSpec>& specs) {
+  if (specs.empty()) return "";
+  std::ostringstream md;
+  md << "## Pareto optimum of 3.2.3 (Tables 1-2)\n\nReading used (docs/control.md, E17): p2 = "
+        "1 - p0 - p1 (3.28); F1, F2 with r1..r6 of (3.16)-(3.17), the factor E = eps^(10/27) in "
+        "r2 and r5; the optimum is the point of the Pareto set of (F1, F2) over p1 in (0, 1 - p0) "
+        "nearest (Euclidean, unscaled) to the utopia point; e2+ = 2 / F1(p1opt), mu = "
+        "F2(p1opt). Table 1 prints p1 = p2 = 1 (p0 + p1 + p2 = 2.2, E16): its row is the optimum "
+        "the method would give for Table 1's other constants.\n\n"
+        "| inputs | r4 | p1opt | p2opt | seed p1opt | seed p2opt | e2+ = 2/F1 | mu = F2 |\n"
+        "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const auto& s : specs)
+    for (const R4Form form : {R4Form::FromProof, R4Form::Printed}) {
+      ParetoParams p = s.params;
+      p.r4_form = form;
+      const ParetoResult r = compute_pareto(p);
+      md << "| " << s.name << ": p0 " << fmt(p.p0) << ", eps " << fmt(p.eps) << ", alpha "
+         << fmt(p.alpha) << ", xi+ " << fmt(p.xi_plus) << ", gamma " << fmt(p.gamma) << ", L_f "
+         << fmt(p.L_f) << ", n " << p.n << " | "
+         << (form == R4Form::FromProof ? "(10/27) eps gamma sqrt(p1/2) (proof)"
+                                       : "gamma eps sqrt(210)/27 sqrt(p1) (printed)")
+         << " | " << fmt(r.optimum.p1) << " | " << fmt(r.optimum.p2) << " | "
+         << (s.seed_p1 == s.seed_p1 ? fmt(s.seed_p1) : "-") << " | "
+         << (s.seed_p2 == s.seed_p2 ? fmt(s.seed_p2) : "-") << " | " << fmt(2 / r.optimum.F1)
+         << " | " << fmt(r.optimum.F2) << " |\n";
+    }
+  return md.str() + "\n";
+}
+
 }  // namespace
 
 int run_reproduce(const ReproduceOptions& opt) {
@@ -219,6 +308,7 @@ int run_reproduce(const ReproduceOptions& opt) {
   std::vector<fs::path> suites;
   if (root.has("suites"))
     for (const auto& f : root.strings("suites")) suites.push_back(opt.manifest.parent_path() / f);
+  const auto pareto = parse_pareto(root);
   doc.finish();
   if (studies.empty() && verifications.empty())
     throw InputError("--only", "no study of " + opt.manifest.string() + " matches");
@@ -241,8 +331,9 @@ int run_reproduce(const ReproduceOptions& opt) {
     md << "\n## " << st.id << " " << st.title << "\n\n";
     if (!st.summary.empty()) md << st.summary << "\n\n";
     md << "| run | scenario | controller | mode | h [s] | stepper | steps | RHS calls | wall [s] | "
-          "final error | max abs u |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- "
-          "| --- |\n";
+          "final error | settling [s] | max abs u |\n| --- | --- | --- | --- | --- | --- | --- | "
+          "--- | "
+          "--- | --- | --- | --- |\n";
     std::ostringstream metrics_md;
     metrics_md << "Chattering and performance metrics (control/metrics.hpp, docs/simulate.md): "
                   "steady window from the reaching time + 0.1 s, high-frequency RMS above a "
@@ -266,7 +357,7 @@ int run_reproduce(const ReproduceOptions& opt) {
          << " | " << fmt(data.scenario.settings.h) << " | " << stepper_name(data.scenario) << " | "
          << data.result.counters.steps << " | " << data.result.counters.rhs_calls << " | "
          << fmt(data.result.wall_time_s) << " | " << fmt(summary["final_error"].get<double>())
-         << " | " << fmt(data.result.max_abs_u)
+         << " | " << settling_cell(summary) << " | " << fmt(data.result.max_abs_u)
          << (data.result.diverged ? " (diverged: " + data.result.message + ")" : "") << " |\n";
       metrics_md << metrics_row(r.name, data.scenario, summary);
       runs.emplace(r.name, std::move(data));
@@ -281,14 +372,17 @@ int run_reproduce(const ReproduceOptions& opt) {
       md << "| claim | the seed says | asmc measures | verdict |\n| --- | --- | --- | --- |\n";
       for (const auto& c : st.claims) {
         const MeasureValue mv = evaluate_measure(c.measure, c.table, runs);
-        const std::string v = verdict(c, mv.value);
+        const RunCheck pre = check_claim_precondition(c.table, runs);
+        const std::string v = pre.ok ? verdict(c, mv.value) : "not reproduced";
+        const std::string reason = verdict_reason(c, pre, mv.value);
         (v == "reproduced" ? tally.reproduced
          : v == "partly"   ? tally.partly
                            : tally.not_reproduced)++;
         std::string measured = fmt(mv.value) + (c.unit.empty() ? "" : " " + c.unit) + " (" +
                                mv.detail + "; reproduced in [" + fmt(c.lo) + ", " + fmt(c.hi) +
                                "])";
-        std::string why = c.note.empty() ? "" : " " + c.note;
+        std::string why =
+            (reason.empty() ? "" : " (" + reason + ")") + (c.note.empty() ? "" : " " + c.note);
         const std::string row = cell(c.text) + " | " + cell(c.seed) + " | " + cell(measured) +
                                 " | **" + v + "**" + cell(why) + " |\n";
         md << "| " << row;
@@ -324,7 +418,8 @@ int run_reproduce(const ReproduceOptions& opt) {
                                          " verdicts as expected (section at the end).")
          << "\n\n"
          << claims_md.str() << "\n"
-         << suites_md.str() << md.str();
+         << suites_md.str() << (opt.only.empty() ? pareto_table(pareto) : std::string())
+         << md.str();
   report.close();
   out.commit();
   std::cout << "asmc reproduce: " << studies.size() << " studies, " << total_runs

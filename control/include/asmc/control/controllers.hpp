@@ -190,6 +190,9 @@ class ObserverSmcController final : public Controller {
 struct PidConfig {
   Eigen::VectorXd kp, ki, kd, x1_target;
   bool invert_g = false;  // u = g^{-1} u_pid (task-space PID)
+  /// u = g^{-1} (u_pid - f(x1, 0, t)): the velocity-free drift (gravity) cancelled; needs
+  /// invert_g (a model-based feedforward, the usual PID baseline of a manipulator)
+  bool gravity_compensation = false;
 };
 
 class PidController final : public Controller {
@@ -215,6 +218,7 @@ struct AdaptivePidConfig {
   Eigen::Vector3d eta{0.0, 1e-3, 1e-3};  // learning rates of (integral, e, -x2)
   Eigen::Vector3d w0{0.1, 1.0, 0.5};     // initial weights (integral, e, -x2)
   bool invert_g = false;
+  bool gravity_compensation = false;  // as PidConfig
 };
 
 class AdaptivePidController final : public Controller {

@@ -32,6 +32,22 @@ double peak_abs_u(const RunData& run, double t0, double t1);
 double final_tracking_error(const RunData& run);
 std::vector<std::size_t> recorded_columns(const Recording& rec, const std::string& prefix);
 
+/// Whether a run can carry a claim: it did not diverge and it tracks its target,
+/// ||x1(t_end) - x1*|| <= `tolerance` (docs/reproduce.md, "Preconditions").
+struct RunCheck {
+  bool ok = true;
+  std::string reason;  // why not, naming the run ("" when ok)
+};
+RunCheck check_run_tracks(const std::string& name, const RunData& run, double tolerance);
+/// The default tracking tolerance of a run: min(0.05, 0.1 ||x1(0) - x1*||) (a run that does
+/// not move towards its target cannot pass by starting close to it).
+double default_track_tolerance(const RunData& run);
+/// The claim's precondition, key `precondition`: "tracks" (default: `run` and, if given,
+/// `other` track their targets), "run_tracks" (only `run` must), "finishes" (no run of the
+/// claim diverged), "none". Key `track_tolerance` overrides the default tolerance.
+RunCheck check_claim_precondition(const TomlSection& claim,
+                                  const std::map<std::string, RunData>& runs);
+
 /// The names of every measure (for docs and errors).
 std::vector<std::string> measure_names();
 
