@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -180,6 +181,53 @@ std::string fmt(double v) {
   return os.str();
 }
 
+/// The plant-state column an observer estimate (x1_hat<i>, x2_hat<i>) estimates; "" for any
+/// other column. Recordings hold t, then x1 (n), then x2 (n).
+std::string estimated_state(const RunData& r, const std::string& col) {
+  const int n = r.scenario.plant->dof();
+  for (int k = 1; k <= 2; ++k) {
+    const std::string prefix = "x" + std::to_string(k) + "_hat";
+    if (col.rfind(prefix, 0) != 0 || col.size() == prefix.size()) continue;
+    const int i = std::atoi(col.c_str() + prefix.size());
+    if (i >= 1 && i <= n)
+      return r.result.recording.columns()[static_cast<std::size_t>((k - 1) * n + i)];
+  }
+  return "";
+}
+
+/// One panel's plot command: every series a solid line of its own colour, an estimate
+/// dashed in the colour of the state it estimates (when that state is in the panel), and the
+/// target x1*_i of a plotted position x1_i dotted in that colour.
+std::string panel_plot(const std::vector<Series>& panel, const std::map<std::string, RunData>& runs,
+                       const std::string& study_dir, const std::string& file) {
+  std::map<std::string, int> colour;  // "run/column" -> line colour index
+  int next = 1;
+  for (const Series& s : panel)
+    if (estimated_state(runs.at(s.run), s.column).empty()) colour[s.run + "/" + s.column] = next++;
+  std::ostringstream gp;
+  gp << "plot ";
+  for (std::size_t i = 0; i < panel.size(); ++i) {
+    const Series& s = panel[i];
+    const RunData& r = runs.at(s.run);
+    const Recording& rec = r.result.recording;
+    if (!rec.has(s.column))
+      throw InputError(file, "run '" + s.run + "' has no column '" + s.column + "'");
+    const std::string state = estimated_state(r, s.column);
+    const auto own = colour.find(s.run + "/" + (state.empty() ? s.column : state));
+    const int lc = own != colour.end() ? own->second : next++;
+    gp << (i ? ", " : "") << "'" << study_dir << "/" << s.run
+       << "/trajectory.csv' every ::1 using 1:" << rec.index(s.column) + 1
+       << " with lines lw 1.1 lc " << lc << (state.empty() ? "" : " dt 2") << " title '" << s.run
+       << ": " << s.column << "'";
+    const std::size_t j = rec.index(s.column);
+    const auto n = static_cast<std::size_t>(r.scenario.plant->dof());
+    if (j >= 1 && j <= n && r.scenario.x1_target.size() == static_cast<Eigen::Index>(n))
+      gp << ", " << r.scenario.x1_target(static_cast<Eigen::Index>(j - 1)) << " with lines lw 1 lc "
+         << lc << " dt 3 title '" << s.column << "*'";
+  }
+  return gp.str() + "\n";
+}
+
 void draw_figure(const FigureSpec& fig, const std::map<std::string, RunData>& runs,
                  const std::string& study_dir, OutputDir& out) {
   std::ostringstream gp;
@@ -191,20 +239,10 @@ void draw_figure(const FigureSpec& fig, const std::map<std::string, RunData>& ru
      << "set lmargin at screen 0.09\nset rmargin at screen 0.76\n";
   if (fig.t_max > 0) gp << "set xrange [0:" << fig.t_max << "]\n";
   gp << "set multiplot layout " << fig.panels.size() << ",1 title \"" << fig.caption << "\"\n";
-  for (std::size_t p = 0; p < fig.panels.size(); ++p) {
+  for (std::size_t p = 0; p < fig.panels.size(); ++p)
     gp << "set ylabel '" << fig.ylabels[p] << "'\n"
-       << (p + 1 == fig.panels.size() ? "set xlabel 't [s]'\n" : "unset xlabel\n") << "plot ";
-    for (std::size_t i = 0; i < fig.panels[p].size(); ++i) {
-      const Series& s = fig.panels[p][i];
-      const Recording& rec = runs.at(s.run).result.recording;
-      if (!rec.has(s.column))
-        throw InputError(fig.file, "run '" + s.run + "' has no column '" + s.column + "'");
-      gp << (i ? ", " : "") << "'" << study_dir << "/" << s.run
-         << "/trajectory.csv' every ::1 using 1:" << rec.index(s.column) + 1
-         << " with lines lw 1.1 title '" << s.run << ": " << s.column << "'";
-    }
-    gp << "\n";
-  }
+       << (p + 1 == fig.panels.size() ? "set xlabel 't [s]'\n" : "unset xlabel\n")
+       << panel_plot(fig.panels[p], runs, study_dir, fig.file);
   gp << "unset multiplot\n";
   out.file(fig.file);
   run_gnuplot(gp.str(), out.staging());
@@ -224,6 +262,18 @@ std::string metrics_row(const std::string& run, const Scenario& sc, const nlohma
     row << " | " << metric_cell(m, key);
   row << " |\n";
   return row.str();
+}
+
+/// --quick caps every horizon, so no run can be asked to track: the precondition shrinks to
+/// "no run of the claim diverged" (the report says so).
+RunCheck quick_precondition(const TomlSection& c, const std::map<std::string, RunData>& runs) {
+  for (const char* key : {"run", "other"}) {
+    if (!c.has(key)) continue;
+    const auto it = runs.find(c.string(key));
+    if (it != runs.end() && it->second.result.diverged)
+      return {false, it->first + " diverged: " + it->second.result.message};
+  }
+  return {};
 }
 
 std::string settling_cell(const nlohmann::json& summary) {
@@ -372,7 +422,8 @@ int run_reproduce(const ReproduceOptions& opt) {
       md << "| claim | the seed says | asmc measures | verdict |\n| --- | --- | --- | --- |\n";
       for (const auto& c : st.claims) {
         const MeasureValue mv = evaluate_measure(c.measure, c.table, runs);
-        const RunCheck pre = check_claim_precondition(c.table, runs);
+        const RunCheck pre =
+            opt.quick ? quick_precondition(c.table, runs) : check_claim_precondition(c.table, runs);
         const std::string v = pre.ok ? verdict(c, mv.value) : "not reproduced";
         const std::string reason = verdict_reason(c, pre, mv.value);
         (v == "reproduced" ? tally.reproduced
@@ -406,7 +457,9 @@ int run_reproduce(const ReproduceOptions& opt) {
   }
   std::ofstream report(out.file("report.md"));
   report << "# " << title << "\n\nGenerated by `asmc reproduce --out " << opt.out.string() << "`"
-         << (opt.quick ? " --quick (every horizon capped at 2 s: a smoke run, not the study)" : "")
+         << (opt.quick ? " --quick (every horizon capped at 2 s: a smoke run, not the study; claim "
+                         "preconditions reduced to 'no divergence')"
+                       : "")
          << " from `" << opt.manifest.string()
          << "`. Each run's data is under `runs/<study>/<run>/` "
          << "(trajectory.csv, summary.json).\n\n## Claims\n\n"
