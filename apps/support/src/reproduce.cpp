@@ -32,6 +32,7 @@ struct RunSpec {
 
 struct Series {
   std::string run, column;
+  double offset = 0, scale = 1;  // plotted: (value - offset) * scale (panel keys offset, scale)
 };
 
 struct FigureSpec {
@@ -105,6 +106,14 @@ StudySpec parse_study(const TomlSection& s, const fs::path& base, bool quick) {
     if (panels.empty()) f.fail("panel", "a figure needs at least one [[study.figure.panel]]");
     for (const auto& p : panels) {
       fig.panels.push_back(parse_series(p, "series", p.strings("series"), run));
+      const double scale = p.number("scale", 1.0);
+      const auto n = static_cast<int>(fig.panels.back().size());
+      const Eigen::VectorXd offset =
+          p.has("offset") ? p.vector("offset", n) : Eigen::VectorXd(Eigen::VectorXd::Zero(n));
+      for (int k = 0; k < n; ++k) {
+        fig.panels.back()[static_cast<std::size_t>(k)].offset = offset(k);
+        fig.panels.back()[static_cast<std::size_t>(k)].scale = scale;
+      }
       fig.ylabels.push_back(p.string("ylabel", ""));
       for (const auto& se : fig.panels.back())
         if (!known_run(se.run)) p.fail("series", "unknown run '" + se.run + "'");
@@ -216,14 +225,14 @@ std::string panel_plot(const std::vector<Series>& panel, const std::map<std::str
     const auto own = colour.find(s.run + "/" + (state.empty() ? s.column : state));
     const int lc = own != colour.end() ? own->second : next++;
     gp << (i ? ", " : "") << "'" << study_dir << "/" << s.run
-       << "/trajectory.csv' every ::1 using 1:" << rec.index(s.column) + 1
-       << " with lines lw 1.1 lc " << lc << (state.empty() ? "" : " dt 2") << " title '" << s.run
-       << ": " << s.column << "'";
+       << "/trajectory.csv' every ::1 using 1:(($" << rec.index(s.column) + 1 << " - (" << s.offset
+       << ")) * " << s.scale << ") with lines lw 1.1 lc " << lc << (state.empty() ? "" : " dt 2")
+       << " title '" << s.run << ": " << s.column << "'";
     const std::size_t j = rec.index(s.column);
     const auto n = static_cast<std::size_t>(r.scenario.plant->dof());
     if (j >= 1 && j <= n && r.scenario.x1_target.size() == static_cast<Eigen::Index>(n))
-      gp << ", " << r.scenario.x1_target(static_cast<Eigen::Index>(j - 1)) << " with lines lw 1 lc "
-         << lc << " dt 3 title '" << s.column << "*'";
+      gp << ", " << (r.scenario.x1_target(static_cast<Eigen::Index>(j - 1)) - s.offset) * s.scale
+         << " with lines lw 1 lc " << lc << " dt 3 title '" << s.column << "*'";
   }
   return gp.str() + "\n";
 }
