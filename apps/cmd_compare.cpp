@@ -2,6 +2,7 @@
 // `asmc compare SCENARIO.toml --out DIR [--set key=value]...`: the Filippov (2.30) and the
 // Utkin (2.35) solution of one formula-defined discontinuous system from the same initial
 // state, event-driven (filippov/). Output schema: docs/filippov.md.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -10,6 +11,7 @@
 
 #include "asmc/app/command.hpp"
 #include "asmc/app/output_dir.hpp"
+#include "asmc/app/quote.hpp"
 #include "asmc/app/run_report.hpp"
 #include "asmc/app/toml_reader.hpp"
 #include "asmc/common/errors.hpp"
@@ -19,6 +21,10 @@
 namespace {
 
 namespace fl = asmc::filippov;
+
+/// Limits of one compare run (docs/filippov.md): samples over [t0, t_end] held in memory, and
+/// steps of max_dt.
+constexpr double kMaxSamples = 1e6, kMaxSteps = 1e8;
 using json = nlohmann::json;
 
 struct Options {
@@ -50,7 +56,7 @@ Loaded load(const Options& o) {
   L.name = root.string("name", std::filesystem::path(o.scenario).stem().string());
   const auto sys = root.section("system");
   L.spec.where = o.scenario;
-  L.spec.states = sys.strings("states");
+  L.spec.states = sys.distinct_strings("states");
   L.spec.surfaces = formulas(sys, "surfaces");
   if (sys.has("pieces"))
     sys.fail(
@@ -63,7 +69,8 @@ Loaded load(const Options& o) {
   for (const auto& in : root.sections("inputs")) {
     fl::SwitchingInput s;
     s.name = in.string("name");
-    s.surface = static_cast<int>(in.integer("surface", 0));
+    const auto last = static_cast<long long>(L.spec.surfaces.size()) - 1;
+    s.surface = static_cast<int>(in.integer_in("surface", 0, 0, std::max(0LL, last)));
     s.minus = {in.string("minus"), in.where("minus")};
     s.plus = {in.string("plus"), in.where("plus")};
     L.spec.inputs.push_back(s);
@@ -78,6 +85,11 @@ Loaded load(const Options& o) {
   L.opt.rel_tol = run.positive("rel_tol", 1e-12);
   L.opt.max_dt = run.positive("max_dt", (L.opt.t_end - L.opt.t0) / 100.0);
   L.opt.max_events = run.positive_integer("max_events", 100000);
+  // bounded work and memory (docs/filippov.md, "Limits"): samples held in memory, steps
+  if ((L.opt.t_end - L.opt.t0) / L.opt.sample_dt > kMaxSamples)
+    run.fail("sample_dt", "more than 1e6 samples over [t0, t_end]; raise sample_dt");
+  if ((L.opt.t_end - L.opt.t0) / L.opt.max_dt > kMaxSteps)
+    run.fail("max_dt", "more than 1e8 steps of max_dt over [t0, t_end]; raise max_dt");
   if (auto reg = root.optional_section("regularization")) {
     const Eigen::VectorXd w = reg->vector("widths");
     for (int i = 0; i < w.size(); ++i) {
@@ -202,11 +214,12 @@ int run(const Options& o) {
     std::ostringstream gp;
     gp << "set terminal pngcairo size 1100," << 300 * (names.size() + 1) << " font 'sans,10'\n"
        << "set output 'compare.png'\nset datafile separator ','\nset key autotitle columnhead\n"
-       << "set multiplot layout " << names.size() + 1 << ",1 title 'Filippov vs Utkin: " << L.name
-       << "'\n"
+       << "set multiplot layout " << names.size() + 1 << ",1 title "
+       << asmc::app::gnuplot_quoted("Filippov vs Utkin: " + L.name) << "\n"
        << "set grid\n";
     for (std::size_t j = 0; j < names.size(); ++j)
-      gp << "set ylabel '" << names[j] << "'\nplot 'filippov.csv' using 1:" << j + 2
+      gp << "set ylabel " << asmc::app::gnuplot_quoted(names[j])
+         << "\nplot 'filippov.csv' using 1:" << j + 2
          << " with lines lw 2 title 'Filippov', 'utkin.csv' using 1:" << j + 2
          << " with lines lw 2 dt 2 title 'Utkin'\n";
     gp << "set xlabel 't'\nset ylabel '|x_F - x_U|'\nplot 'difference.csv' using 1:"

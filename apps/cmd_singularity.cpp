@@ -12,6 +12,7 @@
 #include "asmc/app/command.hpp"
 #include "asmc/app/distributed.hpp"
 #include "asmc/app/output_dir.hpp"
+#include "asmc/app/progress.hpp"
 #include "asmc/app/scenario.hpp"
 #include "asmc/app/singularity_map.hpp"
 #include "asmc/app/toml_reader.hpp"
@@ -91,8 +92,11 @@ Job read_job(const std::string& file, const std::vector<std::string>& overrides)
     const Eigen::VectorXd n = m->vector("points", Eigen::VectorXd(Eigen::Vector2d(101, 101)));
     if (n.size() != 2 || n(0) != std::floor(n(0)) || n(1) != std::floor(n(1)))
       m->fail("points", "two integers expected");
+    if (!(n.minCoeff() >= 2 && n.maxCoeff() <= 20000))  // before the cast to int
+      m->fail("points", "2 to 20000 grid points per axis");
     j.map.points = {static_cast<int>(n(0)), static_cast<int>(n(1))};
-    j.map.threads = static_cast<int>(m->positive_integer("threads", 2));
+    j.map.threads = asmc::app::worker_threads(
+        asmc::app::checked_threads(m->integer("threads", 2), m->where("threads")));
     j.map.length = j.length;
     j.map.rank_tolerance = j.rank_tolerance;
   }
@@ -228,7 +232,7 @@ int run_map(const CommonOptions& o, int threads, bool resume) {
   Job j = read_job(o.scenario, o.overrides);
   const std::string where = o.scenario + ": singularity.map";
   if (!j.has_map) throw asmc::InputError(where, "missing table [singularity.map]");
-  if (threads > 0) j.map.threads = threads;
+  if (threads != 0) j.map.threads = asmc::app::worker_threads(threads);
   sg::validate_map(j.map, where);
   const asmc::Hexapod h(j.params);
   // the checkpoint belongs to the scenario text and its --set (not to --threads)
@@ -242,18 +246,14 @@ int run_map(const CommonOptions& o, int threads, bool resume) {
   const auto ranks = asmc::app::mpi_ranks();
   std::optional<asmc::app::OutputDir> staged;
   if (ranks.root()) staged.emplace(o.out);  // only rank 0 writes
-  const bool tty = ranks.root() && asmc::app::show_progress();
-  std::function<void(std::size_t)> progress;
-  if (tty)
-    progress = [blocks](std::size_t done) {
-      std::cerr << "\rasmc singularity map: " << std::setw(3) << 100 * done / blocks << "%"
-                << std::flush;
-    };
   asmc::app::install_interrupt_handlers();
-  const bool complete = asmc::app::run_distributed(
-      blocks, [&](std::size_t b) { return asmc::app::map_block(h, j.length, j.map, b); },
-      j.map.threads, results, progress);
-  if (tty) std::cerr << "\n";
+  bool complete = false;
+  {
+    asmc::app::Progress progress("asmc singularity map: blocks", blocks, ranks.root());
+    complete = asmc::app::run_distributed(
+        blocks, [&](std::size_t b) { return asmc::app::map_block(h, j.length, j.map, b); },
+        j.map.threads, results, progress.callback());
+  }
   if (!ranks.root()) return 0;  // rank 0 gathered the blocks and writes the outputs
   asmc::app::OutputDir& out = *staged;
   const std::string un = kCoordinates[static_cast<std::size_t>(j.map.axes[0])],
@@ -513,7 +513,9 @@ const bool registered = asmc::app::register_command(
       };
       auto* map = sub.add_subcommand("map", "Singularity map of a 2-D pose slice (CSV + PNG)");
       common(map, true);
-      map->add_option("--threads", *threads, "Worker threads (overrides singularity.map.threads)");
+      map->add_option("--threads", *threads,
+                      "Worker threads, -1 all cores (overrides singularity.map.threads)")
+          ->check(asmc::app::threads_rule());
       map->add_flag("--resume", *resume, "Continue an interrupted map from DIR/checkpoint.json");
       auto* classify = sub.add_subcommand(
           "classify", "Rank, Grassmann variety and null twist of one pose (JSON)");
@@ -530,7 +532,6 @@ const bool registered = asmc::app::register_command(
           "mesh", "CGAL surface mesh of the singular locus at constant orientation (OFF + PNG)");
       common(mesh, true);
       return [o, threads, resume, pose, exact, map, classify, certify, mesh]() -> int {
-        if (*threads < 0) throw asmc::InputError("--threads", "must be positive");
         if (map->parsed()) return run_map(*o, *threads, *resume);
         if (classify->parsed()) return run_classify(*o, *pose, *exact);
         if (certify->parsed()) return run_certify(*o);

@@ -54,6 +54,8 @@ Study load(const std::string& path, const std::vector<std::string>& overrides) {
   const TomlSection sim = root.section("sim");
   g.t_end = sim.positive("t_end");
   g.record_every = sim.positive("record_every", g.t_end / 500);
+  if (g.t_end / g.record_every > 1e6)  // rows held in memory (docs/flexible-tether.md)
+    sim.fail("record_every", "more than 1e6 recorded rows over t_end; raise record_every");
   g.abs_tol = sim.positive("abs_tol", 1e-8);
   g.rel_tol = sim.positive("rel_tol", 1e-6);
   g.h0 = sim.positive("h0", 1e-4);

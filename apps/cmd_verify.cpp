@@ -61,8 +61,8 @@ const bool registered = asmc::app::register_command(
       sub.add_option("--set", o->overrides, "Override a problem key: key=value (repeatable)");
       sub.add_flag("--no-figure", o->no_figure, "Skip paving.png");
       sub.add_option("--threads", o->threads,
-                     "Worker threads per rank (overrides [search] threads)")
-          ->check(CLI::PositiveNumber);
+                     "Worker threads per rank, -1 all cores (overrides [search] threads)")
+          ->check(asmc::app::threads_rule());
       sub.add_flag("--resume", o->resume,
                    "Continue an interrupted search from DIR/checkpoint.json");
       return [o] {

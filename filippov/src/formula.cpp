@@ -58,8 +58,9 @@ class Parser {
 
  private:
   [[noreturn]] void fail(std::size_t pos, const std::string& what) const {
+    const std::string shown = s_.size() <= 200 ? s_ : s_.substr(0, 200) + "...";
     throw InputError(ctx_.where,
-                     "column " + std::to_string(pos + 1) + ": " + what + " in \"" + s_ + "\"");
+                     "column " + std::to_string(pos + 1) + ": " + what + " in \"" + shown + "\"");
   }
   void skip() {
     while (p_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[p_]))) ++p_;
@@ -99,7 +100,16 @@ class Parser {
       }
     }
   }
+  /// Every nesting (parentheses, function calls, signs, exponents) passes here: bounded, so
+  /// deep input is an InputError naming the key, not a stack overflow.
   GiNaC::ex unary() {
+    struct Nest {
+      explicit Nest(int& d) : depth(++d) {}
+      ~Nest() { --depth; }
+      int& depth;
+    } nest(depth_);
+    if (depth_ > kMaxNesting)
+      fail(p_, "nested deeper than " + std::to_string(kMaxNesting) + " levels");
     if (accept('-')) return -unary();
     if (accept('+')) return unary();
     return power();
@@ -193,10 +203,45 @@ class Parser {
     fail(p_, std::string("unexpected '") + c + "'");
   }
 
+  static constexpr int kMaxNesting = 200;  // docs/filippov.md, "Formulas"
   const std::string& s_;
   const Expression::Impl& ctx_;
   std::size_t p_ = 0;
+  int depth_ = 0;
 };
+
+/// A text for `e` that does not depend on GiNaC's internal order of the operands of a sum
+/// or product (that order follows hash values and type_info addresses, which change with the
+/// address layout of the process): sums and products list their operands' keys sorted.
+std::string canonical_key(const GiNaC::ex& e) {
+  if (GiNaC::is_a<GiNaC::add>(e) || GiNaC::is_a<GiNaC::mul>(e) || GiNaC::is_a<GiNaC::power>(e) ||
+      GiNaC::is_a<GiNaC::function>(e)) {
+    std::vector<std::string> keys;
+    for (std::size_t i = 0; i < e.nops(); ++i) keys.push_back(canonical_key(e.op(i)));
+    if (!GiNaC::is_a<GiNaC::power>(e) && !GiNaC::is_a<GiNaC::function>(e))
+      std::sort(keys.begin(), keys.end());
+    std::string head = GiNaC::is_a<GiNaC::add>(e)     ? "+"
+                       : GiNaC::is_a<GiNaC::mul>(e)   ? "*"
+                       : GiNaC::is_a<GiNaC::power>(e) ? "^"
+                                                      : GiNaC::ex_to<GiNaC::function>(e).get_name();
+    std::string k = head + "(";
+    for (const auto& x : keys) k += x + ",";
+    return k + ")";
+  }
+  std::ostringstream o;
+  o << e;
+  return o.str();
+}
+
+/// The operands of a sum or product in canonical order (by canonical_key): the compiled
+/// program, and so every rounding, is the same in every run.
+std::vector<std::pair<std::string, GiNaC::ex>> canonical_operands(const GiNaC::ex& e) {
+  std::vector<std::pair<std::string, GiNaC::ex>> terms;
+  for (std::size_t i = 0; i < e.nops(); ++i) terms.emplace_back(canonical_key(e.op(i)), e.op(i));
+  std::stable_sort(terms.begin(), terms.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  return terms;
+}
 
 struct Compiler {
   const Expression::Impl& ctx;
@@ -240,17 +285,13 @@ struct Compiler {
           return;
         }
       fail(e, "internal: symbol without a slot");
-    } else if (GiNaC::is_a<GiNaC::add>(e)) {
-      emit(e.op(0));
-      for (std::size_t i = 1; i < e.nops(); ++i) {
-        emit(e.op(i));
-        push({Op::Add});
-      }
-    } else if (GiNaC::is_a<GiNaC::mul>(e)) {
-      emit(e.op(0));
-      for (std::size_t i = 1; i < e.nops(); ++i) {
-        emit(e.op(i));
-        push({Op::Mul});
+    } else if (GiNaC::is_a<GiNaC::add>(e) || GiNaC::is_a<GiNaC::mul>(e)) {
+      const Op op = GiNaC::is_a<GiNaC::add>(e) ? Op::Add : Op::Mul;
+      const auto terms = canonical_operands(e);
+      emit(terms[0].second);
+      for (std::size_t i = 1; i < terms.size(); ++i) {
+        emit(terms[i].second);
+        push({op});
       }
     } else if (GiNaC::is_a<GiNaC::power>(e)) {
       const GiNaC::ex b = e.op(0), x = e.op(1);

@@ -9,7 +9,11 @@
 #include <functional>
 #include <mutex>
 #include <queue>
+#include <string>
+#include <system_error>
 #include <thread>
+
+#include "asmc/common/errors.hpp"
 
 namespace asmc::lyapunov {
 
@@ -85,17 +89,29 @@ double largest_width(const IntervalVector& box, const IntervalVector& domain, in
 /// only its own slot, so results do not depend on which thread ran what.
 class BatchPool {
  public:
+  /// A thread that cannot start stops the ones already started and is reported
+  /// (NumericalFailure), never a hang.
   explicit BatchPool(int threads) {
-    for (int t = 1; t < threads; ++t) workers_.emplace_back([this] { loop(); });
+    try {
+      for (int t = 1; t < threads; ++t) workers_.emplace_back([this] { loop(); });
+    } catch (const std::system_error& e) {
+      const std::size_t started = workers_.size() + 1;
+      stop_all();
+      throw NumericalFailure("could not start search thread " + std::to_string(started + 1) +
+                             " of " + std::to_string(threads) + ": " + e.what());
+    }
   }
-  ~BatchPool() {
+  ~BatchPool() { stop_all(); }
+  void stop_all() {
     {
       std::lock_guard<std::mutex> lk(m_);
       stop_ = true;
       ++generation_;
     }
     wake_.notify_all();
-    for (auto& w : workers_) w.join();
+    for (auto& w : workers_)
+      if (w.joinable()) w.join();
+    workers_.clear();
   }
   BatchPool(const BatchPool&) = delete;
   BatchPool& operator=(const BatchPool&) = delete;
@@ -259,6 +275,7 @@ BnbRun verify(const Property& property, const BnbSettings& s, const BnbDistribut
       }
       break;
     }
+    if (dist.progress) dist.progress(r.boxes, s.max_boxes);
     if (dist.stop && dist.stop()) {
       run.interrupted = true;
       break;

@@ -22,6 +22,21 @@ using Vector = K::Vector_3;
 using Line = K::Line_3;
 using Row = std::array<Q, 6>;
 
+/// Largest |exponent| of scientific text ("1e-400" is refused: its digits would be huge).
+constexpr long kMaxExponent = 400;
+
+/// Decimal digits with leading zeros dropped ("0" when all are zeros): GMP reads a leading
+/// 0 as octal, so "031" must reach it as "31".
+std::string decimal(const std::string& d) {
+  const auto k = d.find_first_not_of('0');
+  return k == std::string::npos ? "0" : d.substr(k);
+}
+
+Q power_of_ten(long e) {
+  return Q(decimal("1" + std::string(static_cast<std::size_t>(e), '0')));
+}
+
+/// Text -> exact rational: "3", "-7/4", "0.125", ".5", "2.", "31e-2", "-1.5E+3".
 Q parse(const RationalText& text) {
   const std::string where = "rational '" + text + "'";
   std::string s = text;
@@ -32,21 +47,34 @@ Q parse(const RationalText& text) {
   }
   auto digits = [&](const std::string& d) {
     if (d.empty() || d.find_first_not_of("0123456789") != std::string::npos)
-      throw InputError(where, "expected an integer, p/q or a decimal fraction");
+      throw InputError(where, "expected an integer, p/q, a decimal fraction or 1.5e-3");
     return d;
   };
   Q r;
   if (auto slash = s.find('/'); slash != std::string::npos) {
-    const std::string den = digits(s.substr(slash + 1));
-    if (den.find_first_not_of('0') == std::string::npos)
-      throw InputError(where, "zero denominator");
-    r = Q(digits(s.substr(0, slash)) + "/" + den);
-  } else if (auto dot = s.find('.'); dot != std::string::npos) {
-    const std::string whole = s.substr(0, dot).empty() ? "0" : digits(s.substr(0, dot));
-    const std::string frac = digits(s.substr(dot + 1));
-    r = Q(digits(whole + frac) + "/1" + std::string(frac.size(), '0'));
+    const std::string num = digits(s.substr(0, slash)), den = digits(s.substr(slash + 1));
+    if (decimal(den) == "0") throw InputError(where, "zero denominator");
+    r = Q(decimal(num)) / Q(decimal(den));
   } else {
-    r = Q(digits(s));
+    long exponent = 0;
+    if (auto e = s.find_first_of("eE"); e != std::string::npos) {
+      std::string ex = s.substr(e + 1);
+      const bool minus = !ex.empty() && ex[0] == '-';
+      if (!ex.empty() && (ex[0] == '-' || ex[0] == '+')) ex = ex.substr(1);
+      const std::string mag = decimal(digits(ex));
+      if (mag.size() > 3 || std::stol(mag) > kMaxExponent)
+        throw InputError(where, "exponent beyond +-" + std::to_string(kMaxExponent));
+      exponent = minus ? -std::stol(mag) : std::stol(mag);
+      s = s.substr(0, e);
+    }
+    const auto dot = s.find('.');
+    const std::string whole = dot == std::string::npos ? s : s.substr(0, dot);
+    const std::string frac = dot == std::string::npos ? "" : s.substr(dot + 1);
+    if (whole.empty() && frac.empty()) digits("");  // refuses "", ".", "e5"
+    const std::string mantissa = digits(whole + frac);
+    const long scale = exponent - static_cast<long>(frac.size());
+    r = Q(decimal(mantissa));
+    r = scale >= 0 ? Q(r * power_of_ten(scale)) : Q(r / power_of_ten(-scale));
   }
   return negative ? Q(-r) : r;
 }

@@ -11,6 +11,11 @@
 
 namespace asmc::singularity {
 
+namespace {
+/// Most poses of one map (docs/singularity.md): their results are held in memory.
+constexpr double kMaxMapPoints = 1.6e7;
+}  // namespace
+
 void validate_map(const MapSpec& s, const std::string& where) {
   if (s.pose.size() != 6 || !s.pose.allFinite())
     throw InputError(where + ".pose", "six finite numbers expected");
@@ -18,10 +23,13 @@ void validate_map(const MapSpec& s, const std::string& where) {
     if (s.axes[k] < 0 || s.axes[k] > 5)
       throw InputError(where + ".axes", "coordinates are X, Y, Z, phi1, phi2, phi3");
     if (!(std::isfinite(s.lower[k]) && std::isfinite(s.upper[k]) && s.lower[k] < s.upper[k]))
-      throw InputError(where + (k == 0 ? ".range_u" : ".range_v"), "needs lower < upper, finite");
+      throw InputError(where + (k == 0 ? ".u_range" : ".v_range"), "needs lower < upper, finite");
     if (s.points[k] < 2 || s.points[k] > 20000)
       throw InputError(where + ".points", "2 to 20000 grid points per axis");
   }
+  if (static_cast<double>(s.points[0]) * s.points[1] > kMaxMapPoints)
+    throw InputError(where + ".points",
+                     "more than 1.6e7 poses in one map (memory: about 90 bytes a pose)");
   if (s.axes[0] == s.axes[1]) throw InputError(where + ".axes", "two different coordinates");
   if (s.threads < 1 || s.threads > 256) throw InputError(where + ".threads", "1 to 256");
   if (!(s.rank_tolerance > 0 && s.rank_tolerance < 1))

@@ -8,8 +8,12 @@
 #include <sstream>
 
 #include "asmc/app/check.hpp"
+#include "asmc/app/command.hpp"
+#include "asmc/app/progress.hpp"
+#include "asmc/app/quote.hpp"
 #include "asmc/app/run_metrics.hpp"
 #include "asmc/app/suite.hpp"
+#include "asmc/app/verify.hpp"
 #include "asmc/common/errors.hpp"
 
 namespace fs = std::filesystem;
@@ -76,6 +80,9 @@ Property read_property(const TomlSection& t, const fs::path& suite_file) {
   p.type = t.choice("type", property_types(), "");
   p.name = t.string("name", p.type);
   if (t.has("verify")) {
+    if (p.name.empty() || p.name == "." || p.name == ".." ||
+        p.name.find_first_of("/\\") != std::string::npos)
+      t.fail("name", "names the folder verify/<name>/: no '/', '\\', '.' or '..'");
     p.verify = resolve_scenario(t, "verify", suite_file);
     if (t.has("verify_set")) p.verify_set = t.strings("verify_set");
   }
@@ -350,10 +357,8 @@ Suite read_suite(const SuiteRunOptions& o) {
   s.cases = static_cast<std::size_t>(root.positive_integer("cases", 32));
   if (s.cases > 1000000) root.fail("cases", "at most 1e6 cases");
   s.seed = static_cast<std::uint64_t>(root.integer("seed", 1));
-  s.threads = static_cast<int>(root.integer("threads", 0));
-  if (s.threads < 0) root.fail("threads", "must be >= 0 (0: all cores)");
-  s.shrink_budget = static_cast<int>(root.integer("shrink_budget", 64));
-  if (s.shrink_budget < 0) root.fail("shrink_budget", "must be >= 0");
+  s.threads = checked_threads(root.integer("threads", -1), root.where("threads"));
+  s.shrink_budget = static_cast<int>(root.integer_in("shrink_budget", 64, 0, 1000000));
   if (root.has("set")) s.set = root.strings("set");
   s.parameters = read_parameters(root, false);
   for (const TomlSection& t : root.sections("property"))
@@ -501,10 +506,11 @@ json named_values(const Suite& s, const CaseValues& v) {
 void write_cases_csv(const fs::path& file, const Suite& s, const std::vector<json>& results) {
   std::ofstream f(file);
   f << "case";
-  for (const auto& p : s.parameters) f << "," << p.key;
+  for (const auto& p : s.parameters) f << "," << csv_field(p.key);
   f << ",status";
   for (const auto& p : s.properties)
-    f << "," << p.name << "," << p.name << "_margin," << p.name << "_holds";
+    f << "," << csv_field(p.name) << "," << csv_field(p.name + "_margin") << ","
+      << csv_field(p.name + "_holds");
   f << "\n";
   for (std::size_t i = 0; i < results.size(); ++i) {
     const json& r = results[i];
@@ -526,23 +532,21 @@ std::string cell(const json& v) {
 
 }  // namespace
 
-/// Hands a property's interval form to `asmc verify` (the same binary, as a child process):
-/// its outputs go to `dir`; returns the verdict (certified / refuted / undecided).
-std::string interval_verdict(const Property& p, const fs::path& dir) {
-  const fs::path self = fs::read_symlink("/proc/self/exe");
-  std::string cmd = "'" + self.string() + "' verify '" + p.verify.string() + "' --out '" +
-                    dir.string() + "' --no-figure";
-  for (const auto& x : p.verify_set) cmd += " --set '" + x + "'";
-  cmd += " > '" + dir.string() + ".log' 2>&1";
-  fs::create_directories(dir.parent_path());
-  const int rc = std::system(cmd.c_str());
-  std::ifstream log(dir.string() + ".log");
-  const std::string text{std::istreambuf_iterator<char>(log), {}};
-  fs::remove(dir.string() + ".log");
-  if (rc != 0 && !fs::exists(dir / "report.json"))
-    throw InputError(p.where + ".verify", "asmc verify failed: " + text);
-  std::ifstream in(dir / "report.json");
-  return json::parse(in).value("verdict", "undecided");
+/// Runs the property's interval form with the code of `asmc verify` (in this process, as
+/// `asmc reproduce` does): its outputs are staged under verify/<name>/ of `out`; returns the
+/// verdict (certified / refuted / undecided).
+std::string interval_verdict(const Property& p, OutputDir& out, const fs::path& out_dir) {
+  VerifyOptions o;
+  o.problem = p.verify;
+  o.overrides = p.verify_set;
+  o.no_figure = true;
+  o.out = out_dir;  // run_verify adds verify/<name>/
+  try {
+    const auto problem = load_verify_problem(o);
+    return run_verify(*problem, out, "verify/" + p.name + "/").value("verdict", "undecided");
+  } catch (const InputError& e) {
+    throw InputError(p.where + ".verify", std::string("asmc verify refused: ") + e.what());
+  }
 }
 
 std::string read_text(const fs::path& file) {
@@ -560,7 +564,7 @@ std::string joined(const std::vector<std::string>& v) {
 int run_check(const SuiteRunOptions& o) {
   Suite s = read_suite(o);
   preflight(s, o);
-  const int threads = worker_threads(o.threads > 0 ? o.threads : s.threads);
+  const int threads = worker_threads(o.threads != 0 ? o.threads : s.threads);
   const std::string fp = fingerprint({s.text, joined(o.overrides), read_text(s.scenario)});
   std::vector<json> results(s.cases);
   if (o.resume) results = load_checkpoint(o.out, fp, s.cases);
@@ -568,6 +572,7 @@ int run_check(const SuiteRunOptions& o) {
   std::optional<OutputDir> staged;
   if (ranks.root()) staged.emplace(o.out);  // only rank 0 writes
   install_interrupt_handlers();
+  Progress progress("asmc check: cases", s.cases, ranks.root());
   bool complete = run_distributed(
       s.cases,
       [&](std::size_t i) {
@@ -578,7 +583,7 @@ int run_check(const SuiteRunOptions& o) {
                            "case " + std::to_string(i) + ": " + e.what());
         }
       },
-      threads, results);
+      threads, results, progress.callback());
   if (!ranks.root()) return 0;  // rank 0 gathered the results and writes the outputs
   OutputDir& out = *staged;
 
@@ -636,7 +641,7 @@ int run_check(const SuiteRunOptions& o) {
     json interval;
     std::string verdict = failures > 0 ? "falsified" : "only tested";
     if (!p.verify.empty() && complete) {
-      const std::string v = interval_verdict(p, out.file("verify/" + p.name));
+      const std::string v = interval_verdict(p, out, o.out);
       interval = {{"problem", p.verify.filename().string()},
                   {"verdict", v},
                   {"report", "verify/" + p.name + "/report.json"}};
@@ -662,8 +667,8 @@ int run_check(const SuiteRunOptions& o) {
     if (shrunk.t_end != s.t_end) extra.push_back("sim.t_end=" + number_text(shrunk.t_end));
     const auto overrides = case_overrides(s.parameters, shrunk.values, extra);
     std::ofstream(out.file("counterexample.toml"))
-        << "# asmc check " << s.name << ": the shrunk counterexample of property '" << p.name
-        << "' (case " << failing_case << ")\n"
+        << "# asmc check " << toml_quoted(s.name) << ": the shrunk counterexample of property "
+        << toml_quoted(p.name) << " (case " << failing_case << ")\n"
         << TomlDocument::load(s.scenario, overrides).text();
     report["counterexample"] = {
         {"case", failing_case},

@@ -19,8 +19,10 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <system_error>
 #include <thread>
 
+#include "asmc/app/command.hpp"
 #include "asmc/common/errors.hpp"
 #ifdef ASMC_WITH_MPI
 #include <mpi.h>
@@ -111,15 +113,30 @@ class Pool {
   Pool& operator=(const Pool&) = delete;
 
   /// Starts `threads` workers (the caller may work too: work()).
+  /// A thread that cannot start is an error (NumericalFailure), never a hang: the workers
+  /// already started stop at their next look, and the caller's work() returns at once.
   void start(int threads) {
     alive = threads;
-    for (int t = 0; t < threads; ++t)
-      threads_.emplace_back([this] {
-        work();
+    for (int t = 0; t < threads; ++t) {
+      try {
+        threads_.emplace_back([this] {
+          work();
+          std::lock_guard<std::mutex> lock(mutex);
+          --alive;
+          changed.notify_all();
+        });
+      } catch (const std::system_error& e) {
         std::lock_guard<std::mutex> lock(mutex);
-        --alive;
+        alive -= threads - t;
+        if (!error)
+          error = std::make_exception_ptr(
+              NumericalFailure("could not start worker thread " + std::to_string(t + 1) + " of " +
+                               std::to_string(threads) + ": " + e.what()));
+        wake.notify_all();
         changed.notify_all();
-      });
+        return;
+      }
+    }
   }
   void work() {
     std::unique_lock<std::mutex> lock(mutex);
@@ -183,8 +200,9 @@ bool complete(const std::vector<json>& results) {
 }  // namespace
 
 int worker_threads(int requested) {
-  if (requested > 0) return requested;
-  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (requested > 0) return std::min(requested, kMaxThreads);
+  return static_cast<int>(
+      std::clamp(std::thread::hardware_concurrency(), 1u, static_cast<unsigned>(kMaxThreads)));
 }
 
 void test_interrupt_tick() {

@@ -6,7 +6,7 @@
 namespace asmc::app {
 
 FlexibleTetherParameters read_tether_parameters(const TomlSection& t, FlexibleTetherParameters p) {
-  p.segments = int(t.positive_integer("segments", p.segments));
+  p.segments = static_cast<int>(t.integer_in("segments", p.segments, 1, 1000000));
   p.carrier_mass = t.positive("carrier_mass", p.carrier_mass);
   p.module_mass = t.positive("module_mass", p.module_mass);
   p.tether_mass = t.positive("tether_mass", p.tether_mass);
@@ -17,7 +17,6 @@ FlexibleTetherParameters read_tether_parameters(const TomlSection& t, FlexibleTe
   p.mu = t.positive("mu", p.mu);
   p.orbit_radius = t.positive("orbit_radius", p.orbit_radius);
   p.omega_z = t.number("omega_z", p.omega_z);
-  if (p.segments > 1000000) t.fail("segments", "at most 1e6");
   try {
     (void)FlexibleTether(p);
   } catch (const std::exception& e) {  // the model's own validation names the parameter

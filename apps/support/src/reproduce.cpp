@@ -12,6 +12,7 @@
 
 #include "asmc/app/claims.hpp"
 #include "asmc/app/command.hpp"
+#include "asmc/app/quote.hpp"
 #include "asmc/app/reproduce_verify.hpp"
 #include "asmc/app/run_report.hpp"
 #include "asmc/common/errors.hpp"
@@ -161,22 +162,23 @@ void draw_figure(const FigureSpec& fig, const std::map<std::string, RunData>& ru
                  const std::string& study_dir, OutputDir& out) {
   std::ostringstream gp;
   gp << "set terminal pngcairo size 1000," << 250 * fig.panels.size() + 70 << " font 'sans,10'\n"
-     << "set termoption noenhanced\nset output '" << fig.file
-     << "'\nset datafile separator ','\nset grid\n"
+     << "set termoption noenhanced\nset output " << gnuplot_quoted(fig.file)
+     << "\nset datafile separator ','\nset grid\n"
      << "set key outside right\n";
   if (fig.t_max > 0) gp << "set xrange [0:" << fig.t_max << "]\n";
-  gp << "set multiplot layout " << fig.panels.size() << ",1 title \"" << fig.caption << "\"\n";
+  gp << "set multiplot layout " << fig.panels.size() << ",1 title " << gnuplot_quoted(fig.caption)
+     << "\n";
   for (std::size_t p = 0; p < fig.panels.size(); ++p) {
-    gp << "set ylabel '" << fig.ylabels[p] << "'\n"
+    gp << "set ylabel " << gnuplot_quoted(fig.ylabels[p]) << "\n"
        << (p + 1 == fig.panels.size() ? "set xlabel 't [s]'\n" : "unset xlabel\n") << "plot ";
     for (std::size_t i = 0; i < fig.panels[p].size(); ++i) {
       const Series& s = fig.panels[p][i];
       const Recording& rec = runs.at(s.run).result.recording;
       if (!rec.has(s.column))
         throw InputError(fig.file, "run '" + s.run + "' has no column '" + s.column + "'");
-      gp << (i ? ", " : "") << "'" << study_dir << "/" << s.run
-         << "/trajectory.csv' every ::1 using 1:" << rec.index(s.column) + 1
-         << " with lines lw 1.1 title '" << s.run << ": " << s.column << "'";
+      gp << (i ? ", " : "") << gnuplot_quoted(study_dir + "/" + s.run + "/trajectory.csv")
+         << " every ::1 using 1:" << rec.index(s.column) + 1 << " with lines lw 1.1 title "
+         << gnuplot_quoted(s.run + ": " + s.column);
     }
     gp << "\n";
   }

@@ -2,6 +2,7 @@
 #include "asmc/app/run_report.hpp"
 
 #include "asmc/app/flexible_scenario.hpp"
+#include "asmc/app/quote.hpp"
 #include "asmc/app/run_metrics.hpp"
 
 #include <fstream>
@@ -111,17 +112,18 @@ void plot_columns(const std::filesystem::path& csv, const Recording& rec,
                   const std::string& title) {
   std::ostringstream gp;
   gp << "set terminal pngcairo size 1000," << 260 * panels.size() + 60 << " font 'sans,10'\n"
-     << "set termoption noenhanced\nset output '" << png.filename().string() << "'\n"
+     << "set termoption noenhanced\nset output " << gnuplot_quoted(png.filename().string()) << "\n"
      << "set datafile separator ','\nset grid\nset key outside right\n"
-     << "set multiplot layout " << panels.size() << ",1 title '" << title << "'\n";
+     << "set multiplot layout " << panels.size() << ",1 title " << gnuplot_quoted(title) << "\n";
   for (std::size_t p = 0; p < panels.size(); ++p) {
-    gp << "set ylabel '" << panels[p].ylabel << "'\n";
+    gp << "set ylabel " << gnuplot_quoted(panels[p].ylabel) << "\n";
     gp << (p + 1 == panels.size() ? "set xlabel 't [s]'\n" : "unset xlabel\n");
     gp << "plot ";
     for (std::size_t i = 0; i < panels[p].columns.size(); ++i) {
       const auto col = rec.index(panels[p].columns[i]) + 1;
-      gp << (i ? ", " : "") << "'" << csv.filename().string() << "' every ::1 using 1:" << col
-         << " with lines lw 1.2 title '" << panels[p].columns[i] << "'";
+      gp << (i ? ", " : "") << gnuplot_quoted(csv.filename().string())
+         << " every ::1 using 1:" << col << " with lines lw 1.2 title "
+         << gnuplot_quoted(panels[p].columns[i]);
     }
     gp << "\n";
   }

@@ -21,8 +21,7 @@ std::unique_ptr<Plant> make_hexapod(const TomlSection& t) {
 }
 
 std::unique_ptr<Plant> make_linear(const TomlSection& t) {
-  const int n = static_cast<int>(t.positive_integer("dof", 1));
-  if (n > 6) t.fail("dof", "at most 6 degrees of freedom");
+  const int n = static_cast<int>(t.integer_in("dof", 1, 1, 6));
   auto square = [&](const std::string& key, const Eigen::MatrixXd& fallback) {
     if (!t.has(key)) return fallback;
     Eigen::MatrixXd m = t.matrix(key, n);
@@ -139,10 +138,12 @@ SimSettings read_sim_settings(const TomlSection& t) {
   s.h = t.positive("h", s.h);
   if (s.h > s.t_end) t.fail("h", "step larger than t_end");
   if (s.t_end / s.h > 5e8) t.fail("h", "more than 5e8 steps; raise h or lower t_end");
-  s.substeps = static_cast<int>(t.positive_integer("substeps", s.substeps));
+  s.substeps = static_cast<int>(t.integer_in("substeps", s.substeps, 1, 1000000));
   s.abs_tol = t.positive("abs_tol", s.abs_tol);
   s.rel_tol = t.positive("rel_tol", s.rel_tol);
-  s.record_every = static_cast<int>(t.positive_integer("record_every", s.record_every));
+  s.record_every = static_cast<int>(t.integer_in("record_every", s.record_every, 1, 1000000000));
+  if (s.t_end / s.h / s.record_every > 1e7)  // rows held in memory (docs/simulate.md)
+    t.fail("record_every", "more than 1e7 recorded rows (t_end / h / record_every); raise it");
   s.divergence_bound = t.positive("divergence_bound", s.divergence_bound);
   s.max_events = t.positive_integer("max_events", s.max_events);
   return s;

@@ -87,8 +87,7 @@ std::vector<ParameterSpec> read_parameters(const TomlSection& suite, bool sweep)
           t.fail("low", "a log scale needs low > 0");
       }
       if (sweep) {
-        p.steps = static_cast<int>(t.positive_integer("steps", 5));
-        if (p.steps > 10000) t.fail("steps", "at most 10000 points per parameter");
+        p.steps = static_cast<int>(t.integer_in("steps", 5, 1, 10000));
       }
     }
     out.push_back(std::move(p));

@@ -7,6 +7,9 @@
 #include <sstream>
 
 #include "asmc/app/check.hpp"
+#include "asmc/app/command.hpp"
+#include "asmc/app/progress.hpp"
+#include "asmc/app/quote.hpp"
 #include "asmc/app/run_metrics.hpp"
 #include "asmc/app/suite.hpp"
 #include "asmc/common/errors.hpp"
@@ -16,6 +19,9 @@ using nlohmann::json;
 
 namespace asmc::app {
 namespace {
+
+/// Most runs of one sweep (grid points or samples, times series): documented in docs/sweep.md.
+constexpr std::size_t kMaxRuns = 1000000;
 
 /// The metrics of a sweep: run_metrics.hpp's, plus the final tracking error.
 const std::vector<std::string>& sweep_metric_names() {
@@ -54,15 +60,14 @@ Sweep read_sweep(const SuiteRunOptions& o) {
   s.scenario = resolve_scenario(root, "scenario", o.suite);
   s.method = root.choice("method", {"grid", "lhs"}, "grid");
   s.seed = static_cast<std::uint64_t>(root.integer("seed", 1));
-  s.threads = static_cast<int>(root.integer("threads", 0));
-  if (s.threads < 0) root.fail("threads", "must be >= 0 (0: all cores)");
+  s.threads = checked_threads(root.integer("threads", -1), root.where("threads"));
   if (root.has("set")) s.set = root.strings("set");
   s.parameters = read_parameters(root, true);
   if (s.parameters.empty()) root.fail("parameter", "missing (at least one [[parameter]] table)");
   for (const auto& p : s.parameters)
     if (p.vector) throw InputError(p.where + ".low", "a sweep parameter must be a number key");
   if (s.method == "lhs") {
-    s.samples = static_cast<std::size_t>(root.positive_integer("samples", 16));
+    s.samples = static_cast<std::size_t>(root.integer_in("samples", 16, 1, kMaxRuns));
     for (const auto& p : s.parameters)
       if (!p.values.empty())
         throw InputError(p.where + ".values", "a Latin hypercube needs low/high, not values");
@@ -70,6 +75,7 @@ Sweep read_sweep(const SuiteRunOptions& o) {
     root.fail("samples", "only for method = \"lhs\" (a grid has steps per parameter)");
   }
   s.metrics = root.has("metrics") ? root.strings("metrics") : sweep_metric_names();
+  if (s.metrics.empty()) root.fail("metrics", "empty (name at least one metric, or leave it out)");
   for (const auto& m : s.metrics)
     if (std::find(sweep_metric_names().begin(), sweep_metric_names().end(), m) ==
         sweep_metric_names().end())
@@ -103,10 +109,13 @@ Sweep read_sweep(const SuiteRunOptions& o) {
         for (int k = 0; k < p.steps; ++k)
           axis.emplace_back(
               std::stod(number_text(at(p, p.steps == 1 ? 0.0 : double(k) / (p.steps - 1)))));
+      if (axis.empty() || total > kMaxRuns / axis.size())  // checked: no wrap-around
+        root.fail("parameter", "more than " + std::to_string(kMaxRuns) + " grid points");
       total *= axis.size();
       axes.push_back(axis);
     }
-    if (total * s.series.size() > 1000000) root.fail("parameter", "more than 1e6 runs");
+    if (total > kMaxRuns / s.series.size())
+      root.fail("series", "more than " + std::to_string(kMaxRuns) + " runs (grid points x series)");
     for (std::size_t i = 0; i < total; ++i) {
       CaseValues v(axes.size());
       std::size_t r = i;
@@ -118,6 +127,8 @@ Sweep read_sweep(const SuiteRunOptions& o) {
     }
   } else {
     const std::size_t n = s.samples;
+    if (n > kMaxRuns / s.series.size())
+      root.fail("series", "more than " + std::to_string(kMaxRuns) + " runs (samples x series)");
     s.points.assign(n, CaseValues(s.parameters.size()));
     for (std::size_t a = 0; a < s.parameters.size(); ++a) {
       std::vector<std::size_t> strata(n);
@@ -167,25 +178,26 @@ void write_figure(const Sweep& s, OutputDir& out) {
      << " font 'sans,10'\nset termoption noenhanced\nset output 'sweep.png'\n"
      << "set datafile separator ','\nset datafile missing ''\nset grid\n";
   if (s.parameters[0].distribution == "log_uniform") gp << "set logscale x\n";
-  gp << "set autoscale xfix\nset xlabel '" << s.parameters[0].key << "'\n";
+  gp << "set autoscale xfix\nset xlabel " << gnuplot_quoted(s.parameters[0].key) << "\n";
   if (np == 1) {
     if (s.log_y) gp << "set logscale y\n";
-    gp << "set ylabel '" << s.figure_metric << "'\nset key top left\n"
-       << "set title '" << s.name << ": " << s.figure_metric << "'\nplot ";
+    gp << "set ylabel " << gnuplot_quoted(s.figure_metric) << "\nset key top left\n"
+       << "set title " << gnuplot_quoted(s.name + ": " + s.figure_metric) << "\nplot ";
     for (std::size_t i = 0; i < s.series.size(); ++i)
-      gp << (i ? ", " : "") << "'metrics.csv' every ::1 using 3:(strcol(1) eq '"
-         << s.series[i].label << "' ? $" << metric_col
-         << " : NaN) with linespoints lw 1.5 pt 7 title '" << s.series[i].label << "'";
+      gp << (i ? ", " : "") << "'metrics.csv' every ::1 using 3:(strcol(1) eq "
+         << gnuplot_quoted(s.series[i].label) << " ? $" << metric_col
+         << " : NaN) with linespoints lw 1.5 pt 7 title " << gnuplot_quoted(s.series[i].label);
     gp << "\n";
   } else {
     if (s.parameters[1].distribution == "log_uniform") gp << "set logscale y\n";
     if (s.log_y) gp << "set logscale cb\n";
-    gp << "set ylabel '" << s.parameters[1].key << "'\nset cblabel '" << s.figure_metric << "'\n"
-       << "set multiplot layout " << s.series.size() << ",1 title '" << s.name << ": "
-       << s.figure_metric << "'\n";
+    gp << "set ylabel " << gnuplot_quoted(s.parameters[1].key) << "\nset cblabel "
+       << gnuplot_quoted(s.figure_metric) << "\nset multiplot layout " << s.series.size()
+       << ",1 title " << gnuplot_quoted(s.name + ": " + s.figure_metric) << "\n";
     for (const auto& x : s.series)
-      gp << "set title '" << x.label << "'\nplot 'metrics.csv' every ::1 using 3:4:(strcol(1) eq '"
-         << x.label << "' ? $" << metric_col << " : NaN) with points pt 5 ps 2.5 palette notitle\n";
+      gp << "set title " << gnuplot_quoted(x.label)
+         << "\nplot 'metrics.csv' every ::1 using 3:4:(strcol(1) eq " << gnuplot_quoted(x.label)
+         << " ? $" << metric_col << " : NaN) with points pt 5 ps 2.5 palette notitle\n";
     gp << "unset multiplot\n";
   }
   out.file("sweep.png");
@@ -206,7 +218,7 @@ int run_sweep(const SuiteRunOptions& o) {
     throw InputError(o.suite.string() + ": parameter/series",
                      std::string("the first run does not load: ") + e.what());
   }
-  const int threads = worker_threads(o.threads > 0 ? o.threads : s.threads);
+  const int threads = worker_threads(o.threads != 0 ? o.threads : s.threads);
   std::ostringstream over;
   for (const auto& x : o.overrides) over << x << "\n";
   std::ostringstream scen;
@@ -218,6 +230,7 @@ int run_sweep(const SuiteRunOptions& o) {
   std::optional<OutputDir> staged;
   if (ranks.root()) staged.emplace(o.out);  // only rank 0 writes
   install_interrupt_handlers();
+  Progress progress("asmc sweep: runs", runs, ranks.root());
   const bool complete = run_distributed(
       runs,
       [&](std::size_t i) {
@@ -228,21 +241,21 @@ int run_sweep(const SuiteRunOptions& o) {
                            "run " + std::to_string(i) + ": " + e.what());
         }
       },
-      threads, results);
+      threads, results, progress.callback());
   if (!ranks.root()) return 0;  // rank 0 gathered the results and writes the outputs
   OutputDir& out = *staged;
   std::size_t done = 0;
   {
     std::ofstream f(out.file("metrics.csv"));
     f << "series,run";
-    for (const auto& p : s.parameters) f << "," << p.key;
+    for (const auto& p : s.parameters) f << "," << csv_field(p.key);
     f << ",status";
     for (const auto& m : s.metrics) f << "," << m;
     f << "\n";
     for (std::size_t i = 0; i < runs; ++i) {
       if (results[i].is_null()) continue;
       ++done;
-      f << s.series[i / s.points.size()].label << "," << i;
+      f << csv_field(s.series[i / s.points.size()].label) << "," << i;
       for (const auto& v : s.points[i % s.points.size()]) f << "," << value_text(v);
       f << "," << results[i]["status"].get<std::string>();
       for (const auto& v : results[i]["metrics"]) f << "," << value_text(v);

@@ -61,6 +61,8 @@ void apply_override(toml::table& root, const std::string& file, const std::strin
   if (eq == std::string::npos || eq == 0)
     throw InputError(file, "--set '" + assignment + "': expected key=value");
   const std::string path = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+  if (path.front() == '.' || path.back() == '.' || path.find("..") != std::string::npos)
+    throw InputError(file, "--set '" + assignment + "': empty segment in the key '" + path + "'");
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + text);
@@ -160,6 +162,14 @@ long long TomlSection::integer(const std::string& key, long long fallback) const
   if (!n->is_integer()) fail(key, "expected an integer, got " + type_name(*n));
   return n->value<long long>().value();
 }
+long long TomlSection::integer_in(const std::string& key, long long fallback, long long lo,
+                                  long long hi) const {
+  const long long v = integer(key, fallback);
+  if (v < lo || v > hi)
+    fail(key, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                  "] (got " + std::to_string(v) + ")");
+  return v;
+}
 long long TomlSection::positive_integer(const std::string& key, long long fallback) const {
   const long long v = integer(key, fallback);
   if (v <= 0) fail(key, "must be a positive integer (got " + std::to_string(v) + ")");
@@ -236,6 +246,16 @@ std::vector<std::string> TomlSection::strings(const std::string& key) const {
     out.push_back(e.value<std::string>().value());
   }
   return out;
+}
+std::vector<std::string> TomlSection::distinct_strings(const std::string& key) const {
+  const auto v = strings(key);
+  if (v.empty()) fail(key, "empty (at least one name is needed)");
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (v[i].empty()) fail(key, "name " + std::to_string(i + 1) + " is empty");
+    for (std::size_t k = 0; k < i; ++k)
+      if (v[k] == v[i]) fail(key, "'" + v[i] + "' is listed twice");
+  }
+  return v;
 }
 TomlSection TomlSection::section(const std::string& key) const {
   auto s = optional_section(key);

@@ -18,9 +18,11 @@
 #include <sstream>
 #include <type_traits>
 
+#include "asmc/app/command.hpp"
 #include "asmc/app/controller_factory.hpp"
 #include "asmc/app/distributed.hpp"
 #include "asmc/app/output_dir.hpp"
+#include "asmc/app/quote.hpp"
 #include "asmc/app/scenario.hpp"
 #include "asmc/app/toml_reader.hpp"
 #include "asmc/app/verify_search.hpp"
@@ -676,7 +678,7 @@ std::shared_ptr<VerifyProblem> load_verify_problem(const Options& o) {
     P.equations = "user formulas";
     P.no_replay = "a formula problem has no plant to simulate";
     const auto fs = root.section("formula");
-    const auto vars = fs.strings("variables");
+    const auto vars = fs.distinct_strings("variables");
     const IntervalVector box = rows(fs, "box", static_cast<int>(vars.size()));
     std::vector<ly::FormulaClaim> claims;
     for (const auto& c : fs.sections("claim"))
@@ -757,8 +759,9 @@ std::shared_ptr<VerifyProblem> load_verify_problem(const Options& o) {
     P.settings.form = form == "best" ? ly::EnclosureForm::Best
                                      : (form == "natural" ? ly::EnclosureForm::Natural
                                                           : ly::EnclosureForm::MeanValue);
-    P.settings.threads = static_cast<int>(s->positive_integer("threads", 2));
-    P.settings.batch = static_cast<int>(s->positive_integer("batch", 64));
+    P.settings.threads =
+        worker_threads(checked_threads(s->integer("threads", 2), s->where("threads")));
+    P.settings.batch = static_cast<int>(s->integer_in("batch", 64, 1, 1000000));
     P.settings.use_hints = s->boolean("sign_splits", true);
     P.settings.stop_at_counterexample = s->boolean("stop_at_counterexample", false);
   }
@@ -780,11 +783,14 @@ json point_json(const std::vector<std::string>& names, const Eigen::VectorXd& x)
 std::string replay_scenario(const Problem& P, const ly::Counterexample& cx) {
   const ReplaySpec& R = *P.replay;
   std::ostringstream t;
-  t << "# Written by asmc verify: the counterexample of " << P.options.problem.string() << " ("
-    << P.prop->name() << ") as a simulation (docs/verification.md, \"Replay\").\n"
-    << "name = \"" << P.name << "-replay\"\n"
-    << "description = \"counterexample of " << P.equations << " " << P.property << ", margin "
-    << toml_number(cx.margin_double) << " at t = 0\"\n\n[plant]\n"
+  t << "# Written by asmc verify: the counterexample of " << toml_quoted(P.options.problem.string())
+    << " (" << toml_quoted(P.prop->name())
+    << ") as a simulation (docs/verification.md, \"Replay\").\n"
+    << "name = " << toml_quoted(P.name + "-replay") << "\n"
+    << "description = "
+    << toml_quoted("counterexample of " + P.equations + " " + P.property + ", margin " +
+                   toml_number(cx.margin_double) + " at t = 0")
+    << "\n\n[plant]\n"
     << (R.plant_at ? R.plant_at(cx.point) : R.plant_toml) << "\n"
     << R.tables(cx.point)
     << "\n[sim]\nmode = \"sampled\"\nstepper = \"rk4\"\nt_end = 0.01\nh = 1e-4\n";
@@ -796,7 +802,7 @@ std::string replay_scenario(const Problem& P, const ly::Counterexample& cx) {
 nlohmann::json run_verify(const VerifyProblem& problem, OutputDir& out, const std::string& prefix) {
   const Problem& P = problem;
   ly::BnbSettings settings = P.settings;
-  if (P.options.threads > 0) settings.threads = P.options.threads;
+  if (P.options.threads != 0) settings.threads = worker_threads(P.options.threads);
   asmc::check_interval_rounding();
   settings.keep_leaves = true;
   const std::filesystem::path where = P.options.out / prefix;
@@ -903,19 +909,21 @@ nlohmann::json run_verify(const VerifyProblem& problem, OutputDir& out, const st
       }
     }
     std::ostringstream gp;
-    gp << "set terminal pngcairo size 900,800 font 'sans,11' noenhanced\nset output '" << prefix
-       << "paving.png'\n"
-       << "set title \"" << P.name << ": " << ly::to_string(verdict)
-       << " (green certified, red refuted, "
-       << "amber undecided)\"\n"
-       << "set xlabel '" << names[a] << "'\nset ylabel '" << names[b] << "'\n"
+    gp << "set terminal pngcairo size 900,800 font 'sans,11' noenhanced\nset output "
+       << gnuplot_quoted(prefix + "paving.png") << "\n"
+       << "set title "
+       << gnuplot_quoted(P.name + ": " + ly::to_string(verdict) +
+                         " (green certified, red refuted, amber undecided)")
+       << "\nset xlabel " << gnuplot_quoted(names[a]) << "\nset ylabel " << gnuplot_quoted(names[b])
+       << "\n"
        << "set xrange [" << domain(a).lower() << ":" << domain(a).upper() << "]\n"
        << "set yrange [" << domain(b).lower() << ":" << domain(b).upper() << "]\n"
        << "set style fill solid 0.7 border rgb '#404040'\nunset key\n";
     if (r.counterexample)
       gp << "set label 1 'counterexample' at " << r.counterexample->point(a) << ","
          << r.counterexample->point(b) << " point pt 7 ps 1.5 lc rgb 'black' offset 1,1 front\n";
-    gp << "plot '" << prefix << "paving.dat' using 1:2:3:4:5:6:7 with boxxyerror lc rgb variable\n";
+    gp << "plot " << gnuplot_quoted(prefix + "paving.dat")
+       << " using 1:2:3:4:5:6:7 with boxxyerror lc rgb variable\n";
     out.file(prefix + "paving.png");
     run_gnuplot(gp.str(), out.staging());
   }

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "asmc/app/distributed.hpp"
+#include "asmc/app/progress.hpp"
 
 namespace ly = asmc::lyapunov;
 using nlohmann::json;
@@ -96,6 +97,12 @@ ly::BnbRun search(const ly::Property& property, const ly::BnbSettings& settings,
     d.stop = [] {
       test_interrupt_tick();  // a tick per batch on every rank: the same batch everywhere
       return interrupt_requested_anywhere();
+    };
+  Progress progress("asmc verify: boxes", static_cast<std::size_t>(settings.max_boxes),
+                    ranks.root());
+  if (progress.shown())
+    d.progress = [&progress](long boxes, long) {
+      progress.update(static_cast<std::size_t>(boxes));
     };
   std::optional<ly::BnbState> from;
   if (resume) from = bnb_state_from_json(*resume);

@@ -100,6 +100,9 @@ struct BnbDistribution {
                                                  const std::vector<std::vector<double>>& mine)>
       all_gather;
   std::function<bool()> stop;
+  /// Told before every batch the boxes decided so far and the budget (progress lines; may
+  /// be empty).
+  std::function<void(long boxes, long max_boxes)> progress;
 };
 
 struct BnbRun {

@@ -15,7 +15,8 @@
 
 namespace asmc::singularity {
 
-/// A rational number as text: "3", "-7/4", "0.125" (decimal fractions are exact).
+/// A rational number as text: "3", "-7/4", "0.125", "31e-2", "-1.5E+3" (decimal and scientific
+/// text is read exactly in base 10: "0.31" is 31/100; exponents up to +-400).
 using RationalText = std::string;
 using RationalPoint = std::array<RationalText, 3>;
 

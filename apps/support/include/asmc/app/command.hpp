@@ -29,6 +29,14 @@ bool register_command(std::string name, std::string description, Setup setup);
 /// All registered subcommands, sorted by name.
 std::vector<CommandSpec> registered_commands();
 
+/// The thread-count rule of every command (docs/trust.md): a count is -1 (all cores, at
+/// most kMaxThreads) or 1 to kMaxThreads; anything else is refused.
+inline constexpr int kMaxThreads = 256;
+/// `--threads` under that rule (CLI11 reports a refusal with exit 2).
+CLI::Validator threads_rule();
+/// A count read from a file under that rule: returned as is, or InputError(where, ...).
+int checked_threads(long long n, const std::string& where);
+
 /// True when stderr is a terminal: long work shows a progress line then.
 bool show_progress();
 

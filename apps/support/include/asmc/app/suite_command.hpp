@@ -15,7 +15,9 @@ inline Setup suite_command(int (*run)(const SuiteRunOptions&), const char* what)
     sub.add_option("suite", *suite, what)->required();
     sub.add_option("--out", *out, "Output directory")->required();
     sub.add_option("--set", o->overrides, "Override a key of the suite file: key=value");
-    sub.add_option("--threads", o->threads, "Worker threads (default: the file's, else all cores)");
+    sub.add_option("--threads", o->threads,
+                   "Worker threads, -1 all cores (default: the file's, else all cores)")
+        ->check(threads_rule());
     sub.add_flag("--resume", o->resume, "Continue an interrupted run from DIR/checkpoint.json");
     return [o, suite, out, run] {
       o->suite = *suite;

@@ -35,6 +35,10 @@ class TomlSection {
   double nonnegative(const std::string& key, double fallback) const;
   long long integer(const std::string& key, long long fallback) const;
   long long positive_integer(const std::string& key, long long fallback) const;
+  /// An integer in [lo, hi]: anything else is refused naming the key and the range (never
+  /// cut to a narrower type).
+  long long integer_in(const std::string& key, long long fallback, long long lo,
+                       long long hi) const;
   bool boolean(const std::string& key, bool fallback) const;
   std::string string(const std::string& key) const;
   std::string string(const std::string& key, const std::string& fallback) const;
@@ -47,6 +51,8 @@ class TomlSection {
   /// An array of number arrays, all of length `cols` (>= 0 enforces).
   Eigen::MatrixXd matrix(const std::string& key, int cols = -1) const;
   std::vector<std::string> strings(const std::string& key) const;
+  /// A non-empty array of distinct, non-empty strings (names of states, variables).
+  std::vector<std::string> distinct_strings(const std::string& key) const;
 
   TomlSection section(const std::string& key) const;
   std::optional<TomlSection> optional_section(const std::string& key) const;

@@ -1,0 +1,25 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// \file
+/// One quoting function per output language (docs/trust.md). Every user string (a scenario's
+/// `name`, a property name, a path) that lands in a gnuplot script, a TOML file or a CSV file
+/// goes through these; JSON is written by nlohmann::json, which escapes by itself.
+#include <string>
+#include <string_view>
+
+namespace asmc::app {
+
+/// A gnuplot single-quoted string literal: `'` doubled, control characters (newline, tab,
+/// ...) shown as spaces. gnuplot does no backquote, macro or backslash substitution inside
+/// single quotes, so the text is shown as it is and runs nothing.
+std::string gnuplot_quoted(std::string_view text);
+
+/// A TOML basic string literal ("..."): `"` and `\` escaped, control characters as \n, \t,
+/// \uXXXX; other UTF-8 kept as it is.
+std::string toml_quoted(std::string_view text);
+
+/// A CSV field (RFC 4180): the text itself, or double-quoted with `"` doubled when it holds
+/// a comma, a quote, a newline or a carriage return.
+std::string csv_field(std::string_view text);
+
+}  // namespace asmc::app

@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// Running the built `asmc` binary with an argument vector (posix_spawn, no shell): tests of
+/// hostile strings pass them as they are, and nothing of them is interpreted on the way.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "asmc_test/cli.hpp"
+
+namespace asmc_test {
+
+/// Runs ASMC_EXE with `args`, environment `env` ("NAME=value"; empty: this process's), in
+/// `cwd` (empty: this process's); stdout and stderr together in the result.
+inline CliResult run_argv(const std::vector<std::string>& args,
+                          const std::vector<std::string>& env = {},
+                          const std::filesystem::path& cwd = {}) {
+  const auto log = std::filesystem::path(ASMC_BINARY_DIR) / "test-scratch" /
+                   (".spawn-" + std::to_string(::getpid()) + ".log");
+  std::filesystem::create_directories(log.parent_path());
+  std::vector<std::string> all{ASMC_EXE};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv, envp;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::vector<std::string> env_copy = env;
+  for (auto& e : env_copy) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0644);
+  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+  if (!cwd.empty()) posix_spawn_file_actions_addchdir_np(&fa, cwd.c_str());
+  CliResult r;
+  pid_t pid = 0;
+  const int err =
+      posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), env.empty() ? environ : envp.data());
+  posix_spawn_file_actions_destroy(&fa);
+  if (err != 0) return r;
+  int status = 0;
+  waitpid(pid, &status, 0);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.output = read_file(log);
+  std::filesystem::remove(log);
+  return r;
+}
+
+/// This process's environment with NAME=value entries added or replaced.
+inline std::vector<std::string> environment_with(const std::vector<std::string>& changes) {
+  std::vector<std::string> env;
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string entry = *e;
+    bool replaced = false;
+    for (const auto& c : changes)
+      replaced |= entry.substr(0, entry.find('=') + 1) == c.substr(0, c.find('=') + 1);
+    if (!replaced) env.push_back(entry);
+  }
+  env.insert(env.end(), changes.begin(), changes.end());
+  return env;
+}
+
+}  // namespace asmc_test
