@@ -92,7 +92,7 @@ TEST_CASE("trust: gnuplot_quoted is printed by gnuplot as the text and runs noth
   const auto dir = asmc_test::scratch_dir("quote-gnuplot");
   const auto marker = dir / "MARKER";
   const std::string m = marker.string();
-  for (const std::string text :
+  for (const std::string& text :
        {std::string("it's"), std::string("`touch ") + m + "`", "$(touch " + m + ")",
         "x' . system(\"touch " + m + "\") . '", std::string("a\nprint system('touch ") + m + "')",
         std::string("ünï 中文 \"q\" ; @x")}) {

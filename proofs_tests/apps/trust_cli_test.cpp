@@ -90,7 +90,7 @@ TEST_CASE("trust: hostile sweep names, labels and keys reach the figure and CSV 
   const auto suite = base / "sweep.toml";
   std::ofstream(suite) << "name = \"n' system \\\"touch " << marker.string()
                        << "\\\" '\"\nscenario = \"" << src("scenarios/chapter5/tss_5_1_1_smc.toml")
-                       << "\"\nset = [\"sim.t_end=0.2\"]\nmetrics = [\"sigma_rms\"]\n"
+                       << "\"\nset = [\"sim.t_end=0.2\"]\nmetrics = [\"peak_u\"]\n"
                        << "[[parameter]]\nkey = \"sim.h\"\nlow = 1e-3\nhigh = 2e-3\nsteps = 2\n"
                        << "[[series]]\nlabel = \"a,b \\\"c\\\" ' `touch " << marker.string()
                        << "`\"\n";
@@ -188,7 +188,7 @@ TEST_CASE("trust: one thread-count rule for every command", "[apps][cli][trust]"
 
 TEST_CASE("trust: crashes and unbounded work are clean refusals", "[apps][cli][trust]") {
   const auto base = scratch_dir("trust-bounds");
-  const std::string deep = std::string(100000, '(') + "x" + std::string(100000, ')');
+  const std::string deep = std::string(100000, '(') + "x1" + std::string(100000, ')');
   const std::string sweep_base = "scenario = \"" + src("scenarios/chapter5/tss_5_1_1_smc.toml") +
                                  "\"\n[[parameter]]\nkey = \"sim.h\"\nlow = 1e-3\nhigh = 2e-3\n";
   auto file = [&](const std::string& name, const std::string& text) {
@@ -196,6 +196,14 @@ TEST_CASE("trust: crashes and unbounded work are clean refusals", "[apps][cli][t
     std::ofstream(p) << text;
     return p.string();
   };
+  std::string deep_file;  // a surface nested 100000 deep (stack overflow, SIGSEGV, before)
+  {
+    std::string t = asmc_test::read_file(asmc_test::source("scenarios/compare/quadratic.toml"));
+    const auto at = t.find("surfaces = [\"x1\"]");
+    REQUIRE(at != std::string::npos);
+    t.replace(at, 17, "surfaces = [\"" + deep + "\"]");
+    deep_file = file("deep.toml", t);
+  }
   std::string wide;  // 7 parameters of 10000 steps: 1e28 points, wraps 64 bits
   for (const char* k : {"sim.h", "sim.t_end", "plant.M", "plant.m", "plant.L", "plant.I_s", "c"})
     wide += std::string("[[parameter]]\nkey = \"") + k + "\"\nlow = 1\nhigh = 2\nsteps = 10000\n";
@@ -204,9 +212,7 @@ TEST_CASE("trust: crashes and unbounded work are clean refusals", "[apps][cli][t
     std::string expected;
   };
   const std::vector<Bad> cases{
-      {{"compare", src("scenarios/compare/quadratic.toml"), "--set",
-        "system.surfaces=[\"" + deep + "\"]"},
-       "system.surfaces[0]: column 201: nested deeper than 200 levels"},
+      {{"compare", deep_file}, "system.surfaces[0]: column 201: nested deeper than 200 levels"},
       {{"compare", src("scenarios/compare/quadratic.toml"), "--set", "run.sample_dt=1e-12"},
        "run.sample_dt: more than 1e6 samples"},
       {{"compare", src("scenarios/compare/quadratic.toml"), "--set", "system.states=[]"},

@@ -540,6 +540,7 @@ std::string interval_verdict(const Property& p, OutputDir& out, const fs::path& 
   o.problem = p.verify;
   o.overrides = p.verify_set;
   o.no_figure = true;
+  o.local = true;   // rank 0 alone: the other ranks have returned
   o.out = out_dir;  // run_verify adds verify/<name>/
   try {
     const auto problem = load_verify_problem(o);

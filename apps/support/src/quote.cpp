@@ -12,10 +12,12 @@ bool is_control(char c) {
 }  // namespace
 
 std::string gnuplot_quoted(std::string_view text) {
+  // gnuplot 5.4 misreads doubled quotes ('' ) at the start of a literal or in a run ('a''''
+  // fails), so an apostrophe is its own double-quoted piece, joined by the `.` operator
   std::string q = "'";
   for (const char c : text) {
     if (c == '\'')
-      q += "''";
+      q += "'.\"'\".'";
     else
       q += is_control(c) ? ' ' : c;
   }

@@ -169,6 +169,13 @@ json measure(const Sweep& s, std::size_t run) {
   return j;
 }
 
+/// gnuplot test that a metrics.csv row belongs to series i: by its run number (column 2),
+/// never by comparing its label, whatever characters the label holds.
+std::string in_series(const Sweep& s, std::size_t i) {
+  const std::size_t n = s.points.size();
+  return "$2 >= " + std::to_string(i * n) + " && $2 < " + std::to_string((i + 1) * n);
+}
+
 void write_figure(const Sweep& s, OutputDir& out) {
   const std::size_t k = static_cast<std::size_t>(
       std::find(s.metrics.begin(), s.metrics.end(), s.figure_metric) - s.metrics.begin());
@@ -184,9 +191,9 @@ void write_figure(const Sweep& s, OutputDir& out) {
     gp << "set ylabel " << gnuplot_quoted(s.figure_metric) << "\nset key top left\n"
        << "set title " << gnuplot_quoted(s.name + ": " + s.figure_metric) << "\nplot ";
     for (std::size_t i = 0; i < s.series.size(); ++i)
-      gp << (i ? ", " : "") << "'metrics.csv' every ::1 using 3:(strcol(1) eq "
-         << gnuplot_quoted(s.series[i].label) << " ? $" << metric_col
-         << " : NaN) with linespoints lw 1.5 pt 7 title " << gnuplot_quoted(s.series[i].label);
+      gp << (i ? ", " : "") << "'metrics.csv' every ::1 using 3:(" << in_series(s, i) << " ? $"
+         << metric_col << " : NaN) with linespoints lw 1.5 pt 7 title "
+         << gnuplot_quoted(s.series[i].label);
     gp << "\n";
   } else {
     if (s.parameters[1].distribution == "log_uniform") gp << "set logscale y\n";
@@ -194,10 +201,10 @@ void write_figure(const Sweep& s, OutputDir& out) {
     gp << "set ylabel " << gnuplot_quoted(s.parameters[1].key) << "\nset cblabel "
        << gnuplot_quoted(s.figure_metric) << "\nset multiplot layout " << s.series.size()
        << ",1 title " << gnuplot_quoted(s.name + ": " + s.figure_metric) << "\n";
-    for (const auto& x : s.series)
-      gp << "set title " << gnuplot_quoted(x.label)
-         << "\nplot 'metrics.csv' every ::1 using 3:4:(strcol(1) eq " << gnuplot_quoted(x.label)
-         << " ? $" << metric_col << " : NaN) with points pt 5 ps 2.5 palette notitle\n";
+    for (std::size_t i = 0; i < s.series.size(); ++i)
+      gp << "set title " << gnuplot_quoted(s.series[i].label)
+         << "\nplot 'metrics.csv' every ::1 using 3:4:(" << in_series(s, i) << " ? $" << metric_col
+         << " : NaN) with points pt 5 ps 2.5 palette notitle\n";
     gp << "unset multiplot\n";
   }
   out.file("sweep.png");

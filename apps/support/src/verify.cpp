@@ -810,7 +810,8 @@ nlohmann::json run_verify(const VerifyProblem& problem, OutputDir& out, const st
       fingerprint({TomlDocument::load(P.options.problem, P.options.overrides).text(), P.property});
   std::optional<json> resume;
   if (P.options.resume) resume = load_checkpoint(where, fp);
-  const ly::BnbRun run = search(*P.prop, settings, P.options.interruptible, resume);
+  const ly::BnbRun run =
+      search(*P.prop, settings, P.options.interruptible, resume, P.options.local);
   const ly::BnbResult& r = run.result;
   const auto names = P.prop->variables();
   const IntervalVector domain = P.prop->domain();

@@ -83,16 +83,18 @@ ly::BnbState bnb_state_from_json(const json& j) {
 }
 
 ly::BnbRun search(const ly::Property& property, const ly::BnbSettings& settings, bool interruptible,
-                  const std::optional<json>& resume) {
-  const Ranks ranks = mpi_ranks();
+                  const std::optional<json>& resume, bool local) {
+  const Ranks ranks = local ? Ranks{} : mpi_ranks();
   ly::BnbDistribution d;
   d.rank = ranks.rank;
   d.size = ranks.size;
-  auto shares = std::make_shared<RankShares>();
-  d.share = [shares](std::size_t count) { return shares->share(count); };
-  d.all_gather = [shares](std::size_t count, const std::vector<std::vector<double>>& mine) {
-    return shares->all_gather(count, mine);
-  };
+  if (!local) {
+    auto shares = std::make_shared<RankShares>();
+    d.share = [shares](std::size_t count) { return shares->share(count); };
+    d.all_gather = [shares](std::size_t count, const std::vector<std::vector<double>>& mine) {
+      return shares->all_gather(count, mine);
+    };
+  }
   if (interruptible)
     d.stop = [] {
       test_interrupt_tick();  // a tick per batch on every rank: the same batch everywhere

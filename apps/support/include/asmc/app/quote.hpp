@@ -9,9 +9,11 @@
 
 namespace asmc::app {
 
-/// A gnuplot single-quoted string literal: `'` doubled, control characters (newline, tab,
-/// ...) shown as spaces. gnuplot does no backquote, macro or backslash substitution inside
-/// single quotes, so the text is shown as it is and runs nothing.
+/// A gnuplot string expression of single-quoted literals: control characters (newline,
+/// tab, ...) shown as spaces, each `'` a piece "'" of its own joined by `.` ('it'."'".'s').
+/// gnuplot does no backquote, macro or backslash substitution inside single quotes (it does
+/// run backquotes inside double quotes, so no other text is ever double-quoted): the text
+/// is shown as it is and runs nothing.
 std::string gnuplot_quoted(std::string_view text);
 
 /// A TOML basic string literal ("..."): `"` and `\` escaped, control characters as \n, \t,

@@ -22,6 +22,7 @@ struct VerifyOptions {
   int threads = 0;             ///< > 0: overrides [search] threads (not part of the result)
   bool resume = false;         ///< continue from the checkpoint in `out` (+ prefix)
   bool interruptible = false;  ///< SIGINT/SIGTERM stop the search: partial report + checkpoint
+  bool local = false;          ///< this process alone, even on MPI ranks (asmc check)
 };
 
 /// Loads and validates the problem file (InputError on bad input; nothing is written).

@@ -13,9 +13,11 @@
 namespace asmc::app {
 
 /// `interruptible`: poll SIGINT/SIGTERM (install_interrupt_handlers) before every batch.
-/// `resume`: a state written by bnb_state_json.
+/// `resume`: a state written by bnb_state_json. `local`: this process alone, even on MPI
+/// ranks (`asmc check` runs its properties' problems on rank 0 only).
 lyapunov::BnbRun search(const lyapunov::Property& property, const lyapunov::BnbSettings& settings,
-                        bool interruptible, const std::optional<nlohmann::json>& resume);
+                        bool interruptible, const std::optional<nlohmann::json>& resume,
+                        bool local = false);
 
 /// The search state as JSON (doubles bit for bit) and back.
 nlohmann::json bnb_state_json(const lyapunov::BnbState& state);
