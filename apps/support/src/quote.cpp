@@ -12,12 +12,13 @@ bool is_control(char c) {
 }  // namespace
 
 std::string gnuplot_quoted(std::string_view text) {
-  // gnuplot 5.4 misreads doubled quotes ('' ) at the start of a literal or in a run ('a''''
-  // fails), so an apostrophe is its own double-quoted piece, joined by the `.` operator
+  // gnuplot 5.4 misreads doubled quotes ('') at the start of a literal or in a run, and a
+  // quote inside "'" confuses its macro scanner ('@m' after it is expanded): an apostrophe
+  // is the expression sprintf("%c",39), joined to the literals by the `.` operator
   std::string q = "'";
   for (const char c : text) {
     if (c == '\'')
-      q += "'.\"'\".'";
+      q += "'.sprintf(\"%c\",39).'";
     else
       q += is_control(c) ? ' ' : c;
   }

@@ -10,7 +10,8 @@
 namespace asmc::app {
 
 /// A gnuplot string expression of single-quoted literals: control characters (newline,
-/// tab, ...) shown as spaces, each `'` a piece "'" of its own joined by `.` ('it'."'".'s').
+/// tab, ...) shown as spaces, each `'` written sprintf("%c",39) and joined by `.`
+/// ('it'.sprintf("%c",39).'s'), never doubled nor inside "'" (gnuplot 5.4 misreads both).
 /// gnuplot does no backquote, macro or backslash substitution inside single quotes (it does
 /// run backquotes inside double quotes, so no other text is ever double-quoted): the text
 /// is shown as it is and runs nothing.
