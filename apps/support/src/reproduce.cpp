@@ -14,6 +14,7 @@
 
 #include "asmc/app/claims.hpp"
 #include "asmc/app/command.hpp"
+#include "asmc/app/quote.hpp"
 #include "asmc/app/reproduce_verify.hpp"
 #include "asmc/app/run_report.hpp"
 #include "asmc/common/errors.hpp"
@@ -224,15 +225,15 @@ std::string panel_plot(const std::vector<Series>& panel, const std::map<std::str
     const std::string state = estimated_state(r, s.column);
     const auto own = colour.find(s.run + "/" + (state.empty() ? s.column : state));
     const int lc = own != colour.end() ? own->second : next++;
-    gp << (i ? ", " : "") << "'" << study_dir << "/" << s.run
-       << "/trajectory.csv' every ::1 using 1:(($" << rec.index(s.column) + 1 << " - (" << s.offset
-       << ")) * " << s.scale << ") with lines lw 1.1 lc " << lc << (state.empty() ? "" : " dt 2")
-       << " title '" << s.run << ": " << s.column << "'";
+    gp << (i ? ", " : "") << gnuplot_quoted(study_dir + "/" + s.run + "/trajectory.csv")
+       << " every ::1 using 1:(($" << rec.index(s.column) + 1 << " - (" << s.offset << ")) * "
+       << s.scale << ") with lines lw 1.1 lc " << lc << (state.empty() ? "" : " dt 2") << " title "
+       << gnuplot_quoted(s.run + ": " + s.column);
     const std::size_t j = rec.index(s.column);
     const auto n = static_cast<std::size_t>(r.scenario.plant->dof());
     if (j >= 1 && j <= n && r.scenario.x1_target.size() == static_cast<Eigen::Index>(n))
       gp << ", " << (r.scenario.x1_target(static_cast<Eigen::Index>(j - 1)) - s.offset) * s.scale
-         << " with lines lw 1 lc " << lc << " dt 3 title '" << s.column << "*'";
+         << " with lines lw 1 lc " << lc << " dt 3 title " << gnuplot_quoted(s.column + "*");
   }
   return gp.str() + "\n";
 }
@@ -241,15 +242,16 @@ void draw_figure(const FigureSpec& fig, const std::map<std::string, RunData>& ru
                  const std::string& study_dir, OutputDir& out) {
   std::ostringstream gp;
   gp << "set terminal pngcairo size 1000," << 250 * fig.panels.size() + 70 << " font 'sans,10'\n"
-     << "set termoption noenhanced\nset output '" << fig.file
-     << "'\nset datafile separator ','\nset grid\n"
+     << "set termoption noenhanced\nset output " << gnuplot_quoted(fig.file)
+     << "\nset datafile separator ','\nset grid\n"
      << "set key outside right\n"
      // fixed margins: the panels of one figure share their time axis whatever the key widths
      << "set lmargin at screen 0.09\nset rmargin at screen 0.76\n";
   if (fig.t_max > 0) gp << "set xrange [0:" << fig.t_max << "]\n";
-  gp << "set multiplot layout " << fig.panels.size() << ",1 title \"" << fig.caption << "\"\n";
+  gp << "set multiplot layout " << fig.panels.size() << ",1 title " << gnuplot_quoted(fig.caption)
+     << "\n";
   for (std::size_t p = 0; p < fig.panels.size(); ++p)
-    gp << "set ylabel '" << fig.ylabels[p] << "'\n"
+    gp << "set ylabel " << gnuplot_quoted(fig.ylabels[p]) << "\n"
        << (p + 1 == fig.panels.size() ? "set xlabel 't [s]'\n" : "unset xlabel\n")
        << panel_plot(fig.panels[p], runs, study_dir, fig.file);
   gp << "unset multiplot\n";
