@@ -42,20 +42,37 @@ function(asmc_add_module name)
   add_library(asmc::${name} ALIAS asmc_${name})
 endfunction()
 
-# asmc_add_test(name SOURCES ... DEPENDS ...): a Catch2 executable registered with ctest.
+# asmc_add_test(name SOURCES ... DEPENDS ... [MODULE m] [TIMEOUT s]): a Catch2 executable
+# with one ctest entry per test case, named "<m>: <case>" and labelled with the module and
+# with the case's equation tags (cmake/asmc_discover_tests.cmake, run after each link).
 # Every test executable links the shared Catch main (proofs_tests/catch_main.cpp).
 function(asmc_add_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPENDS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT;MODULE" "SOURCES;DEPENDS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE asmc_catch_main ${ARG_DEPENDS})
   asmc_project_flags(${name})
   # Catch, RapidCheck and Eigen dominate the compile time of every test file (CI budget).
   target_precompile_headers(${name} PRIVATE <catch2/catch.hpp> <rapidcheck.h> <Eigen/Dense>)
-  add_test(NAME ${name} COMMAND ${name} --order rand --rng-seed 20261214)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 600)
   endif()
-  set_tests_properties(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+  if(NOT ARG_MODULE)
+    set(ARG_MODULE ${name})
+  endif()
+  set(list_file "${CMAKE_CURRENT_BINARY_DIR}/${name}_cases.cmake")
+  add_custom_command(
+    TARGET ${name} POST_BUILD
+    BYPRODUCTS "${list_file}"
+    COMMAND "${CMAKE_COMMAND}" -D "EXE=$<TARGET_FILE:${name}>" -D "MODULE=${ARG_MODULE}"
+            -D "OUT=${list_file}" -D "WORKDIR=${CMAKE_CURRENT_BINARY_DIR}"
+            -D "TIMEOUT=${ARG_TIMEOUT}" -P "${PROJECT_SOURCE_DIR}/cmake/asmc_discover_tests.cmake"
+    VERBATIM)
+  # ctest reads the list when it runs; before the first build it shows one failing entry
+  set(include_file "${CMAKE_CURRENT_BINARY_DIR}/${name}_include.cmake")
+  file(WRITE "${include_file}"
+       "if(EXISTS \"${list_file}\")\n  include(\"${list_file}\")\nelse()\n"
+       "  add_test(${name}_NOT_BUILT ${name}_NOT_BUILT)\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${include_file}")
 endfunction()
 
 # asmc_add_bench(name SOURCES ... DEPENDS ...): a Google Benchmark program.

@@ -1,5 +1,7 @@
-# proofs_tests: Catch2 v2 + RapidCheck suites, one executable per module, run by ctest.
-# Each test_<module> collects every proofs_tests/<module>/*.cpp.
+# proofs_tests: Catch2 v2 + RapidCheck suites, one executable per module; ctest runs each
+# test case as its own entry "<module>: <case>", labelled with the module and the case's
+# equation tags (cmake/asmc_discover_tests.cmake). Each test_<module> collects every
+# proofs_tests/<module>/*.cpp. Only test_apps runs the asmc binary.
 add_library(asmc_catch_main STATIC catch_main.cpp)
 target_link_libraries(asmc_catch_main PUBLIC rapidcheck Eigen3::Eigen)
 target_include_directories(asmc_catch_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -10,11 +12,11 @@ foreach(module model control filippov singularity sim lyapunov apps)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
   if(sources)
     if(module STREQUAL "apps")
-      set(deps asmc::app_support asmc::sim asmc::lyapunov)
+      set(deps asmc::app_support asmc::sim asmc::lyapunov asmc::singularity asmc::filippov)
     else()
       set(deps asmc::${module})
     endif()
-    asmc_add_test(test_${module} SOURCES ${sources} DEPENDS ${deps})
+    asmc_add_test(test_${module} SOURCES ${sources} DEPENDS ${deps} MODULE ${module})
   endif()
 endforeach()
 if(TARGET test_apps)
@@ -25,20 +27,37 @@ endif()
 if(TARGET test_model)
   target_link_libraries(test_model PRIVATE PkgConfig::GINAC)
 endif()
-# test_filippov runs `asmc compare` on scenarios/compare (filippov engineer).
-if(TARGET test_filippov)
-  add_dependencies(test_filippov asmc)
-  target_compile_definitions(test_filippov PRIVATE ASMC_EXE="$<TARGET_FILE:asmc>")
-endif()
-# test_singularity runs the documented `asmc singularity` examples (docs/singularity.md).
-if(TARGET test_singularity AND TARGET asmc)
-  add_dependencies(test_singularity asmc)
-  target_compile_definitions(test_singularity PRIVATE ASMC_EXE="$<TARGET_FILE:asmc>")
-endif()
 # check, sweep, singularity map and verify on 2 MPI ranks against 1 rank (optional MPI build, docs/check.md).
 if(ASMC_WITH_MPI AND TARGET asmc)
   add_test(NAME mpi_2_ranks
            COMMAND ${CMAKE_COMMAND} -DASMC=$<TARGET_FILE:asmc> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
                    -DSRC=${PROJECT_SOURCE_DIR} -DWORK=${PROJECT_BINARY_DIR}/test-scratch/mpi
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/mpi_check.cmake)
+endif()
+# The executor on two ranks (proofs_tests/apps/executor_test.cpp, the hidden [.mpi2] cases).
+if(ASMC_WITH_MPI AND TARGET test_apps)
+  add_test(NAME "apps: executor on 2 ranks"
+           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -n 2
+                   $<TARGET_FILE:test_apps> [mpi2] --warn NoTests)
+  set_tests_properties("apps: executor on 2 ranks" PROPERTIES LABELS "apps;mpi" TIMEOUT 300)
+endif()
+
+# Golden outputs (docs/golden.md): one entry per case of golden/cases.tsv, and one that
+# every scenario file has a case (or a skip line with its reason).
+if(TARGET asmc)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+               ${CMAKE_CURRENT_SOURCE_DIR}/golden/cases.tsv)
+  file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/golden/cases.tsv golden_lines REGEX "^[a-z0-9_.-]+\t")
+  set(golden ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/golden.py
+             --asmc $<TARGET_FILE:asmc> --work ${PROJECT_BINARY_DIR}/test-scratch/golden)
+  foreach(line IN LISTS golden_lines)
+    string(REGEX REPLACE "\t.*" "" case "${line}")
+    if(NOT case STREQUAL "skip")
+      add_test(NAME "golden: ${case}" COMMAND ${golden} ${case})
+      set_tests_properties("golden: ${case}" PROPERTIES LABELS golden TIMEOUT 900)
+    endif()
+  endforeach()
+  add_test(NAME "golden: every scenario file has a case" COMMAND ${golden} --coverage)
+  set_tests_properties("golden: every scenario file has a case" PROPERTIES LABELS golden)
 endif()

@@ -14,7 +14,7 @@ namespace fs = std::filesystem;
 
 /// A scalar linear plant x2' = g u under the fixed-gain SMC (2.4); `model` is appended.
 fs::path linear_scenario(const std::string& name, const std::string& model) {
-  const auto file = asmc_test::scratch_dir("controller-model") / (name + ".toml");
+  const auto file = asmc_test::scratch_dir("controller-model-" + name) / "scenario.toml";
   std::ofstream(file) << "[plant]\ntype = \"linear\"\ndof = 1\ng = [[1.0]]\n"
                       << "[initial]\nx1 = [1.0]\n"
                       << "[controller]\ntype = \"smc\"\nc = 1.0\ngain = \"fixed\"\nk = 0.5\n"
@@ -61,7 +61,7 @@ TEST_CASE(
   // docs/scenarios.md's example: the gravity feed-forward is 5 % short, more than the
   // margin k = 0.3 can hold (docs/verification.md: sliding needs a mass error below 1.96 %)
   const auto run = [](const std::string& model) {
-    const auto file = asmc_test::scratch_dir("controller-model") / "hexapod.toml";
+    const auto file = asmc_test::scratch_dir("controller-model-hexapod") / "hexapod.toml";
     std::ofstream(file) << "[plant]\ntype = \"hexapod\"\n[initial]\nx1 = [0.0, 0.0, 0.4036, "
                         << "0.0, 0.0, 0.0]\n[controller]\ntype = \"smc\"\nx1_target = [0.0, "
                         << "0.0, 0.4036, 0.0, 0.0, 0.0]\nc = 2.0\ngain = \"bound\"\nrho = 0.2\n"

@@ -1,12 +1,18 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The documentation cannot rot: every ```toml scenario block of README.md and docs/*.md,
-// and every scenario file under scenarios/{tss,hexapod,chapter5}, loads and runs briefly.
+// and every scenario file under scenarios/{tss,hexapod,chapter5}, loads and runs briefly;
+// the number of examples of each kind in each document is the stored one
+// (proofs_tests/apps/expected/doc_examples.tsv), so an example that disappears is noticed.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <fstream>
+#include <map>
 #include <regex>
+#include <sstream>
 
 #include "asmc/app/scenario.hpp"
 #include "asmc_test/cli.hpp"
+#include "asmc_test/expected.hpp"
 
 namespace fs = std::filesystem;
 
@@ -23,6 +29,16 @@ std::vector<std::string> scenario_blocks(const fs::path& md) {
   return blocks;
 }
 
+/// README.md and docs/*.md, sorted.
+std::vector<fs::path> documents() {
+  std::vector<fs::path> docs;
+  for (const auto& e : fs::directory_iterator(asmc_test::source("docs")))
+    if (e.path().extension() == ".md") docs.push_back(e.path());
+  std::sort(docs.begin(), docs.end());
+  docs.insert(docs.begin(), asmc_test::source("README.md"));
+  return docs;
+}
+
 void run_briefly(const fs::path& file) {
   INFO(file.string());
   const auto sc = asmc::app::load_scenario(file, {"sim.t_end=0.05"});
@@ -33,9 +49,7 @@ void run_briefly(const fs::path& file) {
 }  // namespace
 
 TEST_CASE("every documented scenario example loads and runs", "[apps][docs]") {
-  std::vector<fs::path> docs{asmc_test::source("README.md")};
-  for (const auto& e : fs::directory_iterator(asmc_test::source("docs")))
-    if (e.path().extension() == ".md") docs.push_back(e.path());
+  const auto docs = documents();
   int found = 0;
   const auto dir = asmc_test::scratch_dir("docs-examples");
   for (const auto& md : docs) {
@@ -62,4 +76,31 @@ TEST_CASE("every scenario file of the studies loads and runs", "[apps][scenarios
       }
   }
   CHECK(found >= 1);
+}
+
+TEST_CASE("docs: the number of examples of each kind per document is the stored one",
+          "[apps][docs]") {
+  // a kind is the info string of a fence opening with ```toml: toml, toml scenario, ...
+  std::vector<std::string> counts;
+  static const std::regex fence("^```(toml[a-z ]*)$");
+  for (const auto& md : documents()) {
+    std::map<std::string, int> kinds;
+    std::istringstream text(asmc_test::read_file(md));
+    bool inside = false;
+    for (std::string line; std::getline(text, line);) {
+      std::smatch m;
+      if (!inside && std::regex_match(line, m, fence)) ++kinds[m[1].str()];
+      if (line.rfind("```", 0) == 0) inside = !inside;
+    }
+    const std::string name = fs::relative(md, asmc_test::source("")).string();
+    for (const auto& [kind, n] : kinds)
+      counts.push_back(name + "\t" + kind + "\t" + std::to_string(n));
+  }
+  asmc_test::check_expected(
+      "doc_examples.tsv",
+      "# ```toml examples per document (README.md, docs/*.md): document<TAB>kind<TAB>count\n"
+      "# (proofs_tests/apps/docs_examples_test.cpp). Regenerate (docs/golden.md):\n"
+      "#   ASMC_UPDATE_EXPECTED=1 build/release/proofs_tests/test_apps \"docs: the number of "
+      "examples of each kind per document is the stored one\"\n",
+      counts);
 }

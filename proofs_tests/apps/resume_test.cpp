@@ -8,11 +8,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
+
+#include <array>
 #include <catch2/catch.hpp>
-#include <chrono>
 #include <functional>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include "asmc_test/cli.hpp"
 #include "asmc_test/suites.hpp"
@@ -96,19 +97,64 @@ std::function<std::size_t(const json&)> count(const std::string& key) {
   return [key](const json& j) { return j[key].get<std::size_t>(); };
 }
 
-/// Starts `asmc args...` in a child process (not waited for).
-pid_t start_asmc(const std::vector<std::string>& args) {
+/// A running `asmc args...` (ASMC_TEST_REPORT_TICKS set, docs/check.md) whose stderr the
+/// test reads: each finished unit is the line "asmc: test tick N".
+struct Child {
+  pid_t pid = -1;
+  FILE* err = nullptr;
+};
+
+Child start_asmc(const std::vector<std::string>& args) {
+  std::vector<std::string> all{ASMC_EXE};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv, envp;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::string ticks = "ASMC_TEST_REPORT_TICKS=1";
+  for (char** e = environ; *e != nullptr; ++e) envp.push_back(*e);
+  envp.push_back(ticks.data());
+  envp.push_back(nullptr);
+  int fds[2];
+  if (pipe(fds) != 0) return {};
   const pid_t pid = fork();
   if (pid == 0) {
-    std::vector<std::string> all{ASMC_EXE};
-    all.insert(all.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : all) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execv(ASMC_EXE, argv.data());
+    dup2(fds[1], STDERR_FILENO);
+    close(fds[0]);
+    close(fds[1]);
+    execve(ASMC_EXE, argv.data(), envp.data());
     _exit(127);
   }
-  return pid;
+  close(fds[1]);
+  return {pid, fdopen(fds[0], "r")};
+}
+
+/// Reads the child's stderr up to the line "asmc: test tick n": true, or false when the
+/// stream ended first (the run finished or failed before its n-th unit).
+bool wait_for_tick(const Child& c, long n) {
+  const std::string want = "asmc: test tick " + std::to_string(n) + "\n";
+  std::array<char, 512> line{};
+  while (fgets(line.data(), static_cast<int>(line.size()), c.err) != nullptr)
+    if (want == line.data()) return true;
+  return false;
+}
+
+/// Sends `sig`, reads stderr to its end (the child never blocks on a full pipe), waits.
+int signal_and_wait(Child& c, int sig) {
+  kill(c.pid, sig);
+  std::array<char, 512> line{};
+  while (fgets(line.data(), static_cast<int>(line.size()), c.err) != nullptr) {
+  }
+  fclose(c.err);
+  int status = 0;
+  waitpid(c.pid, &status, 0);
+  return status;
+}
+
+bool has_staging(const fs::path& out) {
+  if (!fs::exists(out)) return false;
+  for (const auto& e : fs::directory_iterator(out))
+    if (e.path().filename().string().rfind(".asmc-partial-", 0) == 0) return true;
+  return false;
 }
 
 }  // namespace
@@ -203,16 +249,16 @@ TEST_CASE("asmc check and singularity map: a SIGKILLed run leaves the earlier fi
     };
     REQUIRE(run_asmc(join(c.small) + "--out " + out.string()).exit_code == 0);
     REQUIRE(run_asmc(join(c.small) + "--out " + first.string()).exit_code == 0);
-    for (int delay_ms : {50, 300, 900}) {
+    // killed after the 1st, 20th and 200th finished unit (of 400 cases, of 2000 map rows)
+    for (long tick : {1L, 20L, 200L}) {
       std::vector<std::string> args = c.big;
       for (const char* a : {"--out", out.c_str(), "--threads", "2"}) args.emplace_back(a);
-      const pid_t pid = start_asmc(args);
-      REQUIRE(pid >= 0);
-      std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
-      kill(pid, SIGKILL);
-      int status = 0;
-      waitpid(pid, &status, 0);
-      INFO(c.big[0] << " killed after " << delay_ms << " ms");
+      Child child = start_asmc(args);
+      REQUIRE(child.pid > 0);
+      INFO(c.big[0] << " killed after tick " << tick);
+      REQUIRE(wait_for_tick(child, tick));
+      CHECK(has_staging(out));  // the kill lands while the run has staged files
+      const int status = signal_and_wait(child, SIGKILL);
       CHECK(WIFSIGNALED(status));
       // the final files are the earlier run's, whole (the killed run only had a staging folder)
       for (const auto& f : c.outputs)
@@ -229,19 +275,15 @@ TEST_CASE("asmc check: SIGUSR1 stops it like SIGINT (a partial report and a chec
   const auto dir = scratch_dir("usr1");
   const auto out = dir / "out";
   const std::string suite = asmc_test::write_text(dir, "big.toml", suite_text(400)).string();
-  const pid_t pid = start_asmc({"check", suite, "--out", out.string(), "--threads", "2"});
-  REQUIRE(pid >= 0);
-  // the staging folder exists once the suite is read; the handlers are set right after it
-  for (int i = 0; i < 200 && (!fs::exists(out) || fs::is_empty(out)); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(25));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  kill(pid, SIGUSR1);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  Child child = start_asmc({"check", suite, "--out", out.string(), "--threads", "2"});
+  REQUIRE(child.pid > 0);
+  REQUIRE(wait_for_tick(child, 5));  // 5 cases finished: the handlers are in place
+  const int status = signal_and_wait(child, SIGUSR1);
   REQUIRE(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 130);
   const auto report = json::parse(asmc_test::read_file(out / "report.json"));
   CHECK(report["status"] == "partial");
+  CHECK(report["completed_cases"].get<int>() >= 5);
   CHECK(report["completed_cases"].get<int>() < 400);
   CHECK(fs::exists(out / "checkpoint.json"));
 }

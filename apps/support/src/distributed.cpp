@@ -192,8 +192,12 @@ void test_interrupt_tick() {
     const char* hook = std::getenv("ASMC_TEST_INTERRUPT_AFTER");
     return hook != nullptr ? std::atol(hook) : -1L;
   }();
+  // ASMC_TEST_REPORT_TICKS: each tick is a line on stderr, an event tests wait for
+  static const bool report = std::getenv("ASMC_TEST_REPORT_TICKS") != nullptr;
   static std::atomic<long> ticks{0};
-  if (after >= 0 && ticks.fetch_add(1) + 1 == after) std::raise(SIGINT);
+  const long tick = ticks.fetch_add(1) + 1;
+  if (report) std::fprintf(stderr, "asmc: test tick %ld\n", tick);  // one write per line
+  if (after >= 0 && tick == after) std::raise(SIGINT);
 }
 
 bool run_parallel(std::size_t n, const std::function<json(std::size_t)>& work, int threads,

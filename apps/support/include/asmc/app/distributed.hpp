@@ -78,7 +78,8 @@ bool interrupt_requested();
 /// interrupt_requested() on any rank (a collective call: every rank must make it).
 bool interrupt_requested_anywhere();
 /// Test hook (docs/check.md): with ASMC_TEST_INTERRUPT_AFTER=N in the environment the N-th
-/// call raises SIGINT (callers tick once per finished case, row block or batch).
+/// call raises SIGINT (callers tick once per finished case, row block or batch); with
+/// ASMC_TEST_REPORT_TICKS set, every call writes the line "asmc: test tick N" to stderr.
 void test_interrupt_tick();
 
 /// Checkpoint of a run in its --out folder: the inputs' fingerprint and the state so far.

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The examples of docs/singularity.md, run through the built `asmc` binary.
-#ifdef ASMC_EXE
+// The examples of docs/singularity.md, run through the built `asmc` binary (test_apps:
+// module tests do not depend on the binary).
+#include <sys/wait.h>
+
 #include <catch2/catch.hpp>
 #include <charconv>
 #include <cstdlib>
@@ -238,4 +240,3 @@ TEST_CASE("docs/singularity.md: certify examples and refused input", "[singulari
             " --set singularity.map.axes=[\\\"X\\\",\\\"X\\\"] --out " + typo.string()) == 2);
   CHECK_FALSE(fs::exists(typo / "map.csv"));
 }
-#endif
