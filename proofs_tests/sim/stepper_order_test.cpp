@@ -1,8 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Convergence order of every stepper of sim/ (STYLE A.10, as odeint tests its steppers):
-// the error at t_end with step h and h/2 on a smooth forced oscillator with a closed-form
-// solution gives p = log2(e(h) / e(h/2)); rk4 4, dopri5 5, rosenbrock4 4 (odeint's
-// documented orders), ROS2 2 (docs/flexible-tether.md), each within +-0.3.
+// the error at t_end with step h and h/2 on a smooth oscillator with a closed-form solution
+// gives p = log2(e(h) / e(h/2)); rk4 4, dopri5 5, rosenbrock4 4 (odeint's documented
+// orders), ROS2 2 (docs/flexible-tether.md), each within +-0.3. The oscillator is forced
+// (q'' = -q + sin 2t: the right-hand side depends on t, as with every time-dependent
+// disturbance) and free (autonomous). rosenbrock4 (Boost 1.74's odeint) reaches order 4 only
+// on the free one: forced, its order is ~1 (measured 0.99; the same with odeint used
+// directly and an exact df/dt), so that case is marked [!shouldfail] and turns red when the
+// stepper is fixed.
 //
 // The controlled steppers run with tolerances no error reaches, so every step is accepted
 // and each sample interval [k h, (k+1) h) is exactly one step of h (checked: steps ==
@@ -19,10 +24,10 @@ namespace {
 
 constexpr double kTEnd = 2.0;
 
-/// q'' = -q + sin 2t, q(0) = 1, q'(0) = 0: q = cos t + 2/3 sin t - 1/3 sin 2t.
-Eigen::Vector2d exact(double t) {
-  return {std::cos(t) + 2.0 / 3.0 * std::sin(t) - std::sin(2 * t) / 3.0,
-          -std::sin(t) + 2.0 / 3.0 * std::cos(t) - 2.0 / 3.0 * std::cos(2 * t)};
+/// q'' = -q + a sin 2t, q(0) = 1, q'(0) = 0: q = cos t + a (2/3 sin t - 1/3 sin 2t).
+Eigen::Vector2d exact(double t, double a) {
+  return {std::cos(t) + a * (2.0 / 3.0 * std::sin(t) - std::sin(2 * t) / 3.0),
+          -std::sin(t) + a * (2.0 / 3.0 * std::cos(t) - 2.0 / 3.0 * std::cos(2 * t))};
 }
 
 PlantAdapter<LinearAffinePlant> unit_oscillator() {
@@ -33,12 +38,13 @@ PlantAdapter<LinearAffinePlant> unit_oscillator() {
   return {LinearAffinePlant(K, B, g), {"q"}};
 }
 
-/// ||x(t_end) - exact|| of the simulator with `stepper` at step h (one step per sample).
-double simulator_error(Stepper stepper, double h) {
+/// ||x(t_end) - exact|| of the simulator with `stepper` at step h (one step per sample),
+/// forcing amplitude a.
+double simulator_error(Stepper stepper, double h, double a = 1.0) {
   const auto plant = unit_oscillator();
   ZeroController zero(1);
   SinusoidDisturbance forcing;
-  forcing.amplitude = 1.0;
+  forcing.amplitude = a;
   forcing.frequency = 2.0;
   const SimProblem p{&plant, &zero, forcing, {}, Eigen::Vector2d(1.0, 0.0)};
   SimSettings s;
@@ -52,7 +58,7 @@ double simulator_error(Stepper stepper, double h) {
   INFO(to_string(stepper) << " h = " << h);
   REQUIRE_FALSE(r.diverged);
   REQUIRE(r.counters.steps == r.counters.samples);  // one step of h per sample
-  return (r.x_final - exact(kTEnd)).norm();
+  return (r.x_final - exact(kTEnd, a)).norm();
 }
 
 /// The same problem in first-order form for ROS2, fixed steps of h.
@@ -76,7 +82,7 @@ double ros2_error(double h) {
     stepper.step(i * h, x, h, next, 1.0, 0.0);
     x = next;
   }
-  return (x - exact(kTEnd)).norm();
+  return (x - exact(kTEnd, 1.0)).norm();
 }
 
 double order(double e_h, double e_half) {
@@ -96,7 +102,14 @@ TEST_CASE("sim steppers: dopri5 converges at order 5", "[sim][order]") {
   CHECK(p == Approx(5.0).margin(0.3));
 }
 
-TEST_CASE("sim steppers: rosenbrock4 converges at order 4", "[sim][order]") {
+TEST_CASE("sim steppers: rosenbrock4 converges at order 4 on an autonomous ODE", "[sim][order]") {
+  const double p = order(simulator_error(Stepper::Rosenbrock4, 0.1, 0.0),
+                         simulator_error(Stepper::Rosenbrock4, 0.05, 0.0));
+  CHECK(p == Approx(4.0).margin(0.3));
+}
+
+TEST_CASE("sim steppers: rosenbrock4 converges at order 4 on a forced (time-dependent) ODE",
+          "[sim][order][!shouldfail]") {
   const double p = order(simulator_error(Stepper::Rosenbrock4, 0.1),
                          simulator_error(Stepper::Rosenbrock4, 0.05));
   CHECK(p == Approx(4.0).margin(0.3));
