@@ -132,8 +132,7 @@ TEST_CASE("executor: one rank: run_distributed is run_parallel, RankShares keeps
   CHECK(app::all_gather("x") == std::vector<std::string>{"x"});
 }
 
-TEST_CASE("executor on 2 ranks: every index computed once, results in order on rank 0",
-          "[.mpi2][executor]") {
+TEST_CASE("executor on 2 ranks: every index computed once, results in order on rank 0", "[.mpi2]") {
   const app::Ranks ranks = app::mpi_ranks();
   REQUIRE(ranks.size == 2);
   const std::size_t n = 61;
@@ -153,7 +152,7 @@ TEST_CASE("executor on 2 ranks: every index computed once, results in order on r
 }
 
 TEST_CASE("executor on 2 ranks: RankShares interleaves equal speeds, gathers every packet",
-          "[.mpi2][executor]") {
+          "[.mpi2]") {
   const app::Ranks ranks = app::mpi_ranks();
   REQUIRE(ranks.size == 2);
   app::RankShares shares;

@@ -101,7 +101,7 @@ TEST_CASE("asmc reproduce --quick: every claim's verdict as stored, every figure
       "# study<TAB>verdict<TAB>claim\n",
       claim_verdicts(report));
   // every figure of the manifest is in the report and is a PNG
-  static const std::regex image(R"(!\[[^\]]*\]\(([^)]+\.png)\))");
+  static const std::regex image(R"(!\[.*\]\(([^()\s]+\.png)\))");  // captions hold [ ] ( )
   std::size_t shown = 0;
   for (std::sregex_iterator it(report.begin(), report.end(), image), end; it != end; ++it) {
     const fs::path f = out / (*it)[1].str();
