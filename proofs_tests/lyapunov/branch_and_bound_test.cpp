@@ -213,34 +213,29 @@ TEST_CASE("branch and bound is deterministic whatever the thread count", "[lyapu
   CHECK(a.counterexample->point == c.counterexample->point);
 }
 
-TEST_CASE(
-    "(2.4) the affine split of the law equals compute_conventional_smc where sign(sigma) is "
-    "definite",
-    "[eq2.4][lyapunov]") {
-  rc::prop("u_0 + u_1(sign sigma) = u", [] {
+TEST_CASE("(2.4) the conventional law is affine in the switching value (the margins' branches)",
+          "[eq2.4][lyapunov]") {
+  // SmcMargins certifies each sign branch s in {-1, 1}^n and covers sigma_j = 0 (Filippov:
+  // s_j a convex combination) because u(s), hence sigma'(s), is affine in s.
+  rc::prop("u(a s + (1 - a) s') = a u(s) + (1 - a) u(s')", [] {
     const Eigen::VectorXd x = *asmc_test::vector_in(4, -2.0, 2.0);
-    const double rho = *asmc_test::in_range(0.1, 2.0);
-    ConventionalSmcParams<double> p;
+    const Eigen::VectorXd s1 = *asmc_test::vector_in(2, -1.0, 1.0);
+    const Eigen::VectorXd s2 = *asmc_test::vector_in(2, -1.0, 1.0);
+    const double a = *asmc_test::in_range(0.0, 1.0);
+    ConventionalSmcLaw p;
     p.c = Eigen::Vector2d(1.5, 0.5);
     p.x1_target = Eigen::Vector2d(0.25, -0.5);
-    p.k = rho;
-    p.gain_from_bound = true;
+    p.rho = *asmc_test::in_range(0.1, 2.0);
+    p.gain_mode = SmcGainMode::Bound;
     p.bound_L = 0.75;
+    p.cancel_known = *rc::gen::arbitrary<bool>();
     MatN<double> g(2, 2);
     g << 2, 1, -1, 3;
     const VecN<double> x1 = x.head(2), x2 = x.tail(2);
-    const VecN<double> f = Eigen::Vector2d(x1(0) * x2(1), -x1(1));
-    const VecN<double> u = compute_conventional_smc(p, x1, x2, f, g);
-    auto p0 = p;
-    p0.k = 0;
-    p0.gain_from_bound = false;
-    auto p1 = p;
-    p1.cancel_known = false;
-    const VecN<double> s = compute_sign(compute_sigma(x1, x2, p.c, p.x1_target));
-    const VecN<double> split =
-        compute_conventional_smc(p0, x1, x2, f, g) +
-        compute_conventional_smc(p1, p.x1_target, s, VecN<double>(VecN<double>::Zero(2)), g);
-    RC_ASSERT((split - u).norm() <= 1e-12 * (1 + u.norm()));
+    const LawPoint<double> pt{x1, x2, {}, 0.0, Eigen::Vector2d(x1(0) * x2(1), -x1(1)), g};
+    const VecN<double> mix = p.control(pt, VecN<double>(a * s1 + (1 - a) * s2));
+    const VecN<double> split = a * p.control(pt, s1) + (1 - a) * p.control(pt, s2);
+    RC_ASSERT((split - mix).norm() <= 1e-12 * (1 + mix.norm()));
   });
 }
 

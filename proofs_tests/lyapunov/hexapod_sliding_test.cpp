@@ -109,9 +109,10 @@ std::vector<Eigen::VectorXd> sampled_sigma(const Hexapod& hex, const Eigen::Vect
     const VecN<double> x1 = x.head(6), x2 = x.tail(6);
     out.push_back(compute_sigma<double>(x1, x2, VecN<double>(c), VecN<double>(kHome)));
     if (s == steps) break;
-    ConventionalSmcParams<double> p;
+    ConventionalSmcLaw p;
     p.c = c;
     p.x1_target = kHome;  // VecN<double> from the dynamic vectors
+    p.gain_mode = SmcGainMode::Fixed;
     p.k = k;
     const VecN<double> u =
         compute_conventional_smc(p, x1, x2, hex.drift(x1, x2, 0.0), hex.input_matrix(x1, 0.0));
@@ -324,9 +325,10 @@ TEST_CASE(
     tp.mass = x(20);
     tp.inertia = x.segment(21, 3);
     const Hexapod truth(tp), nominal{HexapodParameters{}};
-    ConventionalSmcParams<double> p;
+    ConventionalSmcLaw p;
     p.c = pt.c;
     p.x1_target = kHome;
+    p.gain_mode = SmcGainMode::Fixed;
     p.k = 0.3;
     const VecN<double> u = compute_conventional_smc(
         p, pt.x1, pt.x2, nominal.drift(pt.x1, pt.x2, 0.0), nominal.input_matrix(pt.x1, 0.0));

@@ -236,11 +236,11 @@ TEST_CASE("interval soundness: (2.2) sigma and (2.4)-(2.6) conventional SMC on a
       B << S(1) / S(4), S(0), S(1), S(1);
       G << S(2), S(1), S(-1), S(3);
       const asmc::LinearAffinePlantTpl<S> plant(K, B, G);
-      asmc::ConventionalSmcParams<S> p;
+      asmc::ConventionalSmcLawTpl<S> p;
       p.c = asmc::VecN<S>::Constant(2, S(3) / S(2));
       p.x1_target = asmc::VecN<S>::Zero(2);
-      p.k = S(1);
-      p.gain_from_bound = true;
+      p.rho = S(1);
+      p.gain_mode = asmc::SmcGainMode::Bound;
       p.bound_L = S(2);
       const asmc::VecN<S> x1 = x.head(2), x2 = x.tail(2);
       const S t(0);

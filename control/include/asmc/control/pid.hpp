@@ -10,6 +10,11 @@
 /// PID" of the 1990s), in continuous time, per axis i with inputs q = (z, e, -x2):
 ///   u_i = K sum_j w_ij q_ij / sum_j |w_ij|,      w_ij' = eta_j e_i u_i q_ij.
 /// The normalization keeps |u_i| <= K max_j |q_ij| whatever the weights do.
+#include <string>
+#include <vector>
+
+#include "asmc/common/names.hpp"
+#include "asmc/control/law.hpp"
 #include "asmc/model/affine_plant.hpp"
 #include "asmc/scalar/scalar.hpp"
 
@@ -35,5 +40,125 @@ Scalar compute_neuron_pid(const Scalar& K, const Eigen::Matrix<Scalar, 3, 1>& et
   dw = (e * u) * eta.cwiseProduct(q);
   return u;
 }
+
+}  // namespace asmc
+
+namespace asmc {
+
+/// The PID baseline as a law: z = integral of e, u = PID (or g^{-1} PID with `invert_g`).
+template <class Scalar>
+struct PidLawTpl {
+  VecN<Scalar> kp, ki, kd, x1_target;
+  bool invert_g = false;  // u = g^{-1} u_pid (task-space PID)
+
+  template <class S>
+  PidLawTpl<S> cast() const {
+    return {kp.template cast<S>(), ki.template cast<S>(), kd.template cast<S>(),
+            x1_target.template cast<S>(), invert_g};
+  }
+  std::string name() const { return "pid"; }
+  int dof() const { return static_cast<int>(x1_target.size()); }
+  bool needs_drift() const { return false; }
+  bool needs_input_matrix() const { return invert_g; }
+  PlantArguments<Scalar> plant_arguments(const LawPoint<Scalar>& p) const { return {p.x1, p.x2}; }
+  void prepare(int n) const {
+    law_check::size(name(), "kp", kp, n);
+    law_check::size(name(), "ki", ki, n);
+    law_check::size(name(), "kd", kd, n);
+    law_check::size(name(), "x1_target", x1_target, n);
+  }
+  VecZ<double> initial_state() const { return VecZ<double>::Zero(dof()); }
+  std::vector<std::string> state_names() const { return numbered_names("int_e", dof()); }
+
+  /// e = x1* - x1.
+  VecN<Scalar> error(const LawPoint<Scalar>& p) const { return x1_target - p.x1; }
+  VecN<Scalar> switching(const LawPoint<Scalar>&) const { return {}; }
+  VecN<Scalar> control(const LawPoint<Scalar>& p, const VecN<Scalar>&) const {
+    VecN<Scalar> u = compute_pid(kp, ki, kd, error(p), VecN<Scalar>(p.z), p.x2);
+    if (invert_g) u = p.g.partialPivLu().solve(u);
+    return u;
+  }
+  VecZ<Scalar> rate(const LawPoint<Scalar>& p, const VecN<Scalar>&, const VecN<Scalar>&) const {
+    return error(p);
+  }
+  bool has_switching_form() const { return false; }
+  std::vector<std::string> signal_names() const { return numbered_names("e", dof()); }
+  VecZ<Scalar> signals(const LawPoint<Scalar>& p) const { return error(p); }
+};
+using PidLaw = PidLawTpl<double>;
+
+/// The single-neuron adaptive PID as a law: z = (integral of e (n), weights (w_i, w_p, w_d)
+/// per axis (3n)), inputs q_i = (z_i, e_i, -x2_i).
+template <class Scalar>
+struct AdaptivePidLawTpl {
+  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
+  VecN<Scalar> x1_target;
+  Scalar K = Scalar(10);                                                           // neuron gain
+  Vec3 eta = Vec3(Scalar(0), Scalar(1) / Scalar(1000), Scalar(1) / Scalar(1000));  // rates
+  Vec3 w0 = Vec3(Scalar(1) / Scalar(10), Scalar(1), Scalar(1) / Scalar(2));  // initial weights
+  bool invert_g = false;
+
+  template <class S>
+  AdaptivePidLawTpl<S> cast() const {
+    return {x1_target.template cast<S>(), S(K), eta.template cast<S>(), w0.template cast<S>(),
+            invert_g};
+  }
+  std::string name() const { return "adaptive_pid"; }
+  int dof() const { return static_cast<int>(x1_target.size()); }
+  bool needs_drift() const { return false; }
+  bool needs_input_matrix() const { return invert_g; }
+  PlantArguments<Scalar> plant_arguments(const LawPoint<Scalar>& p) const { return {p.x1, p.x2}; }
+  void prepare(int n) const {
+    law_check::size(name(), "x1_target", x1_target, n);
+    law_check::positive(name(), "K", K);
+    if ((eta.array() < 0.0).any()) law_check::fail(name(), "eta must be >= 0");
+    if (!(w0.cwiseAbs().sum() > 0.0)) law_check::fail(name(), "w0 must not be all zero");
+  }
+  VecZ<double> initial_state() const {
+    const int n = dof();
+    VecZ<double> z = VecZ<double>::Zero(4 * n);
+    for (int i = 0; i < n; ++i) z.segment(n + 3 * i, 3) = w0;
+    return z;
+  }
+  std::vector<std::string> state_names() const {
+    auto names = numbered_names("int_e", dof());
+    for (int i = 1; i <= dof(); ++i)
+      names = concat(
+          names, {"wi" + std::to_string(i), "wp" + std::to_string(i), "wd" + std::to_string(i)});
+    return names;
+  }
+
+  VecN<Scalar> error(const LawPoint<Scalar>& p) const { return x1_target - p.x1; }
+  /// Axis i: the neuron's output u_i and its weight rates dw.
+  Scalar axis(const LawPoint<Scalar>& p, const VecN<Scalar>& e, int i, Vec3& dw) const {
+    const Vec3 q(p.z(i), e(i), -p.x2(i)), w = p.z.segment(dof() + 3 * i, 3);
+    return compute_neuron_pid<Scalar>(K, eta, w, q, e(i), dw);
+  }
+  VecN<Scalar> switching(const LawPoint<Scalar>&) const { return {}; }
+  VecN<Scalar> control(const LawPoint<Scalar>& p, const VecN<Scalar>&) const {
+    const VecN<Scalar> e = error(p);
+    VecN<Scalar> u(dof());
+    Vec3 dw;
+    for (int i = 0; i < dof(); ++i) u(i) = axis(p, e, i, dw);
+    if (invert_g) u = p.g.partialPivLu().solve(u);
+    return u;
+  }
+  VecZ<Scalar> rate(const LawPoint<Scalar>& p, const VecN<Scalar>&, const VecN<Scalar>&) const {
+    const int n = dof();
+    const VecN<Scalar> e = error(p);
+    VecZ<Scalar> dz(4 * n);
+    dz.head(n) = e;
+    Vec3 dw;
+    for (int i = 0; i < n; ++i) {
+      axis(p, e, i, dw);
+      dz.segment(n + 3 * i, 3) = dw;
+    }
+    return dz;
+  }
+  bool has_switching_form() const { return false; }
+  std::vector<std::string> signal_names() const { return numbered_names("e", dof()); }
+  VecZ<Scalar> signals(const LawPoint<Scalar>& p) const { return error(p); }
+};
+using AdaptivePidLaw = AdaptivePidLawTpl<double>;
 
 }  // namespace asmc

@@ -29,6 +29,7 @@
 /// is evaluated in double and Interval only (natural form).
 #include <type_traits>
 
+#include "asmc/control/equivalent_adaptation.hpp"
 #include "asmc/control/sliding_surface.hpp"
 #include "asmc/lyapunov/property.hpp"
 #include "asmc/scalar/autodiff.hpp"
@@ -47,14 +48,30 @@ struct AdaptiveConditionMargins {
 
   static constexpr int gamma0_param = 0, mu_param = 1, varrho_param = 2;
 
+  /// The simulator's law (equivalent_adaptation.hpp) in scalar S, as far as h needs it.
+  template <class S>
+  EquivalentAdaptiveSmcLawTpl<S> law() const {
+    EquivalentAdaptiveSmcLawTpl<S> l;
+    l.c = c.cast<S>();
+    l.x1_target = VecN<S>::Zero(n);
+    l.cancel_known = cancel_known;
+    return l;
+  }
+  /// The part of sigma' the law leaves to the switching term besides xi, at (x1, x2).
+  template <class S>
+  VecN<S> uncancelled(const VecN<S>& x1, const VecN<S>& x2,
+                      const Eigen::Matrix<S, Eigen::Dynamic, 1>& params) const {
+    const auto pl = plant(params);
+    return law<S>().uncancelled(LawPoint<S>{x1, x2, {}, S(0), pl.drift(x1, x2, S(0)), {}});
+  }
+
   /// h of (2.3) (errata 1) at the point or box.
   template <class S>
   VecN<S> h(const Eigen::Matrix<S, Eigen::Dynamic, 1>& v) const {
     const VecN<S> xi = v.segment(2 * n, n);
     if (cancel_known) return xi;
     const VecN<S> x1 = v.segment(0, n), x2 = v.segment(n, n);
-    const auto pl = plant(Eigen::Matrix<S, Eigen::Dynamic, 1>(v.tail(v.size() - 4 * n)));
-    return c.cast<S>().cwiseProduct(x2) + pl.drift(x1, x2, S(0)) + xi;
+    return uncancelled(x1, x2, Eigen::Matrix<S, Eigen::Dynamic, 1>(v.tail(v.size() - 4 * n))) + xi;
   }
 
   /// dh/dt along the sliding motion (x1' = x2, x2' = -C x2, xi' given).
@@ -71,8 +88,8 @@ struct AdaptiveConditionMargins {
       w(n + i).derivatives()(0) = S(-c(i)) * v(n + i);  // x2' = -C x2
     }
     const VecN<D> x1 = w.segment(0, n), x2 = w.segment(n, n);
-    const auto pl = plant(Eigen::Matrix<D, Eigen::Dynamic, 1>(w.tail(w.size() - 4 * n)));
-    const VecN<D> known = c.cast<D>().cwiseProduct(x2) + pl.drift(x1, x2, D(0));
+    const VecN<D> known =
+        uncancelled(x1, x2, Eigen::Matrix<D, Eigen::Dynamic, 1>(w.tail(w.size() - 4 * n)));
     VecN<S> out(n);
     for (int i = 0; i < n; ++i)
       out(i) = (known(i).derivatives().size() ? S(known(i).derivatives()(0)) : S(0)) + xi_rate(i);

@@ -18,9 +18,10 @@
 /// since it does not depend on the other signs it also covers sigma_j = 0, j != i.
 ///
 /// Refutation (Role::Refute): at a point (a degenerate box, and in double for the re-check)
-/// the closed loop itself, sigma' = known + g u + xi with u from compute_conventional_smc /
-/// compute_regularized_smc, margins s_i sigma_i' for s = sign(sigma). Over a wide box these
-/// entries do not apply (an interval LU of g over a box is not attempted).
+/// the closed loop itself, sigma' = known + g u + xi with u the simulator's law
+/// (ConventionalSmcLawTpl / RegularizedSmcLawTpl in S, control(p, s)), margins s_i sigma_i' for s =
+/// sign(sigma). Over a wide box these entries do not apply (an interval LU of g over a box is not
+/// attempted).
 ///
 /// Variables: x1 (n), x2 (n), xi (n), then the parameters: conventional (rho, L) with
 /// k = L + rho, or (k); regularized (k, eps).
@@ -294,7 +295,8 @@ struct SigmaMinSlidingMargins {
         out.add(m, si > 0 ? is_positive(sigma(i)) : is_negative(sigma(i)), Role::Certify);
       }
     }
-    add_closed_loop(x1, x2, xi, g0, g, known, known0, sigma, k, e, rate, out);
+    add_closed_loop(x1, x2, xi, f0, g0, g, known, sigma, k, regularized ? P(eps_param) : S(0), rate,
+                    out);
   }
 
   /// Domain widths of x1 and x2 (2n), to compare sides; empty: unit widths.
@@ -379,9 +381,9 @@ struct SigmaMinSlidingMargins {
 
  private:
   template <class S>
-  void add_closed_loop(const VecN<S>& x1, const VecN<S>& x2, const VecN<S>& xi, const MatN<S>& g0,
-                       const MatN<S>& g, const VecN<S>& known, const VecN<S>& known0,
-                       const VecN<S>& sigma, const S& k, const S& e, const S& rate,
+  void add_closed_loop(const VecN<S>& x1, const VecN<S>& x2, const VecN<S>& xi, const VecN<S>& f0,
+                       const MatN<S>& g0, const MatN<S>& g, const VecN<S>& known,
+                       const VecN<S>& sigma, const S& k, const S& eps, const S& rate,
                        MarginSet<S>& out) const {
     using std::sqrt;
     const bool decrease = claim == SmcClaim::LyapunovDecrease;
@@ -406,13 +408,25 @@ struct SigmaMinSlidingMargins {
       for (int i = 0; i < entries; ++i) out.add(S(0), Tri::False, Role::Refute);
       return;
     }
+    // the simulator's laws, instantiated with S, at the law model's f0, g0
+    const LawPoint<S> point{x1, x2, {}, S(0), f0, g0};
     VecN<S> u;
     if (law == SmcLaw::Regularized) {
-      u = compute_regularized_smc(g0, e, k, s, known0);
-    } else {  // compute_conventional_smc with the sign vector s above (s_j = 0 allowed)
-      VecN<S> v = k * s;
-      if (smc.cancel_known) v += known0;
-      u = -(g0.partialPivLu().solve(v));
+      RegularizedSmcLawTpl<S> reg;
+      reg.c = smc.c.cast<S>();
+      reg.x1_target = smc.x1_target.cast<S>();
+      reg.fixed_gain = true;
+      reg.k = k;
+      reg.epsilon = constant_epsilon<S>(eps);
+      u = reg.control(point, s);
+    } else {  // s_j = 0 allowed (see above): the law is affine in s
+      ConventionalSmcLawTpl<S> conv;
+      conv.c = smc.c.cast<S>();
+      conv.x1_target = smc.x1_target.cast<S>();
+      conv.gain_mode = SmcGainMode::Fixed;
+      conv.k = k;
+      conv.cancel_known = smc.cancel_known;
+      u = conv.control(point, s);
     }
     const VecN<S> sigma_dot = known + g * u + xi;
     if (!decrease) {

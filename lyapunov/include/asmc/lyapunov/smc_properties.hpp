@@ -12,12 +12,10 @@
 /// The set-valued sign is handled by branching on the sign pattern s in {-1, 1}^n of sigma
 /// (SPEC 6 "splitting on the sign of each sigma_i"): on the branch s, Sign(sigma) = s is a
 /// constant and sigma-dynamics
-///   sigma' = C x2 + f + g u(s) + xi,     u(s) = u_0 + u_1(s)
-/// are smooth, so the mean-value form applies. The law is evaluated through
-/// compute_conventional_smc itself, using that (2.4)/(2.6) are affine in Sign(sigma):
-///   u_0    = the law with zero switching gain (only the cancellation -g^{-1}(f + C x2)),
-///   u_1(s) = the pure law (no cancellation) at a state whose sigma is exactly s, f = 0.
-/// A test pins u_0 + u_1(sign(sigma)) to the law wherever sign(sigma) is definite.
+///   sigma' = C x2 + f + g u(s) + xi,     u(s) = ConventionalSmcLawTpl<S>::control(p, s)
+/// are smooth, so the mean-value form applies. u(s) is the law the simulator runs
+/// (LawController<ConventionalSmcLaw>), instantiated with S; it is affine in s (a test pins
+/// u(a s + (1 - a) s') = a u(s) + (1 - a) u(s')).
 /// Entries of branch s apply where sign(sigma_j) = s_j for every j; at sigma_j = 0 the
 /// Filippov value of sign is a convex combination of both branches and the margins are
 /// affine in s_j, so both branches being certified covers the surface as well.
@@ -108,24 +106,17 @@ struct SmcMargins {
   void operator()(const Eigen::Matrix<S, Eigen::Dynamic, 1>& v, MarginSet<S>& out) const {
     using std::sqrt;
     const auto [x1, x2, xi, P, f, g] = unpack_smc_point(v, n, plant);
-    ConventionalSmcParams<S> p;
-    p.c = law.c.cast<S>();
-    p.x1_target = law.x1_target.cast<S>();
-    p.k = P(law.gain_param);
-    p.gain_from_bound = law.gain_from_bound;
-    p.bound_L = law.bound_param >= 0 ? P(law.bound_param) : S(0);
-    p.cancel_known = law.cancel_known;
-    const S rho = law.rate_param >= 0 ? P(law.rate_param) : p.k;
-    const VecN<S> sigma = compute_sigma(x1, x2, p.c, p.x1_target);
-
-    ConventionalSmcParams<S> p0 = p;  // only the cancellation part
-    p0.k = S(0);
-    p0.gain_from_bound = false;
-    const VecN<S> u0 = compute_conventional_smc(p0, x1, x2, f, g);
-    ConventionalSmcParams<S> p1 = p;  // only the switching part
-    p1.cancel_known = false;
-    const VecN<S> zero = VecN<S>::Zero(n);
-    const VecN<S> drift = p.c.cwiseProduct(x2) + f + g * u0 + xi;
+    ConventionalSmcLawTpl<S> smc;
+    smc.c = law.c.cast<S>();
+    smc.x1_target = law.x1_target.cast<S>();
+    smc.gain_mode = law.gain_from_bound ? SmcGainMode::Bound : SmcGainMode::Fixed;
+    smc.k = smc.rho = P(law.gain_param);
+    smc.bound_L = law.bound_param >= 0 ? P(law.bound_param) : S(0);
+    smc.cancel_known = law.cancel_known;
+    const S rho = law.rate_param >= 0 ? P(law.rate_param) : P(law.gain_param);
+    const LawPoint<S> point{x1, x2, {}, S(0), f, g};
+    const VecN<S> sigma = smc.sigma(point);
+    const VecN<S> drift = smc.c.cwiseProduct(x2) + f + xi;
 
     const int patterns = 1 << n;
     for (int m = 0; m < patterns; ++m) {
@@ -141,8 +132,7 @@ struct SmcMargins {
         for (int i = 0; i < n + extra; ++i) out.add(S(0), Tri::False);
         continue;
       }
-      const VecN<S> u1 = compute_conventional_smc(p1, p.x1_target, s, zero, g);
-      const VecN<S> sigma_dot = drift + g * u1;
+      const VecN<S> sigma_dot = drift + g * smc.control(point, s);
       if (claim == SmcClaim::SlidingExistence) {
         for (int i = 0; i < n; ++i) out.add(s(i) * sigma_dot(i), applies, Role::Both);
       } else {
@@ -164,8 +154,8 @@ struct SmcMargins {
 };
 
 /// (1) Sliding existence for the regularized SMC (2.23)-(2.26):
-///   u = -g^T (g g^T + eps^2 I)^{-1} [k Sign(sigma) + C x2 + f]  (compute_regularized_smc,
-/// which takes the sign vector explicitly), sigma' = C x2 + f + g u + xi, margins
+///   u = -g^T (g g^T + eps^2 I)^{-1} [k Sign(sigma) + C x2 + f]  (RegularizedSmcLawTpl<S> with
+/// the gain k and a constant eps, the simulator's law), sigma' = C x2 + f + g u + xi, margins
 /// s_i sigma_i'(s) < 0 per sign branch. Parameters: `gain_param` (k), `eps_param` (eps).
 template <class PlantFactory>
 struct RegularizedSmcMargins {
@@ -177,10 +167,15 @@ struct RegularizedSmcMargins {
   template <class S>
   void operator()(const Eigen::Matrix<S, Eigen::Dynamic, 1>& v, MarginSet<S>& out) const {
     const auto [x1, x2, xi, P, f, g] = unpack_smc_point(v, n, plant);
-    const VecN<S> cc = c.cast<S>();
-    const VecN<S> known = cc.cwiseProduct(x2) + f;
-    const S k = P(gain_param), e = P(eps_param) * P(eps_param);
-    const VecN<S> sigma = compute_sigma(x1, x2, cc, VecN<S>(x1_target.cast<S>()));
+    RegularizedSmcLawTpl<S> reg;
+    reg.c = c.cast<S>();
+    reg.x1_target = x1_target.cast<S>();
+    reg.fixed_gain = true;
+    reg.k = P(gain_param);
+    reg.epsilon = constant_epsilon<S>(P(eps_param));
+    const LawPoint<S> point{x1, x2, {}, S(0), f, g};
+    const VecN<S> known = reg.known(point);
+    const VecN<S> sigma = reg.sigma(point);
     for (int m = 0; m < (1 << n); ++m) {
       Tri applies = Tri::True;
       VecN<S> s(n);
@@ -193,8 +188,7 @@ struct RegularizedSmcMargins {
         for (int i = 0; i < n; ++i) out.add(S(0), Tri::False);
         continue;
       }
-      const VecN<S> u = compute_regularized_smc(g, e, k, s, known);
-      const VecN<S> sigma_dot = known + g * u + xi;
+      const VecN<S> sigma_dot = known + g * reg.control(point, s) + xi;
       for (int i = 0; i < n; ++i) out.add(s(i) * sigma_dot(i), applies, Role::Both);
     }
   }
