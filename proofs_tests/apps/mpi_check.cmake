@@ -95,7 +95,8 @@ foreach(pair "check1;check2;report.json" "check1;check2;cases.csv" "check1;check
     message(FATAL_ERROR "${f} differs between 1 and 2 MPI ranks (${a} vs ${b})")
   endif()
 endforeach()
-file(GLOB left ${WORK}/verify2/.asmc-*)
+# .asmc-outputs is the list of files the command owns (docs/trust.md), not scratch
+file(GLOB left ${WORK}/verify2/.asmc-partial-*)
 if(left)
   message(FATAL_ERROR "a rank left scratch files: ${left}")
 endif()
