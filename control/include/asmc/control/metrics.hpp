@@ -12,8 +12,8 @@
 ///   - total variation of u per second: sum_j ||u_{j+1} - u_j||_1 / duration;
 ///   - high-frequency RMS of u: the RMS of the part of u above the cutoff
 ///     f_c = cutoff_fraction / h (default a tenth of the sampling rate), from the discrete
-///     Fourier transform (FFTW's real transform, O(n log n) for every length) of u resampled linearly on the median recorded spacing,
-///     by Parseval;
+///     Fourier transform (FFTW's real transform, O(n log n) for every length) of u resampled
+///     linearly on the median recorded spacing, by Parseval;
 ///   - switches per second: sign changes of the components of u (zeros skipped), summed over
 ///     components, divided by the duration;
 ///   - sliding accuracy: RMS of ||sigma||;
