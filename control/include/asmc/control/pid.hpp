@@ -11,6 +11,7 @@
 ///   u_i = K sum_j w_ij q_ij / sum_j |w_ij|,      w_ij' = eta_j e_i u_i q_ij.
 /// The normalization keeps |u_i| <= K max_j |q_ij| whatever the weights do.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "asmc/common/names.hpp"
@@ -45,6 +46,23 @@ Scalar compute_neuron_pid(const Scalar& K, const Eigen::Matrix<Scalar, 3, 1>& et
 
 namespace asmc {
 
+/// The PID baselines' output stage, shared by PidLawTpl and AdaptivePidLawTpl: the plant
+/// arguments (x1, 0) at which the gravity term f(x1, 0, t) is read, and
+/// u = g^{-1} (u_pid - f(x1, 0, t)) with each step optional.
+namespace pid_output {
+template <class Scalar>
+PlantArguments<Scalar> at_rest(const LawPoint<Scalar>& p) {
+  return {p.x1, VecN<Scalar>::Zero(p.x1.size())};
+}
+template <class Scalar>
+VecN<Scalar> apply(VecN<Scalar> u, const LawPoint<Scalar>& p, bool gravity_compensation,
+                   bool invert_g) {
+  if (gravity_compensation) u -= p.f;
+  if (invert_g) u = p.g.partialPivLu().solve(u);
+  return u;
+}
+}  // namespace pid_output
+
 /// The PID baseline as a law: z = integral of e, u = PID (or g^{-1} PID with `invert_g`).
 template <class Scalar>
 struct PidLawTpl {
@@ -69,7 +87,7 @@ struct PidLawTpl {
   bool needs_input_matrix() const { return invert_g; }
   /// f is read at (x1, 0): the gravity term of the compensation.
   PlantArguments<Scalar> plant_arguments(const LawPoint<Scalar>& p) const {
-    return {p.x1, VecN<Scalar>::Zero(p.x1.size())};
+    return pid_output::at_rest(p);
   }
   void prepare(int n) const {
     law_check::size(name(), "kp", kp, n);
@@ -85,9 +103,7 @@ struct PidLawTpl {
   VecN<Scalar> switching(const LawPoint<Scalar>&) const { return {}; }
   VecN<Scalar> control(const LawPoint<Scalar>& p, const VecN<Scalar>&) const {
     VecN<Scalar> u = compute_pid(kp, ki, kd, error(p), VecN<Scalar>(p.z), p.x2);
-    if (gravity_compensation) u -= p.f;
-    if (invert_g) u = p.g.partialPivLu().solve(u);
-    return u;
+    return pid_output::apply(std::move(u), p, gravity_compensation, invert_g);
   }
   VecZ<Scalar> rate(const LawPoint<Scalar>& p, const VecN<Scalar>&, const VecN<Scalar>&) const {
     return error(p);
@@ -121,7 +137,7 @@ struct AdaptivePidLawTpl {
   bool needs_input_matrix() const { return invert_g; }
   /// f is read at (x1, 0): the gravity term of the compensation.
   PlantArguments<Scalar> plant_arguments(const LawPoint<Scalar>& p) const {
-    return {p.x1, VecN<Scalar>::Zero(p.x1.size())};
+    return pid_output::at_rest(p);
   }
   void prepare(int n) const {
     law_check::size(name(), "x1_target", x1_target, n);
@@ -155,9 +171,7 @@ struct AdaptivePidLawTpl {
     VecN<Scalar> u(dof());
     Vec3 dw;
     for (int i = 0; i < dof(); ++i) u(i) = axis(p, e, i, dw);
-    if (gravity_compensation) u -= p.f;
-    if (invert_g) u = p.g.partialPivLu().solve(u);
-    return u;
+    return pid_output::apply(std::move(u), p, gravity_compensation, invert_g);
   }
   VecZ<Scalar> rate(const LawPoint<Scalar>& p, const VecN<Scalar>&, const VecN<Scalar>&) const {
     const int n = dof();
