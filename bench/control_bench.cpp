@@ -50,7 +50,7 @@ std::unique_ptr<asmc::Controller> make(int which, const asmc::Plant& p) {
       return std::make_unique<asmc::RegularizedSmcController>(p, asmc::RegularizedConfig{c, t});
     case 4: {
       asmc::ObserverSmcConfig o;
-      o.law = {c, t, 0.2, 0.4, 0.4, 50, 70, 1, 0.5, 40, 20, 10};
+      o.params = {c, t, 0.2, 0.4, 0.4, 50, 70, 1, 0.5, 40, 20, 10};
       return std::make_unique<asmc::ObserverSmcController>(p, o);
     }
     case 5:
@@ -113,7 +113,7 @@ void BM_study_5_1_2(benchmark::State& state) {
   const asmc::Tss tss{};
   const auto p = asmc::make_tss_plant(tss);
   asmc::ObserverSmcConfig o;
-  o.law = {Eigen::Vector2d(0.1, 6), Eigen::Vector2d(5, 0), 0.2, 1, 1, 200, 90, 0.32, 1, 40, 20, 10};
+  o.params = {Eigen::Vector2d(0.1, 6), Eigen::Vector2d(5, 0), 0.2, 1, 1, 200, 90, 0.32, 1, 40, 20, 10};
   const asmc::ObserverSmcController ctrl(*p, o);
   asmc::SimProblem prob;
   prob.plant = p.get();

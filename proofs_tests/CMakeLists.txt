@@ -19,6 +19,13 @@ foreach(module model control filippov singularity sim lyapunov apps)
     asmc_add_test(test_${module} SOURCES ${sources} DEPENDS ${deps} MODULE ${module})
   endif()
 endforeach()
+# Counts heap allocations by interposing malloc: its own executable, and not under the
+# sanitizers (they own malloc).
+if(NOT ASMC_SANITIZE)
+  asmc_add_test(test_allocation
+    SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/allocation/closed_loop_allocation_test.cpp
+    DEPENDS asmc::sim MODULE sim)
+endif()
 if(TARGET test_apps)
   add_dependencies(test_apps asmc)
   target_compile_definitions(test_apps PRIVATE ASMC_EXE="$<TARGET_FILE:asmc>")

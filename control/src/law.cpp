@@ -40,5 +40,6 @@ template class LawController<RegularizedSmcLaw>;
 template class LawController<PidLaw>;
 template class LawController<AdaptivePidLaw>;
 template class LawController<LowpassDifferentiatorSmcLaw>;
+template class LawController<ObserverSmcLaw>;
 
 }  // namespace asmc

@@ -122,7 +122,11 @@ void check_sampled(const Law& law, const TestPlantTpl<double>& model, const Eige
   const int n = model.dof();
   const asmc::LawPoint<double> p = asmc::make_law_point(
       law, model, VecN<double>(x.head(n)), VecN<double>(x.segment(n, n)), VecZ<double>(z), t);
-  const VecN<double> s = law.sampled_switching(p, h);
+  VecN<double> s;
+  if constexpr (requires { law.sampled_switching(p, h); })
+    s = law.sampled_switching(p, h);
+  else
+    s = law.switching(p);  // explicit Sign(sigma_k)
   const VecN<double> ul = law.control(p, s);
   VecZ<double> zl = z;
   if (zl.size() > 0) zl += h * law.rate(p, s, ul);
@@ -271,5 +275,32 @@ TEST_CASE("5.1.2 low-pass / dirty-derivative SMC: controller == law<double>, in 
     prepared.prepare(d.n);  // what the controller checks and completes
     const Eigen::VectorXd z = *vector_in(2 * d.n, -1.0, 1.0);
     check_law(prepared, prepared.cast<Interval>(), d.model, d.x, z, d.t, *in_range(1e-9, 1e-4));
+  });
+}
+
+TEST_CASE(
+    "(3.10)-(3.13) super-twisting observer with adaptive SMC: controller == law<double>, in "
+    "law<Interval>",
+    "[eq3.10][eq3.11][eq3.12][eq3.13][control][interval][law_identity]") {
+  rc::prop("random laws, plants, states and observer states", [] {
+    const Draw d = draw();
+    asmc::ObserverSmcLaw law;
+    auto& p = law.params;
+    p.c = *vector_in(d.n, 0.2, 3.0);
+    p.x1_target = *vector_in(d.n, -1.0, 1.0);
+    p.p0 = *in_range(0.1, 2.0), p.p1 = *in_range(0.1, 2.0), p.p2 = *in_range(0.1, 2.0);
+    p.alpha = *in_range(0.5, 50.0);
+    p.gamma = *in_range(1.1, 20.0);
+    p.rho = std::sqrt(p.p0 / 2) * *in_range(1.0, 2.0);
+    p.eps = *in_range(0.05, 1.0);
+    p.e2_plus = *in_range(0.0, 5.0), p.L_f = *in_range(0.0, 10.0), p.xi_plus = *in_range(0, 2.0);
+    p.seed_gain = *rc::gen::arbitrary<bool>();
+    // observer states around the plant state: e1 from 0 (Sign and sqrt||e1|| at their kinks)
+    // to well away from it
+    Eigen::VectorXd z(2 * d.n);
+    z << d.x.head(d.n) + *in_range(0.0, 0.5) * *vector_in(d.n, -1.0, 1.0),
+        *vector_in(d.n, -1.5, 1.5);
+    check_law(law, law.cast<Interval>(), d.model, d.x, z, d.t, *in_range(1e-9, 1e-4));
+    check_sampled(law, d.model, d.x, z, d.t, *in_range(1e-4, 1e-1));
   });
 }

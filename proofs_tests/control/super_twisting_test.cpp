@@ -41,9 +41,9 @@ TEST_CASE("(3.15)/(3.27) observer-controller error enters the mu-zone by t_f",
     // run starts outside the zone and the claim is not vacuous.
     const double mu = asmc::compute_mu_zone(p, n), factor = *in_range(1.2, 2);
     const double shift = factor * mu / (std::sqrt(p.p0 / 2) * p.c.norm());
-    cfg.law.x1_target = p.x1_target = x0.head(n) - Eigen::VectorXd::Constant(n, shift);
+    cfg.params.x1_target = p.x1_target = x0.head(n) - Eigen::VectorXd::Constant(n, shift);
     const asmc::ObserverSmcController ctrl(plant, cfg);
-    RC_ASSERT(ctrl.mu_zone() == mu);
+    RC_ASSERT(ctrl.law().mu_zone() == mu);
     auto storage = [&](const asmc_test::Trace& tr, std::size_t j) {
       const asmc::VecN<double> sig = tr.signals[j].head(n);
       const asmc::VecN<double> e1 = tr.x[j].head(n) - tr.z[j].head(n);

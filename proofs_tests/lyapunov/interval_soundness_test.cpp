@@ -124,12 +124,14 @@ int count_gradient_misses(const F& f, const BoxAndPoints& bp, int points, long& 
   return misses;
 }
 
-// The super-twisting observer-controller laws (3.11)-(3.15) on the TSS with Table 1 values,
-// as functions of (x1_hat, x2_hat, e1, e2): lambda (3.13), the injection, kappa and k
-// (3.12), the observer rates (3.11), V (3.14) and W (3.15).
+// The super-twisting observer-controller law (3.10)-(3.13) on the TSS with Table 1 values
+// (ObserverSmcLawTpl, the struct the simulator runs), as functions of (x1_hat, x2_hat, e1,
+// e2): lambda (3.13), the injection, k (3.12), u, the observer rates (3.11), V (3.14) and
+// W (3.15).
 template <class S>
 Eigen::Matrix<S, Eigen::Dynamic, 1> observer_laws(const Eigen::Matrix<S, Eigen::Dynamic, 1>& x) {
-  asmc::SuperTwistingParams<S> p;
+  asmc::ObserverSmcLawTpl<S> law;
+  auto& p = law.params;
   p.c = asmc::VecN<S>::Constant(2, S(1) / S(10));
   p.x1_target = asmc::VecN<S>::Constant(2, S(1) / S(2));
   p.p0 = S(1) / S(5), p.p1 = S(1), p.p2 = S(1), p.alpha = S(200), p.gamma = S(90);
@@ -137,19 +139,18 @@ Eigen::Matrix<S, Eigen::Dynamic, 1> observer_laws(const Eigen::Matrix<S, Eigen::
   const asmc::TssTpl<S> model(asmc::TssParameters{}.cast<S>());
   const asmc::VecN<S> x1h = x.segment(0, 2), x2h = x.segment(2, 2), e1 = x.segment(4, 2),
                       e2 = x.segment(6, 2);
-  const S t(0);
-  const asmc::VecN<S> f_hat = model.drift(x1h, x2h, t);
-  const S lambda = asmc::compute_observer_lambda(p, e1);
+  asmc::VecZ<S> z(4);
+  z << x1h, x2h;
+  const auto pt =
+      asmc::make_law_point(law, model, asmc::VecN<S>(x1h + e1), asmc::VecN<S>(x2h + e2), z, S(0));
+  const S lambda = law.lambda(pt);
   const asmc::VecN<S> inj = asmc::compute_injection(lambda, e1);
-  const S kappa = asmc::compute_kappa(p, f_hat, x2h, e1, lambda);
-  const S k = asmc::compute_observer_smc_gain(p, kappa);
-  asmc::VecN<S> dx1h, dx2h;
-  const asmc::VecN<S> gu = model.input_matrix(x1h, t) * asmc::VecN<S>::Constant(2, S(1));
-  asmc::compute_observer_rate(p, x2h, f_hat, gu, e1, lambda, dx1h, dx2h);
-  const S V = asmc::compute_storage(p, asmc::compute_sigma(x1h, x2h, p.c, p.x1_target), e1, e2);
-  Eigen::Matrix<S, Eigen::Dynamic, 1> out(11);
-  out << lambda, inj(0), inj(1), kappa, k, dx1h(0), dx1h(1), dx2h(0), dx2h(1), V,
-      asmc::compute_zone_distance(V, S(3));
+  const asmc::VecN<S> u = law.control(pt, law.switching(pt));
+  const asmc::VecZ<S> dz = law.rate(pt, law.switching(pt), u);
+  const S V = asmc::compute_storage(p, law.sigma(pt), e1, e2);
+  Eigen::Matrix<S, Eigen::Dynamic, 1> out(13);
+  out << lambda, inj(0), inj(1), law.gain(pt), u(0), u(1), dz(0), dz(1), dz(2), dz(3), V,
+      asmc::compute_zone_distance(V, S(3)), e1.norm();
   return out;
 }
 

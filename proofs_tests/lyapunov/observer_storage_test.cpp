@@ -37,8 +37,8 @@ SuperTwistingParams<double> small_zone() {
 MarginProperty<ObserverStorageMargins<DoubleIntegrator>> problem(double claim_gamma) {
   ObserverStorageMargins<DoubleIntegrator> f;
   f.n = 1;
-  f.params = small_zone();
-  f.mu = compute_mu_zone(f.params, 1);
+  f.law.params = small_zone();
+  f.mu = f.law.mu_zone();
   f.claim_gamma = claim_gamma;
   IntervalVector d(5);
   d << Interval(-1.0, 1.0), Interval(-1.0, 1.0), Interval(-1.0, 1.0), Interval(-0.1, 0.1),

@@ -12,6 +12,8 @@ namespace asmc::detail {
 
 /// The bounded, piecewise-constant measurement noise at time t.
 Eigen::VectorXd noise_of(const MeasurementNoise& n, Eigen::Index size, double t);
+/// x += the noise at time t (no allocation).
+void add_noise(const MeasurementNoise& n, double t, Eigen::Ref<Eigen::VectorXd> x);
 
 /// The plant (2.1) with disturbance: dx = (x2, f + g u + xi) at time t.
 void plant_derivative(const SimProblem& p, const Eigen::VectorXd& x, const Eigen::VectorXd& u,

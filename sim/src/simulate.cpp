@@ -53,13 +53,15 @@ class ExplicitEngine final : public detail::StepperEngine {
 
   void advance(State& x, double t0, double t1, int fixed_steps) override {
     if (s_.stepper == Stepper::Dopri5) {
-      detail::advance_controlled(dopri_, rhs_, x, t0, t1, dt_, s_.h, counters_.steps,
+      // by reference: odeint takes the system by value, and a copy of rhs_ copies its
+      // buffers (allocations per step)
+      detail::advance_controlled(dopri_, std::ref(rhs_), x, t0, t1, dt_, s_.h, counters_.steps,
                                  odeint::success);
       return;
     }
     const double dt = (t1 - t0) / fixed_steps;
     for (int i = 0; i < fixed_steps; ++i) {
-      rk4_.do_step(rhs_, x, t0 + i * dt, dt);
+      rk4_.do_step(std::ref(rhs_), x, t0 + i * dt, dt);
       ++counters_.steps;
     }
   }
@@ -85,12 +87,16 @@ namespace detail {
 
 Eigen::VectorXd noise_of(const MeasurementNoise& n, Eigen::Index size, double t) {
   Eigen::VectorXd e = Eigen::VectorXd::Zero(size);
-  if (n.amplitude == 0.0) return e;
-  const auto k = static_cast<std::int64_t>(std::floor(t / n.hold_period));
-  for (Eigen::Index i = 0; i < size; ++i)
-    e(i) = n.amplitude *
-           BoundedRandomDisturbance::unit_noise(n.seed, static_cast<std::uint64_t>(i), k);
+  add_noise(n, t, e);
   return e;
+}
+
+void add_noise(const MeasurementNoise& n, double t, Eigen::Ref<Eigen::VectorXd> x) {
+  if (n.amplitude == 0.0) return;
+  const auto k = static_cast<std::int64_t>(std::floor(t / n.hold_period));
+  for (Eigen::Index i = 0; i < x.size(); ++i)
+    x(i) += n.amplitude *
+            BoundedRandomDisturbance::unit_noise(n.seed, static_cast<std::uint64_t>(i), k);
 }
 
 /// x2' of (2.1) for the plant state x = (x1, x2) under input u at time t.
@@ -125,10 +131,12 @@ std::vector<std::string> record_columns(const SimProblem& p) {
 
 namespace {
 
+using detail::add_noise;
 using detail::noise_of;
 using detail::plant_derivative;
 
-std::string divergence(const State& x, double bound, const std::vector<std::string>& names) {
+std::string divergence(Eigen::Ref<const State> x, double bound,
+                       const std::vector<std::string>& names) {
   for (Eigen::Index i = 0; i < x.size(); ++i) {
     if (!std::isfinite(x(i)) || std::abs(x(i)) > bound) {
       std::ostringstream os;
@@ -196,10 +204,15 @@ SimResult simulate(const SimProblem& p, const SimSettings& s) {
             plant_derivative(p, xs, u, tt, dx);
           },
           result.counters);
+      Measurement m{0.0, State(2 * n)};
+      Eigen::VectorXd z_before = z;
       for (long long k = 0; k < n_samples; ++k) {
         t = k * s.h;
-        const Eigen::VectorXd z_before = z;
-        ctrl.sample(measure(t, x), s.h, z, u);
+        z_before = z;
+        m.t = t;
+        m.x = x;
+        add_noise(p.noise, t, m.x);
+        ctrl.sample(m, s.h, z, u);
         ++result.counters.samples;
         if (k % s.record_every == 0) record(t, x, z_before, u);
         integ->advance(x, t, (k + 1) * s.h, s.substeps);
@@ -217,15 +230,21 @@ SimResult simulate(const SimProblem& p, const SimSettings& s) {
       sx << x, z;
       auto integ = make_engine(
           s,
-          [&](const State& xs, State& dx, double tt) {
+          // buffers sized once: the right-hand side allocates nothing per call
+          [&, m = Measurement{0.0, State(2 * n)}, zz = Eigen::VectorXd(nz), uu = Eigen::VectorXd(n),
+           dz = Eigen::VectorXd(nz), plant_state = State(2 * n),
+           dplant = State(2 * n)](const State& xs, State& dx, double tt) mutable {
             ++result.counters.rhs_calls;
-            Eigen::VectorXd uu, dz;
-            const Eigen::VectorXd zz = xs.tail(nz);
-            ctrl.evaluate(measure(tt, xs.head(2 * n)), zz, uu, dz);
-            State dplant;
-            plant_derivative(p, xs.head(2 * n), uu, tt, dplant);
+            m.t = tt;
+            m.x = xs.head(2 * n);
+            add_noise(p.noise, tt, m.x);
+            zz = xs.tail(nz);
+            ctrl.evaluate(m, zz, uu, dz);
+            plant_state = xs.head(2 * n);
+            plant_derivative(p, plant_state, uu, tt, dplant);
             dx.resize(xs.size());
-            dx << dplant, (nz ? dz : Eigen::VectorXd());
+            dx.head(2 * n) = dplant;
+            dx.tail(nz) = dz;
           },
           result.counters);
       for (long long k = 0; k < n_samples; ++k) {

@@ -149,7 +149,7 @@ std::unique_ptr<asmc::Controller> make_controller(const TomlSection& t, const as
 
   if (type == "adaptive_smc_observer") {
     ObserverSmcConfig c;
-    c.law = read_observer_law(t, n, L);
+    c.params = read_observer_law(t, n, L);
     c.x1_hat0 = t.has("x1_hat0") ? t.vector("x1_hat0", n) : Eigen::VectorXd::Zero(n);
     c.x2_hat0 = t.has("x2_hat0") ? t.vector("x2_hat0", n) : Eigen::VectorXd::Zero(n);
     return build(t, [&] { return std::make_unique<ObserverSmcController>(plant, c); });

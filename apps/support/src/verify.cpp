@@ -619,9 +619,9 @@ std::unique_ptr<ly::Property> make_observer(const TomlSection& root, Factory fac
   ly::ObserverStorageMargins<Factory> f;
   f.n = n;
   f.plant = std::move(factory);
-  f.params = read_observer_law(law, n, 10.0);
-  const auto& q = f.params;
-  f.mu = asmc::compute_mu_zone(q, n);
+  f.law.params = read_observer_law(law, n, 10.0);
+  const auto& q = f.law.params;
+  f.mu = f.law.mu_zone();
   f.claim_gamma = law.positive("rate", q.gamma);
   const auto box = root.section("box");
   const IntervalVector x1h = rows(box, "x1_hat", n), x2h = rows(box, "x2_hat", n),

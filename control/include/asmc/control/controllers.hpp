@@ -7,17 +7,18 @@
 /// Each holds a reference to the plant (the known f and g): the plant must outlive it. Every
 /// adaptive, filter and observer quantity is the internal state z.
 ///
-/// | controller                          | law (header)                                 | z |
-/// |-------------------------------------|----------------------------------------------|------------|
-/// | ConventionalSmcController           | ConventionalSmcLaw (2.4)/(2.6), layer
-/// (conventional_smc.hpp) | - | | EquivalentAdaptiveSmcController     | EquivalentAdaptiveSmcLaw
-/// (2.8), (2.17)-(2.18) (equivalent_adaptation.hpp) | k, v | | RegularizedSmcController |
-/// RegularizedSmcLaw (2.23), gain (2.26) (regularized_smc.hpp) | - | | ObserverSmcController |
-/// (3.10)-(3.13) (super_twisting.hpp)           | x1_hat, x2_hat | | PidController | PidLaw
-/// (pid.hpp)                             | integral of e | | AdaptivePidController               |
-/// AdaptivePidLaw, single-neuron PID (pid.hpp)  | integral, weights | |
-/// LowpassDifferentiatorSmcController  | LowpassDifferentiatorSmcLaw (lowpass_differentiator.hpp) |
-/// y_p, y_d |
+/// Controller (law, header; internal state z):
+///  - ConventionalSmcController: ConventionalSmcLaw (2.4)/(2.6), boundary layer
+///    (conventional_smc.hpp); z empty.
+///  - EquivalentAdaptiveSmcController: EquivalentAdaptiveSmcLaw (2.8), (2.17)-(2.18)
+///    (equivalent_adaptation.hpp); z = (k, v).
+///  - RegularizedSmcController: RegularizedSmcLaw (2.23), gain (2.26) (regularized_smc.hpp).
+///  - ObserverSmcController: ObserverSmcLaw (3.10)-(3.13) (super_twisting.hpp);
+///    z = (x1_hat, x2_hat).
+///  - PidController, AdaptivePidController: PidLaw, AdaptivePidLaw (single-neuron PID)
+///    (pid.hpp); z = integral of e (and the weights).
+///  - LowpassDifferentiatorSmcController: LowpassDifferentiatorSmcLaw
+///    (lowpass_differentiator.hpp); z = (y_p, y_d).
 #include <Eigen/Dense>
 #include <memory>
 #include <string>
@@ -42,6 +43,7 @@ using RegularizedConfig = RegularizedSmcLaw;
 using PidConfig = PidLaw;
 using AdaptivePidConfig = AdaptivePidLaw;
 using LowpassDifferentiatorConfig = LowpassDifferentiatorSmcLaw;
+using ObserverSmcConfig = ObserverSmcLaw;
 
 using ConventionalSmcController = LawController<ConventionalSmcLaw>;
 using EquivalentAdaptiveSmcController = LawController<EquivalentAdaptiveSmcLaw>;
@@ -49,6 +51,7 @@ using RegularizedSmcController = LawController<RegularizedSmcLaw>;
 using PidController = LawController<PidLaw>;
 using AdaptivePidController = LawController<AdaptivePidLaw>;
 using LowpassDifferentiatorSmcController = LawController<LowpassDifferentiatorSmcLaw>;
+using ObserverSmcController = LawController<ObserverSmcLaw>;
 
 extern template class LawController<ConventionalSmcLaw>;
 extern template class LawController<EquivalentAdaptiveSmcLaw>;
@@ -56,37 +59,6 @@ extern template class LawController<RegularizedSmcLaw>;
 extern template class LawController<PidLaw>;
 extern template class LawController<AdaptivePidLaw>;
 extern template class LawController<LowpassDifferentiatorSmcLaw>;
-
-struct ObserverSmcConfig {
-  SuperTwistingParams<double> law;
-  Eigen::VectorXd x1_hat0, x2_hat0;  // observer initial state (default 0)
-};
-
-class ObserverSmcController final : public Controller {
- public:
-  ObserverSmcController(const Plant& plant, ObserverSmcConfig config);
-  std::string name() const override { return "adaptive_smc_observer"; }
-  int dof() const override { return plant_.dof(); }
-  Eigen::VectorXd initial_state() const override;
-  std::vector<std::string> state_names() const override;
-  void evaluate(const Measurement& m, const Eigen::VectorXd& z, Eigen::VectorXd& u,
-                Eigen::VectorXd& dz) const override;
-  std::vector<std::string> signal_names() const override;
-  Eigen::VectorXd signals(const Measurement& m, const Eigen::VectorXd& z) const override;
-  /// mu of (3.17) for this controller.
-  double mu_zone() const;
-  /// No ideal form: the observer (3.11) switches on e1 = y - x1_hat (second-order sliding).
-  std::string no_switching_form_reason() const override;
-
- private:
-  struct Eval {
-    VecN<double> x1h, x2h, e1, sigma, f, u;
-    MatN<double> g;
-    double lambda, kappa, k;
-  };
-  Eval prepare(const Measurement& m, const Eigen::VectorXd& z) const;
-  const Plant& plant_;
-  ObserverSmcConfig cfg_;
-};
+extern template class LawController<ObserverSmcLaw>;
 
 }  // namespace asmc

@@ -24,10 +24,11 @@
 
 namespace asmc {
 
-/// A column vector of any length: internal states z and recorded signals (up to 4n = 24
-/// entries, beyond VecN (6) and VecX (12)).
+/// Internal states z and recorded signals: up to 4n = 24 entries (n <= 6, beyond VecN (6)
+/// and VecX (12)), on the stack like VecN so the closed loop allocates nothing per call.
+inline constexpr int kMaxLawEntries = 24;
 template <class Scalar>
-using VecZ = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+using VecZ = Eigen::Matrix<Scalar, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxLawEntries, 1>;
 
 /// How sampled mode treats the switching term (switching.hpp).
 enum class Discretization { Explicit, Implicit };

@@ -53,13 +53,18 @@ class LawController final : public Controller {
   void sample(const Measurement& m, double h, Eigen::VectorXd& z,
               Eigen::VectorXd& u) const override {
     const LawPoint<double> p = point(m, z);
-    Eigen::VectorXd dz;
+    VecN<double> s;
     if constexpr (requires { law_.sampled_switching(p, h); })
-      evaluate_at(p, law_.sampled_switching(p, h), u, dz);
+      s = law_.sampled_switching(p, h);
     else
-      evaluate_at(p, law_.switching(p), u, dz);
-    if (z.size() > 0) z += h * dz;
-    if constexpr (requires { law_.project(z); }) law_.project(z);
+      s = law_.switching(p);
+    const VecN<double> control = law_.control(p, s);
+    if (z.size() > 0) {
+      VecZ<double> next = p.z + h * law_.rate(p, s, control);
+      if constexpr (requires(VecZ<double> & v) { law_.project(v); }) law_.project(next);
+      z = next;
+    }
+    u = control;
   }
 
   bool has_switching_form() const override { return law_.has_switching_form(); }

@@ -20,6 +20,11 @@
 ///   W    = [sqrt(V) - mu]_+^2,  W(t) = 0 for t >= t_f = 2 sqrt(W(0)) / gamma    (3.15)/(3.27)
 /// while ||e2(t)|| <= e2+ (3.18) and ||F_e|| <= sqrt(2 L_f)(||e1|| + ||e2||) + sqrt(2) xi+,
 /// F_e the e2-drift (model mismatch plus xi) and rho >= sqrt(p0/2).
+#include <string>
+#include <vector>
+
+#include "asmc/common/names.hpp"
+#include "asmc/control/law.hpp"
 #include "asmc/control/sliding_surface.hpp"
 
 namespace asmc {
@@ -143,5 +148,130 @@ Scalar compute_zone_time(const Scalar& W0, const Scalar& gamma) {
   using std::sqrt;
   return Scalar(2) * sqrt(W0) / gamma;
 }
+
+/// The adaptive SMC with the super-twisting observer (3.10)-(3.13) as one law (law.hpp):
+/// only y = x1 of the LawPoint is read; the internal state is z = (x1_hat, x2_hat) and f, g
+/// are read at the estimate (x1_hat, x2_hat) (plant_arguments). u = -g^{-1} k Sign(sigma_hat),
+/// z' the observer (3.11) with g_hat u. The simulator's controller (LawController) and the
+/// verifier's storage margin (lyapunov/observer_storage.hpp) both evaluate this struct.
+template <class Scalar>
+struct ObserverSmcLawTpl {
+  SuperTwistingParams<Scalar> params;
+  VecN<Scalar> x1_hat0, x2_hat0;  // observer initial state (default 0)
+
+  template <class S>
+  ObserverSmcLawTpl<S> cast() const {
+    const auto& p = params;
+    SuperTwistingParams<S> q{p.c.template cast<S>(),
+                             p.x1_target.template cast<S>(),
+                             S(p.p0),
+                             S(p.p1),
+                             S(p.p2),
+                             S(p.alpha),
+                             S(p.gamma),
+                             S(p.rho),
+                             S(p.eps),
+                             S(p.e2_plus),
+                             S(p.L_f),
+                             S(p.xi_plus),
+                             p.seed_gain};
+    return {q, x1_hat0.template cast<S>(), x2_hat0.template cast<S>()};
+  }
+  std::string name() const { return "adaptive_smc_observer"; }
+  int dof() const { return static_cast<int>(params.c.size()); }
+  bool needs_drift() const { return true; }
+  bool needs_input_matrix() const { return true; }
+  VecN<Scalar> x1_hat(const LawPoint<Scalar>& p) const { return p.z.head(dof()); }
+  VecN<Scalar> x2_hat(const LawPoint<Scalar>& p) const { return p.z.tail(dof()); }
+  /// f and g of (3.11)/(3.12) are read at the estimate.
+  PlantArguments<Scalar> plant_arguments(const LawPoint<Scalar>& p) const {
+    return {x1_hat(p), x2_hat(p)};
+  }
+
+  /// Checks the parameters for n degrees of freedom (double) and fills x_hat(0) = 0.
+  void prepare(int n) {
+    const auto& p = params;
+    law_check::size(name(), "c", p.c, n);
+    law_check::size(name(), "x1_target", p.x1_target, n);
+    if (x1_hat0.size() == 0) x1_hat0 = VecN<Scalar>::Zero(n);
+    if (x2_hat0.size() == 0) x2_hat0 = VecN<Scalar>::Zero(n);
+    law_check::size(name(), "x1_hat0", x1_hat0, n);
+    law_check::size(name(), "x2_hat0", x2_hat0, n);
+    for (double v : {p.p0, p.p1, p.p2, p.alpha, p.eps, p.rho})
+      law_check::positive(name(), "p0, p1, p2, alpha, eps, rho", v);
+    if (!(p.gamma > 1.0)) law_check::fail(name(), "gamma must be > 1");
+    if (p.e2_plus < 0.0 || p.L_f < 0.0 || p.xi_plus < 0.0)
+      law_check::fail(name(), "e2_plus, L_f, xi_plus must be >= 0");
+  }
+  VecZ<double> initial_state() const {
+    VecZ<double> z(2 * dof());
+    z << x1_hat0, x2_hat0;
+    return z;
+  }
+  std::vector<std::string> state_names() const {
+    return concat(numbered_names("x1_hat", dof()), numbered_names("x2_hat", dof()));
+  }
+  /// mu of (3.17) (re-derived, compute_mu_zone).
+  Scalar mu_zone() const { return compute_mu_zone(params, dof()); }
+
+  /// e1 = y - x1_hat, y = x1 the measured output. Each quantity below is also given at an
+  /// explicit e1 (`..._at`): the verifier, whose variables are x_hat and e, passes its e1
+  /// rather than (x_hat + e1) - x_hat, which intervals would widen; same formulas.
+  VecN<Scalar> e1(const LawPoint<Scalar>& p) const { return p.x1 - x1_hat(p); }
+  /// lambda of (3.13).
+  Scalar lambda(const LawPoint<Scalar>& p) const { return lambda_at(e1(p)); }
+  Scalar lambda_at(const VecN<Scalar>& e1) const { return compute_observer_lambda(params, e1); }
+  /// sigma_hat = sigma(x_hat) of (3.10).
+  VecN<Scalar> sigma(const LawPoint<Scalar>& p) const {
+    return compute_sigma(x1_hat(p), x2_hat(p), params.c, params.x1_target);
+  }
+  /// k of (3.12), kappa from f(x_hat).
+  Scalar gain(const LawPoint<Scalar>& p) const { return gain_at(p, e1(p)); }
+  Scalar gain_at(const LawPoint<Scalar>& p, const VecN<Scalar>& e1) const {
+    return compute_observer_smc_gain(params,
+                                     compute_kappa(params, p.f, x2_hat(p), e1, lambda_at(e1)));
+  }
+  VecN<Scalar> switching(const LawPoint<Scalar>& p) const { return compute_sign(sigma(p)); }
+  /// u = -g(x1_hat)^{-1} k Sign(sigma_hat) of (3.12).
+  VecN<Scalar> control(const LawPoint<Scalar>& p, const VecN<Scalar>& s) const {
+    return control_at(p, s, e1(p));
+  }
+  VecN<Scalar> control_at(const LawPoint<Scalar>& p, const VecN<Scalar>& s,
+                          const VecN<Scalar>& e1) const {
+    return -(p.g.partialPivLu().solve(VecN<Scalar>(gain_at(p, e1) * s)));
+  }
+  /// z' = (x1_hat', x2_hat') of the observer (3.11).
+  VecZ<Scalar> rate(const LawPoint<Scalar>& p, const VecN<Scalar>&, const VecN<Scalar>& u) const {
+    return rate_at(p, u, e1(p));
+  }
+  VecZ<Scalar> rate_at(const LawPoint<Scalar>& p, const VecN<Scalar>& u,
+                       const VecN<Scalar>& e1) const {
+    VecN<Scalar> d1, d2;
+    compute_observer_rate(params, x2_hat(p), p.f, VecN<Scalar>(p.g * u), e1, lambda_at(e1), d1, d2);
+    VecZ<Scalar> dz(2 * dof());
+    dz << d1, d2;
+    return dz;
+  }
+
+  bool has_switching_form() const { return false; }
+  std::string no_switching_form_reason() const {
+    return "the super-twisting observer (3.11) switches on e1 = y - x1_hat, not on sigma, with "
+           "an injection |e1|^(1/2) Sign(e1) that vanishes on e1 = 0 and a gain k (3.12) "
+           "nonlinear in Sign(e1): its sliding on e1 = 0 is of second order (reached through "
+           "infinitely many crossings), which the first-order Filippov/Utkin constructions do "
+           "not continue";
+  }
+  std::vector<std::string> signal_names() const {
+    auto names = concat(numbered_names("sigma_hat", dof()), {"k", "lambda", "e1_norm"});
+    return concat(concat(names, numbered_names("x1_hat", dof())), numbered_names("x2_hat", dof()));
+  }
+  VecZ<Scalar> signals(const LawPoint<Scalar>& p) const {
+    const int n = dof();
+    VecZ<Scalar> out(3 * n + 3);
+    out << sigma(p), gain(p), lambda(p), e1(p).norm(), x1_hat(p), x2_hat(p);
+    return out;
+  }
+};
+using ObserverSmcLaw = ObserverSmcLawTpl<double>;
 
 }  // namespace asmc

@@ -11,7 +11,8 @@
 /// evaluated on the closed loop itself (plant f, g at the true state; the observer and the
 /// controller through control/include/asmc/control/super_twisting.hpp), not on the proof's
 /// bounds, so a certificate is a certificate of the claim and a counterexample refutes it.
-/// mu is the re-derived zone radius (compute_mu_zone, docs/errata/control.md 12-13).
+/// mu is the re-derived zone radius (compute_mu_zone, docs/errata/control.md 12-13). The
+/// law is control/'s ObserverSmcLawTpl, the same struct the simulated controller runs.
 ///
 /// Variables, in this order: x1_hat (n), x2_hat (n), e1 (n), e2 (n), xi (n). The set-valued
 /// signs Sign(sigma_hat) and Sign(e1) enter as the interval hull [-1, 1] where they are not
@@ -25,64 +26,55 @@
 
 namespace asmc::lyapunov {
 
-template <class S>
-SuperTwistingParams<S> cast_params(const SuperTwistingParams<double>& p) {
-  SuperTwistingParams<S> q;
-  q.c = p.c.cast<S>();
-  q.x1_target = p.x1_target.cast<S>();
-  q.p0 = S(p.p0), q.p1 = S(p.p1), q.p2 = S(p.p2);
-  q.alpha = S(p.alpha), q.gamma = S(p.gamma), q.rho = S(p.rho), q.eps = S(p.eps);
-  q.e2_plus = S(p.e2_plus), q.L_f = S(p.L_f), q.xi_plus = S(p.xi_plus);
-  q.seed_gain = p.seed_gain;
-  return q;
-}
-
 template <class PlantFactory>
 struct ObserverStorageMargins {
   int n = 0;
-  SuperTwistingParams<double> params;
-  double mu = 0;           // zone radius for sqrt(V); set with compute_mu_zone(params, n)
-  double claim_gamma = 0;  // the rate claimed; <= 0: params.gamma (the theorem's)
+  ObserverSmcLaw law;      // the law the simulator runs (law.params: its constants)
+  double mu = 0;           // zone radius for sqrt(V); set with law.mu_zone()
+  double claim_gamma = 0;  // the rate claimed; <= 0: the theorem's gamma
   PlantFactory plant;
 
   template <class S>
   S storage(const Eigen::Matrix<S, Eigen::Dynamic, 1>& v) const {
-    const auto q = cast_params<S>(params);
+    const auto q = law.template cast<S>().params;
     const VecN<S> x1h = v.segment(0, n), x2h = v.segment(n, n);
     return compute_storage(q, compute_sigma(x1h, x2h, q.c, q.x1_target),
                            VecN<S>(v.segment(2 * n, n)), VecN<S>(v.segment(3 * n, n)));
   }
 
+  /// The closed loop at (x_hat, e, xi): the law (u and the observer rate z') evaluated at
+  /// y = x1 = x1_hat + e1 with z = x_hat as LawController does (its e1 passed as the
+  /// variable, not recomputed), and the plant at the true state x = x_hat + e.
   template <class S>
   void operator()(const Eigen::Matrix<S, Eigen::Dynamic, 1>& v, MarginSet<S>& out) const {
     using std::sqrt;
-    const auto q = cast_params<S>(params);
+    const ObserverSmcLawTpl<S> l = law.template cast<S>();
+    const auto& q = l.params;
     const VecN<S> x1h = v.segment(0, n), x2h = v.segment(n, n), e1 = v.segment(2 * n, n),
                   e2 = v.segment(3 * n, n), xi = v.segment(4 * n, n);
     const VecN<S> x1 = x1h + e1, x2 = x2h + e2;
+    VecZ<S> z(2 * n);
+    z << x1h, x2h;
     const auto pl = plant(Eigen::Matrix<S, Eigen::Dynamic, 1>());
     const S t(0);
-    const VecN<S> f_hat = pl.drift(x1h, x2h, t);
-    const MatN<S> g_hat = pl.input_matrix(x1h, t);
-    const S lambda = compute_observer_lambda(q, e1);
-    const S k = compute_observer_smc_gain(q, compute_kappa(q, f_hat, x2h, e1, lambda));
-    const VecN<S> sigma = compute_sigma(x1h, x2h, q.c, q.x1_target);
-    const VecN<S> u = -(g_hat.partialPivLu().solve(VecN<S>(k * compute_sign(sigma))));
-    VecN<S> dx1h, dx2h;
-    compute_observer_rate(q, x2h, f_hat, VecN<S>(g_hat * u), e1, lambda, dx1h, dx2h);
+    const LawPoint<S> p = make_law_point(l, pl, x1, x2, z, t);
+    const VecN<S> u = l.control_at(p, l.switching(p), e1);  // e1: the variable (see the law)
+    const VecZ<S> dz = l.rate_at(p, u, e1);
+    const VecN<S> dx1h = dz.head(n), dx2h = dz.tail(n);
     const VecN<S> dx2 = pl.drift(x1, x2, t) + pl.input_matrix(x1, t) * u + xi;
     const VecN<S> de1 = x2 - dx1h, de2 = dx2 - dx2h;
+    const VecN<S> sigma = l.sigma(p);
     const S V = compute_storage(q, sigma, e1, e2);
     const S vdot = q.p0 * sigma.dot(VecN<S>(dx2h + q.c.cwiseProduct(dx1h))) + q.p1 * e1.dot(de1) +
                    q.p2 * e2.dot(de2);
     const S m(mu);
-    const S rate(claim_gamma > 0 ? claim_gamma : params.gamma);
+    const S rate(claim_gamma > 0 ? claim_gamma : law.params.gamma);
     out.add(vdot + rate * sqrt(V), is_positive(S(V - m * m)), Role::Both);
   }
 
   /// Split where Sign jumps: sigma_hat_i = 0 (on x2_hat_i), else e1_i = 0.
   SplitHint hint(const IntervalVector& box) const {
-    const SplitHint h = sigma_sign_hint(box, n, params.c, params.x1_target);
+    const SplitHint h = sigma_sign_hint(box, n, law.params.c, law.params.x1_target);
     if (h.index >= 0) return h;
     for (int i = 0; i < n; ++i)
       if (box(2 * n + i).lower() < 0.0 && box(2 * n + i).upper() > 0.0) return {2 * n + i, 0.0};
