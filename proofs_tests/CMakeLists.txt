@@ -43,7 +43,8 @@ if(ASMC_WITH_MPI AND TARGET test_apps)
 endif()
 
 # Golden outputs (docs/golden.md): one entry per case of golden/cases.tsv, and one that
-# every scenario file has a case (or a skip line with its reason).
+# every scenario file and every ```toml example of the docs has a case (or a skip line with
+# its reason, or a same line naming the scenario file it is).
 if(TARGET asmc)
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
@@ -53,11 +54,11 @@ if(TARGET asmc)
              --asmc $<TARGET_FILE:asmc> --work ${PROJECT_BINARY_DIR}/test-scratch/golden)
   foreach(line IN LISTS golden_lines)
     string(REGEX REPLACE "\t.*" "" case "${line}")
-    if(NOT case STREQUAL "skip")
+    if(NOT case STREQUAL "skip" AND NOT case STREQUAL "same")
       add_test(NAME "golden: ${case}" COMMAND ${golden} ${case})
       set_tests_properties("golden: ${case}" PROPERTIES LABELS golden TIMEOUT 900)
     endif()
   endforeach()
-  add_test(NAME "golden: every scenario file has a case" COMMAND ${golden} --coverage)
-  set_tests_properties("golden: every scenario file has a case" PROPERTIES LABELS golden)
+  add_test(NAME "golden: every scenario file and documented example has a case" COMMAND ${golden} --coverage)
+  set_tests_properties("golden: every scenario file and documented example has a case" PROPERTIES LABELS golden)
 endif()

@@ -49,7 +49,10 @@ def fmt(v):
 
 
 def normalize(text, out):
-    return text.replace(str(out), "{out}").replace(str(SRC), "{src}")
+    """Paths that depend on where the case ran: its output folder, the case folder (which
+    holds the documented examples it runs) and the repository."""
+    text = text.replace(str(out), "{out}").replace(str(Path(out).parent), "{case}")
+    return text.replace(str(SRC), "{src}")
 
 
 def number(cell):
@@ -174,17 +177,55 @@ def read_cases():
         if not line.strip() or line.startswith("#"):
             continue
         name, command = line.split("\t", 1)
-        if name != "skip":
+        if name not in ("skip", "same"):
             cases[name] = command
     return cases
+
+
+DOCUMENTS = ["README.md"] + sorted(str(p.relative_to(SRC)) for p in (SRC / "docs").glob("*.md"))
+DOC_REF = re.compile(r"\{doc:([\w/.-]+\.md)#([\w.-]+)\}")
+FENCE = re.compile(r"^```toml[a-z ]*\n(.*?)^```", re.MULTILINE | re.DOTALL)
+NAME_LINE = re.compile(r'^name\s*=\s*"([^"]+)"', re.MULTILINE)
+
+
+def doc_examples(document):
+    """The ```toml blocks of a document as {reference: text}; a block is referred to by its
+    name = "..." line, or by its 1-based position among the ```toml blocks when it has none."""
+    blocks = {}
+    for i, m in enumerate(FENCE.finditer((SRC / document).read_text()), 1):
+        name = NAME_LINE.search(m.group(1))
+        ref = name.group(1) if name and name.group(1) not in blocks else str(i)
+        blocks[ref] = m.group(1)
+    return blocks
+
+
+class CaseError(Exception):
+    pass
+
+
+def expand(arg, out):
+    """One argument of a case: {src}, {out}, and {doc:FILE.md#NAME} (the documented example,
+    written to a file of its own; a missing document or example fails the case)."""
+    def example(m):
+        document, ref = m.group(1), m.group(2)
+        if not (SRC / document).is_file():
+            raise CaseError(f"{{doc:{document}#{ref}}}: no document {document}")
+        blocks = doc_examples(document)
+        if ref not in blocks:
+            raise CaseError(f"{{doc:{document}#{ref}}}: no ```toml example {ref} in {document} "
+                            f"(it has {', '.join(blocks) or 'none'})")
+        path = out / f"example-{ref}.toml"
+        path.write_text(blocks[ref])
+        return str(path)
+    arg = DOC_REF.sub(example, arg)
+    return arg.replace("{src}", str(SRC)).replace("{out}", str(out / "files"))
 
 
 def run_case(asmc, name, command, work):
     out = work / name
     shutil.rmtree(out, ignore_errors=True)
     out.mkdir(parents=True)
-    argv = [str(Path(asmc).resolve())] + [a.replace("{src}", str(SRC)).replace("{out}", str(out / "files"))
-                     for a in shlex.split(command)]
+    argv = [str(Path(asmc).resolve())] + [expand(a, out) for a in shlex.split(command)]
     r = subprocess.run(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=out, timeout=900)
     files = out / "files"
     files.mkdir(exist_ok=True)
@@ -234,7 +275,8 @@ def compare(stored, found):
 
 
 def coverage():
-    """Scenario files under scenarios/ that no case runs and no `skip` line names."""
+    """Scenario files under scenarios/ and ```toml examples of README.md and docs/*.md that
+    no case runs and no `skip` line names."""
     text = CASES.read_text()
     named = set(re.findall(r"scenarios/[\w/.-]+\.toml", text))
     skipped_dirs = set(re.findall(r"^skip\t(scenarios/[\w/-]+/)\*", text, re.MULTILINE))
@@ -243,7 +285,24 @@ def coverage():
         rel = str(p.relative_to(SRC))
         if rel not in named and not any(rel.startswith(d) for d in skipped_dirs):
             missing.append(rel)
+    examples = {f"{d}#{r}" for d, r in DOC_REF.findall(text)}
+    examples |= set(re.findall(r"^skip\t([\w/.-]+\.md#[\w.-]+)\t", text, re.MULTILINE))
+    for document in DOCUMENTS:
+        missing += [f"{document}#{ref}" for ref in doc_examples(document)
+                    if f"{document}#{ref}" not in examples and f"{document}#{ref}" not in
+                    same_as_file(text)]
+    for ref, file in same_as_file(text).items():  # `same` lines: the text must be the file's
+        document, name = ref.split("#")
+        block = doc_examples(document).get(name) if (SRC / document).is_file() else None
+        if block is None or not (SRC / file).is_file() or block != (SRC / file).read_text():
+            missing.append(f"{ref}: not the text of {file} (its `same` line says it is)")
     return missing
+
+
+def same_as_file(text):
+    """`same<TAB>doc.md#ref<TAB>file` lines: the documented example is that file, word for
+    word, so the file's case pins its outputs."""
+    return dict(re.findall(r"^same\t([\w/.-]+\.md#[\w.-]+)\t([\w/.-]+)$", text, re.MULTILINE))
 
 
 def main():
@@ -251,14 +310,15 @@ def main():
     ap.add_argument("--asmc", required=True, help="the asmc binary")
     ap.add_argument("--update", action="store_true", help="rewrite the stored digests")
     ap.add_argument("--coverage", action="store_true",
-                    help="only check that every scenario file has a case or a skip line")
+                    help="only check that every scenario file and documented example has a case or a skip line")
     ap.add_argument("--work", help="scratch folder (default: a temporary one)")
     ap.add_argument("cases", nargs="*", help="case names (default: all)")
     args = ap.parse_args()
     if args.coverage:
         missing = coverage()
         for m in missing:
-            print(f"golden: {m}: no case in {CASES.relative_to(SRC)} and no skip line")
+            print(f"golden: {m}" if ": " in m else
+                  f"golden: {m}: no case in {CASES.relative_to(SRC)} and no skip line")
         return 1 if missing else 0
     cases = read_cases()
     names = args.cases or list(cases)
@@ -269,7 +329,12 @@ def main():
     work = Path(args.work) if args.work else Path(tempfile.mkdtemp(prefix="asmc-golden-"))
     failed = 0
     for name in names:
-        found, r = run_case(args.asmc, name, cases[name], work)
+        try:
+            found, r = run_case(args.asmc, name, cases[name], work)
+        except CaseError as e:
+            print(f"golden: {name}: {e}")
+            failed += 1
+            continue
         stored_file = GOLDEN / f"{name}.digest"
         header = f"# golden digest (scripts/golden.sh, docs/golden.md): asmc {cases[name]}\n"
         if args.update:

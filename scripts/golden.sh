@@ -3,7 +3,7 @@
 # built asmc and compares their outputs with the stored digests proofs_tests/golden/*.digest.
 # Usage: scripts/golden.sh [--update] [--coverage] [--build DIR] [CASE]...
 #   --update    rewrite the stored digests from this build (review the diff, then commit)
-#   --coverage  only check that every scenario file has a case or a skip line
+#   --coverage  only check that every scenario file and documented example has a case or a skip line
 #   --build DIR the build folder holding apps/asmc (default build/release)
 # Exit 0 when every case matches, 1 when one differs, 2 on bad usage.
 set -euo pipefail
