@@ -4,10 +4,9 @@
 // gives p = log2(e(h) / e(h/2)); rk4 4, dopri5 5, rosenbrock4 4 (odeint's documented
 // orders), ROS2 2 (docs/flexible-tether.md), each within +-0.3. The oscillator is forced
 // (q'' = -q + sin 2t: the right-hand side depends on t, as with every time-dependent
-// disturbance) and free (autonomous). rosenbrock4 (Boost 1.74's odeint) reaches order 4 only
-// on the free one: forced, its order is ~1 (measured 0.99; the same with odeint used
-// directly and an exact df/dt), so that case is marked [!shouldfail] and turns red when the
-// stepper is fixed.
+// disturbance) and free (autonomous). With Boost 1.74's coefficient table rosenbrock4 is
+// order 4 only on the free one and 0.99 on the forced one (the sign of d4, docs/simulate.md
+// "Steppers"); sim/ passes the corrected RODAS4 table, and the forced case checks it.
 //
 // The controlled steppers run with tolerances no error reaches, so every step is accepted
 // and each sample interval [k h, (k+1) h) is exactly one step of h (checked: steps ==
@@ -109,7 +108,7 @@ TEST_CASE("sim steppers: rosenbrock4 converges at order 4 on an autonomous ODE",
 }
 
 TEST_CASE("sim steppers: rosenbrock4 converges at order 4 on a forced (time-dependent) ODE",
-          "[sim][order][!shouldfail]") {
+          "[sim][order]") {
   const double p = order(simulator_error(Stepper::Rosenbrock4, 0.1),
                          simulator_error(Stepper::Rosenbrock4, 0.05));
   CHECK(p == Approx(4.0).margin(0.3));

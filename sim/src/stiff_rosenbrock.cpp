@@ -1,6 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The stiff stepper: odeint's controlled Rosenbrock 4 (uBLAS states). Compiled as C++17
 // (sim/CMakeLists.txt) because Boost 1.74's uBLAS does not build as C++20.
+//
+// odeint's rosenbrock4 is Hairer and Wanner's RODAS4 (rodas.f, METH = 1) in transformed form;
+// the coefficient d4 = gamma_4 (the weight of h df/dt in stage 4) is -0.0362 there and in
+// KPP's Rodas4, but +0.0362 in Boost 1.74's default_rosenbrock_coefficients. With the wrong
+// sign the method is order 4 only when f does not depend on t; with any disturbance xi(t)
+// it drops to order 1 (docs/simulate.md, "Steppers"; proofs_tests/sim/stepper_order_test.cpp).
+// odeint takes the coefficient table as a template argument: we pass the corrected one.
 #include <boost/numeric/odeint/stepper/rosenbrock4.hpp>
 #include <boost/numeric/odeint/stepper/rosenbrock4_controller.hpp>
 #include <cmath>
@@ -14,6 +21,12 @@ namespace {
 
 using UVector = boost::numeric::ublas::vector<double>;
 using UMatrix = boost::numeric::ublas::matrix<double>;
+
+/// odeint's RODAS4 table with rodas.f's sign of d4 (hides the base's d4, which the stepper
+/// reads as m_coef.d4); every other coefficient is odeint's.
+struct Rodas4Coefficients : odeint::default_rosenbrock_coefficients<double> {
+  const double d4 = -0.3620000000000023e-01;
+};
 
 class RosenbrockEngine final : public StepperEngine {
  public:
@@ -62,7 +75,7 @@ class RosenbrockEngine final : public StepperEngine {
 
   EngineSettings s_;
   Rhs rhs_;
-  odeint::rosenbrock4_controller<odeint::rosenbrock4<double>> stepper_;
+  odeint::rosenbrock4_controller<odeint::rosenbrock4<double, Rodas4Coefficients>> stepper_;
   double dt_ = 0;
 };
 
