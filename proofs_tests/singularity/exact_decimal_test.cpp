@@ -2,14 +2,18 @@
 // Exact mode reads decimal and scientific text exactly in base 10 (issue 18: "0.31" was
 // read as 1/4, GMP taking the leading zero of "031/100" as octal; "0.8" failed).
 #include <Eigen/Dense>
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "asmc/common/errors.hpp"
+#include "asmc/model/hexapod.hpp"
 #include "asmc/model/hexapod_geometry.hpp"
 #include "asmc/singularity/grassmann_exact.hpp"
+#include "asmc/singularity/plucker.hpp"
 #include "asmc_test/rc.hpp"
 
 namespace {
@@ -29,16 +33,23 @@ std::string decimal_text(std::int64_t m, int style) {
   return sign + whole + "." + frac;
 }
 
-/// The numeric mode's raw line matrix at the pose (rows [B_i - A_i, A_i x B_i]).
+/// The numeric mode's raw line matrix at the pose: the same templates as the exact mode
+/// (quaternion_rotation, hexapod_joint_positions, raw_line_matrix_of_joints) in double.
 Eigen::Matrix<double, 6, 6> numeric_lines(const asmc::HexapodGeometry& g, const Eigen::Vector3d& p,
-                                          const Eigen::Quaterniond& q) {
-  const Eigen::Matrix3d R = q.normalized().toRotationMatrix();
-  Eigen::Matrix<double, 6, 6> W;
-  for (int i = 0; i < 6; ++i) {
-    const Eigen::Vector3d a = g.base.col(i), b = p + R * g.platform.col(i);
-    W.row(i) << (b - a).transpose(), a.cross(b).transpose();
-  }
-  return W;
+                                          const Eigen::Vector4d& q) {
+  return sg::raw_line_matrix_of_joints<double>(
+      g.base,
+      asmc::hexapod_joint_positions<double>(asmc::quaternion_rotation<double>(q), p, g.platform));
+}
+
+/// The telescope geometry with every coordinate rounded to a multiple of 2^-10 m: few
+/// enough bits that every product of the raw line matrix is a double.
+asmc::HexapodGeometry dyadic_telescope() {
+  asmc::HexapodGeometry g = asmc::HexapodGeometry::telescope();
+  auto round = [](double x) { return std::round(x * 1024) / 1024; };
+  g.base = g.base.unaryExpr(round);
+  g.platform = g.platform.unaryExpr(round);
+  return g;
 }
 
 }  // namespace
@@ -94,8 +105,8 @@ TEST_CASE("(C.2) random decimal poses: exact and numeric modes agree on rank and
                        decimal_text(m[5], style)};
     const Eigen::Vector3d p(std::stod(pose.position[0]), std::stod(pose.position[1]),
                             std::stod(pose.position[2]));
-    const Eigen::Quaterniond q(1.0, std::stod(pose.quaternion[1]), std::stod(pose.quaternion[2]),
-                               std::stod(pose.quaternion[3]));
+    const Eigen::Vector4d q(1.0, std::stod(pose.quaternion[1]), std::stod(pose.quaternion[2]),
+                            std::stod(pose.quaternion[3]));
     const auto W = numeric_lines(g, p, q);
     const Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>> svd(W);
     const auto sv = svd.singularValues();
@@ -105,5 +116,56 @@ TEST_CASE("(C.2) random decimal poses: exact and numeric modes agree on rank and
     RC_ASSERT(e.grassmann.rank == 6);
     RC_ASSERT(e.det_sign == (det > 0 ? 1 : -1));
     RC_ASSERT(e.null_twists.empty());
+    // the exact rows, rounded, are the double rows up to the rounding of the decimal text
+    // and of the double arithmetic (a few ulps of each row's size)
+    for (int i = 0; i < 6; ++i)
+      RC_ASSERT((e.raw_lines.row(i) - W.row(i)).cwiseAbs().maxCoeff() <=
+                1e-13 * W.row(i).cwiseAbs().maxCoeff());
+  });
+}
+
+TEST_CASE("(4.6) dyadic poses: the exact rows equal the double template's rows bit for bit",
+          "[eq4.6][appC][singularity][exact]") {
+  // Rotations of the quaternions (1,0,0,0), (1,1,0,0), (1,1,1,1) (signs and order drawn) times
+  // an integer 1..5: R has entries k/|q|^2 exactly representable (|q|^2 = 1, 2, 4 times a
+  // square), positions are multiples of 2^-10 m. Every entry of the raw line matrix is then a
+  // double, so exact and double instantiations of the same templates must agree exactly; at the
+  // poses where the exact determinant is not 0 and the double matrix is well conditioned,
+  // the det signs agree; where it is 0 (e.g. the 90-degree yaw singularity of the telescope
+  // hexapod, docs/singularity.md), the double matrix is numerically singular.
+  const asmc::HexapodGeometry g = dyadic_telescope();
+  rc::prop("exact rows = double rows; classification agrees", [&] {
+    const int pattern = *rc::gen::inRange(0, 3), scale = *rc::gen::inRange(1, 6);
+    std::array<int, 4> q{scale, pattern >= 1 ? scale : 0, pattern == 2 ? scale : 0,
+                         pattern == 2 ? scale : 0};
+    for (auto& c : q) c *= *rc::gen::element(-1, 1);
+    const auto perm = *rc::gen::inRange(0, 24);
+    std::array<int, 4> order{0, 1, 2, 3};
+    for (int k = 0; k < perm; ++k) std::next_permutation(order.begin(), order.end());
+    Eigen::Vector4d qd;
+    sg::RationalPose pose;
+    for (std::size_t k = 0; k < 4; ++k) {
+      qd(static_cast<Eigen::Index>(k)) = q[static_cast<std::size_t>(order[k])];
+      pose.quaternion[k] = std::to_string(q[static_cast<std::size_t>(order[k])]);
+    }
+    Eigen::Vector3d p;
+    for (int k = 0; k < 3; ++k) {
+      const int lo = k == 2 ? 300 : -100, hi = k == 2 ? 500 : 100;  // [mm / 1.024]
+      const int m = *rc::gen::inRange(lo, hi);
+      p(k) = m / 1024.0;
+      pose.position[static_cast<std::size_t>(k)] = std::to_string(m) + "/1024";
+    }
+    const auto W = numeric_lines(g, p, qd);
+    const auto e = sg::classify_pose_exact(g, pose);
+    RC_ASSERT(e.raw_lines == W);
+    const Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>> svd(W);
+    const auto sv = svd.singularValues();
+    if (e.det_sign == 0) {
+      RC_ASSERT(sv(5) <= 1e-12 * sv(0));
+      RC_ASSERT(!e.null_twists.empty());
+    } else if (sv(5) > 1e-6 * sv(0)) {
+      RC_ASSERT(e.det_sign == (W.fullPivLu().determinant() > 0 ? 1 : -1));
+      RC_ASSERT(e.grassmann.rank == 6);
+    }
   });
 }

@@ -1,5 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Exact Grassmann classification with CGAL (kept inside this file, STYLE A.11).
+// Exact Grassmann classification with CGAL (kept inside this file, STYLE A.11). The
+// geometry is not written again here: the rotation, the joint positions and the Plücker rows
+// are the model's and plucker.hpp's templates instantiated with CGAL::Exact_rational (whose
+// Eigen::NumTraits CGAL provides next to the type).
 #include <CGAL/Exact_rational.h>
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/intersections.h>
@@ -8,7 +11,9 @@
 #include <sstream>
 
 #include "asmc/common/errors.hpp"
+#include "asmc/model/hexapod.hpp"
 #include "asmc/singularity/grassmann_exact.hpp"
+#include "asmc/singularity/plucker.hpp"
 #include "circuit_label.hpp"
 #include "circuits.hpp"
 
@@ -21,6 +26,8 @@ using Point = K::Point_3;
 using Vector = K::Vector_3;
 using Line = K::Line_3;
 using Row = std::array<Q, 6>;
+using Vec3Q = Eigen::Matrix<Q, 3, 1>;
+using Mat36Q = Eigen::Matrix<Q, 3, 6>;
 
 /// Largest |exponent| of scientific text ("1e-400" is refused: its digits would be huge).
 constexpr long kMaxExponent = 400;
@@ -83,10 +90,21 @@ Point point_of(const RationalPoint& p) {
   return Point(parse(p[0]), parse(p[1]), parse(p[2]));
 }
 
+Vec3Q vec_of(const Point& a) {
+  return Vec3Q(a.x(), a.y(), a.z());
+}
+
+Point point_at(const Vec3Q& v) {
+  return Point(v(0), v(1), v(2));
+}
+
+Row row_of(const Vec6<Q>& l) {
+  return {l(0), l(1), l(2), l(3), l(4), l(5)};
+}
+
+/// The Plücker row [b - a, a x b]: plucker_through<Exact_rational>.
 Row plucker(const Point& a, const Point& b) {
-  const Vector p = b - a, va = a - CGAL::ORIGIN, vb = b - CGAL::ORIGIN;
-  const Vector q = CGAL::cross_product(va, vb);
-  return {p.x(), p.y(), p.z(), q.x(), q.y(), q.z()};
+  return row_of(plucker_through<Q>(vec_of(a), vec_of(b)));
 }
 
 /// Reduced row echelon form in place; returns the pivot columns.
@@ -248,41 +266,8 @@ GrassmannResult classify_points(const std::vector<std::pair<Point, Point>>& seg)
   return r;
 }
 
-}  // namespace
-
-GrassmannResult classify_lines_exact(const std::vector<RationalSegment>& lines) {
-  return classify_points(points_of(lines));
-}
-
-std::vector<ExactTwist> null_twists_exact(const std::vector<RationalSegment>& lines) {
-  if (lines.empty() || lines.size() > 6) throw InputError("grassmann", "1 to 6 lines expected");
-  return twists_of(rows_of(points_of(lines)));
-}
-
-ExactPoseResult classify_pose_exact(const HexapodGeometry& g, const RationalPose& pose) {
-  const Q w = parse(pose.quaternion[0]), x = parse(pose.quaternion[1]),
-          y = parse(pose.quaternion[2]), z = parse(pose.quaternion[3]);
-  const Q n = w * w + x * x + y * y + z * z;
-  if (CGAL::is_zero(n)) throw InputError("pose.quaternion", "must not be zero");
-  // R = rotation of the quaternion divided by its squared norm: rational
-  const Q R[3][3] = {
-      {(w * w + x * x - y * y - z * z) / n, Q(2) * (x * y - w * z) / n, Q(2) * (x * z + w * y) / n},
-      {Q(2) * (x * y + w * z) / n, (w * w - x * x + y * y - z * z) / n, Q(2) * (y * z - w * x) / n},
-      {Q(2) * (x * z - w * y) / n, Q(2) * (y * z + w * x) / n,
-       (w * w - x * x - y * y + z * z) / n}};
-  const Point p = point_of(pose.position);
-  std::vector<std::pair<Point, Point>> seg;
-  for (int i = 0; i < 6; ++i) {
-    const Q b[3] = {Q(g.platform(0, i)), Q(g.platform(1, i)), Q(g.platform(2, i))};
-    Q B[3];
-    for (int r = 0; r < 3; ++r) B[r] = R[r][0] * b[0] + R[r][1] * b[1] + R[r][2] * b[2];
-    seg.emplace_back(Point(Q(g.base(0, i)), Q(g.base(1, i)), Q(g.base(2, i))),
-                     Point(p.x() + B[0], p.y() + B[1], p.z() + B[2]));
-  }
-  ExactPoseResult r;
-  r.grassmann = classify_points(seg);
-  // exact determinant sign via elimination of the raw line matrix
-  std::vector<Row> m = rows_of(seg);
+/// Exact sign of det of six rows, by Gaussian elimination.
+int determinant_sign(std::vector<Row> m) {
   int sign = 1;
   for (std::size_t c = 0; c < 6; ++c) {
     std::size_t piv = c;
@@ -301,8 +286,46 @@ ExactPoseResult classify_pose_exact(const HexapodGeometry& g, const RationalPose
       for (std::size_t k = c; k < 6; ++k) m[i][k] -= f * m[c][k];
     }
   }
-  r.det_sign = sign;
-  if (sign == 0) r.null_twists = twists_of(rows_of(seg));
+  return sign;
+}
+
+/// The legs at the pose, exactly: R of the quaternion (quaternion_rotation), B_i = p + R b_i
+/// (hexapod_joint_positions), both the model's templates.
+std::pair<Mat36Q, Mat36Q> exact_joints(const HexapodGeometry& g, const RationalPose& pose) {
+  Eigen::Matrix<Q, 4, 1> quaternion;
+  for (int k = 0; k < 4; ++k) quaternion(k) = parse(pose.quaternion[static_cast<std::size_t>(k)]);
+  if (CGAL::is_zero(quaternion.squaredNorm()))
+    throw InputError("pose.quaternion", "must not be zero");
+  const Mat36Q A = g.base.cast<Q>();
+  const Mat36Q B = hexapod_joint_positions<Q>(
+      quaternion_rotation<Q>(quaternion), vec_of(point_of(pose.position)), g.platform.cast<Q>());
+  return {A, B};
+}
+
+}  // namespace
+
+GrassmannResult classify_lines_exact(const std::vector<RationalSegment>& lines) {
+  return classify_points(points_of(lines));
+}
+
+std::vector<ExactTwist> null_twists_exact(const std::vector<RationalSegment>& lines) {
+  if (lines.empty() || lines.size() > 6) throw InputError("grassmann", "1 to 6 lines expected");
+  return twists_of(rows_of(points_of(lines)));
+}
+
+ExactPoseResult classify_pose_exact(const HexapodGeometry& g, const RationalPose& pose) {
+  const auto [A, B] = exact_joints(g, pose);
+  const Mat6<Q> W = raw_line_matrix_of_joints<Q>(A, B);
+  std::vector<std::pair<Point, Point>> seg;
+  for (int i = 0; i < 6; ++i)
+    seg.emplace_back(point_at(Vec3Q(A.col(i))), point_at(Vec3Q(B.col(i))));
+  ExactPoseResult r;
+  r.grassmann = classify_points(seg);
+  r.raw_lines = W.unaryExpr([](const Q& x) { return CGAL::to_double(x); });
+  std::vector<Row> rows;
+  for (int i = 0; i < 6; ++i) rows.push_back(row_of(W.row(i).transpose()));
+  r.det_sign = determinant_sign(rows);
+  if (r.det_sign == 0) r.null_twists = twists_of(rows);
   return r;
 }
 

@@ -46,15 +46,15 @@ std::vector<MapPoint> compute_map_rows(const Hexapod& h, double length, const Ma
   const int nu = s.points[0];
   std::vector<MapPoint> out;
   out.reserve(static_cast<std::size_t>(nu) * static_cast<std::size_t>(row_end - row_begin));
-  // constant-orientation slices: R b_i once for the whole block
+  // constant-orientation slices: R once for the whole block
   const bool fixed_orientation = s.axes[0] < 3 && s.axes[1] < 3;
-  const Eigen::Matrix<double, 3, 6> RB = h.rotation(s.pose) * h.platform_joints();
+  const Eigen::Matrix3d R = h.rotation(s.pose);
   const double fixed_rate_map_det =
       hexapod_rate_map_determinant<double>(h.orientation(), s.pose.tail<3>());
   auto analyse = [&](const VecN<double>& q, FastWorkspace& ws) {
     if (!fixed_orientation) return analyse_fast(h, q, length, ws);
-    Eigen::Matrix<double, 3, 6> B = RB;
-    B.colwise() += q.head<3>();
+    const Eigen::Matrix<double, 3, 6> B =
+        hexapod_joint_positions<double>(R, Eigen::Vector3d(q.head<3>()), h.platform_joints());
     FastAnalysis a = analyse_fast_lines(
         line_matrix_of_joints<double>(h.base_joints(), B, LineForm::UnitConsistent, length), ws);
     a.rate_map_det = fixed_rate_map_det;

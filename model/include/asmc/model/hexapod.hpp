@@ -85,6 +85,34 @@ Eigen::Matrix<Scalar, 3, 3> hexapod_rotation(HexapodOrientation o,
   return R;
 }
 
+/// R of the quaternion q = (w, x, y, z) of any non-zero length n = |q|^2: the unit
+/// quaternion's rotation matrix with every entry divided by n,
+///   R = [w2+x2-y2-z2, 2(xy-wz), 2(xz+wy); 2(xy+wz), w2-x2+y2-z2, 2(yz-wx);
+///        2(xz-wy), 2(yz+wx), w2-x2-y2+z2] / n,
+/// so rational components give a rational R (the exact path instantiates it with
+/// CGAL::Exact_rational). The caller ensures n != 0.
+template <class Scalar>
+Eigen::Matrix<Scalar, 3, 3> quaternion_rotation(const Eigen::Matrix<Scalar, 4, 1>& q) {
+  const Scalar &w = q(0), &x = q(1), &y = q(2), &z = q(3);
+  const Scalar two(2), n = q.squaredNorm();
+  Eigen::Matrix<Scalar, 3, 3> R;
+  R << w * w + x * x - y * y - z * z, two * (x * y - w * z), two * (x * z + w * y),  //
+      two * (x * y + w * z), w * w - x * x + y * y - z * z, two * (y * z - w * x),   //
+      two * (x * z - w * y), two * (y * z + w * x), w * w - x * x - y * y + z * z;
+  return R / n;
+}
+
+/// Platform joints in the base frame, B_i = p + R b_i (columns), eq. (4.6): the one
+/// joint-position formula of the numeric (HexapodTpl) and exact (grassmann_cgal) paths.
+template <class Scalar>
+Eigen::Matrix<Scalar, 3, 6> hexapod_joint_positions(const Eigen::Matrix<Scalar, 3, 3>& R,
+                                                    const Eigen::Matrix<Scalar, 3, 1>& p,
+                                                    const Eigen::Matrix<Scalar, 3, 6>& platform) {
+  Eigen::Matrix<Scalar, 3, 6> B = R * platform;
+  B.colwise() += p;
+  return B;
+}
+
 /// E(phi): body angular velocity w = E(phi) phi' (components in the platform frame).
 /// det E = -sin(phi2) (z-x-z) or cos(phi2) (x-y-z): the orientation-coordinate singularity.
 template <class Scalar>
@@ -199,10 +227,7 @@ class HexapodTpl {
 
   /// B_i in the base frame: p + R b_i, eq. (4.6) (columns).
   Mat36 joint_positions(const VecN<Scalar>& q) const {
-    const Mat3 R = rotation(q);
-    Mat36 B = R * platform_;
-    B.colwise() += q.template head<3>();
-    return B;
+    return hexapod_joint_positions<Scalar>(rotation(q), Vec3(q.template head<3>()), platform_);
   }
   /// Leg vectors B_i - A_i (columns), base frame.
   Mat36 leg_vectors(const VecN<Scalar>& q) const { return joint_positions(q) - base_; }

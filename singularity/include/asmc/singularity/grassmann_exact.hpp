@@ -48,7 +48,7 @@ struct ExactTwist {
 std::vector<ExactTwist> null_twists_exact(const std::vector<RationalSegment>& lines);
 
 /// A pose given exactly: rational position and a rational quaternion (w, x, y, z), not
-/// necessarily of unit length; R = rotation of the quaternion (rational entries).
+/// necessarily of unit length; R = quaternion_rotation (model/hexapod.hpp; rational entries).
 struct RationalPose {
   RationalPoint position;
   std::array<RationalText, 4> quaternion{"1", "0", "0", "0"};
@@ -61,6 +61,9 @@ struct ExactPoseResult {
   GrassmannResult grassmann;
   int det_sign = 0;
   std::vector<ExactTwist> null_twists;
+  /// The exact raw line matrix [B_i - A_i, A_i x B_i] (rows = legs), each entry converted
+  /// to the nearest-below double (CGAL::to_double): exact where the rational is a double.
+  Eigen::Matrix<double, 6, 6> raw_lines = Eigen::Matrix<double, 6, 6>::Zero();
 };
 ExactPoseResult classify_pose_exact(const HexapodGeometry& g, const RationalPose& pose);
 

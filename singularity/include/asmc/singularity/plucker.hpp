@@ -61,22 +61,29 @@ Scalar reciprocal_product(const Vec6<Scalar>& a, const Vec6<Scalar>& b) {
 /// [n_i, (A_i x n_i) / L] (dimensionless).
 enum class LineForm { Raw, UnitConsistent };
 
+/// The raw 6x6 line matrix (rows = legs) [B_i - A_i, A_i x B_i] of the legs A_i -> B_i
+/// (columns of A and B): field operations only, so exact number types instantiate it.
+template <class Scalar>
+Mat6<Scalar> raw_line_matrix_of_joints(const Eigen::Matrix<Scalar, 3, 6>& A,
+                                       const Eigen::Matrix<Scalar, 3, 6>& B) {
+  Mat6<Scalar> W;
+  for (int i = 0; i < 6; ++i)
+    W.row(i) = plucker_through<Scalar>(Vec3<Scalar>(A.col(i)), Vec3<Scalar>(B.col(i))).transpose();
+  return W;
+}
+
 /// The 6x6 line matrix (rows = legs) of the legs A_i -> B_i (columns of A and B).
 template <class Scalar>
 Mat6<Scalar> line_matrix_of_joints(const Eigen::Matrix<Scalar, 3, 6>& A,
                                    const Eigen::Matrix<Scalar, 3, 6>& B, LineForm form,
                                    const Scalar& length) {
   using std::sqrt;
-  Mat6<Scalar> W;
-  for (int i = 0; i < 6; ++i) {
-    const Vec3<Scalar> a = A.col(i), b = B.col(i);
-    Vec6<Scalar> l = plucker_through<Scalar>(a, b);
-    if (form == LineForm::UnitConsistent) {
-      l /= Scalar(sqrt(l.template head<3>().squaredNorm()));
-      l.template tail<3>() /= length;
+  Mat6<Scalar> W = raw_line_matrix_of_joints<Scalar>(A, B);
+  if (form == LineForm::UnitConsistent)
+    for (int i = 0; i < 6; ++i) {
+      W.row(i) /= Scalar(sqrt(W.row(i).template head<3>().squaredNorm()));
+      W.row(i).template tail<3>() /= length;
     }
-    W.row(i) = l.transpose();
-  }
   return W;
 }
 
