@@ -81,8 +81,10 @@ Mat6<Scalar> line_matrix_of_joints(const Eigen::Matrix<Scalar, 3, 6>& A,
   Mat6<Scalar> W = raw_line_matrix_of_joints<Scalar>(A, B);
   if (form == LineForm::UnitConsistent)
     for (int i = 0; i < 6; ++i) {
-      W.row(i) /= Scalar(sqrt(W.row(i).template head<3>().squaredNorm()));
-      W.row(i).template tail<3>() /= length;
+      Vec6<Scalar> l = W.row(i).transpose();  // contiguous: the same sums as before
+      l /= Scalar(sqrt(l.template head<3>().squaredNorm()));
+      l.template tail<3>() /= length;
+      W.row(i) = l.transpose();
     }
   return W;
 }
