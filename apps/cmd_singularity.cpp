@@ -40,7 +40,9 @@ struct Job {
   bool has_map = false;
   asmc::VecN<double> classify_pose;
   bool has_classify = false;
-  std::vector<std::string> exact_pose;  // X, Y, Z, qw, qx, qy, qz as rationals (exact mode)
+  std::vector<std::string> exact_pose;      // X, Y, Z, qw, qx, qy, qz as rationals (exact mode)
+  std::vector<sg::Vec6<double>> raw_lines;  // classify.lines / classify.point_direction
+  std::string raw_lines_where;
   sg::CertifySpec certify;
   bool has_certify = false;
   sg::MeshSpec mesh;
@@ -52,10 +54,33 @@ asmc::VecN<double> pose_of(const TomlSection& t, const std::string& key) {
   return asmc::VecN<double>(v);
 }
 
-/// [plant] (type = "hexapod"; the keys of docs/scenarios.md) into parameters.
+/// [plant] (type = "hexapod"; the keys of docs/scenarios.md) into parameters. The analyser
+/// needs no regular home pose: allow_singular_home defaults to true here.
 asmc::HexapodParameters read_hexapod(const TomlSection& t) {
   t.choice("type", {"hexapod"}, "hexapod");
-  return asmc::app::read_hexapod_parameters(t);
+  return asmc::app::read_hexapod_parameters(t, true);
+}
+
+/// Six raw lines of [singularity.classify]: `lines` (Plücker vectors [p, q], q the moment
+/// about O, p.q = 0) or `point_direction` ([x, y, z, dx, dy, dz]: the line through the point
+/// along the direction, Plücker [d, x cross d]).
+std::vector<sg::Vec6<double>> read_raw_lines(const TomlSection& c, const std::string& key) {
+  const Eigen::MatrixXd m = c.matrix(key, 6);
+  if (m.rows() != 6 || !m.allFinite()) c.fail(key, "six rows of six finite numbers expected");
+  std::vector<sg::Vec6<double>> lines;
+  for (int i = 0; i < 6; ++i) {
+    sg::Vec6<double> l = m.row(i).transpose();
+    if (key == "point_direction")
+      l = sg::plucker_through<double>(Eigen::Vector3d(m.row(i).head<3>()),
+                                      Eigen::Vector3d(m.row(i).head<3>() + m.row(i).tail<3>()));
+    const double p = l.head<3>().norm(), q = l.tail<3>().norm();
+    const std::string row = "row " + std::to_string(i + 1) + ": ";
+    if (!(p > 0)) c.fail(key, row + "the direction must not be zero");
+    if (std::abs(sg::klein_form(l)) > 1e-9 * p * std::max(q, p))
+      c.fail(key, row + "not a line (p.q != 0: the moment must be normal to the direction)");
+    lines.push_back(l);
+  }
+  return lines;
 }
 
 int axis_index(const TomlSection& t, const std::string& name) {
@@ -69,9 +94,13 @@ Job read_job(const std::string& file, const std::vector<std::string>& overrides)
   auto doc = asmc::app::TomlDocument::load(file, overrides);
   const TomlSection root = doc.root();
   Job j;
-  j.params = read_hexapod(root.section("plant"));
   const TomlSection s = root.section("singularity");
-  j.length = s.positive("length", j.params.geometry.characteristic_length());
+  const auto classify = s.optional_section("classify");
+  const bool raw = classify && (classify->has("lines") || classify->has("point_direction"));
+  // six raw lines need no hexapod: [plant] is optional then
+  if (!raw || root.has("plant")) j.params = read_hexapod(root.section("plant"));
+  j.length = s.positive(
+      "length", raw && !root.has("plant") ? 1.0 : j.params.geometry.characteristic_length());
   j.rank_tolerance = s.positive("rank_tolerance", 1e-9);
   if (!(j.rank_tolerance < 1)) s.fail("rank_tolerance", "must lie in (0, 1)");
   j.grassmann_tolerance = s.positive("grassmann_tolerance", 1e-7);
@@ -100,8 +129,15 @@ Job read_job(const std::string& file, const std::vector<std::string>& overrides)
     j.map.length = j.length;
     j.map.rank_tolerance = j.rank_tolerance;
   }
-  if (auto c = s.optional_section("classify")) {
+  if (auto c = classify) {
     j.has_classify = true;
+    if (c->has("lines") && c->has("point_direction"))
+      c->fail("point_direction", "give lines or point_direction, not both");
+    for (const std::string key : {"lines", "point_direction"})
+      if (c->has(key)) {
+        j.raw_lines = read_raw_lines(*c, key);
+        j.raw_lines_where = c->where(key);
+      }
     j.classify_pose = c->has("pose") ? pose_of(*c, "pose") : home;
     if (c->has("exact_pose")) {
       j.exact_pose = c->strings("exact_pose");
@@ -137,15 +173,50 @@ nlohmann::json vec(const Eigen::VectorXd& v) {
   return a;
 }
 
-/// The classify answer for one pose (also used in map and certify summaries).
-nlohmann::json classify_json(const Job& j, const asmc::Hexapod& h, const asmc::VecN<double>& q) {
+nlohmann::json analysis_json(const Job& j, const sg::PoseAnalysis& a);
+
+sg::AnalyserOptions analyser_options(const Job& j) {
   sg::AnalyserOptions o;
   o.length = j.length;
   o.rank_tolerance = j.rank_tolerance;
-  const auto a = sg::analyse_pose(h, q, j.length, o);
+  return o;
+}
+
+/// The classify answer for one pose (also used in map and certify summaries).
+nlohmann::json classify_json(const Job& j, const asmc::Hexapod& h, const asmc::VecN<double>& q) {
+  const auto a = sg::analyse_pose(h, q, j.length, analyser_options(j));
   nlohmann::json r;
   r["pose"] = vec(q);
   r["orientation"] = asmc::to_string(j.params.orientation);
+  r.update(analysis_json(j, a));
+  r["rate_map_det"] = a.rate_map_det;
+  r["kind"] = sg::singularity_kind(a);
+  return r;
+}
+
+/// The classify answer for six raw lines (rows [n, m / L] of their unit-consistent matrix).
+nlohmann::json classify_lines_json(const Job& j) {
+  sg::Mat6<double> W;
+  for (int i = 0; i < 6; ++i) {
+    const sg::Vec6<double>& l = j.raw_lines[static_cast<std::size_t>(i)];
+    const double n = l.head<3>().norm();
+    W.row(i) << (l.head<3>() / n).transpose(), (l.tail<3>() / (n * j.length)).transpose();
+  }
+  const auto a = sg::analyse_lines(W, j.length, analyser_options(j));
+  nlohmann::json r;
+  r["mode"] = "lines";
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& l : j.raw_lines) rows.push_back(vec(l));
+  r["plucker"] = rows;
+  r.update(analysis_json(j, a));
+  r["kind"] = a.mechanism_singular ? "singular" : "regular";
+  return r;
+}
+
+/// The fields shared by the pose and raw-line answers: det, singular values, rank, null
+/// twist, Grassmann circuits ("legs": line numbers from 1).
+nlohmann::json analysis_json(const Job& j, const sg::PoseAnalysis& a) {
+  nlohmann::json r;
   r["length_m"] = a.length;
   r["det"] = a.det;
   r["det_raw"] = a.det_raw;
@@ -154,8 +225,6 @@ nlohmann::json classify_json(const Job& j, const asmc::Hexapod& h, const asmc::V
   r["condition"] = std::isfinite(a.condition) ? nlohmann::json(a.condition) : nlohmann::json("inf");
   r["rank"] = a.rank;
   r["rank_tolerance"] = j.rank_tolerance;
-  r["rate_map_det"] = a.rate_map_det;
-  r["kind"] = sg::singularity_kind(a);
   nlohmann::json tw;
   tw["w"] = vec(a.null_twist.w);
   tw["v_O"] = vec(a.null_twist.v);
@@ -356,8 +425,15 @@ int report_classification(const CommonOptions& o, const nlohmann::json& r) {
 int run_classify(const CommonOptions& o, const std::string& pose_text,
                  const std::string& exact_text) {
   Job j = read_job(o.scenario, o.overrides);
-  if (!exact_text.empty() || !j.exact_pose.empty()) {
-    if (!pose_text.empty()) throw asmc::InputError("--pose", "give --pose or --exact, not both");
+  if (!j.raw_lines.empty()) {
+    if (!pose_text.empty() || !exact_text.empty())
+      throw asmc::InputError(j.raw_lines_where, "six raw lines have no pose: drop --pose/--exact");
+    return report_classification(o, classify_lines_json(j));
+  }
+  if (!pose_text.empty() && !exact_text.empty())
+    throw asmc::InputError("--pose", "give --pose or --exact, not both");
+  // --pose asks for the numeric mode even when the scenario holds classify.exact_pose
+  if (!exact_text.empty() || (!j.exact_pose.empty() && pose_text.empty())) {
     const bool cli = !exact_text.empty();
     const auto p = cli ? split_commas(exact_text) : j.exact_pose;
     const std::string where =
@@ -432,6 +508,8 @@ int run_mesh(const CommonOptions& o) {
   const std::string where = o.scenario + ": singularity.mesh";
   asmc::app::OutputDir out(o.out);
   const auto m = sg::mesh_singular_locus(h, j.mesh, where);
+  const double relative_det = sg::max_relative_raw_determinant(h, j.mesh);
+  const bool identically_singular = relative_det < sg::identically_singular_tolerance;
   // the det scale of the box: largest |det W_raw| on a 9^3 grid
   double scale = 0, residual = 0;
   for (int a = 0; a < 9; ++a)
@@ -467,7 +545,10 @@ int run_mesh(const CommonOptions& o) {
      << "set view 60, 120\nset ticslevel 0\n"
      << "set pm3d depthorder lighting primary 0.5 specular 0.2\n";
   if (m.triangles.empty())
-    gp << "set label 1 'no singular pose in the box' at graph 0.5, 0.5 center\n"
+    gp << "set label 1 '"
+       << (identically_singular ? "det W = 0 on the whole box: every pose is singular"
+                                : "no singular pose in the box")
+       << "' at graph 0.5, 0.5 center\n"
        << "splot 1/0 notitle\n";
   else
     gp << "splot 'locus_triangles.dat' using 1:2:3 with polygons fs solid 1.0 fc rgb "
@@ -485,14 +566,22 @@ int run_mesh(const CommonOptions& o) {
   summary["vertices"] = m.vertices.size();
   summary["triangles"] = m.triangles.size();
   summary["area_m2"] = m.area();
+  summary["identically_singular"] = identically_singular;
+  summary["max_relative_det"] = relative_det;
   summary["det_scale"] = scale;
   summary["max_abs_det_at_vertices"] = residual;
   summary["relative_residual"] = scale > 0 ? residual / scale : 0.0;
   std::ofstream(out.file("summary.json")) << summary.dump(2) << "\n";
   out.commit();
-  std::cout << "asmc singularity mesh: " << m.triangles.size() << " triangles, area " << m.area()
-            << " m^2, max |det| at vertices / det scale = " << (scale > 0 ? residual / scale : 0.0)
-            << " -> " << o.out << "\n";
+  if (identically_singular)
+    std::cout << "asmc singularity mesh: det W = 0 on the whole box (max |det W| / Hadamard "
+                 "bound "
+              << relative_det << " < " << sg::identically_singular_tolerance
+              << "): every pose is singular, no locus surface -> " << o.out << "\n";
+  else
+    std::cout << "asmc singularity mesh: " << m.triangles.size() << " triangles, area " << m.area()
+              << " m^2, max |det| at vertices / det scale = "
+              << (scale > 0 ? residual / scale : 0.0) << " -> " << o.out << "\n";
   return 0;
 }
 

@@ -42,19 +42,6 @@ void HexapodGeometry::validate(const std::string& where) const {
   const double scale = std::max(base.cwiseAbs().maxCoeff(), platform.cwiseAbs().maxCoeff());
   if (!(scale > 0)) throw InputError(where, "hexapod joints are all at the origin");
   const double tol = 1e-9 * scale;
-  for (int i = 0; i < 6; ++i)
-    for (int j = i + 1; j < 6; ++j) {
-      if ((base.col(i) - base.col(j)).norm() <= tol) {
-        std::ostringstream m;
-        m << "base joints " << i + 1 << " and " << j + 1 << " coincide";
-        throw InputError(where, m.str());
-      }
-      if ((platform.col(i) - platform.col(j)).norm() <= tol) {
-        std::ostringstream m;
-        m << "platform joints " << i + 1 << " and " << j + 1 << " coincide";
-        throw InputError(where, m.str());
-      }
-    }
   const double L = characteristic_length();
   if (!(L > tol)) throw InputError(where, "platform joints all at the platform origin");
   Eigen::Matrix<double, 6, 6> lines;
@@ -71,17 +58,21 @@ void HexapodGeometry::validate(const std::string& where) const {
     lines.block<1, 3>(i, 0) = n.transpose();
     lines.block<1, 3>(i, 3) = (B.cross(n) / L).transpose();
   }
+  if (allow_singular_home) return;
   Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>> svd(lines);
   const auto s = svd.singularValues();
   if (!(s(5) > 1e-9 * s(0))) {
     std::ostringstream m;
     m << "the legs' line matrix is singular at the home pose (smallest/largest singular value "
-      << s(5) / s(0) << "): degenerate joint geometry";
+      << s(5) / s(0)
+      << "): degenerate joint geometry (set allow_singular_home = true to proceed; `asmc "
+         "singularity` analyses such designs)";
     throw InputError(where, m.str());
   }
 }
 
-HexapodGeometry make_semi_regular_hexapod(const SemiRegularHexapod& p, const std::string& where) {
+HexapodGeometry make_semi_regular_hexapod(const SemiRegularHexapod& p, const std::string& where,
+                                          bool allow_singular_home) {
   const double pi = std::numbers::pi;
   auto positive = [&](double v, const char* key) {
     if (!(std::isfinite(v) && v > 0)) throw InputError(where + "." + key, "must be positive");
@@ -90,8 +81,8 @@ HexapodGeometry make_semi_regular_hexapod(const SemiRegularHexapod& p, const std
   positive(p.platform_radius, "platform_radius");
   positive(p.height, "height");
   auto half = [&](double v, const char* key) {
-    if (!(std::isfinite(v) && v > 0 && v < pi / 3))
-      throw InputError(where + "." + key, "must lie in (0, pi/3) radians");
+    if (!(std::isfinite(v) && v >= 0 && v < pi / 3))
+      throw InputError(where + "." + key, "must lie in [0, pi/3) radians (0: a 3-3 design)");
   };
   half(p.base_half_angle, "base_half_angle");
   half(p.platform_half_angle, "platform_half_angle");
@@ -107,6 +98,7 @@ HexapodGeometry make_semi_regular_hexapod(const SemiRegularHexapod& p, const std
     }
   }
   g.home_position << 0, 0, p.height;
+  g.allow_singular_home = allow_singular_home;
   g.validate(where);
   return g;
 }

@@ -240,3 +240,95 @@ TEST_CASE("docs/singularity.md: certify examples and refused input", "[singulari
             " --set singularity.map.axes=[\\\"X\\\",\\\"X\\\"] --out " + typo.string()) == 2);
   CHECK_FALSE(fs::exists(typo / "map.csv"));
 }
+
+TEST_CASE("docs/singularity.md: classify of six raw lines (Plücker or point + direction)",
+          "[singularity][apps][hard]") {
+  // six_lines.toml: the Plücker matrix is [I 0; P -I] (P a permutation), det = -1 by hand
+  const auto six = fresh("classify_six_lines");
+  REQUIRE(run("singularity classify " + scenario("six_lines.toml") + " --out " + six.string()) ==
+          0);
+  const auto j = load(six / "classify.json");
+  CHECK(j["mode"] == "lines");
+  CHECK(j["rank"] == 6);
+  CHECK(j["kind"] == "regular");
+  CHECK(j["det"].get<double>() == Approx(-1.0).epsilon(1e-14));
+  // the same lines as Plücker rows [p, q], in a scenario of their own
+  const auto dir = fresh("classify_six_plucker_files");
+  fs::create_directories(dir);
+  auto write = [&](const std::string& name, const std::string& rows) {
+    std::ofstream(dir / name) << "[singularity.classify]\nlines = [" << rows << "]\n";
+    return (dir / name).string();
+  };
+  const std::string rows =
+      "[1,0,0,0,0,0],[0,1,0,0,0,0],[0,0,1,0,0,0],[0,1,0,-1,0,0],[0,0,1,0,-1,0],[1,0,0,0,0,-1]";
+  const auto pl = fresh("classify_six_plucker");
+  REQUIRE(run("singularity classify " + write("plucker.toml", rows) + " --out " + pl.string()) ==
+          0);
+  CHECK(load(pl / "classify.json")["det"].get<double>() == Approx(-1.0).epsilon(1e-14));
+  // both keys, or a row that is not a line (p.q = 1): exit 2, nothing written
+  const auto bad = fresh("classify_lines_bad");
+  CHECK(run("singularity classify " + scenario("six_lines.toml") +
+            " --set singularity.classify.lines=[" + rows + "] --out " + bad.string()) == 2);
+  CHECK(run("singularity classify " +
+            write("not_a_line.toml", rows.substr(0, rows.rfind("[")) + "[1,0,0,1,0,0]") +
+            " --out " + bad.string()) == 2);
+  // six lines through (1, 2, 3): moments c x p, rank 3 (a bundle)
+  const std::string bundle =
+      "singularity.classify.point_direction=[[1,2,3,1,0,0],[1,2,3,0,1,0],[1,2,3,0,0,1],"
+      "[1,2,3,1,1,0],[1,2,3,0,1,1],[1,2,3,1,0,1]]";
+  const auto b = fresh("classify_bundle");
+  REQUIRE(run("singularity classify " + scenario("six_lines.toml") + " --set " + bundle +
+              " --out " + b.string()) == 0);
+  const auto jb = load(b / "classify.json");
+  CHECK(jb["rank"] == 3);
+  CHECK(jb["kind"] == "singular");
+  // five rows, and --pose with raw lines: exit 2, nothing written
+  CHECK(run("singularity classify " + write("five.toml", rows.substr(0, rows.rfind(",["))) +
+            " --out " + bad.string()) == 2);
+  CHECK(run("singularity classify " + scenario("six_lines.toml") + " --pose 0,0,0,0,0,0 --out " +
+            bad.string()) == 2);
+  CHECK_FALSE(fs::exists(bad));
+}
+
+TEST_CASE("docs/singularity.md: --pose classifies a scenario holding exact_pose numerically",
+          "[singularity][apps][hard]") {
+  // linear_complex_5a.toml's exact pose is position (0, 0, 1), yaw 90 degrees: the numeric
+  // mode at the same pose finds the same rank-5 mechanism singularity
+  const auto num = fresh("classify_exact_scenario_numeric");
+  REQUIRE(run("singularity classify " + scenario("linear_complex_5a.toml") +
+              " --pose 0,0,1,0,0,1.5707963267948966 --out " + num.string()) == 0);
+  const auto j = load(num / "classify.json");
+  CHECK(j.find("mode") == j.end());  // the numeric answer
+  CHECK(j["rank"] == 5);
+  CHECK(j["kind"] == "mechanism");
+}
+
+TEST_CASE("docs/singularity.md: architecture-singular design: analysed, mesh says det = 0",
+          "[singularity][apps][hard][mesh]") {
+  // base joints on one line: singular at home, accepted by the analyser
+  const auto c = fresh("classify_collinear");
+  REQUIRE(run("singularity classify " + scenario("collinear_base.toml") + " --out " + c.string()) ==
+          0);
+  CHECK(load(c / "classify.json")["rank"].get<int>() <= 5);
+  const auto m = fresh("mesh_collinear");
+  REQUIRE(run("singularity mesh " + scenario("collinear_base.toml") + " --out " + m.string()) == 0);
+  const auto s = load(m / "summary.json");
+  CHECK(s["identically_singular"] == true);
+  CHECK(s["triangles"] == 0);
+  CHECK(s["max_relative_det"].get<double>() < 1e-10);
+  // the 3-3 octahedral design at yaw 90 degrees: rank 5
+  const auto o = fresh("classify_octahedral");
+  REQUIRE(run("singularity classify " + scenario("octahedral_3_3.toml") + " --out " + o.string()) ==
+          0);
+  CHECK(load(o / "classify.json")["rank"] == 5);
+}
+
+TEST_CASE("docs/singularity.md: certify the issue-19 box (+-0.05 m, yaw +-0.3 rad)",
+          "[singularity][apps][hard][certify]") {
+  const auto out = fresh("cert_yaw_box");
+  REQUIRE(run("singularity certify " + scenario("telescope_yaw_box.toml") + " --out " +
+              out.string()) == 0);
+  const auto j = load(out / "certify.json");
+  CHECK(j["outcome"] == "certified");
+  CHECK(j["certified_fraction"].get<double>() == Approx(1.0));
+}

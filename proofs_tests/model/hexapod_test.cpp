@@ -254,11 +254,18 @@ TEST_CASE("(4.5) degenerate geometries are refused naming the key", "[eq4.5][hex
   };
   CHECK(message(asmc::HexapodGeometry::telescope()).empty());
   {
+    // coincident joints (a 6-5 design) are accepted when the legs stay independent; two legs
+    // on one line (both joints coincide) make the line matrix singular at home
     auto g = asmc::HexapodGeometry::telescope();
     g.base.col(3) = g.base.col(1);
+    CHECK(message(g).empty());
+    g.platform.col(3) = g.platform.col(1);
     const auto m = message(g);
     CHECK(m.find(where) == 0);
-    CHECK(m.find("base joints 2 and 4 coincide") != std::string::npos);
+    CHECK(m.find("line matrix is singular") != std::string::npos);
+    CHECK(m.find("allow_singular_home") != std::string::npos);
+    g.allow_singular_home = true;
+    CHECK(message(g).empty());
   }
   {
     auto g = asmc::HexapodGeometry::telescope();
@@ -281,11 +288,16 @@ TEST_CASE("(4.5) degenerate geometries are refused naming the key", "[eq4.5][hex
     CHECK(message(g).find("line matrix is singular") != std::string::npos);
   }
   {
-    // the default semi-regular hexapod is fine; zero half-angles (joint pairs coincide)
-    // are refused
+    // the default semi-regular hexapod is fine; zero half-angles (joint pairs coincide: the
+    // 3-3 octahedral design, regular at home) too; negative or 60-degree ones are refused
     asmc::SemiRegularHexapod s;
     CHECK_NOTHROW(asmc::make_semi_regular_hexapod(s, where));
     s.base_half_angle = 0;
+    s.platform_half_angle = 0;
+    CHECK_NOTHROW(asmc::make_semi_regular_hexapod(s, where));
+    s.base_half_angle = -0.1;
+    CHECK_THROWS_AS(asmc::make_semi_regular_hexapod(s, where), asmc::InputError);
+    s.base_half_angle = std::numbers::pi / 3;
     CHECK_THROWS_AS(asmc::make_semi_regular_hexapod(s, where), asmc::InputError);
     s = asmc::SemiRegularHexapod{};
     s.height = -1;
@@ -321,7 +333,8 @@ TEST_CASE("make_hexapod_plant: names and invariant", "[hexapod]") {
   dq << 1, 0, 0, 0, 0, 0;
   // T = 1/2 m v^2 = 125 J, V = -m g.p = 250 * 9.80665 * 0.5
   CHECK(plant->invariant(q, dq) == Approx(125.0 + 250.0 * 9.80665 * 0.5));
-  HexapodParameters bad;
+  HexapodParameters bad;  // legs 1 and 2 on one line: singular at home (G not invertible)
   bad.geometry.base.col(0) = bad.geometry.base.col(1);
+  bad.geometry.platform.col(0) = bad.geometry.platform.col(1);
   CHECK_THROWS_AS(asmc::make_hexapod_plant(bad, "x"), asmc::InputError);
 }

@@ -28,13 +28,11 @@ Twist make_twist(const Eigen::Vector3d& w, const Eigen::Vector3d& v) {
   return t;
 }
 
-PoseAnalysis analyse_pose(const Hexapod& h, const VecN<double>& q, double geometry_length,
-                          const AnalyserOptions& o) {
+PoseAnalysis analyse_lines(const Mat6<double>& W, double length, const AnalyserOptions& o) {
   PoseAnalysis a;
-  a.length = o.length > 0 ? o.length : geometry_length;
-  a.lines = leg_line_matrix<double>(h, q, LineForm::UnitConsistent, a.length);
+  a.length = length;
+  a.lines = W;
   a.det = a.lines.determinant();
-  a.det_raw = leg_line_matrix<double>(h, q, LineForm::Raw, 1.0).determinant();
   // (dynamic size: GCC 12 warns falsely on the fixed-size 6x6 JacobiSVD)
   const Eigen::MatrixXd lines = a.lines;
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(lines, Eigen::ComputeFullV);
@@ -48,8 +46,17 @@ PoseAnalysis analyse_pose(const Hexapod& h, const VecN<double>& q, double geomet
   // W s = 0 with s = (v_O, L w)
   const Vec6<double> s = svd.matrixV().col(5);
   a.null_twist = make_twist(s.tail<3>() / a.length, s.head<3>());
-  a.rate_map_det = hexapod_rate_map_determinant<double>(h.orientation(), q.tail<3>());
   a.mechanism_singular = a.rank < 6;
+  return a;
+}
+
+PoseAnalysis analyse_pose(const Hexapod& h, const VecN<double>& q, double geometry_length,
+                          const AnalyserOptions& o) {
+  const double length = o.length > 0 ? o.length : geometry_length;
+  PoseAnalysis a =
+      analyse_lines(leg_line_matrix<double>(h, q, LineForm::UnitConsistent, length), length, o);
+  a.det_raw = leg_line_matrix<double>(h, q, LineForm::Raw, 1.0).determinant();
+  a.rate_map_det = hexapod_rate_map_determinant<double>(h.orientation(), q.tail<3>());
   a.coordinates_singular = std::abs(a.rate_map_det) <= o.rate_map_tolerance;
   return a;
 }

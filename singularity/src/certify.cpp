@@ -7,6 +7,7 @@
 
 #include "asmc/common/errors.hpp"
 #include "asmc/scalar/interval.hpp"
+#include "asmc/singularity/singular_value_bound.hpp"
 
 namespace asmc::singularity {
 namespace {
@@ -15,8 +16,40 @@ struct Box {
   VecN<double> lo, hi;
 };
 
-double scaled_width(const Box& b, int k, double L) {
-  return (b.hi(k) - b.lo(k)) / (k < 3 ? L : 1.0);
+double det_at(const Hexapod& h, const VecN<double>& q, double L) {
+  return leg_line_matrix<double>(h, q, LineForm::UnitConsistent, L).determinant();
+}
+
+/// The coordinate to bisect: the largest w_k ||C dW/dq_k(c)||_inf, the first-order share of
+/// coordinate k in || I - C W(box) || (w_k: box width, C = W(c)^-1, dW/dq_k by central
+/// differences). Every coordinate is weighed by its own effect on W, so neither metres nor
+/// radians nor the choice of L decide. Falls back to the widest box side (metres and radians)
+/// where W(c) is not invertible.
+int split_coordinate(const Hexapod& h, const Box& b, double L) {
+  const VecN<double> c = 0.5 * (b.lo + b.hi);
+  const Eigen::FullPivLU<Mat6<double>> lu(
+      leg_line_matrix<double>(h, c, LineForm::UnitConsistent, L));
+  int best = 0;
+  double best_score = -1;
+  for (int k = 0; k < 6; ++k) {
+    const double w = b.hi(k) - b.lo(k);
+    double score = w;
+    if (lu.isInvertible() && w > 0) {
+      const double d = 1e-6;
+      VecN<double> up = c, down = c;
+      up(k) += d;
+      down(k) -= d;
+      const Mat6<double> dW = (leg_line_matrix<double>(h, up, LineForm::UnitConsistent, L) -
+                               leg_line_matrix<double>(h, down, LineForm::UnitConsistent, L)) /
+                              (2 * d);
+      score = w * lu.solve(dW).cwiseAbs().rowwise().sum().maxCoeff();
+    }
+    if (score > best_score) {
+      best_score = score;
+      best = k;
+    }
+  }
+  return best;
 }
 
 /// Sound test: true when every line matrix over the box is nonsingular.
@@ -43,8 +76,14 @@ bool certainly_regular(const HexapodTpl<Interval>& hi, const Hexapod& h, const B
   return true;
 }
 
-double det_at(const Hexapod& h, const VecN<double>& q, double L) {
-  return leg_line_matrix<double>(h, q, LineForm::UnitConsistent, L).determinant();
+/// The mean-value test: sigma_min of W over the box bounded below by the mean-value form
+/// W(c) + sum_k dW/dq_k(box) (q_k - c_k) intersected with the natural enclosure
+/// (enclose_line_matrix_sigma_min, PoseEnclosure::Best): a positive lower bound proves
+/// det W != 0 on the box.
+bool mean_value_regular(const Hexapod& h, const Box& b, double L) {
+  IntervalVector pose(6);
+  for (int k = 0; k < 6; ++k) pose(k) = Interval(b.lo(k), b.hi(k));
+  return enclose_line_matrix_sigma_min(h, pose, L, PoseEnclosure::Best).lower() > 0.0;
 }
 
 }  // namespace
@@ -113,19 +152,17 @@ CertifyResult certify_box(const Hexapod& h, double geometry_length, const Certif
       r.undecided_fraction = 1 - r.certified_fraction;
       return r;
     }
-    if (certainly_regular(hi, h, b, L)) {
+    if (certainly_regular(hi, h, b, L) || mean_value_regular(h, b, L)) {
       ++r.certified_boxes;
       r.certified_fraction += volume(b);
       continue;
     }
-    int k_split = 0;
-    for (int k = 1; k < 6; ++k)
-      if (scaled_width(b, k, L) > scaled_width(b, k_split, L)) k_split = k;
-    if (scaled_width(b, k_split, L) < s.min_width) {
+    if ((b.hi - b.lo).maxCoeff() < s.min_width) {
       r.undecided_fraction += volume(b);
       ++undecided_boxes;
       continue;
     }
+    const int k_split = split_coordinate(h, b, L);
     Box left = b, right = b;
     const double m = 0.5 * (b.lo(k_split) + b.hi(k_split));
     left.hi(k_split) = m;

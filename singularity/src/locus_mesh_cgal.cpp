@@ -164,7 +164,24 @@ double raw_line_determinant(const Hexapod& h, const Eigen::Vector3d& p,
   return leg_line_matrix<double>(h, q, LineForm::Raw, 1.0).partialPivLu().determinant();
 }
 
+double max_relative_raw_determinant(const Hexapod& h, const MeshSpec& s) {
+  double r = 0;
+  for (int a = 0; a < 9; ++a)
+    for (int b = 0; b < 9; ++b)
+      for (int c = 0; c < 9; ++c) {
+        const Eigen::Vector3d t(a / 8.0, b / 8.0, c / 8.0);
+        VecN<double> q(6);
+        q << s.lower + t.cwiseProduct(s.upper - s.lower), s.orientation;
+        const Mat6<double> W = leg_line_matrix<double>(h, q, LineForm::Raw, 1.0);
+        const double hadamard = W.rowwise().norm().prod();
+        if (hadamard > 0) r = std::max(r, std::abs(W.partialPivLu().determinant()) / hadamard);
+      }
+  return r;
+}
+
 TriangleMesh mesh_singular_locus(const Hexapod& h, const MeshSpec& s, const std::string& where) {
+  validate(s, where);
+  if (max_relative_raw_determinant(h, s) < identically_singular_tolerance) return {};
   return mesh_sign_interface(
       [&](const Eigen::Vector3d& p) { return raw_line_determinant(h, p, s.orientation); }, s,
       where);

@@ -88,18 +88,20 @@ TssParameters read_tss_parameters(const TomlSection& t) {
   return p;
 }
 
-HexapodParameters read_hexapod_parameters(const TomlSection& t) {
+HexapodParameters read_hexapod_parameters(const TomlSection& t, bool singular_home_ok) {
   HexapodParameters p;
+  p.geometry.allow_singular_home = t.boolean("allow_singular_home", singular_home_ok);
   const std::string geometry =
       t.choice("geometry", {"telescope", "semi_regular", "custom"}, "telescope");
   if (geometry == "semi_regular") {
     SemiRegularHexapod g;
     g.base_radius = t.positive("base_radius", g.base_radius);
     g.platform_radius = t.positive("platform_radius", g.platform_radius);
-    g.base_half_angle = t.positive("base_half_angle", g.base_half_angle);
-    g.platform_half_angle = t.positive("platform_half_angle", g.platform_half_angle);
+    g.base_half_angle = t.nonnegative("base_half_angle", g.base_half_angle);
+    g.platform_half_angle = t.nonnegative("platform_half_angle", g.platform_half_angle);
     g.height = t.positive("height", g.height);
-    p.geometry = make_semi_regular_hexapod(g, t.where("geometry"));
+    const bool singular_ok = p.geometry.allow_singular_home;
+    p.geometry = make_semi_regular_hexapod(g, t.where("geometry"), singular_ok);
   } else if (geometry == "custom") {
     p.geometry.base = t.matrix("base_joints", 3).transpose();
     p.geometry.platform = t.matrix("platform_joints", 3).transpose();

@@ -34,11 +34,20 @@ struct HexapodGeometry {
   /// compared (unit-consistent condition numbers, docs/singularity.md).
   double characteristic_length() const;
 
-  /// Refuses degenerate geometry with InputError(where, ...): non-finite coordinates,
-  /// coincident base or platform joints, a zero-length leg at home, or a line matrix
-  /// (Plücker lines of the legs) that is singular at home (e.g. collinear joints, all legs
-  /// through one point, lines of a pencil). The tolerance: smallest / largest singular
-  /// value of the unit-consistent line matrix below 1e-9.
+  /// Whether a line matrix singular at the home pose is accepted (scenario key
+  /// `[plant] allow_singular_home`, docs/hexapod.md). The singularity analyser never needs a
+  /// regular home (architecture-singular designs are what it must recognise) and accepts
+  /// them always; models that invert G at home (simulate, check, verify) refuse them unless
+  /// this flag is set.
+  bool allow_singular_home = false;
+
+  /// Refuses degenerate geometry with InputError(where, ...): non-finite coordinates, all
+  /// joints at the origin, a zero-length leg at home, or (unless allow_singular_home) a
+  /// line matrix (Plücker lines of the legs) that is singular at home (e.g. collinear joints,
+  /// all legs through one point, lines of a pencil, two legs on one line). The tolerance:
+  /// smallest / largest singular value of the unit-consistent line matrix below 1e-9.
+  /// Coincident base or platform joints are accepted: 3-3, 6-3 and 3-6 designs (two legs
+  /// sharing a spherical joint) are regular at most poses.
   void validate(const std::string& where) const;
 };
 
@@ -49,7 +58,9 @@ struct HexapodGeometry {
 /// (centre - base_half_angle) to the platform joint at centre - 60 deg + platform_half_angle;
 /// leg 2k+2 joins the second (centre + base_half_angle) to centre + 60 deg -
 /// platform_half_angle. With radii 0.6923 / 0.6971 m, half-angles 19.19 / 17.29 degrees and
-/// height 0.4036 m this reproduces the SPEC 10 hexapod to about a millimetre.
+/// height 0.4036 m this reproduces the SPEC 10 hexapod to about a millimetre. A half-angle
+/// of 0 makes the joints of each pair coincide: both 0 is the 3-3 octahedral manipulator
+/// (platform vertices at 30, 150, 270 degrees, base vertices at 90, 210, 330 degrees).
 struct SemiRegularHexapod {
   double base_radius = 0.6923;
   double platform_radius = 0.6971;
@@ -59,7 +70,9 @@ struct SemiRegularHexapod {
 };
 
 /// Builds and validates a semi-regular geometry; InputError(where, ...) on bad parameters
-/// (non-positive radius or height, half-angles outside (0, 60 deg)) or degenerate geometry.
-HexapodGeometry make_semi_regular_hexapod(const SemiRegularHexapod& p, const std::string& where);
+/// (non-positive radius or height, half-angles outside [0, 60 deg)) or degenerate geometry.
+/// `allow_singular_home`: as HexapodGeometry::allow_singular_home.
+HexapodGeometry make_semi_regular_hexapod(const SemiRegularHexapod& p, const std::string& where,
+                                          bool allow_singular_home = false);
 
 }  // namespace asmc

@@ -67,6 +67,13 @@ struct PoseAnalysis {
 PoseAnalysis analyse_pose(const Hexapod& h, const VecN<double>& q, double geometry_length,
                           const AnalyserOptions& options = {});
 
+/// The line-matrix part of analyse_pose for any six lines, given as the rows [n, m / L] of a
+/// unit-consistent line matrix W (n unit direction, m moment about O, L = `length`): det,
+/// singular values, condition, rank and null twist. det_raw and rate_map_det are left 0
+/// (`asmc singularity classify` of raw lines).
+PoseAnalysis analyse_lines(const Mat6<double>& W, double length,
+                           const AnalyserOptions& options = {});
+
 /// "mechanism", "orientation coordinates", "both" or "regular".
 std::string singularity_kind(const PoseAnalysis& a);
 

@@ -7,8 +7,13 @@
 /// Box test (sound): W(box) is an interval enclosure of the unit-consistent line matrix
 /// over the box (HexapodTpl<Interval>); with C = W(centre)^-1 (any real matrix would do),
 /// if || I - C W(box) ||_inf < 1 (upper bounds), every matrix in W(box) is nonsingular, so
-/// det W != 0 on the whole box. Otherwise the box is bisected along its widest coordinate
-/// (positions measured in units of L, angles in radians).
+/// det W != 0 on the whole box. Failing that, the mean-value test: a positive lower bound of
+/// sigma_min(W) over the box from the mean-value form W(c) + sum_k dW/dq_k(box) (q_k - c_k)
+/// (AutoDiff over intervals) intersected with the natural form (singular_value_bound.hpp);
+/// it certifies boxes far larger than the natural form can (dependency overestimation grows
+/// with the box, the mean-value form's error only quadratically). Otherwise the box is
+/// bisected along the coordinate k with the largest w_k ||C dW/dq_k(c)||_inf (w_k: the box
+/// width): each coordinate weighed by its own effect on W, whatever L or the units.
 ///
 /// Refutation: det W is continuous, so a sign change of det between the box centre and
 /// any sub-box centre proves a singular pose on the segment between them (inside the box);
@@ -27,7 +32,7 @@ struct CertifySpec {
   VecN<double> lower = VecN<double>::Zero(6), upper = VecN<double>::Zero(6);
   double length = 0;            ///< L [m] (<= 0: the geometry's)
   long long max_boxes = 20000;  ///< budget of box evaluations
-  double min_width = 1e-6;      ///< boxes narrower than this (scaled) are left undecided
+  double min_width = 1e-6;      ///< boxes with every side below this (m, rad) are left undecided
 };
 
 struct CertifyResult {

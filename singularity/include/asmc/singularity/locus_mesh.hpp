@@ -44,7 +44,19 @@ TriangleMesh mesh_sign_interface(const std::function<double(const Eigen::Vector3
 double raw_line_determinant(const Hexapod& h, const Eigen::Vector3d& p,
                             const Eigen::Vector3d& orientation);
 
-/// The singular locus at constant orientation inside the box.
+/// The largest |det W_raw| / prod_i |row_i of W_raw| on a 9 x 9 x 9 grid of the box
+/// (Hadamard's inequality: 1 for orthogonal rows, 0 for a singular matrix; scale-free).
+double max_relative_raw_determinant(const Hexapod& h, const MeshSpec& spec);
+
+/// Below this max_relative_raw_determinant, det W_raw is taken as 0 on the whole box (an
+/// architecture-singular design, or an orientation at which every position is singular):
+/// there is no sign interface to mesh (rounding noise alone would decide the labels, and
+/// Mesh_3 would refine that noise without end).
+inline constexpr double identically_singular_tolerance = 1e-10;
+
+/// The singular locus at constant orientation inside the box; empty when det W_raw is
+/// identically 0 on the box (max_relative_raw_determinant < identically_singular_tolerance:
+/// callers report that case, `asmc singularity mesh` as "identically_singular").
 TriangleMesh mesh_singular_locus(const Hexapod& h, const MeshSpec& spec, const std::string& where);
 
 /// Writes the mesh as OFF (Object File Format: vertices then triangles).

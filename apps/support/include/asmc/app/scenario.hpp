@@ -61,7 +61,10 @@ std::unique_ptr<Plant> make_plant(const TomlSection& plant_table, std::string* t
 /// The TSS keys of a [plant] table (docs/scenarios.md), Table 1 defaults, validated.
 TssParameters read_tss_parameters(const TomlSection& plant_table);
 /// The hexapod keys of a [plant] table (docs/scenarios.md), validated (geometry included).
-HexapodParameters read_hexapod_parameters(const TomlSection& plant_table);
+/// `singular_home_ok`: the default of `allow_singular_home` (true for the singularity
+/// analyser, which needs no regular home; false where a model inverts G at home).
+HexapodParameters read_hexapod_parameters(const TomlSection& plant_table,
+                                          bool singular_home_ok = false);
 
 /// Reads [sim] into settings.
 SimSettings read_sim_settings(const TomlSection& sim_table);
