@@ -24,6 +24,8 @@ int run(const Options& o) {
             << " steps, " << r.counters.rhs_calls << " RHS calls, "
             << "final error " << summary["final_error"].get<double>() << ", max |u| " << r.max_abs_u
             << " -> " << o.out << "\n";
+  if (const std::string w = asmc::app::leg_stroke_warning(summary); !w.empty())
+    std::cerr << "asmc simulate: warning: " << w << "\n";
   if (r.diverged) {
     std::cerr << "asmc simulate: " << r.message << " (partial result written, marked partial)\n";
     return 3;

@@ -29,7 +29,7 @@ namespace {
 namespace sg = asmc::singularity;
 using asmc::app::TomlSection;
 
-const std::vector<std::string> kCoordinates{"X", "Y", "Z", "phi1", "phi2", "phi3"};
+const std::vector<std::string>& kCoordinates = asmc::app::hexapod_coordinates();
 
 struct Job {
   asmc::HexapodParameters params;
@@ -58,12 +58,6 @@ asmc::HexapodParameters read_hexapod(const TomlSection& t) {
   return asmc::app::read_hexapod_parameters(t);
 }
 
-int axis_index(const TomlSection& t, const std::string& name) {
-  for (std::size_t k = 0; k < kCoordinates.size(); ++k)
-    if (kCoordinates[k] == name) return static_cast<int>(k);
-  t.fail("axes", "unknown coordinate '" + name + "' (X, Y, Z, phi1, phi2, phi3)");
-}
-
 /// Reads the whole [singularity] table (every subcommand validates every key).
 Job read_job(const std::string& file, const std::vector<std::string>& overrides) {
   auto doc = asmc::app::TomlDocument::load(file, overrides);
@@ -82,22 +76,7 @@ Job read_job(const std::string& file, const std::vector<std::string>& overrides)
   }();
   if (auto m = s.optional_section("map")) {
     j.has_map = true;
-    const auto axes = m->strings("axes");
-    if (axes.size() != 2) m->fail("axes", "two coordinate names expected");
-    j.map.axes = {axis_index(*m, axes[0]), axis_index(*m, axes[1])};
-    j.map.pose = m->has("pose") ? pose_of(*m, "pose") : home;
-    const Eigen::VectorXd u = m->vector("u_range", 2), v = m->vector("v_range", 2);
-    j.map.lower = {u(0), v(0)};
-    j.map.upper = {u(1), v(1)};
-    const Eigen::VectorXd n = m->vector("points", Eigen::VectorXd(Eigen::Vector2d(101, 101)));
-    if (n.size() != 2 || n(0) != std::floor(n(0)) || n(1) != std::floor(n(1)))
-      m->fail("points", "two integers expected");
-    if (!(n.minCoeff() >= 2 && n.maxCoeff() <= 20000))  // before the cast to int
-      m->fail("points", "2 to 20000 grid points per axis");
-    j.map.points = {static_cast<int>(n(0)), static_cast<int>(n(1))};
-    j.map.threads = asmc::app::worker_threads(
-        asmc::app::checked_threads(m->integer("threads", 2), m->where("threads")));
-    j.map.length = j.length;
+    j.map = asmc::app::read_map_spec(*m, home, j.length);
     j.map.rank_tolerance = j.rank_tolerance;
   }
   if (auto c = s.optional_section("classify")) {
@@ -190,44 +169,6 @@ struct CommonOptions {
   std::vector<std::string> overrides;
 };
 
-/// map.png: log10 sigma_min with the mechanism and orientation-coordinate loci on top.
-void map_figure(const Job& j, const std::string& un, const std::string& vn,
-                const asmc::app::MapTables& t, asmc::app::OutputDir& out) {
-  std::ostringstream gp;
-  gp << "set terminal pngcairo size 1000,800 font 'Sans,11'\n"
-     << "set output 'map.png'\nset termoption noenhanced\nset datafile separator ','\n"
-     << "set key autotitle columnhead\n"
-     << "set key outside bottom center horizontal\n"
-     << "set xlabel '" << un << (j.map.axes[0] < 3 ? " [m]" : " [rad]") << "'\n"
-     << "set ylabel '" << vn << (j.map.axes[1] < 3 ? " [m]" : " [rad]") << "'\n"
-     << "set cblabel 'log10 sigma_min(W)  (W: unit-consistent line matrix, L = " << j.length
-     << " m)'\n"
-     << "set title 'Hexapod singularity map (" << asmc::to_string(j.params.orientation)
-     << " coordinates)'\n"
-     << "set palette rgbformulae 33,13,10\nset size ratio -1\nset size noratio\n"
-     << "set xrange [" << j.map.lower[0] << ":" << j.map.upper[0] << "]\n"
-     << "set yrange [" << j.map.lower[1] << ":" << j.map.upper[1] << "]\n"
-     << "plot '" << t.image.filename().string() << "' binary array=(" << t.image_points[0] << ","
-     << t.image_points[1] << ") format='%float' ";
-  // a pixel pools image_stride grid points per axis: its centre is the middle of its block
-  const double k = t.image_stride;
-  const double du = (j.map.upper[0] - j.map.lower[0]) / (j.map.points[0] - 1),
-               dv = (j.map.upper[1] - j.map.lower[1]) / (j.map.points[1] - 1);
-  gp << "origin=(" << j.map.lower[0] + 0.5 * (k - 1) * du << ","
-     << j.map.lower[1] + 0.5 * (k - 1) * dv << ") dx=" << k * du << " dy=" << k * dv;
-  gp << " with image title 'log10 sigma_min'";
-  if (t.locus_cells > 0)
-    gp << ", 'locus.csv' using 1:2 with points pt 7 ps 0.5 lc rgb 'black' title 'mechanism "
-          "singular (det W = 0)'";
-  if (t.coordinate_cells > 0)
-    gp << ", 'coordinate_locus.csv' using 1:2 with points pt 6 ps 0.5 lc rgb 'white' title "
-          "'orientation coordinates singular (det E = 0)'";
-  gp << "\n";
-  out.file("map.png");  // register the figure gnuplot writes into the staging folder
-  asmc::app::run_gnuplot(gp.str(), out.staging());
-  std::filesystem::remove(t.image);
-}
-
 int run_map(const CommonOptions& o, int threads, bool resume) {
   Job j = read_job(o.scenario, o.overrides);
   const std::string where = o.scenario + ": singularity.map";
@@ -260,8 +201,9 @@ int run_map(const CommonOptions& o, int threads, bool resume) {
                     vn = kCoordinates[static_cast<std::size_t>(j.map.axes[1])];
   // the figure (gnuplot) is drawn while map.csv is being written
   const auto t = asmc::app::write_map_tables(
-      out, j.map, {un, vn}, results, complete,
-      [&](const asmc::app::MapTables& tables) { map_figure(j, un, vn, tables, out); });
+      out, j.map, {un, vn}, results, complete, [&](const asmc::app::MapTables& tables) {
+        asmc::app::draw_map_figure(out, "", j.params.orientation, j.map, tables);
+      });
   const double smin = t.sigma_min_lo, smax = t.sigma_min_hi;
   nlohmann::json summary;
   summary["command"] = "singularity map";

@@ -2,6 +2,7 @@
 // Hexapod geometry (SPEC 10, semi-regular generator), validation, prebuilt instantiations
 // and the run-time Plant of the hexapod.
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -132,6 +133,32 @@ void HexapodParameters::validate(const std::string& where) const {
                        "principal moments violate the triangle inequality (no rigid body)");
   if (!gravity.allFinite()) throw InputError(where + ".gravity", "must be finite");
   geometry.validate(where + ".geometry");
+  if (leg_stroke) leg_stroke->validate(where);
+}
+
+void LegStroke::validate(const std::string& where) const {
+  if (!(std::isfinite(min_length) && min_length > 0))
+    throw InputError(where + ".leg_length_min", "must be a positive length [m]");
+  if (!(std::isfinite(max_length) && max_length > 0))
+    throw InputError(where + ".leg_length_max", "must be a positive length [m]");
+  if (!(min_length < max_length))
+    throw InputError(where + ".leg_length_min",
+                     "must be below leg_length_max (" + std::to_string(max_length) + " m)");
+}
+
+double LegStroke::excess(double length) const {
+  return std::max({length - max_length, min_length - length, 0.0});
+}
+
+Eigen::Matrix<double, 6, 1> home_leg_lengths(const HexapodGeometry& g) {
+  Eigen::Matrix<double, 6, 1> l;
+  for (int i = 0; i < 6; ++i) l(i) = (g.home_position + g.platform.col(i) - g.base.col(i)).norm();
+  return l;
+}
+
+LegStroke default_leg_stroke(const HexapodGeometry& g, double travel) {
+  const Eigen::Matrix<double, 6, 1> l = home_leg_lengths(g);
+  return {l.minCoeff() - travel, l.maxCoeff() + travel};
 }
 
 namespace {

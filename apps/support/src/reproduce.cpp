@@ -40,7 +40,7 @@ struct FigureSpec {
   std::string file, caption;
   std::vector<std::vector<Series>> panels;
   std::vector<std::string> ylabels;
-  double t_max = 0;  // 0: whole run
+  double t_min = 0, t_max = 0;  // x range; t_max 0: to the end of the run
 };
 
 struct ClaimSpec {
@@ -102,7 +102,10 @@ StudySpec parse_study(const TomlSection& s, const fs::path& base, bool quick) {
     fig.file = f.string("file");
     fig.caption = f.string("caption", "");
     const std::string run = f.string("run", st.runs.front().name);
+    fig.t_min = f.nonnegative("t_min", 0.0);
     fig.t_max = f.nonnegative("t_max", 0.0);
+    if (fig.t_min > 0 && !(fig.t_max > fig.t_min))
+      f.fail("t_min", "needs t_max above it (a zoom window [t_min, t_max])");
     const auto panels = f.sections("panel");
     if (panels.empty()) f.fail("panel", "a figure needs at least one [[study.figure.panel]]");
     for (const auto& p : panels) {
@@ -247,7 +250,7 @@ void draw_figure(const FigureSpec& fig, const std::map<std::string, RunData>& ru
      << "set key outside right\n"
      // fixed margins: the panels of one figure share their time axis whatever the key widths
      << "set lmargin at screen 0.09\nset rmargin at screen 0.76\n";
-  if (fig.t_max > 0) gp << "set xrange [0:" << fig.t_max << "]\n";
+  if (fig.t_max > 0) gp << "set xrange [" << fig.t_min << ":" << fig.t_max << "]\n";
   gp << "set multiplot layout " << fig.panels.size() << ",1 title " << gnuplot_quoted(fig.caption)
      << "\n";
   for (std::size_t p = 0; p < fig.panels.size(); ++p)
@@ -292,6 +295,21 @@ std::string settling_cell(const nlohmann::json& summary) {
   return m.contains("settling_time") && m["settling_time"].is_number()
              ? fmt(m["settling_time"].get<double>())
              : "never";
+}
+
+/// The run table's leg-stroke cell of a hexapod run: "in stroke", or where it leaves it.
+std::string leg_stroke_cell(const nlohmann::json& summary) {
+  if (!summary.contains("leg_stroke")) return "-";
+  const nlohmann::json& s = summary["leg_stroke"];
+  if (!s["out_of_stroke"].get<bool>())
+    return "in stroke [" + fmt(s["leg_length_min"].get<double>()) + ", " +
+           fmt(s["leg_length_max"].get<double>()) + "] m";
+  return "**out of stroke**: leg " + std::to_string(s["first_leg"].get<int>()) + " at " +
+         fmt(s["first_time"].get<double>()) + " s, worst " +
+         fmt(1e3 * s["worst_excess"].get<double>()) + " mm (leg " +
+         std::to_string(s["worst_leg"].get<int>()) + "), " +
+         std::to_string(s["out_of_stroke_samples"].get<long>()) + " of " +
+         std::to_string(s["samples"].get<long>()) + " samples";
 }
 
 /// A [[pareto]] entry of the manifest: the inputs of 3.2.3 and the optimum the seed prints.
@@ -365,13 +383,14 @@ int run_reproduce(const ReproduceOptions& opt) {
   }
   const auto verifications =
       parse_verifications(root, opt.manifest.parent_path(), opt.out, opt.only);
+  const auto maps = parse_singularity_maps(root, opt.manifest.parent_path(), opt.only, opt.quick);
   // property suites (docs/check.md), run with the whole manifest (not with --only)
   std::vector<fs::path> suites;
   if (root.has("suites"))
     for (const auto& f : root.strings("suites")) suites.push_back(opt.manifest.parent_path() / f);
   const auto pareto = parse_pareto(root);
   doc.finish();
-  if (studies.empty() && verifications.empty())
+  if (studies.empty() && verifications.empty() && maps.empty())
     throw InputError("--only", "no study of " + opt.manifest.string() + " matches");
   // Validate every scenario before running anything: bad input writes nothing.
   for (const auto& st : studies)
@@ -391,10 +410,8 @@ int run_reproduce(const ReproduceOptions& opt) {
     std::map<std::string, RunData> runs;
     md << "\n## " << st.id << " " << st.title << "\n\n";
     if (!st.summary.empty()) md << st.summary << "\n\n";
-    md << "| run | scenario | controller | mode | h [s] | stepper | steps | RHS calls | wall [s] | "
-          "final error | settling [s] | max abs u |\n| --- | --- | --- | --- | --- | --- | --- | "
-          "--- | "
-          "--- | --- | --- | --- |\n";
+    std::ostringstream run_rows;
+    bool hexapod_runs = false;
     std::ostringstream metrics_md;
     metrics_md << "Chattering and performance metrics (control/metrics.hpp, docs/simulate.md): "
                   "steady window from the reaching time + 0.1 s, high-frequency RMS above a "
@@ -412,17 +429,37 @@ int run_reproduce(const ReproduceOptions& opt) {
       const std::string dir = "runs/" + st.id + "/" + r.name + "/";
       const auto summary = write_run(out, dir, data.scenario, data.result, false);
       if (data.result.diverged) ++failures;
-      md << "| " << r.name << " | `"
-         << fs::relative(r.scenario, opt.manifest.parent_path()).string() << "` | "
-         << data.scenario.controller_type << " | " << to_string(data.scenario.settings.mode)
-         << " | " << fmt(data.scenario.settings.h) << " | " << stepper_name(data.scenario) << " | "
-         << data.result.counters.steps << " | " << data.result.counters.rhs_calls << " | "
-         << fmt(data.result.wall_time_s) << " | " << fmt(summary["final_error"].get<double>())
-         << " | " << settling_cell(summary) << " | " << fmt(data.result.max_abs_u)
-         << (data.result.diverged ? " (diverged: " + data.result.message + ")" : "") << " |\n";
+      run_rows << "| " << r.name << " | `"
+               << fs::relative(r.scenario, opt.manifest.parent_path()).string() << "` | "
+               << data.scenario.controller_type << " | " << to_string(data.scenario.settings.mode)
+               << " | " << fmt(data.scenario.settings.h) << " | " << stepper_name(data.scenario)
+               << " | " << data.result.counters.steps << " | " << data.result.counters.rhs_calls
+               << " | " << fmt(data.result.wall_time_s) << " | "
+               << fmt(summary["final_error"].get<double>()) << " | " << settling_cell(summary)
+               << " | " << fmt(data.result.max_abs_u)
+               << (data.result.diverged ? " (diverged: " + data.result.message + ")" : "") << " |";
+      if (data.scenario.hexapod) {
+        hexapod_runs = true;
+        run_rows << " " << leg_stroke_cell(summary) << " |";
+        if (const std::string w = leg_stroke_warning(summary); !w.empty())
+          std::cerr << (show_progress() ? "\n" : "") << "asmc reproduce: warning: " << st.id << "/"
+                    << r.name << ": " << w << "\n";
+      }
+      run_rows << "\n";
       metrics_md << metrics_row(r.name, data.scenario, summary);
       runs.emplace(r.name, std::move(data));
     }
+    md << "| run | scenario | controller | mode | h [s] | stepper | steps | RHS calls | wall [s] | "
+          "final error | settling [s] | max abs u |"
+       << (hexapod_runs ? " leg stroke |" : "")
+       << "\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+       << (hexapod_runs ? " --- |" : "") << "\n"
+       << run_rows.str();
+    if (hexapod_runs)
+      md << "\nLeg stroke: every recorded pose's leg lengths (4.6) against the actuators' "
+            "stroke [leg_length_min, leg_length_max] (docs/hexapod.md, \"Leg strokes\"); a "
+            "hexapod run without a table value uses the default +-14.1 mm about the home leg "
+            "lengths.\n";
     md << "\n" << metrics_md.str() << "\n";
     for (const auto& fig : st.figures) {
       draw_figure(fig, runs, "runs/" + st.id, out);
@@ -456,6 +493,7 @@ int run_reproduce(const ReproduceOptions& opt) {
   if (show_progress()) std::cerr << "\n";
   VerificationTally vtally;
   md << run_verifications(verifications, out, vtally);
+  md << run_singularity_maps(maps, out);
   std::ostringstream suites_md;
   if (opt.only.empty() && !suites.empty()) {
     suites_md << "## Property suites (asmc check)\n\n| suite | property | type | failures | "

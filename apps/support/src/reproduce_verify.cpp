@@ -24,6 +24,7 @@ std::vector<VerificationSpec> parse_verifications(const TomlSection& root, const
     s.text = v.string("text");
     s.seed = v.string("seed");
     s.note = v.string("note", "");
+    s.paving_caption = v.string("paving_caption", "");
     if (!v.has("expect")) v.fail("expect", "missing (certified, refuted or undecided)");
     s.expect = v.choice("expect", {"certified", "refuted", "undecided"}, "certified");
     s.problem = base / v.string("problem");
@@ -50,6 +51,7 @@ std::string run_verifications(const std::vector<VerificationSpec>& specs, Output
      << "| id | claim | the seed says | verdict | certified / refuted / undecided | boxes | "
         "time [s] | expected |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
   int done = 0;
+  std::ostringstream pavings;  // the 2-D pavings, after the table
   for (const auto& s : specs) {
     ++done;
     if (show_progress())
@@ -103,9 +105,14 @@ std::string run_verifications(const std::vector<VerificationSpec>& specs, Output
        << cell(s.seed) << " | **" << verdict << "**" << cell(detail) << " | " << fr.str() << " | "
        << report["counters"]["boxes"].get<long>() << " | " << secs.str() << " | " << s.expect
        << (agrees ? "" : " (**differs**)") << (s.note.empty() ? "" : ": " + cell(s.note)) << " |\n";
+    const std::string paving = "verify/" + s.id + "/paving.png";
+    if (!s.paving_caption.empty() && fs::is_regular_file(out.staging() / paving))
+      pavings << "![" << s.id << " paving](" << paving << ")\n\n*" << paving << ": " << s.id << ", "
+              << verdict << ", certified / refuted / undecided fractions " << fr.str()
+              << " of the box (green / red / amber boxes). " << s.paving_caption << "*\n\n";
   }
   if (show_progress()) std::cerr << "\n";
-  md << "\n";
+  md << "\n" << pavings.str();
   return md.str();
 }
 

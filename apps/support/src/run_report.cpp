@@ -4,6 +4,7 @@
 #include "asmc/app/flexible_scenario.hpp"
 #include "asmc/app/quote.hpp"
 #include "asmc/app/run_metrics.hpp"
+#include "asmc/sim/leg_stroke.hpp"
 
 #include <fstream>
 #include <sstream>
@@ -30,6 +31,25 @@ nlohmann::json singularity_summary(const Scenario& sc, const SimResult& r) {
                            {"threshold", e.threshold},
                            {"kind", e.entering ? "below" : "above"}});
   return j;
+}
+/// The leg-stroke part of summary.json (docs/simulate.md, docs/hexapod.md "Leg strokes").
+nlohmann::json leg_stroke_summary(const HexapodParameters& p, const SimResult& r) {
+  const LegStrokeTrace tr = trace_leg_stroke(Hexapod(p), p.stroke(), r.recording);
+  auto opt = [](bool has, auto v) { return has ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  const bool out = tr.out_of_stroke();
+  return {{"leg_length_min", tr.stroke.min_length},
+          {"leg_length_max", tr.stroke.max_length},
+          {"defaulted", !p.leg_stroke.has_value()},
+          {"out_of_stroke", out},
+          {"samples", tr.samples},
+          {"out_of_stroke_samples", tr.out_samples},
+          {"first_time", opt(out, tr.first_time)},
+          {"first_leg", opt(out, tr.first_leg)},
+          {"worst_excess", tr.worst_excess},
+          {"worst_leg", opt(out, tr.worst_leg)},
+          {"worst_time", opt(out, tr.worst_time)},
+          {"leg_length_range", {tr.min_length, tr.max_length}},
+          {"warning", leg_stroke_warning(tr)}};
 }
 }  // namespace
 
@@ -104,6 +124,7 @@ nlohmann::json summarize(const Scenario& sc, const SimResult& r) {
   }
   if (sc.flexible) j["flexible"] = flexible_summary(*sc.flexible, r.recording);
   if (sc.monitor && r.recording.has("W_sigma_min")) j["singularity"] = singularity_summary(sc, r);
+  if (sc.hexapod && r.recording.rows() > 0) j["leg_stroke"] = leg_stroke_summary(*sc.hexapod, r);
   return j;
 }
 
@@ -129,6 +150,10 @@ void plot_columns(const std::filesystem::path& csv, const Recording& rec,
   }
   gp << "unset multiplot\n";
   run_gnuplot(gp.str(), png.parent_path());
+}
+
+std::string leg_stroke_warning(const nlohmann::json& summary) {
+  return summary.contains("leg_stroke") ? summary["leg_stroke"]["warning"].get<std::string>() : "";
 }
 
 nlohmann::json write_run(OutputDir& out, const std::string& prefix, const Scenario& sc,

@@ -114,6 +114,11 @@ HexapodParameters read_hexapod_parameters(const TomlSection& t) {
   p.orientation = parse_hexapod_orientation(
       t.choice("orientation", {"tait_bryan_xyz", "euler_zxz"}, "tait_bryan_xyz"),
       t.where("orientation"));
+  if (t.has("leg_length_min") || t.has("leg_length_max")) {  // docs/hexapod.md, "Leg strokes"
+    const LegStroke d = default_leg_stroke(p.geometry);
+    p.leg_stroke = LegStroke{t.number("leg_length_min", d.min_length),
+                             t.number("leg_length_max", d.max_length)};
+  }
   p.validate(t.where(""));
   return p;
 }
@@ -158,6 +163,7 @@ Scenario load_scenario(const std::filesystem::path& file,
   sc.name = root.string("name", file.stem().string());
   sc.description = root.string("description", "");
   sc.plant = make_plant(root.section("plant"), &sc.plant_type);
+  if (sc.plant_type == "hexapod") sc.hexapod = read_hexapod_parameters(root.section("plant"));
   const int n = sc.plant->dof();
 
   const TomlSection init = root.section("initial");

@@ -54,8 +54,8 @@ std::pair<int, int> block_rows(const sg::MapSpec& s, std::size_t b) {
 /// over stride x stride grid points by their least value, so a thin near-singular band shows
 /// at any grid size; the stride keeps the image within kFigurePixels per axis (the PNG has
 /// fewer pixels than that, so a finer image only slows gnuplot down).
-void write_figure_pixels(OutputDir& out, const sg::MapSpec& s, const std::vector<json>& blocks,
-                         MapTables& t) {
+void write_figure_pixels(OutputDir& out, const std::string& prefix, const sg::MapSpec& s,
+                         const std::vector<json>& blocks, MapTables& t) {
   const int nu = s.points[0], nv = s.points[1];
   t.image_stride = std::max(1, (std::max(nu, nv) + kFigurePixels - 1) / kFigurePixels);
   const int k = t.image_stride;
@@ -81,15 +81,15 @@ void write_figure_pixels(OutputDir& out, const sg::MapSpec& s, const std::vector
       cell = std::min(cell, value);
     }
   }
-  t.image = out.staging() / ".map-image.bin";
+  t.image = out.staging() / (prefix + ".map-image.bin");
   std::ofstream f(t.image, std::ios::binary);
   f.write(reinterpret_cast<const char*>(pooled.data()),
           static_cast<std::streamsize>(pooled.size() * sizeof(float)));
 }
 
 /// The loci and the figure's pixel file of a complete map, then the figure.
-void write_loci_and_figure(OutputDir& out, const sg::MapSpec& s, const std::string& header,
-                           const std::vector<json>& blocks, MapTables& t,
+void write_loci_and_figure(OutputDir& out, const std::string& prefix, const sg::MapSpec& s,
+                           const std::string& header, const std::vector<json>& blocks, MapTables& t,
                            const std::function<void(const MapTables&)>& figure) {
   // the loci from the sign strings of the blocks, joined in grid order (u fastest)
   const int nu = s.points[0], nv = s.points[1];
@@ -105,7 +105,7 @@ void write_loci_and_figure(OutputDir& out, const sg::MapSpec& s, const std::stri
   for (int j = 0; j < nv; ++j) v[static_cast<std::size_t>(j)] = sg::map_coordinate(s, 1, j);
   auto write_cells = [&](const std::string& file, const std::string& signs) {
     // singularity's locus rule on the signs alone (no 56-byte MapPoint per pose)
-    std::ofstream f(out.file(file));
+    std::ofstream f(out.file(prefix + file));
     f << header << "\n";
     std::size_t cells = 0;
     std::string line;
@@ -123,7 +123,7 @@ void write_loci_and_figure(OutputDir& out, const sg::MapSpec& s, const std::stri
         });
     return cells;
   };
-  write_figure_pixels(out, s, blocks, t);
+  write_figure_pixels(out, prefix, s, blocks, t);
   t.locus_cells = write_cells("locus.csv", det);
   t.coordinate_cells = write_cells("coordinate_locus.csv", rate);
   if (figure) figure(t);
@@ -174,7 +174,8 @@ json map_block(const Hexapod& h, double length, const sg::MapSpec& s, std::size_
 
 MapTables write_map_tables(OutputDir& out, const sg::MapSpec& s,
                            const std::array<std::string, 2>& names, const std::vector<json>& blocks,
-                           bool complete, const std::function<void(const MapTables&)>& figure) {
+                           bool complete, const std::function<void(const MapTables&)>& figure,
+                           const std::string& prefix) {
   MapTables t;
   t.sigma_min_lo = INFINITY;
   for (std::size_t b = 0; b < blocks.size(); ++b) {
@@ -192,7 +193,7 @@ MapTables write_map_tables(OutputDir& out, const sg::MapSpec& s,
   // map.csv on its own thread (only this thread touches `out`): the loci, the pixels and
   // the figure meanwhile; joined before returning, also on an exception
   std::exception_ptr csv_error;
-  std::thread csv([&, file = out.file("map.csv")] {
+  std::thread csv([&, file = out.file(prefix + "map.csv")] {
     try {
       std::ofstream f(file);
       f << header << ",det,sigma_min,condition,rank,rate_map_det\n";
@@ -205,7 +206,7 @@ MapTables write_map_tables(OutputDir& out, const sg::MapSpec& s,
     }
   });
   try {
-    if (complete) write_loci_and_figure(out, s, header, blocks, t, figure);
+    if (complete) write_loci_and_figure(out, prefix, s, header, blocks, t, figure);
   } catch (...) {
     csv.join();
     throw;

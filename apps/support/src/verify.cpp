@@ -212,6 +212,9 @@ std::string hexapod_plant_toml(const asmc::HexapodParameters& p) {
     << "\nmass = " << toml_number(p.mass) << "\ninertia = " << toml_vector(p.inertia)
     << "\ngravity = " << toml_vector(p.gravity) << "\norientation = \""
     << asmc::to_string(p.orientation) << "\"\n";
+  if (p.leg_stroke)  // the replay keeps a stroke the problem set (docs/hexapod.md)
+    t << "leg_length_min = " << toml_number(p.leg_stroke->min_length)
+      << "\nleg_length_max = " << toml_number(p.leg_stroke->max_length) << "\n";
   return t.str();
 }
 

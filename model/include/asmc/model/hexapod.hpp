@@ -23,6 +23,7 @@
 /// appendix B). Every function is generic in Scalar (double, AutoDiff, intervals).
 #include <Eigen/Dense>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "asmc/model/affine_plant.hpp"
@@ -58,9 +59,15 @@ struct HexapodParameters {
   /// Gravity [m/s^2] in the base frame (z vertical; the seed puts it on Y).
   Eigen::Vector3d gravity = Eigen::Vector3d(0.0, 0.0, -9.80665);
   HexapodOrientation orientation = HexapodOrientation::TaitBryanXYZ;
+  /// Leg stroke (hexapod_geometry.hpp); empty: default_leg_stroke(geometry).
+  std::optional<LegStroke> leg_stroke;
+
+  /// The stroke in force: `leg_stroke`, or the geometry's default.
+  LegStroke stroke() const { return leg_stroke ? *leg_stroke : default_leg_stroke(geometry); }
 
   /// InputError(where + "." + key) for non-positive or non-finite mass or inertia,
-  /// non-finite gravity, inertia violating the triangle inequality, degenerate geometry.
+  /// non-finite gravity, inertia violating the triangle inequality, degenerate geometry, a bad
+  /// leg stroke (LegStroke::validate).
   void validate(const std::string& where) const;
 };
 

@@ -42,6 +42,32 @@ struct HexapodGeometry {
   void validate(const std::string& where) const;
 };
 
+/// Leg stroke of the actuators: every leg length l_i (4.6) must stay in [min_length,
+/// max_length] [m]. The seed gives no stroke for its secondary-mirror hexapod; the default
+/// (`default_leg_stroke`) is the actuator travel of the SPEC 10 hexapod, +-14.1 mm about the
+/// home leg length (Rubin ts_mthexapod constants.py: ACTUATOR_MIN_LENGTH / ACTUATOR_MAX_LENGTH
+/// = -14100 / +14100 um, relative to the mid-stroke length), docs/hexapod.md "Leg strokes".
+struct LegStroke {
+  double min_length = 0;  ///< [m], > 0
+  double max_length = 0;  ///< [m], > min_length
+
+  /// InputError(where + ".leg_length_min" / ".leg_length_max") for a non-finite or
+  /// non-positive length or min_length >= max_length.
+  void validate(const std::string& where) const;
+  /// max(l - max_length, min_length - l, 0): how far a leg of length l is out of stroke [m].
+  double excess(double length) const;
+};
+
+/// Actuator travel of the SPEC 10 (Rubin camera) hexapod about mid-stroke [m].
+inline constexpr double kTelescopeActuatorTravel = 0.0141;
+
+/// Leg lengths |home_position + B_i - A_i| at the home pose [m].
+Eigen::Matrix<double, 6, 1> home_leg_lengths(const HexapodGeometry& g);
+
+/// [shortest home leg - travel, longest home leg + travel]: the default stroke of any geometry
+/// (for the telescope hexapod [0.478833 m, 0.507121 m]).
+LegStroke default_leg_stroke(const HexapodGeometry& g, double travel = kTelescopeActuatorTravel);
+
 /// Parameters of the semi-regular 6-6 generator (angles in radians, lengths in metres).
 /// Base joints come in three pairs centred at 90, 210, 330 degrees, each pair at +-
 /// `base_half_angle` about its centre; platform joints in three pairs centred at 30, 150,

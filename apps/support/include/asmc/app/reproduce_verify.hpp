@@ -11,6 +11,8 @@
 
 #include "asmc/app/output_dir.hpp"
 #include "asmc/app/toml_reader.hpp"
+#include "asmc/model/hexapod.hpp"
+#include "asmc/singularity/map.hpp"
 
 namespace asmc::app {
 
@@ -18,6 +20,9 @@ struct VerifyProblem;
 
 struct VerificationSpec {
   std::string id, text, seed, expect, note;
+  /// What the paving of a 2-D problem shows (`paving_caption`): the figure goes into the
+  /// report with this sentence when the problem has two free variables.
+  std::string paving_caption;
   std::filesystem::path problem;
   std::shared_ptr<VerifyProblem> loaded;
 };
@@ -37,5 +42,26 @@ struct VerificationTally {
 /// markdown section of report.md.
 std::string run_verifications(const std::vector<VerificationSpec>& specs, OutputDir& out,
                               VerificationTally& tally);
+
+/// A `[[singularity_map]]` of the manifest: a singularity scenario (scenarios/singularity/,
+/// its [plant] and [singularity.map]) mapped into the report with a sentence on what it shows.
+struct SingularityMapSpec {
+  std::string id, caption;
+  HexapodParameters params;
+  singularity::MapSpec map;
+};
+
+/// Reads and validates every [[singularity_map]] (its scenario's [plant] and
+/// [singularity] length, rank_tolerance and map; optional `points` replaces the grid). Runs
+/// only when `only` is empty or names "singularity"; `quick` caps the grid at 101 x 101.
+std::vector<SingularityMapSpec> parse_singularity_maps(const TomlSection& root,
+                                                       const std::filesystem::path& base,
+                                                       const std::vector<std::string>& only,
+                                                       bool quick);
+
+/// Computes each map in this process (asmc::singularity through map_block), writes
+/// singularity/<id>/ (map.csv, locus.csv, coordinate_locus.csv, map.png, summary.json) and
+/// returns the report's markdown section.
+std::string run_singularity_maps(const std::vector<SingularityMapSpec>& specs, OutputDir& out);
 
 }  // namespace asmc::app

@@ -22,6 +22,10 @@ std::string stepper_name(const Scenario& scenario);
 /// The summary.json object of a run.
 nlohmann::json summarize(const Scenario& scenario, const SimResult& result);
 
+/// The summary's leg-stroke warning of a hexapod run ("" when every recorded pose is inside
+/// the stroke or the run is not a hexapod run).
+std::string leg_stroke_warning(const nlohmann::json& summary);
+
 /// Writes `<prefix>trajectory.csv`, `<prefix>summary.json`, `<prefix>trajectory.png` and, in
 /// ideal mode, `<prefix>events.json`.
 nlohmann::json write_run(OutputDir& out, const std::string& prefix, const Scenario& scenario,

@@ -26,6 +26,8 @@ struct Scenario {
   std::string file;
   std::string plant_type;
   std::unique_ptr<Plant> plant;
+  /// The hexapod's parameters (leg stroke included) when plant_type is "hexapod".
+  std::optional<HexapodParameters> hexapod;
   /// [controller.model]: the plant as the controller believes it to be ([plant] with those
   /// keys replaced: a parameter mismatch); null when the controller knows the plant.
   std::unique_ptr<Plant> controller_model;

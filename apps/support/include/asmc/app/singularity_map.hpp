@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "asmc/app/output_dir.hpp"
+#include "asmc/app/toml_reader.hpp"
+#include "asmc/model/hexapod.hpp"
 #include "asmc/singularity/map.hpp"
 
 namespace asmc::app {
@@ -45,7 +47,7 @@ struct MapTables {
   std::array<int, 2> image_points{0, 0};
 };
 
-/// Writes map.csv (the finished blocks, in grid order) and, for a complete map, locus.csv
+/// Writes <prefix>map.csv (the finished blocks, in grid order) and, for a complete map, locus.csv
 /// (det W changes sign) and coordinate_locus.csv (det E changes sign). `names`: the axes.
 /// `figure` (complete maps; may be empty) is called with the tables once the loci and the
 /// pixel file are written, while map.csv (the bulk: ~100 bytes a pose) is still being
@@ -53,6 +55,25 @@ struct MapTables {
 MapTables write_map_tables(OutputDir& out, const singularity::MapSpec& spec,
                            const std::array<std::string, 2>& names,
                            const std::vector<nlohmann::json>& blocks, bool complete,
-                           const std::function<void(const MapTables&)>& figure = {});
+                           const std::function<void(const MapTables&)>& figure = {},
+                           const std::string& prefix = "");
+
+/// The hexapod coordinates q = (X, Y, Z, phi1, phi2, phi3), as map axes are named.
+const std::vector<std::string>& hexapod_coordinates();
+
+/// A [singularity.map] table (docs/singularity.md: axes, pose, u_range, v_range, points,
+/// threads) for a hexapod whose home pose is `home`; `length`: L [m]. InputError naming the
+/// file and key on bad input (the spec is validated by the caller: validate_map).
+singularity::MapSpec read_map_spec(const TomlSection& map_table, const VecN<double>& home,
+                                   double length);
+
+/// Every block of the map computed in this process, in order (map_block on each).
+std::vector<nlohmann::json> compute_map_blocks(const Hexapod& h, const singularity::MapSpec& spec);
+
+/// <prefix>map.png: log10 sigma_min with the mechanism locus (det W = 0, black) and the
+/// orientation-coordinate locus (det E = 0, white) on top; `t` of a complete map. Removes the
+/// pixel file t.image afterwards.
+void draw_map_figure(OutputDir& out, const std::string& prefix, HexapodOrientation orientation,
+                     const singularity::MapSpec& spec, const MapTables& t);
 
 }  // namespace asmc::app
