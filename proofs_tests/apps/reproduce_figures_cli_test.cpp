@@ -32,8 +32,8 @@ TEST_CASE("asmc reproduce: the 2-D paving and the singularity map are in the rep
                                 << "[[singularity_map]]\nid = \"tilt\"\nscenario = \"" << tilt
                                 << "\"\ncaption = \"MAP SENTENCE\"\npoints = [31, 41]\n";
   const auto out = dir / "out";
-  const auto r = run_asmc("reproduce --manifest " + (dir / "m.toml").string() + " --out " +
-                          out.string());
+  const auto r =
+      run_asmc("reproduce --manifest " + (dir / "m.toml").string() + " --out " + out.string());
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   const std::string report = read_file(out / "report.md");
@@ -75,5 +75,20 @@ TEST_CASE("asmc reproduce refuses a bad [[singularity_map]] naming the key",
   INFO(r.output);
   CHECK(r.exit_code == 2);
   CHECK(r.output.find("singularity_map[0].points") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "out"));
+}
+
+TEST_CASE("asmc reproduce: a zoom window needs t_max above t_min", "[apps][cli][reproduce]") {
+  const auto dir = asmc_test::scratch_dir("reproduce-bad-zoom");
+  const std::string smc = source("scenarios/chapter5/tss_5_1_1_smc.toml").string();
+  std::ofstream(dir / "m.toml") << "[[study]]\nid = \"z\"\ntitle = \"t\"\n[[study.run]]\nname = "
+                                << "\"smc\"\nscenario = \"" << smc << "\"\n[[study.figure]]\n"
+                                << "file = \"z.png\"\nt_min = 1.5\n[[study.figure.panel]]\n"
+                                << "series = [\"sigma1\"]\n";
+  const auto r = run_asmc("reproduce --manifest " + (dir / "m.toml").string() + " --out " +
+                          (dir / "out").string());
+  INFO(r.output);
+  CHECK(r.exit_code == 2);
+  CHECK(r.output.find("study[0].figure[0].t_min") != std::string::npos);
   CHECK_FALSE(fs::exists(dir / "out"));
 }

@@ -65,7 +65,7 @@ inline constexpr double kTelescopeActuatorTravel = 0.0141;
 Eigen::Matrix<double, 6, 1> home_leg_lengths(const HexapodGeometry& g);
 
 /// [shortest home leg - travel, longest home leg + travel]: the default stroke of any geometry
-/// (for the telescope hexapod [0.478833 m, 0.507121 m]).
+/// (for the telescope hexapod [0.478832 m, 0.507118 m]).
 LegStroke default_leg_stroke(const HexapodGeometry& g, double travel = kTelescopeActuatorTravel);
 
 /// Parameters of the semi-regular 6-6 generator (angles in radians, lengths in metres).
