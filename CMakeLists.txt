@@ -13,7 +13,9 @@ endif()
 
 option(ASMC_BUILD_TESTS "Build the proofs_tests suites" ON)
 option(ASMC_BUILD_BENCH "Build the Google Benchmark programs in bench/" OFF)
-option(ASMC_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(ASMC_SANITIZE "Build with AddressSanitizer and UBSan (preset asan)" OFF)
+option(ASMC_FUZZ "Build the libFuzzer targets of fuzz/ (clang; preset fuzz)" OFF)
+option(ASMC_WERROR "Warnings of project code are errors" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(asmc_helpers)
@@ -32,6 +34,9 @@ if(ASMC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(proofs_tests)
 endif()
+# fuzz/: libFuzzer targets (clang, ASMC_FUZZ) or, with any compiler, plain drivers that
+# replay the seed corpus and the regression inputs (ctest label `fuzz`, docs/trust.md).
+add_subdirectory(fuzz)
 if(ASMC_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -1,9 +1,17 @@
 # apps: the `asmc` command (thin subcommand files, one per subcommand, self-registering)
 # and asmc_app_support (TOML validation, atomic output directories, gnuplot figures).
+# The validated TOML reader and the --set parser alone (asmc_app_toml): app_support uses it,
+# and the --set fuzz target (fuzz/) needs nothing else.
+add_library(asmc_app_toml STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/src/toml_reader.cpp)
+target_include_directories(asmc_app_toml PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support/include)
+target_link_libraries(asmc_app_toml PUBLIC asmc::model Eigen3::Eigen
+                      PRIVATE tomlplusplus::tomlplusplus)
+asmc_project_flags(asmc_app_toml)
 file(GLOB ASMC_APP_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/src/*.cpp)
+list(REMOVE_ITEM ASMC_APP_SUPPORT_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/support/src/toml_reader.cpp)
 add_library(asmc_app_support STATIC ${ASMC_APP_SUPPORT_SOURCES})
 target_include_directories(asmc_app_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support/include)
-target_link_libraries(asmc_app_support PUBLIC asmc::sim asmc::lyapunov asmc::control asmc::model tomlplusplus::tomlplusplus
+target_link_libraries(asmc_app_support PUBLIC asmc_app_toml asmc::sim asmc::lyapunov asmc::control asmc::model tomlplusplus::tomlplusplus
                       nlohmann_json::nlohmann_json CLI11::CLI11)
 asmc_project_flags(asmc_app_support)
 # MPI (optional): check, sweep, singularity map and verify split their work across ranks

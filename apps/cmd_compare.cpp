@@ -8,6 +8,7 @@
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "asmc/app/command.hpp"
 #include "asmc/app/output_dir.hpp"
@@ -22,10 +23,39 @@ namespace {
 
 namespace fl = asmc::filippov;
 
-/// Limits of one compare run (docs/filippov.md): samples over [t0, t_end] held in memory, and
-/// steps of max_dt.
-constexpr double kMaxSamples = 1e6, kMaxSteps = 1e8;
+/// Limits of one compare run (docs/filippov.md, "Limits"; docs/trust.md): samples over
+/// [t0, t_end] held in memory (both runs), steps of max_dt, events, and the span in units of
+/// a regularization width (a relay's switches grow as (t_end - t0) / width).
+constexpr double kMaxSamples = 1e6, kMaxSteps = 1e8, kMaxSpanPerWidth = 1e7;
+constexpr long long kMaxEvents = 1000000;
 using json = nlohmann::json;
+
+/// A number for messages: 3 significant digits.
+std::string estimate(double v) {
+  std::ostringstream s;
+  s << std::setprecision(3) << v;
+  return s.str();
+}
+
+/// Bounded work and memory, checked before anything runs: samples of both runs held in
+/// memory (time, state vector and flag per sample), steps of max_dt. The message names the
+/// key and gives the estimate.
+void check_work(const asmc::app::TomlSection& run, const fl::EventDrivenOptions& opt,
+                std::size_t states) {
+  const double span = opt.t_end - opt.t0;
+  const double samples = span / opt.sample_dt;
+  const double bytes_per_sample = 2.0 * (48.0 + 8.0 * static_cast<double>(states));
+  if (!(samples <= kMaxSamples))
+    run.fail("sample_dt", "(t_end - t0) / sample_dt = " + estimate(samples) + " samples (about " +
+                              estimate(samples * bytes_per_sample / 1e9) +
+                              " GB held for the two runs): more than 1e6 samples over [t0, "
+                              "t_end]; raise sample_dt or shorten [t0, t_end]");
+  const double steps = span / opt.max_dt;
+  if (!(steps <= kMaxSteps))
+    run.fail("max_dt", "(t_end - t0) / max_dt = " + estimate(steps) +
+                           " steps: more than 1e8 steps of max_dt over [t0, t_end]; raise "
+                           "max_dt");
+}
 
 struct Options {
   std::string scenario, out;
@@ -84,16 +114,18 @@ Loaded load(const Options& o) {
   L.opt.abs_tol = run.positive("abs_tol", 1e-12);
   L.opt.rel_tol = run.positive("rel_tol", 1e-12);
   L.opt.max_dt = run.positive("max_dt", (L.opt.t_end - L.opt.t0) / 100.0);
-  L.opt.max_events = run.positive_integer("max_events", 100000);
-  // bounded work and memory (docs/filippov.md, "Limits"): samples held in memory, steps
-  if ((L.opt.t_end - L.opt.t0) / L.opt.sample_dt > kMaxSamples)
-    run.fail("sample_dt", "more than 1e6 samples over [t0, t_end]; raise sample_dt");
-  if ((L.opt.t_end - L.opt.t0) / L.opt.max_dt > kMaxSteps)
-    run.fail("max_dt", "more than 1e8 steps of max_dt over [t0, t_end]; raise max_dt");
+  L.opt.max_events = run.integer_in("max_events", 100000, 1, kMaxEvents);
+  check_work(run, L.opt, L.spec.states.size());
   if (auto reg = root.optional_section("regularization")) {
     const Eigen::VectorXd w = reg->vector("widths");
     for (int i = 0; i < w.size(); ++i) {
       if (!(w(i) > 0)) reg->fail("widths", "must be positive");
+      const double per_width = (L.opt.t_end - L.opt.t0) / w(i);
+      if (!(per_width <= kMaxSpanPerWidth))
+        reg->fail("widths", "(t_end - t0) / width = " + estimate(per_width) + " for width " +
+                                estimate(w(i)) +
+                                " is more than 1e7 (a relay switches about that often); widen "
+                                "the width or shorten [t0, t_end]");
       L.widths.push_back(w(i));
     }
     if (L.spec.surfaces.size() != 1)

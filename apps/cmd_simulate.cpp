@@ -18,7 +18,11 @@ int run(const Options& o) {
   const asmc::app::Scenario sc = asmc::app::load_scenario(o.scenario, o.overrides);
   asmc::app::OutputDir out(o.out);
   const asmc::SimResult r = asmc::app::simulate_scenario(sc);
-  const auto summary = asmc::app::write_run(out, "", sc, r, !o.no_figure);
+  nlohmann::json summary;
+  {  // on a terminal: one progress line through the post-processing stages (docs/trust.md)
+    asmc::app::Progress progress("asmc simulate: post-processing", asmc::app::kWriteRunStages);
+    summary = asmc::app::write_run(out, "", sc, r, !o.no_figure, &progress);
+  }
   out.commit();
   std::cout << "asmc simulate: " << sc.name << ": t = " << r.t_final << " s, " << r.counters.steps
             << " steps, " << r.counters.rhs_calls << " RHS calls, "

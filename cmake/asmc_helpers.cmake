@@ -1,8 +1,15 @@
 # Helpers shared by every module: warnings, sanitizers, library and test registration.
 
 # Flags for project code only (third-party headers come in as SYSTEM).
+# Sanitizers (presets `asan` and `fuzz`, docs/trust.md): every finding stops the program.
+set(ASMC_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all
+                         -fno-omit-frame-pointer)
+
 function(asmc_project_flags target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
+  target_compile_options(${target} PRIVATE -Wall -Wextra)
+  if(ASMC_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
   # GCC 12 reports false -Wrestrict, -Warray-bounds and -Wstringop-overflow on inlined
   # std::string concatenation (GCC bugs 105329, 105651): kept as warnings, not errors.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
@@ -16,9 +23,12 @@ function(asmc_project_flags target)
   endif()
   # Interval arithmetic needs the compiler to honour the rounding mode (SPEC 6).
   target_compile_options(${target} PRIVATE -frounding-math)
-  if(ASMC_SANITIZE)
-    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
-    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  if(ASMC_SANITIZE OR ASMC_FUZZ)
+    target_compile_options(${target} PRIVATE ${ASMC_SANITIZER_FLAGS})
+    target_link_options(${target} PRIVATE ${ASMC_SANITIZER_FLAGS})
+  endif()
+  if(ASMC_FUZZ)  # coverage instrumentation for libFuzzer; the fuzz targets link its main
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
   endif()
 endfunction()
 
@@ -31,8 +41,8 @@ function(asmc_add_module name)
     target_link_libraries(asmc_${name} PUBLIC ${ARG_DEPENDS} PRIVATE ${ARG_PRIVATE_DEPENDS})
     asmc_project_flags(asmc_${name})
     target_precompile_headers(asmc_${name} PRIVATE <Eigen/Dense> <string> <vector>)
-    if(ASMC_SANITIZE)
-      target_link_options(asmc_${name} PUBLIC -fsanitize=address,undefined)
+    if(ASMC_SANITIZE OR ASMC_FUZZ)
+      target_link_options(asmc_${name} PUBLIC ${ASMC_SANITIZER_FLAGS})
     endif()
   else()
     add_library(asmc_${name} INTERFACE)

@@ -342,7 +342,8 @@ EventDrivenResult Integrator::run(const Vec& x0) {
   FieldCache ends;  // the mode's field at the step ends
 
   while (t < opt_.t_end) {
-    const auto [t0, t1] = dense.do_step(rhs);
+    const auto step = dense.do_step(rhs);  // no structured binding: lambdas below capture t0
+    const double t0 = step.first, t1 = step.second;  // (clang 14, the fuzz preset, cannot)
     ++r.counters.steps;
     const double te = std::min(t1, opt_.t_end);
     Vec xt(sys_.dimension());

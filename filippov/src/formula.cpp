@@ -122,11 +122,25 @@ class Parser {
       GiNaC::ex ex = unary();
       if (!GiNaC::is_a<GiNaC::numeric>(ex) || !(ex * 2).info(GiNaC::info_flags::integer))
         fail(at, "exponent must be an integer or half an integer (got " + to_string(ex) + ")");
-      if (b.is_zero() && GiNaC::ex_to<GiNaC::numeric>(ex).is_negative())
-        fail(at, "0 to a negative power");
+      const GiNaC::numeric k = GiNaC::ex_to<GiNaC::numeric>(ex);
+      if (GiNaC::abs(k) > kMaxExponent)
+        fail(at, "exponent beyond +-" + std::to_string(kMaxExponent) + " (got " +
+                     abbreviated(to_string(ex)) + ")");
+      if (b.is_zero() && k.is_negative()) fail(at, "0 to a negative power");
+      if (GiNaC::is_a<GiNaC::numeric>(b) && GiNaC::ex_to<GiNaC::numeric>(b).is_rational()) {
+        // a number to a power is evaluated exactly: bound the size of the result
+        const GiNaC::numeric n = GiNaC::ex_to<GiNaC::numeric>(b);
+        const long bits = std::max(n.numer().int_length(), n.denom().int_length());
+        if (static_cast<double>(bits) * GiNaC::abs(k).to_double() > kMaxExactBits)
+          fail(at, "number to a power larger than 2^" + std::to_string(kMaxExactBits));
+      }
       return GiNaC::pow(b, ex);
     }
     return b;
+  }
+  static std::string abbreviated(const std::string& text) {
+    if (text.size() <= 24) return text;
+    return text.substr(0, 12) + "... (" + std::to_string(text.size()) + " digits)";
   }
   static std::string to_string(const GiNaC::ex& e) {
     std::ostringstream o;
@@ -204,6 +218,8 @@ class Parser {
   }
 
   static constexpr int kMaxNesting = 200;  // docs/filippov.md, "Formulas"
+  static constexpr int kMaxExponent = 1000;
+  static constexpr long kMaxExactBits = 1L << 20;
   const std::string& s_;
   const Expression::Impl& ctx_;
   std::size_t p_ = 0;
@@ -267,10 +283,17 @@ struct Compiler {
       push({Instruction::Op::Const, 0, n.to_double(), 1.0});
       return;
     }
-    const double num = n.numer().to_double(), den = n.denom().to_double();
+    // a double must hold it: normal range only (CLN refuses to round to a subnormal)
+    static const GiNaC::numeric huge = GiNaC::ex_to<GiNaC::numeric>(GiNaC::pow(2, 1024));
+    static const GiNaC::numeric tiny = GiNaC::ex_to<GiNaC::numeric>(GiNaC::pow(2, -1022));
+    if (GiNaC::abs(n) >= huge)
+      throw InputError(ctx.where, "a constant beyond the range of a double (2^1024)");
+    if (!n.is_zero() && GiNaC::abs(n) < tiny)
+      throw InputError(ctx.where, "a nonzero constant below the smallest normal double (2^-1022)");
     // exact when numerator and denominator are integers below 2^53
-    if (GiNaC::numeric(num) == n.numer() && GiNaC::numeric(den) == n.denom())
-      push({Instruction::Op::Const, 0, num, den});
+    static const GiNaC::numeric exact = GiNaC::ex_to<GiNaC::numeric>(GiNaC::pow(2, 53));
+    if (GiNaC::abs(n.numer()) < exact && n.denom() < exact)
+      push({Instruction::Op::Const, 0, n.numer().to_double(), n.denom().to_double()});
     else
       push({Instruction::Op::Const, 0, n.to_double(), 1.0});
   }

@@ -214,7 +214,23 @@ TEST_CASE("trust: crashes and unbounded work are clean refusals", "[apps][cli][t
   const std::vector<Bad> cases{
       {{"compare", deep_file}, "system.surfaces[0]: column 201: nested deeper than 200 levels"},
       {{"compare", src("scenarios/compare/quadratic.toml"), "--set", "run.sample_dt=1e-12"},
-       "run.sample_dt: more than 1e6 samples"},
+       "run.sample_dt: (t_end - t0) / sample_dt = 2.1e+12 samples (about "},
+      // a huge span at the file's sample_dt = 0.01: 1e14 samples, refused with the estimate
+      // (2 runs x (t, x1, x2, flag) >= 2 x 32 bytes a sample: at least 6.4e6 GB)
+      {{"compare", src("scenarios/compare/quadratic.toml"), "--set", "run.t_end=1e12"},
+       "run.sample_dt: (t_end - t0) / sample_dt = 1e+14 samples"},
+      {{"compare", src("scenarios/compare/quadratic.toml"), "--set", "run.t_end=1e12"},
+       "GB held for the two runs): more than 1e6 samples"},
+      {{"compare", src("scenarios/compare/quadratic.toml"), "--set", "run.t_end=1e12", "--set",
+        "run.sample_dt=1e7", "--set", "run.max_dt=1"},
+       "run.max_dt: (t_end - t0) / max_dt = 1e+12 steps"},
+      // the relay of width 0.001 over 1e5 s: 1e8 span-widths, hours of switching
+      {{"compare", src("scenarios/compare/quadratic.toml"), "--set", "run.t_end=1e5", "--set",
+        "run.sample_dt=1"},
+       "regularization.widths: (t_end - t0) / width = 1e+08 for width 0.001"},
+      {{"compare", src("scenarios/compare/quadratic.toml"), "--set",
+        "run.max_events=1000000000000"},
+       "run.max_events: must be an integer in [1, 1000000]"},
       {{"compare", src("scenarios/compare/quadratic.toml"), "--set", "system.states=[]"},
        "system.states: empty"},
       {{"compare", src("scenarios/compare/quadratic.toml"), "--set",

@@ -50,6 +50,15 @@ void Progress::update(std::size_t done) {
   std::cerr << "\r" << line(what_, done, total_, s) << "\033[K" << std::flush;
 }
 
+void Progress::update(std::size_t done, const std::string& now) {
+  if (!enabled_) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  last_ = std::chrono::steady_clock::now();
+  printed_ = true;
+  const double s = std::chrono::duration<double>(last_ - start_).count();
+  std::cerr << "\r" << line(what_, done, total_, s) << ", now " << now << "\033[K" << std::flush;
+}
+
 std::function<void(std::size_t)> Progress::callback() {
   if (!enabled_) return {};
   return [this](std::size_t done) { update(done); };

@@ -132,10 +132,16 @@ void plot_columns(const std::filesystem::path& csv, const Recording& rec,
 }
 
 nlohmann::json write_run(OutputDir& out, const std::string& prefix, const Scenario& sc,
-                         const SimResult& r, bool figure) {
+                         const SimResult& r, bool figure, Progress* progress) {
+  const auto stage = [progress](std::size_t done, const char* now) {
+    if (progress != nullptr) progress->update(done, now);
+  };
   const auto csv = out.file(prefix + "trajectory.csv");
+  stage(0, "trajectory.csv");
   r.recording.write_csv(csv);
+  stage(1, "metrics");
   nlohmann::json j = summarize(sc, r);
+  stage(2, "figure");
   if (figure && r.recording.rows() > 1) {
     const auto names = sc.plant->coordinate_names();
     Panel pos{"x1", {}}, vel{"x2", {}}, u{"u", {}};
@@ -146,9 +152,11 @@ nlohmann::json write_run(OutputDir& out, const std::string& prefix, const Scenar
                  sc.name + " (" + sc.controller_type + ", " + to_string(sc.settings.mode) + ")");
     j["figure"] = prefix + "trajectory.png";
   }
+  stage(3, "summary.json");
   if (sc.settings.mode == SimMode::Ideal)
     std::ofstream(out.file(prefix + "events.json")) << events_json(r.ideal.events).dump(2) << "\n";
   std::ofstream(out.file(prefix + "summary.json")) << j.dump(2) << "\n";
+  if (progress != nullptr) progress->update(kWriteRunStages);
   return j;
 }
 

@@ -3,6 +3,7 @@
 /// Running the built `asmc` binary with an argument vector (posix_spawn, no shell): tests of
 /// hostile strings pass them as they are, and nothing of them is interpreted on the way.
 #include <fcntl.h>
+#include <pty.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -50,6 +51,33 @@ inline CliResult run_argv(const std::vector<std::string>& args,
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.output = read_file(log);
   std::filesystem::remove(log);
+  return r;
+}
+
+/// Runs ASMC_EXE with `args` in `cwd` on a pseudo-terminal (stdin, stdout and stderr are
+/// the terminal, as for a user at a shell): what the progress lines look like.
+inline CliResult run_on_terminal(const std::vector<std::string>& args,
+                                 const std::filesystem::path& cwd) {
+  std::vector<std::string> all{ASMC_EXE};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  CliResult r;
+  int master = -1;
+  const pid_t pid = forkpty(&master, nullptr, nullptr, nullptr);
+  if (pid < 0) return r;
+  if (pid == 0) {  // the child: only async-signal-safe calls until exec
+    if (chdir(cwd.c_str()) != 0) _exit(126);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  char buf[4096];
+  for (ssize_t n; (n = read(master, buf, sizeof buf)) > 0;) r.output.append(buf, n);
+  close(master);  // read fails with EIO once the child has closed the terminal
+  int status = 0;
+  waitpid(pid, &status, 0);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
 }
 

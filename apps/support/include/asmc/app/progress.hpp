@@ -24,6 +24,9 @@ class Progress {
 
   /// `done` units finished so far (from any thread).
   void update(std::size_t done);
+  /// The same, naming the unit now running (a stage: "asmc simulate: post-processing:
+  /// 1/4 (25%), 3.1/s, ETA 1 s, now figure"); shown at once, not rate-limited.
+  void update(std::size_t done, const std::string& now);
   /// update as a callback (run_parallel's and run_distributed's `done`); empty when disabled.
   std::function<void(std::size_t)> callback();
   bool shown() const { return enabled_; }

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "asmc/app/output_dir.hpp"
+#include "asmc/app/progress.hpp"
 #include "asmc/app/scenario.hpp"
 
 namespace asmc::app {
@@ -23,9 +24,11 @@ std::string stepper_name(const Scenario& scenario);
 nlohmann::json summarize(const Scenario& scenario, const SimResult& result);
 
 /// Writes `<prefix>trajectory.csv`, `<prefix>summary.json`, `<prefix>trajectory.png` and, in
-/// ideal mode, `<prefix>events.json`.
+/// ideal mode, `<prefix>events.json`. `progress` (if given, total kWriteRunStages) shows
+/// each stage as it starts: trajectory.csv, metrics, figure, summary.json.
 nlohmann::json write_run(OutputDir& out, const std::string& prefix, const Scenario& scenario,
-                         const SimResult& result, bool figure = true);
+                         const SimResult& result, bool figure = true, Progress* progress = nullptr);
+inline constexpr std::size_t kWriteRunStages = 4;
 
 /// A gnuplot figure of chosen columns of a CSV file: one panel per group of columns.
 struct Panel {

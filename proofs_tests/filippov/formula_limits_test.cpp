@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Bounded formulas (issue 18, docs/filippov.md "Formulas"): exponents, exact powers of
+// numbers and constants outside the double range are clean refusals (InputError naming the
+// key), never an internal error, a hang or a crash. The inputs of proofs_tests/fuzz/formula/
+// are the regression inputs of the formula fuzz target (fuzz/fuzz_formula.cpp).
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "asmc/common/errors.hpp"
+#include "asmc/filippov/formula.hpp"
+#include "asmc_test/cli.hpp"
+
+using asmc::filippov::Expression;
+
+namespace {
+
+const std::vector<std::string> kSymbols = {"x1", "x2", "u", "k", "t"};
+const std::vector<double> kPoint = {0.25, -1.5, 2.0, 3.0, 0.125};
+
+/// What the fuzz target does with one input; "" when accepted, else the InputError's text.
+std::string refusal(const std::string& text, const std::string& where) {
+  try {
+    const auto e = Expression::parse(text, kSymbols, where);
+    (void)e.compile().eval<double>(kPoint);
+    (void)e.diff("x1").compile().eval<double>(kPoint);
+  } catch (const asmc::InputError& err) {
+    return err.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("formula: every fuzz regression input is a clean refusal naming the key",
+          "[formula][filippov][trust]") {
+  namespace fs = std::filesystem;
+  int n = 0;
+  for (const auto& f : fs::directory_iterator(asmc_test::source("proofs_tests/fuzz/formula"))) {
+    if (f.path().filename().string()[0] == '.') continue;
+    const std::string where = "regression " + f.path().filename().string() + ": system.f[0]";
+    const std::string text = asmc_test::read_file(f.path());
+    INFO(f.path().string() << ": " << text);
+    const std::string m = refusal(text, where);
+    CHECK(m.rfind(where + ": ", 0) == 0);
+    ++n;
+  }
+  CHECK(n >= 8);
+}
+
+TEST_CASE("formula: exponents, exact powers and constants are bounded", "[formula][filippov]") {
+  const std::string w = "s.toml: system.f[0]";
+  CHECK(refusal("x1^99999999999", w).find("exponent beyond +-1000") != std::string::npos);
+  CHECK(refusal("x1^(-1001)", w).find("exponent beyond +-1000") != std::string::npos);
+  CHECK(refusal("9^9999^9999", w).find("exponent beyond +-1000") != std::string::npos);
+  // 2^1000 has 1001 bits; to the power 1000: 1e6 bits fit 2^20, to 1049 they do not
+  CHECK(refusal("(2^1000)^1049", w).find("larger than 2^1048576") != std::string::npos);
+  CHECK(refusal("1e400", w).find("beyond the range of a double") != std::string::npos);
+  CHECK(refusal("x1*1e308*10", w).find("beyond the range of a double") != std::string::npos);
+  CHECK(refusal("1e-400*x1", w).find("below the smallest normal double") != std::string::npos);
+
+  // the limits themselves are accepted, and evaluate to the exact values
+  CHECK(refusal("x1^1000 + x2^(-1000)", w).empty());
+  const std::vector<double> x1_1e300 = {1e300, 0, 0, 0, 0};
+  auto value = [&](const std::string& text) {
+    return Expression::parse(text, kSymbols, w).compile().eval<double>(x1_1e300);
+  };
+  CHECK(value("2^1000") == std::ldexp(1.0, 1000));
+  CHECK(value("1e308") == 1e308);
+  CHECK(value("1e-300*x1") == Approx(1.0).epsilon(1e-15));
+  const auto q = Expression::parse("x1^1000", kSymbols, w).compile();
+  CHECK(q.eval<double>(std::vector<double>{1.0 + 1.0 / 1024, 0, 0, 0, 0}) ==
+        Approx(std::exp(1000 * std::log1p(1.0 / 1024))).epsilon(1e-12));
+}

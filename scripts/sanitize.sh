@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# The ASan+UBSan subset (docs/trust.md, "Sanitizers"): builds the preset `asan` (gcc, -O1,
+# asserts on, -fsanitize=address,undefined -fno-sanitize-recover=all) for the targets below
+# and runs the tests chosen by value: the formula parser and the event-driven Filippov/Utkin
+# integrator, the control laws, and the fuzz replays of the formula and --set parsers. Any
+# sanitizer report fails the test that triggered it. CI (.ci/run) calls it after
+# scripts/test.sh.
+# Usage: scripts/sanitize.sh [extra ctest arguments]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install_deps.sh
+TARGETS=(test_filippov test_control replay_formula replay_set_override)
+# ctest names "<module>: <case>" (docs/contributing.md); the subset, by value
+SUBSET='^(fuzz: replay (formula|set_override)|filippov: |control: )'
+EXCLUDE='^control: (metrics|\(3\.28\))'  # signal metrics and Pareto tuning: not parsers or laws
+cmake --preset asan >/dev/null
+nice -n 10 cmake --build --preset asan -j "$(nproc)" --target "${TARGETS[@]}"
+export RC_PARAMS="${RC_PARAMS:-seed=20261215}"
+# leaks count as findings; UBSan prints the stack of the first report and stops
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:strict_string_checks=1:check_initialization_order=1}"
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+ctest --preset asan -j "$(nproc)" -R "$SUBSET" -E "$EXCLUDE" "$@"
