@@ -60,7 +60,8 @@ for t in "${targets[@]}"; do
   if [ -f "fuzz/$t.dict" ]; then dict=(-dict="fuzz/$t.dict"); fi
   if [ "$t" = scenario ]; then scenario_dict > "$work/scenario.dict"; dict=(-dict="$work/scenario.dict"); fi
   echo "== fuzz_$t: $each s, corpus $(ls "$corpus" | wc -l) inputs"
-  if ! ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  if ! ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS="suppressions=$PWD/fuzz/lsan.supp" \
+    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     nice -n 10 "build/fuzz/fuzz/fuzz_$t" "$corpus" "${dict[@]}" -max_total_time="$each" \
     -timeout=10 -rss_limit_mb=2048 -max_len=4096 -print_final_stats=1 \
     -artifact_prefix="$findings/" > "$work/$t.log" 2>&1; then

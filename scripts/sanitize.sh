@@ -18,5 +18,7 @@ nice -n 10 cmake --build --preset asan -j "$(nproc)" --target "${TARGETS[@]}"
 export RC_PARAMS="${RC_PARAMS:-seed=20261215}"
 # leaks count as findings; UBSan prints the stack of the first report and stops
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:strict_string_checks=1:check_initialization_order=1}"
+# the one library leak (fuzz/lsan.supp: CLN's one-time cache) is not ours
+export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$PWD/fuzz/lsan.supp}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 ctest --preset asan -j "$(nproc)" -R "$SUBSET" -E "$EXCLUDE" "$@"

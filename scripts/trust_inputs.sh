@@ -109,6 +109,14 @@ for t in 0 257 2000 -2 x 1.5; do
 done
 refuse crash compare "$Q" --set run.sample_dt=1e-12
 refuse crash compare "$Q" --set run.t_end=1e12 --set run.sample_dt=1
+refuse crash compare "$Q" --set run.t_end=1e12
+refuse crash compare "$Q" --set run.t_end=1e5 --set run.sample_dt=1
+refuse crash compare "$Q" --set run.max_events=1000000000000
+# formulas found by the fuzz target's first runs (proofs_tests/fuzz/formula/): internal errors
+# (exit 3: "Not a 32-bit integer", "floating point overflow") or hangs before
+for f in 'x1^99999999999' '9^9999^9999' '2^(2^(2^(2^9)))' '1e400' '1e-400*x1' 'x1*1e308*10'; do
+  refuse crash compare "$Q" --set "system.surfaces=[\"$f\"]"
+done
 refuse crash simulate "$TSS" --set sim.h=1e-9 --set sim.t_end=1
 refuse crash simulate "$TSS" --set sim.h=1e-7 --set sim.t_end=10
 refuse crash singularity map "$MAP" --set "singularity.map.points=[20000, 20000]"

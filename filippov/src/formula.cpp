@@ -127,6 +127,7 @@ class Parser {
         fail(at, "exponent beyond +-" + std::to_string(kMaxExponent) + " (got " +
                      abbreviated(to_string(ex)) + ")");
       if (b.is_zero() && k.is_negative()) fail(at, "0 to a negative power");
+      if (b.is_zero() && k.is_zero()) fail(at, "0 to the power 0 is undefined");
       if (GiNaC::is_a<GiNaC::numeric>(b) && GiNaC::ex_to<GiNaC::numeric>(b).is_rational()) {
         // a number to a power is evaluated exactly: bound the size of the result
         const GiNaC::numeric n = GiNaC::ex_to<GiNaC::numeric>(b);
@@ -284,18 +285,23 @@ struct Compiler {
       return;
     }
     // a double must hold it: normal range only (CLN refuses to round to a subnormal)
-    static const GiNaC::numeric huge = GiNaC::ex_to<GiNaC::numeric>(GiNaC::pow(2, 1024));
+    static const GiNaC::numeric largest =  // the largest double, (2^53 - 1) 2^971, exactly
+        GiNaC::ex_to<GiNaC::numeric>((GiNaC::pow(2, 53) - 1) * GiNaC::pow(2, 971));
     static const GiNaC::numeric tiny = GiNaC::ex_to<GiNaC::numeric>(GiNaC::pow(2, -1022));
-    if (GiNaC::abs(n) >= huge)
-      throw InputError(ctx.where, "a constant beyond the range of a double (2^1024)");
+    if (GiNaC::abs(n) > largest)
+      throw InputError(ctx.where, "a constant beyond the range of a double (about 1.8e308)");
     if (!n.is_zero() && GiNaC::abs(n) < tiny)
       throw InputError(ctx.where, "a nonzero constant below the smallest normal double (2^-1022)");
-    // exact when numerator and denominator are integers below 2^53
-    static const GiNaC::numeric exact = GiNaC::ex_to<GiNaC::numeric>(GiNaC::pow(2, 53));
-    if (GiNaC::abs(n.numer()) < exact && n.denom() < exact)
-      push({Instruction::Op::Const, 0, n.numer().to_double(), n.denom().to_double()});
-    else
-      push({Instruction::Op::Const, 0, n.to_double(), 1.0});
+    // exact when numerator and denominator are exact doubles (intervals then enclose the
+    // rational); parts beyond the double range are rounded as a whole
+    if (GiNaC::abs(n.numer()) <= largest && n.denom() <= largest) {
+      const double num = n.numer().to_double(), den = n.denom().to_double();
+      if (GiNaC::numeric(num) == n.numer() && GiNaC::numeric(den) == n.denom()) {
+        push({Instruction::Op::Const, 0, num, den});
+        return;
+      }
+    }
+    push({Instruction::Op::Const, 0, n.to_double(), 1.0});
   }
   void emit(const GiNaC::ex& e) {
     using Op = Instruction::Op;

@@ -6,12 +6,13 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
 #include "asmc/common/errors.hpp"
 #include "asmc/filippov/formula.hpp"
-#include "asmc_test/cli.hpp"
 
 using asmc::filippov::Expression;
 
@@ -19,6 +20,11 @@ namespace {
 
 const std::vector<std::string> kSymbols = {"x1", "x2", "u", "k", "t"};
 const std::vector<double> kPoint = {0.25, -1.5, 2.0, 3.0, 0.125};
+
+std::string read_file(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
 
 /// What the fuzz target does with one input; "" when accepted, else the InputError's text.
 std::string refusal(const std::string& text, const std::string& where) {
@@ -38,16 +44,17 @@ TEST_CASE("formula: every fuzz regression input is a clean refusal naming the ke
           "[formula][filippov][trust]") {
   namespace fs = std::filesystem;
   int n = 0;
-  for (const auto& f : fs::directory_iterator(asmc_test::source("proofs_tests/fuzz/formula"))) {
+  for (const auto& f :
+       fs::directory_iterator(fs::path(ASMC_SOURCE_DIR) / "proofs_tests/fuzz/formula")) {
     if (f.path().filename().string()[0] == '.') continue;
     const std::string where = "regression " + f.path().filename().string() + ": system.f[0]";
-    const std::string text = asmc_test::read_file(f.path());
+    const std::string text = read_file(f.path());
     INFO(f.path().string() << ": " << text);
     const std::string m = refusal(text, where);
     CHECK(m.rfind(where + ": ", 0) == 0);
     ++n;
   }
-  CHECK(n >= 8);
+  CHECK(n >= 9);
 }
 
 TEST_CASE("formula: exponents, exact powers and constants are bounded", "[formula][filippov]") {
@@ -55,8 +62,9 @@ TEST_CASE("formula: exponents, exact powers and constants are bounded", "[formul
   CHECK(refusal("x1^99999999999", w).find("exponent beyond +-1000") != std::string::npos);
   CHECK(refusal("x1^(-1001)", w).find("exponent beyond +-1000") != std::string::npos);
   CHECK(refusal("9^9999^9999", w).find("exponent beyond +-1000") != std::string::npos);
-  // 2^1000 has 1001 bits; to the power 1000: 1e6 bits fit 2^20, to 1049 they do not
-  CHECK(refusal("(2^1000)^1049", w).find("larger than 2^1048576") != std::string::npos);
+  // 2^1200 has 1201 bits: to the power 1000 that is 1.2e6 bits, beyond 2^20
+  CHECK(refusal("(2^600*2^600)^1000", w).find("larger than 2^1048576") != std::string::npos);
+  CHECK(refusal("(x1 - x1)^0", w).find("0 to the power 0 is undefined") != std::string::npos);
   CHECK(refusal("1e400", w).find("beyond the range of a double") != std::string::npos);
   CHECK(refusal("x1*1e308*10", w).find("beyond the range of a double") != std::string::npos);
   CHECK(refusal("1e-400*x1", w).find("below the smallest normal double") != std::string::npos);

@@ -2,7 +2,10 @@
 #include "asmc/app/toml_reader.hpp"
 
 #include <toml++/toml.h>
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <list>
 #include <set>
 #include <sstream>
@@ -56,7 +59,32 @@ double finite_number(const TomlSection& s, const std::string& key, const toml::n
   return v;
 }
 
+/// True when `s` is valid UTF-8 (shortest forms, no surrogates, at most U+10FFFF): TOML
+/// text must be, and a --set value that is not would print as an unreadable scenario.
+bool is_utf8(const std::string& s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    const int n = c < 0x80           ? 0
+                  : (c >> 5) == 0x6  ? 1
+                  : (c >> 4) == 0xE  ? 2
+                  : (c >> 3) == 0x1E ? 3
+                                     : -1;
+    if (n < 0 || i + static_cast<std::size_t>(n) >= s.size()) return false;
+    std::uint32_t cp = n == 0 ? c : c & (0x3F >> n);
+    for (int k = 1; k <= n; ++k) {
+      const auto d = static_cast<unsigned char>(s[i + k]);
+      if ((d >> 6) != 0x2) return false;
+      cp = (cp << 6) | (d & 0x3F);
+    }
+    static constexpr std::uint32_t kMin[] = {0, 0x80, 0x800, 0x10000};
+    if (cp < kMin[n] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
+    i += static_cast<std::size_t>(n) + 1;
+  }
+  return true;
+}
+
 void apply_override(toml::table& root, const std::string& file, const std::string& assignment) {
+  if (!is_utf8(assignment)) throw InputError(file, "--set: the assignment is not valid UTF-8");
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw InputError(file, "--set '" + assignment + "': expected key=value");
@@ -73,7 +101,15 @@ void apply_override(toml::table& root, const std::string& file, const std::strin
   std::stringstream ss(path);
   std::string part;
   std::vector<std::string> parts;
-  while (std::getline(ss, part, '.')) parts.push_back(part);
+  while (std::getline(ss, part, '.')) {
+    // bare TOML keys only (every documented key is one): a quote, a space or non-ASCII text
+    // in a key would be printed into replay.toml as TOML that reads back differently
+    const auto bare = [](unsigned char c) { return std::isalnum(c) || c == '_' || c == '-'; };
+    if (!std::all_of(part.begin(), part.end(), bare))
+      throw InputError(file, "--set '" + assignment + "': '" + part +
+                                 "' is not a bare key (letters, digits, _ and -)");
+    parts.push_back(part);
+  }
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     toml::node* child = t->get(parts[i]);
     if (child == nullptr) {
