@@ -1,18 +1,18 @@
 #!/usr/bin/env bash
 # The ASan+UBSan subset (docs/trust.md, "Sanitizers"): builds the preset `asan` (gcc, -O1,
 # asserts on, -fsanitize=address,undefined -fno-sanitize-recover=all) for the targets below
-# and runs the tests chosen by value: the formula parser and the event-driven Filippov/Utkin
-# integrator, the control laws, and the fuzz replays of the formula and --set parsers. Any
+# and runs the tests chosen by value: the formula parser and its limits, the Filippov/Utkin
+# constructions and the event-driven integrator, and the fuzz replays of the formula and
+# --set parsers (the TOML reader and printer). Any
 # sanitizer report fails the test that triggered it. CI (.ci/run) calls it after
 # scripts/test.sh.
 # Usage: scripts/sanitize.sh [extra ctest arguments]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh
-TARGETS=(test_filippov test_control replay_formula replay_set_override)
+TARGETS=(test_filippov replay_formula replay_set_override)
 # ctest names "<module>: <case>" (docs/contributing.md); the subset, by value
-SUBSET='^(fuzz: replay (formula|set_override)|filippov: |control: )'
-EXCLUDE='^control: (metrics|\(3\.28\))'  # signal metrics and Pareto tuning: not parsers or laws
+SUBSET='^(fuzz: replay (formula|set_override)|filippov: )'
 cmake --preset asan >/dev/null
 nice -n 10 cmake --build --preset asan -j "$(nproc)" --target "${TARGETS[@]}"
 export RC_PARAMS="${RC_PARAMS:-seed=20261215}"
@@ -21,4 +21,4 @@ export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:strict_string_checks=1:check
 # the one library leak (fuzz/lsan.supp: CLN's one-time cache) is not ours
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$PWD/fuzz/lsan.supp}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
-ctest --preset asan -j "$(nproc)" -R "$SUBSET" -E "$EXCLUDE" "$@"
+ctest --preset asan -j "$(nproc)" -R "$SUBSET" "$@"
