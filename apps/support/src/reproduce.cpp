@@ -241,6 +241,24 @@ std::string panel_plot(const std::vector<Series>& panel, const std::map<std::str
   return gp.str() + "\n";
 }
 
+/// A caption as a gnuplot title: the words wrapped at `width` characters (a 1000-pixel
+/// canvas holds about 150 at 10 pt), each line quoted, joined by "\n".
+std::string wrapped_title(const std::string& caption, std::size_t width = 140) {
+  std::istringstream words(caption);
+  std::string word, line, title;
+  auto flush = [&] {
+    if (line.empty()) return;
+    title += (title.empty() ? "" : ".\"\\n\".") + gnuplot_quoted(line);
+    line.clear();
+  };
+  while (words >> word) {
+    if (!line.empty() && line.size() + 1 + word.size() > width) flush();
+    line += (line.empty() ? "" : " ") + word;
+  }
+  flush();
+  return title.empty() ? gnuplot_quoted("") : title;
+}
+
 void draw_figure(const FigureSpec& fig, const std::map<std::string, RunData>& runs,
                  const std::string& study_dir, OutputDir& out) {
   std::ostringstream gp;
@@ -251,7 +269,7 @@ void draw_figure(const FigureSpec& fig, const std::map<std::string, RunData>& ru
      // fixed margins: the panels of one figure share their time axis whatever the key widths
      << "set lmargin at screen 0.09\nset rmargin at screen 0.76\n";
   if (fig.t_max > 0) gp << "set xrange [" << fig.t_min << ":" << fig.t_max << "]\n";
-  gp << "set multiplot layout " << fig.panels.size() << ",1 title " << gnuplot_quoted(fig.caption)
+  gp << "set multiplot layout " << fig.panels.size() << ",1 title " << wrapped_title(fig.caption)
      << "\n";
   for (std::size_t p = 0; p < fig.panels.size(); ++p)
     gp << "set ylabel " << gnuplot_quoted(fig.ylabels[p]) << "\n"
