@@ -113,7 +113,8 @@ void BM_study_5_1_2(benchmark::State& state) {
   const asmc::Tss tss{};
   const auto p = asmc::make_tss_plant(tss);
   asmc::ObserverSmcConfig o;
-  o.params = {Eigen::Vector2d(0.1, 6), Eigen::Vector2d(5, 0), 0.2, 1, 1, 200, 90, 0.32, 1, 40, 20, 10};
+  o.params = {
+      Eigen::Vector2d(0.1, 6), Eigen::Vector2d(5, 0), 0.2, 1, 1, 200, 90, 0.32, 1, 40, 20, 10};
   const asmc::ObserverSmcController ctrl(*p, o);
   asmc::SimProblem prob;
   prob.plant = p.get();
