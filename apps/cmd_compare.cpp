@@ -3,6 +3,7 @@
 // Utkin (2.35) solution of one formula-defined discontinuous system from the same initial
 // state, event-driven (filippov/). Output schema: docs/filippov.md.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -16,6 +17,7 @@
 #include "asmc/app/run_report.hpp"
 #include "asmc/app/toml_reader.hpp"
 #include "asmc/common/errors.hpp"
+#include "asmc/filippov/discrete_relay.hpp"
 #include "asmc/filippov/event_driven.hpp"
 #include "asmc/filippov/regularization.hpp"
 
@@ -26,7 +28,7 @@ namespace fl = asmc::filippov;
 /// Limits of one compare run (docs/filippov.md, "Limits"; docs/trust.md): samples over
 /// [t0, t_end] held in memory (both runs), steps of max_dt, events, and the span in units of
 /// a regularization width (a relay's switches grow as (t_end - t0) / width).
-constexpr double kMaxSamples = 1e6, kMaxSteps = 1e8, kMaxSpanPerWidth = 1e7;
+constexpr double kMaxSamples = 1e6, kMaxSteps = 1e8, kMaxSpanPerWidth = 1e7, kMaxRelaySteps = 1e6;
 constexpr long long kMaxEvents = 1000000;
 using json = nlohmann::json;
 
@@ -69,6 +71,7 @@ struct Loaded {
   Eigen::VectorXd x0;
   fl::EventDrivenOptions opt;
   std::vector<double> widths;
+  double relay_dt = 0;  // [discrete] dt: explicit and implicit Euler relays (0: none)
 };
 
 std::vector<fl::FormulaText> formulas(const asmc::app::TomlSection& s, const std::string& key) {
@@ -115,6 +118,12 @@ Loaded load(const Options& o) {
   L.opt.rel_tol = run.positive("rel_tol", 1e-12);
   L.opt.max_dt = run.positive("max_dt", (L.opt.t_end - L.opt.t0) / 100.0);
   L.opt.max_events = run.integer_in("max_events", 100000, 1, kMaxEvents);
+  // event detection (docs/filippov.md, "Event detection keys"); defaults: EventDrivenOptions
+  L.opt.zeno_window = static_cast<int>(run.integer_in("zeno_window", L.opt.zeno_window, 3, 10000));
+  L.opt.zeno_ratio = run.positive("zeno_ratio", L.opt.zeno_ratio);
+  if (!(L.opt.zeno_ratio < 1.0)) run.fail("zeno_ratio", "must lie in (0, 1)");
+  L.opt.tangency_tol = run.positive("tangency_tol", L.opt.tangency_tol);
+  L.opt.touch_tol = run.positive("touch_tol", L.opt.touch_tol);
   check_work(run, L.opt, L.spec.states.size());
   if (auto reg = root.optional_section("regularization")) {
     const Eigen::VectorXd w = reg->vector("widths");
@@ -131,6 +140,15 @@ Loaded load(const Options& o) {
     if (L.spec.surfaces.size() != 1)
       reg->fail("widths", "the regularization experiment needs exactly one surface");
   }
+  if (auto d = root.optional_section("discrete")) {
+    L.relay_dt = d->positive("dt");
+    const double steps = (L.opt.t_end - L.opt.t0) / L.relay_dt;
+    if (!(steps <= kMaxRelaySteps))
+      d->fail("dt", "(t_end - t0) / dt = " + estimate(steps) +
+                        " steps: more than 1e6 (every "
+                        "step is kept in memory); raise dt or shorten [t0, t_end]");
+    if (L.spec.surfaces.size() != 1) d->fail("dt", "the discrete relays need exactly one surface");
+  }
   doc.finish();
   return L;
 }
@@ -142,8 +160,9 @@ json num(double v) {
   return std::isfinite(v) ? json(v) : json(nullptr);
 }
 
-json run_json(const fl::EventDrivenResult& r) {
+json run_json(const fl::EventDrivenResult& r, double wall_time_s) {
   return {{"status", fl::to_string(r.status)},
+          {"wall_time_s", wall_time_s},
           {"t_final", r.t_final},
           {"x_final", vec(r.x_final)},
           {"sliding_final", r.final_sliding},
@@ -165,38 +184,124 @@ void write_csv(const std::filesystem::path& p, const std::vector<std::string>& n
   }
 }
 
+/// difference.csv on the common sample grid (both runs sample the same times); returns the
+/// largest pointwise difference and its time.
+std::pair<double, double> write_difference(const std::string& path,
+                                           const std::vector<std::string>& names,
+                                           const fl::EventDrivenResult& F,
+                                           const fl::EventDrivenResult& U, double t0) {
+  const std::size_t ns = std::min(F.t.size(), U.t.size());
+  double maxd = 0.0, maxd_t = t0;
+  std::ofstream f(path);
+  f << std::setprecision(17) << "t";
+  for (const auto& n : names) f << ",d" << n;
+  f << ",norm\n";
+  for (std::size_t i = 0; i < ns; ++i) {
+    if (F.t[i] != U.t[i]) break;  // a run stopped early (Zeno): grids diverge afterwards
+    const Eigen::VectorXd d = F.x[i] - U.x[i];
+    f << F.t[i];
+    for (int j = 0; j < d.size(); ++j) f << "," << d(j);
+    f << "," << d.norm() << "\n";
+    if (d.norm() > maxd) {
+      maxd = d.norm();
+      maxd_t = F.t[i];
+    }
+  }
+  return {maxd, maxd_t};
+}
+
+/// regularization.csv and its summary entries: hysteresis and boundary-layer runs of each
+/// width against the Filippov and Utkin final states.
+json write_regularization(const std::string& path, const fl::DiscontinuousSystem& sys,
+                          const Loaded& L, const fl::EventDrivenResult& F,
+                          const fl::EventDrivenResult& U) {
+  json reg = json::array();
+  std::ofstream f(path);
+  f << std::setprecision(17)
+    << "width,hysteresis_to_filippov,hysteresis_to_utkin,boundary_layer_to_filippov,"
+    << "boundary_layer_to_utkin\n";
+  for (double w : L.widths) {
+    const auto H = fl::integrate_hysteresis(sys, L.x0, w, L.opt.t0, L.opt.t_end);
+    const auto B = fl::integrate_boundary_layer(sys, L.x0, w, L.opt.t0, L.opt.t_end);
+    const double hf = (H.x_final - F.x_final).norm(), hu = (H.x_final - U.x_final).norm();
+    const double bf = (B.x_final - F.x_final).norm(), bu = (B.x_final - U.x_final).norm();
+    f << w << "," << hf << "," << hu << "," << bf << "," << bu << "\n";
+    reg.push_back({{"width", w},
+                   {"hysteresis_x_final", vec(H.x_final)},
+                   {"hysteresis_switches", H.switches},
+                   {"boundary_layer_x_final", vec(B.x_final)},
+                   {"hysteresis_to_filippov", hf},
+                   {"hysteresis_to_utkin", hu},
+                   {"boundary_layer_to_filippov", bf},
+                   {"boundary_layer_to_utkin", bu}});
+  }
+  return reg;
+}
+
+/// relay_<scheme>.csv (t, states, lambda, h) and the summary entry of one discrete relay.
+json write_relay(asmc::app::OutputDir& out, const fl::DiscontinuousSystem& sys, const Loaded& L,
+                 fl::RelayScheme scheme) {
+  const auto r = fl::integrate_discrete_relay(sys, scheme, L.x0, L.opt.t0, L.opt.t_end, L.relay_dt);
+  const std::string name = fl::to_string(scheme);
+  std::ofstream f(out.file("relay_" + name + ".csv"));
+  f << std::setprecision(17) << "t";
+  for (const auto& n : sys.state_names()) f << "," << n;
+  f << ",lambda,h\n";
+  double tail = 0;  // largest |h| over the second half of the run
+  for (std::size_t k = 0; k < r.t.size(); ++k) {
+    f << r.t[k];
+    for (int j = 0; j < r.x[k].size(); ++j) f << "," << r.x[k](j);
+    f << "," << r.lambda[k] << "," << r.surface[k] << "\n";
+    if (2 * k >= r.t.size()) tail = std::max(tail, std::abs(r.surface[k]));
+  }
+  return {{"x_final", vec(r.x_final)},
+          {"switches", r.switches},
+          {"steps", r.t.size() - 1},
+          {"max_abs_h_second_half", tail}};
+}
+
+void write_figure(asmc::app::OutputDir& out, const std::vector<std::string>& names,
+                  const std::string& name) {
+  out.file("compare.png");
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 1100," << 300 * (names.size() + 1) << " font 'sans,10'\n"
+     << "set output 'compare.png'\nset datafile separator ','\nset key autotitle columnhead\n"
+     << "set multiplot layout " << names.size() + 1 << ",1 title "
+     << asmc::app::gnuplot_quoted("Filippov vs Utkin: " + name) << "\n"
+     << "set grid\n";
+  for (std::size_t j = 0; j < names.size(); ++j)
+    gp << "set ylabel " << asmc::app::gnuplot_quoted(names[j])
+       << "\nplot 'filippov.csv' using 1:" << j + 2
+       << " with lines lw 2 title 'Filippov', 'utkin.csv' using 1:" << j + 2
+       << " with lines lw 2 dt 2 title 'Utkin'\n";
+  gp << "set xlabel 't'\nset ylabel '|x_F - x_U|'\nplot 'difference.csv' using 1:"
+     << names.size() + 2
+     << " with lines lw 2 lc rgb 'black' title 'difference (norm)'\nunset multiplot\n";
+  asmc::app::run_gnuplot(gp.str(), out.staging());
+}
+
+/// One event-driven run and its wall time [s].
+std::pair<fl::EventDrivenResult, double> timed_run(const fl::DiscontinuousSystem& sys,
+                                                   fl::Construction c, const Loaded& L) {
+  const auto start = std::chrono::steady_clock::now();
+  auto r = fl::integrate_event_driven(sys, c, L.x0, L.opt);
+  return {std::move(r),
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
+}
+
 int run(const Options& o) {
   const Loaded L = load(o);
   const auto sys =
       fl::make_formula_system(L.spec);  // formula errors: InputError with file, key, column
   const auto aff = fl::affinity_of(L.spec);
-  const auto F = fl::integrate_event_driven(*sys, fl::Construction::Filippov, L.x0, L.opt);
-  const auto U = fl::integrate_event_driven(*sys, fl::Construction::Utkin, L.x0, L.opt);
+  const auto [F, wall_F] = timed_run(*sys, fl::Construction::Filippov, L);
+  const auto [U, wall_U] = timed_run(*sys, fl::Construction::Utkin, L);
   const auto names = sys->state_names();
 
   asmc::app::OutputDir out(o.out);
   write_csv(out.file("filippov.csv"), names, F);
   write_csv(out.file("utkin.csv"), names, U);
-  // pointwise difference on the common sample grid (both runs sample the same times)
-  const std::size_t ns = std::min(F.t.size(), U.t.size());
-  double maxd = 0.0, maxd_t = L.opt.t0;
-  {
-    std::ofstream f(out.file("difference.csv"));
-    f << std::setprecision(17) << "t";
-    for (const auto& n : names) f << ",d" << n;
-    f << ",norm\n";
-    for (std::size_t i = 0; i < ns; ++i) {
-      if (F.t[i] != U.t[i]) break;  // a run stopped early (Zeno): grids diverge afterwards
-      const Eigen::VectorXd d = F.x[i] - U.x[i];
-      f << F.t[i];
-      for (int j = 0; j < d.size(); ++j) f << "," << d(j);
-      f << "," << d.norm() << "\n";
-      if (d.norm() > maxd) {
-        maxd = d.norm();
-        maxd_t = F.t[i];
-      }
-    }
-  }
+  const auto [maxd, maxd_t] = write_difference(out.file("difference.csv"), names, F, U, L.opt.t0);
   {
     std::ofstream f(out.file("events.json"));
     f << json{{"filippov", asmc::app::events_json(F.events)},
@@ -209,56 +314,23 @@ int run(const Options& o) {
                   {"states", names},
                   {"affine_in_u", aff.jointly_affine},
                   {"nonaffine", aff.nonaffine},
-                  {"filippov", run_json(F)},
-                  {"utkin", run_json(U)},
+                  {"filippov", run_json(F, wall_F)},
+                  {"utkin", run_json(U, wall_U)},
                   {"max_pointwise_difference", maxd},
                   {"max_difference_at", maxd_t},
                   {"final_difference", (F.x_final - U.x_final).norm()}};
-  if (!L.widths.empty()) {
-    json reg = json::array();
-    std::ofstream f(out.file("regularization.csv"));
-    f << std::setprecision(17)
-      << "width,hysteresis_to_filippov,hysteresis_to_utkin,boundary_layer_to_filippov,"
-      << "boundary_layer_to_utkin\n";
-    for (double w : L.widths) {
-      const auto H = fl::integrate_hysteresis(*sys, L.x0, w, L.opt.t0, L.opt.t_end);
-      const auto B = fl::integrate_boundary_layer(*sys, L.x0, w, L.opt.t0, L.opt.t_end);
-      const double hf = (H.x_final - F.x_final).norm(), hu = (H.x_final - U.x_final).norm();
-      const double bf = (B.x_final - F.x_final).norm(), bu = (B.x_final - U.x_final).norm();
-      f << w << "," << hf << "," << hu << "," << bf << "," << bu << "\n";
-      reg.push_back({{"width", w},
-                     {"hysteresis_x_final", vec(H.x_final)},
-                     {"hysteresis_switches", H.switches},
-                     {"boundary_layer_x_final", vec(B.x_final)},
-                     {"hysteresis_to_filippov", hf},
-                     {"hysteresis_to_utkin", hu},
-                     {"boundary_layer_to_filippov", bf},
-                     {"boundary_layer_to_utkin", bu}});
-    }
-    summary["regularization"] = reg;
-  }
+  if (!L.widths.empty())
+    summary["regularization"] = write_regularization(out.file("regularization.csv"), *sys, L, F, U);
+  if (L.relay_dt > 0)
+    summary["discrete_relay"] = {
+        {"dt", L.relay_dt},
+        {"explicit_euler", write_relay(out, *sys, L, fl::RelayScheme::ExplicitEuler)},
+        {"implicit_euler", write_relay(out, *sys, L, fl::RelayScheme::ImplicitEuler)}};
   {
     std::ofstream f(out.file("summary.json"));
     f << summary.dump(2) << "\n";
   }
-  if (!o.no_figure) {
-    out.file("compare.png");
-    std::ostringstream gp;
-    gp << "set terminal pngcairo size 1100," << 300 * (names.size() + 1) << " font 'sans,10'\n"
-       << "set output 'compare.png'\nset datafile separator ','\nset key autotitle columnhead\n"
-       << "set multiplot layout " << names.size() + 1 << ",1 title "
-       << asmc::app::gnuplot_quoted("Filippov vs Utkin: " + L.name) << "\n"
-       << "set grid\n";
-    for (std::size_t j = 0; j < names.size(); ++j)
-      gp << "set ylabel " << asmc::app::gnuplot_quoted(names[j])
-         << "\nplot 'filippov.csv' using 1:" << j + 2
-         << " with lines lw 2 title 'Filippov', 'utkin.csv' using 1:" << j + 2
-         << " with lines lw 2 dt 2 title 'Utkin'\n";
-    gp << "set xlabel 't'\nset ylabel '|x_F - x_U|'\nplot 'difference.csv' using 1:"
-       << names.size() + 2
-       << " with lines lw 2 lc rgb 'black' title 'difference (norm)'\nunset multiplot\n";
-    asmc::app::run_gnuplot(gp.str(), out.staging());
-  }
+  if (!o.no_figure) write_figure(out, names, L.name);
   out.commit();
   std::cout << "asmc compare: " << L.name << ": Filippov " << fl::to_string(F.status) << " ("
             << F.counters.crossings << " crossings, " << F.counters.entries << " entries, "

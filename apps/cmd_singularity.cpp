@@ -442,39 +442,33 @@ int run_certify(const CommonOptions& o) {
   return r.outcome == "certified" ? 0 : 1;
 }
 
-int run_mesh(const CommonOptions& o) {
-  Job j = read_job(o.scenario, o.overrides);
-  if (!j.has_mesh)
-    throw asmc::InputError(o.scenario + ": singularity.mesh", "missing table [singularity.mesh]");
-  const asmc::Hexapod h(j.params);
-  const std::string where = o.scenario + ": singularity.mesh";
-  asmc::app::OutputDir out(o.out);
-  const auto m = sg::mesh_singular_locus(h, j.mesh, where);
-  const double relative_det = sg::max_relative_raw_determinant(h, j.mesh);
-  const bool identically_singular = relative_det < sg::identically_singular_tolerance;
-  // the det scale of the box: largest |det W_raw| on a 9^3 grid
-  double scale = 0, residual = 0;
+/// The det scale of the mesh box: the largest |det W_raw| on a 9^3 grid of its positions.
+double determinant_scale(const asmc::Hexapod& h, const sg::MeshSpec& box) {
+  double scale = 0;
   for (int a = 0; a < 9; ++a)
     for (int b = 0; b < 9; ++b)
       for (int c = 0; c < 9; ++c) {
         const Eigen::Vector3d t(a / 8.0, b / 8.0, c / 8.0);
-        const Eigen::Vector3d p = j.mesh.lower + t.cwiseProduct(j.mesh.upper - j.mesh.lower);
-        scale = std::max(scale, std::abs(sg::raw_line_determinant(h, p, j.mesh.orientation)));
+        const Eigen::Vector3d p = box.lower + t.cwiseProduct(box.upper - box.lower);
+        scale = std::max(scale, std::abs(sg::raw_line_determinant(h, p, box.orientation)));
       }
-  for (const auto& v : m.vertices)
-    residual = std::max(residual, std::abs(sg::raw_line_determinant(h, v, j.mesh.orientation)));
-  sg::write_off(m, out.file("locus.off"));
-  {
-    std::ofstream f(out.file("locus_triangles.dat"));  // gnuplot: one closed triangle per block
-    f << std::setprecision(9);
-    for (const auto& t : m.triangles) {
-      for (int k : {0, 1, 2, 0}) {
-        const auto& v = m.vertices[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])];
-        f << v.x() << " " << v.y() << " " << v.z() << "\n";
-      }
-      f << "\n\n";
+  return scale;
+}
+
+/// gnuplot data: one closed triangle per block.
+void write_triangles(const sg::TriangleMesh& m, const std::filesystem::path& path) {
+  std::ofstream f(path);
+  f << std::setprecision(9);
+  for (const auto& t : m.triangles) {
+    for (int k : {0, 1, 2, 0}) {
+      const auto& v = m.vertices[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])];
+      f << v.x() << " " << v.y() << " " << v.z() << "\n";
     }
+    f << "\n\n";
   }
+}
+
+std::string mesh_figure_script(const Job& j, const sg::TriangleMesh& m, bool identically_singular) {
   std::ostringstream gp;
   gp << "set terminal pngcairo size 1000,800 font 'Sans,11'\nset output 'locus.png'\n"
      << "set termoption noenhanced\nset xlabel 'X [m]'\nset ylabel 'Y [m]'\nset zlabel 'Z [m]'\n"
@@ -496,8 +490,27 @@ int run_mesh(const CommonOptions& o) {
     gp << "splot 'locus_triangles.dat' using 1:2:3 with polygons fs solid 1.0 fc rgb "
           "'#5090d0' title '"
        << m.triangles.size() << " triangles (CGAL Mesh_3)'\n";
+  return gp.str();
+}
+
+int run_mesh(const CommonOptions& o) {
+  Job j = read_job(o.scenario, o.overrides);
+  if (!j.has_mesh)
+    throw asmc::InputError(o.scenario + ": singularity.mesh", "missing table [singularity.mesh]");
+  const asmc::Hexapod h(j.params);
+  const std::string where = o.scenario + ": singularity.mesh";
+  asmc::app::OutputDir out(o.out);
+  const auto m = sg::mesh_singular_locus(h, j.mesh, where);
+  const double relative_det = sg::max_relative_raw_determinant(h, j.mesh);
+  const bool identically_singular = relative_det < sg::identically_singular_tolerance;
+  const double scale = determinant_scale(h, j.mesh);
+  double residual = 0;
+  for (const auto& v : m.vertices)
+    residual = std::max(residual, std::abs(sg::raw_line_determinant(h, v, j.mesh.orientation)));
+  sg::write_off(m, out.file("locus.off"));
+  write_triangles(m, out.file("locus_triangles.dat"));
   out.file("locus.png");
-  asmc::app::run_gnuplot(gp.str(), out.staging());
+  asmc::app::run_gnuplot(mesh_figure_script(j, m, identically_singular), out.staging());
   nlohmann::json summary;
   summary["command"] = "singularity mesh";
   summary["scenario"] = o.scenario;

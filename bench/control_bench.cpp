@@ -54,9 +54,12 @@ std::unique_ptr<asmc::Controller> make(int which, const asmc::Plant& p) {
       return std::make_unique<asmc::ObserverSmcController>(p, o);
     }
     case 5:
-      return std::make_unique<asmc::PidController>(
-          p, asmc::PidConfig{Eigen::VectorXd::Constant(n, 10), Eigen::VectorXd::Ones(n),
-                             Eigen::VectorXd::Constant(n, 5), t});
+      return std::make_unique<asmc::PidController>(p,
+                                                   asmc::PidConfig{{},
+                                                                   Eigen::VectorXd::Constant(n, 10),
+                                                                   Eigen::VectorXd::Ones(n),
+                                                                   Eigen::VectorXd::Constant(n, 5),
+                                                                   t});
     case 6: {
       asmc::AdaptivePidConfig a;
       a.x1_target = t;

@@ -58,11 +58,8 @@ double high_frequency_energy(std::vector<double>& x, double dt, double f_c) {
   return sum;
 }
 
-}  // namespace
-
-PerformanceMetrics compute_metrics(const Eigen::VectorXd& t, const Eigen::MatrixXd& u,
-                                   const Eigen::MatrixXd& sigma, const MetricsOptions& o,
-                                   const Eigen::MatrixXd& error) {
+void check_inputs(const Eigen::VectorXd& t, const Eigen::MatrixXd& u, const Eigen::MatrixXd& sigma,
+                  const MetricsOptions& o, const Eigen::MatrixXd& error) {
   const Eigen::Index N = t.size();
   if (N < 3) throw InputError("metrics", "need at least 3 samples");
   if (u.rows() != N || sigma.rows() != N || (error.size() > 0 && error.rows() != N))
@@ -70,12 +67,14 @@ PerformanceMetrics compute_metrics(const Eigen::VectorXd& t, const Eigen::Matrix
   if (!(o.sampling_period > 0)) throw InputError("metrics", "sampling period must be > 0");
   for (Eigen::Index j = 1; j < N; ++j)
     if (!(t(j) > t(j - 1))) throw InputError("metrics", "times must increase");
+}
 
-  PerformanceMetrics m;
-  m.sampling_period = o.sampling_period;
-  m.cutoff_frequency = o.cutoff_fraction / o.sampling_period;
-
-  // reaching
+/// Reaching: the first sample with |sigma| <= tol; settling: the sample after the last one
+/// outside the band around the error (sigma when no error is given).
+void reaching_and_settling(const Eigen::VectorXd& t, const Eigen::MatrixXd& sigma,
+                           const MetricsOptions& o, const Eigen::MatrixXd& error,
+                           PerformanceMetrics& m) {
+  const Eigen::Index N = t.size();
   const double s0 = sigma.row(0).norm();
   const double tol = o.sigma_tolerance >= 0 ? o.sigma_tolerance : std::max(1e-2 * s0, 1e-12);
   m.reaching_time = kNaN;
@@ -85,8 +84,6 @@ PerformanceMetrics compute_metrics(const Eigen::VectorXd& t, const Eigen::Matrix
       m.reaching_time = t(j);
       break;
     }
-
-  // settling
   const Eigen::MatrixXd& e = error.size() > 0 ? error : sigma;
   const double band = o.settling_band * e.row(0).norm();
   m.settling_time = kNaN;
@@ -97,24 +94,12 @@ PerformanceMetrics compute_metrics(const Eigen::VectorXd& t, const Eigen::Matrix
     m.settled = true;
     m.settling_time = t(last_out + 1);
   }
+}
 
-  // whole run: peak and energy
-  m.peak_u = u.cwiseAbs().maxCoeff();
-  for (Eigen::Index j = 1; j < N; ++j)
-    m.energy += 0.5 * (t(j) - t(j - 1)) * (u.row(j).squaredNorm() + u.row(j - 1).squaredNorm());
-
-  // steady window
-  double w0 = o.window_start >= 0 ? o.window_start
-                                  : (m.reached ? m.reaching_time + o.window_margin : t(N - 1));
-  m.window_start = std::min(w0, t(N - 1));
-  m.window_end = t(N - 1);
-  const Eigen::Index j0 = std::lower_bound(t.data(), t.data() + N, m.window_start) - t.data();
-  const double duration = m.window_end - m.window_start;
-  if (N - j0 < 3 || !(duration > 0)) {
-    m.total_variation_per_second = m.high_frequency_rms = m.switches_per_second = m.sigma_rms =
-        kNaN;
-    return m;
-  }
+/// Total variation, sign switches and sigma RMS over the steady window [t(j0), end].
+void window_statistics(const Eigen::MatrixXd& u, const Eigen::MatrixXd& sigma, Eigen::Index j0,
+                       double duration, PerformanceMetrics& m) {
+  const Eigen::Index N = u.rows();
   double tv = 0, s2 = 0;
   long switches = 0;
   std::vector<double> last_sign(u.cols(), 0.0);
@@ -132,12 +117,18 @@ PerformanceMetrics compute_metrics(const Eigen::VectorXd& t, const Eigen::Matrix
   m.total_variation_per_second = tv / duration;
   m.switches_per_second = switches / duration;
   m.sigma_rms = std::sqrt(s2 / double(N - j0));
+}
 
-  // high-frequency RMS by Parseval on a uniform resampling
+/// High-frequency RMS of u by Parseval on a uniform resampling of the steady window at the
+/// median step.
+double high_frequency_rms(const Eigen::VectorXd& t, const Eigen::MatrixXd& u, Eigen::Index j0,
+                          const PerformanceMetrics& m) {
+  const Eigen::Index N = t.size();
   std::vector<double> dts;
   for (Eigen::Index j = j0 + 1; j < N; ++j) dts.push_back(t(j) - t(j - 1));
   std::nth_element(dts.begin(), dts.begin() + dts.size() / 2, dts.end());
   const double dt = dts[dts.size() / 2];
+  const double duration = m.window_end - m.window_start;
   const auto M = static_cast<Eigen::Index>(std::floor(duration / dt)) + 1;
   if (M > std::numeric_limits<int>::max())
     throw InputError("metrics",
@@ -148,7 +139,38 @@ PerformanceMetrics compute_metrics(const Eigen::VectorXd& t, const Eigen::Matrix
     resample(t, u, i, m.window_start, dt, x.data(), M);
     hf2 += high_frequency_energy(x, dt, m.cutoff_frequency);
   }
-  m.high_frequency_rms = std::sqrt(hf2) / double(M);
+  return std::sqrt(hf2) / double(M);
+}
+
+}  // namespace
+
+PerformanceMetrics compute_metrics(const Eigen::VectorXd& t, const Eigen::MatrixXd& u,
+                                   const Eigen::MatrixXd& sigma, const MetricsOptions& o,
+                                   const Eigen::MatrixXd& error) {
+  check_inputs(t, u, sigma, o, error);
+  const Eigen::Index N = t.size();
+  PerformanceMetrics m;
+  m.sampling_period = o.sampling_period;
+  m.cutoff_frequency = o.cutoff_fraction / o.sampling_period;
+  reaching_and_settling(t, sigma, o, error, m);
+  m.peak_u = u.cwiseAbs().maxCoeff();  // whole run: peak and energy (trapezoid)
+  for (Eigen::Index j = 1; j < N; ++j)
+    m.energy += 0.5 * (t(j) - t(j - 1)) * (u.row(j).squaredNorm() + u.row(j - 1).squaredNorm());
+
+  const double w0 = o.window_start >= 0
+                        ? o.window_start
+                        : (m.reached ? m.reaching_time + o.window_margin : t(N - 1));
+  m.window_start = std::min(w0, t(N - 1));
+  m.window_end = t(N - 1);
+  const Eigen::Index j0 = std::lower_bound(t.data(), t.data() + N, m.window_start) - t.data();
+  const double duration = m.window_end - m.window_start;
+  if (N - j0 < 3 || !(duration > 0)) {
+    m.total_variation_per_second = m.high_frequency_rms = m.switches_per_second = m.sigma_rms =
+        kNaN;
+    return m;
+  }
+  window_statistics(u, sigma, j0, duration, m);
+  m.high_frequency_rms = high_frequency_rms(t, u, j0, m);
   return m;
 }
 

@@ -86,7 +86,7 @@ TEST_CASE("closed loop: no heap allocation per right-hand-side call or sample", 
   smc.c = c, smc.x1_target = target, smc.rho = 1, smc.boundary_layer = 0.05;
   asmc::ObserverSmcLaw obs;
   obs.params = {c, target, 0.2, 1, 1, 20, 5, 0.4, 0.5, 2, 20, 1};
-  asmc::PidLaw pid{two(10, 10), two(1, 1), two(5, 5), target};
+  asmc::PidLaw pid{{}, two(10, 10), two(1, 1), two(5, 5), target};
   for (double noise : {0.0, 1e-4}) {
     check_no_allocation_per_call(asmc::ConventionalSmcController(*plant, smc), *plant, noise, true);
     check_no_allocation_per_call(asmc::ObserverSmcController(*plant, obs), *plant, noise, false);

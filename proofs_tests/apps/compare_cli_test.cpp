@@ -126,3 +126,47 @@ TEST_CASE("asmc compare: twisting scenario stops on Zeno, exit 3, accumulation t
   const auto ev = read_json(out / "events.json");
   CHECK(ev["filippov"].back()["kind"] == "zeno");
 }
+
+TEST_CASE("asmc compare: [run] zeno_window, zeno_ratio, tangency_tol, touch_tol are keys",
+          "[zeno][filippov][cli]") {
+  const std::string scen = std::string(ASMC_SOURCE_DIR) + "/scenarios/compare/twisting.toml";
+  // a shorter window detects the accumulation after fewer events: an earlier stop
+  const fs::path d24 = fresh_dir("twisting-w24"), d6 = fresh_dir("twisting-w6");
+  REQUIRE(run("compare " + scen + " --out " + d24.string() + " --no-figure") == 3);
+  REQUIRE(run("compare " + scen + " --out " + d6.string() +
+              " --no-figure --set run.zeno_window=6 --set run.tangency_tol=1e-8 --set "
+              "run.touch_tol=1e-8 --set run.zeno_ratio=0.9") == 3);
+  const auto s24 = read_json(d24 / "summary.json"), s6 = read_json(d6 / "summary.json");
+  CHECK(s6["filippov"]["t_final"].get<double>() < s24["filippov"]["t_final"].get<double>());
+  CHECK(s6["filippov"]["counters"]["crossings"].get<long>() <
+        s24["filippov"]["counters"]["crossings"].get<long>());
+  CHECK(s24["filippov"]["wall_time_s"].get<double>() > 0.0);
+  for (const char* bad : {"run.zeno_ratio=1.5", "run.zeno_window=2", "run.touch_tol=0"}) {
+    const fs::path out = fresh_dir("twisting-bad");
+    INFO(bad);
+    CHECK(run("compare " + scen + " --out " + out.string() + " --set " + bad) == 2);
+    CHECK_FALSE(fs::exists(out));
+  }
+}
+
+TEST_CASE("asmc compare: [discrete] relays, explicit Euler chatters, implicit Euler stays on s = 0",
+          "[eq2.29][filippov][cli][relay]") {
+  const std::string scen = std::string(ASMC_SOURCE_DIR) + "/scenarios/compare/relay.toml";
+  const fs::path out = fresh_dir("relay");
+  REQUIRE(run("compare " + scen + " --out " + out.string() + " --no-figure") == 0);
+  for (const char* f : {"relay_explicit_euler.csv", "relay_implicit_euler.csv"})
+    CHECK(fs::exists(out / f));
+  const auto d = read_json(out / "summary.json")["discrete_relay"];
+  CHECK(d["dt"] == 0.01);
+  CHECK(d["explicit_euler"]["steps"] == 400);
+  CHECK(d["implicit_euler"]["max_abs_h_second_half"].get<double>() < 1e-13);
+  CHECK(d["explicit_euler"]["max_abs_h_second_half"].get<double>() > 1e-3);
+  CHECK(d["explicit_euler"]["switches"].get<long>() > 100);
+  CHECK(d["implicit_euler"]["switches"] == 0);
+  // both schemes approach the continuous sliding solution x1 + x2 = 0, x1 decaying
+  const auto xf = d["implicit_euler"]["x_final"];
+  CHECK(std::abs(xf[0].get<double>() + xf[1].get<double>()) < 1e-13);
+  const fs::path bad = fresh_dir("relay-bad");
+  CHECK(run("compare " + scen + " --out " + bad.string() + " --set discrete.dt=1e-9") == 2);
+  CHECK_FALSE(fs::exists(bad));
+}

@@ -65,9 +65,11 @@ TEST_CASE("PID and adaptive PID bring a damped oscillator to the target", "[cont
                               Eigen::MatrixXd::Identity(1, 1));
   const asmc_test::Xi none = asmc_test::no_disturbance;
   const Eigen::VectorXd target = Eigen::VectorXd::Constant(1, 1.0);
-  const asmc::PidController pid(
-      plant, asmc::PidConfig{Eigen::VectorXd::Constant(1, 20), Eigen::VectorXd::Constant(1, 5),
-                             Eigen::VectorXd::Constant(1, 8), target});
+  const asmc::PidController pid(plant, asmc::PidConfig{{},
+                                                       Eigen::VectorXd::Constant(1, 20),
+                                                       Eigen::VectorXd::Constant(1, 5),
+                                                       Eigen::VectorXd::Constant(1, 8),
+                                                       target});
   const auto a = asmc_test::run_continuous(plant, pid, none, Eigen::Vector2d(0, 0), 10.0, 1e-3);
   CHECK(std::abs(a.x.back()(0) - 1.0) < 1e-2);
   asmc::AdaptivePidConfig ac;

@@ -246,8 +246,11 @@ TEST_CASE(
     "[control][interval][law_identity]") {
   rc::prop("random gains, plants and states", [] {
     const Draw d = draw();
-    asmc::PidLaw pid{*vector_in(d.n, 0.0, 20.0), *vector_in(d.n, 0.0, 5.0),
-                     *vector_in(d.n, 0.0, 10.0), *vector_in(d.n, -1.0, 1.0),
+    asmc::PidLaw pid{{},
+                     *vector_in(d.n, 0.0, 20.0),
+                     *vector_in(d.n, 0.0, 5.0),
+                     *vector_in(d.n, 0.0, 10.0),
+                     *vector_in(d.n, -1.0, 1.0),
                      *rc::gen::arbitrary<bool>()};
     check_law(pid, pid.cast<Interval>(), d.model, d.x, *vector_in(d.n, -1.0, 1.0), d.t,
               *in_range(1e-9, 1e-3));

@@ -91,6 +91,90 @@ SuperTwistingParams<double> read_observer_law(const TomlSection& t, int n, doubl
   return p;
 }
 
+namespace {
+
+EquivalentAdaptiveConfig read_equivalent_adaptive(const TomlSection& t, int n) {
+  EquivalentAdaptiveConfig c;
+  c.c = per_axis_positive(t, "c", n, 1.0);
+  c.x1_target = target(t, n);
+  c.per_component = t.boolean("per_component", true);
+  const int m = c.per_component ? n : 1;
+  c.gamma0 = t.positive("gamma0", 3.0);
+  c.k_min = per_axis_positive(t, "k_min", m, 0.04);
+  c.k_max = per_axis_positive(t, "k_max", m, 10.0);
+  c.k0 = per_axis_positive(t, "k0", m, 2.8);
+  c.varrho = t.positive("varrho", 0.95);
+  if (!(c.varrho < 1.0)) t.fail("varrho", "must lie in (0, 1)");
+  c.tau = t.positive("tau", 0.04);
+  c.lambda = t.nonnegative("lambda", 0.0);
+  c.varsigma = t.positive("varsigma", 1.0);
+  c.cancel_known = t.boolean("cancel_known", true);
+  c.discretization = discretization(t);
+  for (int i = 0; i < m; ++i) {
+    if (c.k_min(i) > c.k_max(i)) t.fail("k_min", "must be <= k_max");
+    if (c.k0(i) < c.k_min(i) || c.k0(i) > c.k_max(i)) t.fail("k0", "must lie in [k_min, k_max]");
+  }
+  return c;
+}
+
+RegularizedConfig read_regularized(const TomlSection& t, int n, double L,
+                                   asmc::EpsilonPolicy epsilon) {
+  RegularizedConfig c;
+  c.c = per_axis_positive(t, "c", n, 1.0);
+  c.x1_target = target(t, n);
+  c.xi_plus = t.nonnegative("xi_plus", L);
+  c.rho = t.positive("rho", 1.0);
+  c.k_max = t.positive("k_max", 1e6);
+  c.epsilon = epsilon ? epsilon : constant_epsilon(t.nonnegative("eps", 0.01));
+  if (epsilon && t.has("eps"))
+    t.fail("eps", "given, but the scenario's epsilon policy overrides it");
+  c.discretization = discretization(t);
+  return c;
+}
+
+/// The PID baselines' shared output keys (pid.hpp, PidOutputStage).
+template <class Config>
+void read_pid_output(const TomlSection& t, Config& c) {
+  c.invert_g = t.boolean("invert_g", false);
+  c.gravity_compensation = t.boolean("gravity_compensation", false);
+  if (c.gravity_compensation && !c.invert_g)
+    t.fail("gravity_compensation", "needs invert_g = true (the compensation is g^-1 f(x1, 0))");
+}
+
+PidConfig read_pid(const TomlSection& t, int n) {
+  PidConfig c;
+  c.kp = per_axis(t, "kp", n, 10.0);
+  c.ki = per_axis(t, "ki", n, 1.0);
+  c.kd = per_axis(t, "kd", n, 5.0);
+  c.x1_target = target(t, n);
+  read_pid_output(t, c);
+  return c;
+}
+
+AdaptivePidConfig read_adaptive_pid(const TomlSection& t, int n) {
+  AdaptivePidConfig c;
+  c.x1_target = target(t, n);
+  c.K = t.positive("K", 10.0);
+  c.eta = t.has("eta") ? Eigen::Vector3d(t.vector("eta", 3)) : c.eta;
+  c.w0 = t.has("w0") ? Eigen::Vector3d(t.vector("w0", 3)) : c.w0;
+  if ((c.eta.array() < 0.0).any()) t.fail("eta", "learning rates must be >= 0");
+  if (!(c.w0.cwiseAbs().sum() > 0.0)) t.fail("w0", "must not be all zero");
+  read_pid_output(t, c);
+  return c;
+}
+
+LowpassDifferentiatorConfig read_lowpass(const TomlSection& t, int n, double L) {
+  LowpassDifferentiatorConfig c;
+  c.smc = smc_config(t, n, L);
+  if (c.smc.gain_mode == SmcGainMode::StateNorm) t.fail("gain", "must be fixed or bound here");
+  c.tau_prefilter = t.positive("tau_prefilter", 0.01);
+  c.tau_derivative = t.positive("tau_derivative", 0.01);
+  c.y0 = t.has("y0") ? t.vector("y0", n) : Eigen::VectorXd::Zero(n);
+  return c;
+}
+
+}  // namespace
+
 std::unique_ptr<asmc::Controller> make_controller(const TomlSection& t, const asmc::Plant& plant,
                                                   double disturbance_bound,
                                                   asmc::EpsilonPolicy epsilon) {
@@ -98,7 +182,11 @@ std::unique_ptr<asmc::Controller> make_controller(const TomlSection& t, const as
   const std::string type = t.choice("type", controller_types(), "none");
   const double L = disturbance_bound;
   if (type == "none") return std::make_unique<ZeroController>(n);
-
+  auto make = [&]<class C>(auto config) {
+    return build(t, [&]() -> std::unique_ptr<asmc::Controller> {
+      return std::make_unique<C>(plant, config);
+    });
+  };
   if (type == "smc" || type == "smc_boundary_layer") {
     SmcConfig c = smc_config(t, n, L);
     if (type == "smc_boundary_layer")
@@ -106,91 +194,23 @@ std::unique_ptr<asmc::Controller> make_controller(const TomlSection& t, const as
     else
       c.discretization = discretization(t);
     c.cancel_known = t.boolean("cancel_known", true);
-    return build(t, [&] { return std::make_unique<ConventionalSmcController>(plant, c); });
+    return make.operator()<ConventionalSmcController>(c);
   }
-
-  if (type == "smc_equivalent_adaptive") {
-    EquivalentAdaptiveConfig c;
-    c.c = per_axis_positive(t, "c", n, 1.0);
-    c.x1_target = target(t, n);
-    c.per_component = t.boolean("per_component", true);
-    const int m = c.per_component ? n : 1;
-    c.gamma0 = t.positive("gamma0", 3.0);
-    c.k_min = per_axis_positive(t, "k_min", m, 0.04);
-    c.k_max = per_axis_positive(t, "k_max", m, 10.0);
-    c.k0 = per_axis_positive(t, "k0", m, 2.8);
-    c.varrho = t.positive("varrho", 0.95);
-    if (!(c.varrho < 1.0)) t.fail("varrho", "must lie in (0, 1)");
-    c.tau = t.positive("tau", 0.04);
-    c.lambda = t.nonnegative("lambda", 0.0);
-    c.varsigma = t.positive("varsigma", 1.0);
-    c.cancel_known = t.boolean("cancel_known", true);
-    c.discretization = discretization(t);
-    for (int i = 0; i < m; ++i) {
-      if (c.k_min(i) > c.k_max(i)) t.fail("k_min", "must be <= k_max");
-      if (c.k0(i) < c.k_min(i) || c.k0(i) > c.k_max(i)) t.fail("k0", "must lie in [k_min, k_max]");
-    }
-    return build(t, [&] { return std::make_unique<EquivalentAdaptiveSmcController>(plant, c); });
-  }
-
-  if (type == "regularized_smc") {
-    RegularizedConfig c;
-    c.c = per_axis_positive(t, "c", n, 1.0);
-    c.x1_target = target(t, n);
-    c.xi_plus = t.nonnegative("xi_plus", L);
-    c.rho = t.positive("rho", 1.0);
-    c.k_max = t.positive("k_max", 1e6);
-    c.epsilon = epsilon ? epsilon : constant_epsilon(t.nonnegative("eps", 0.01));
-    if (epsilon && t.has("eps"))
-      t.fail("eps", "given, but the scenario's epsilon policy overrides it");
-    c.discretization = discretization(t);
-    return build(t, [&] { return std::make_unique<RegularizedSmcController>(plant, c); });
-  }
-
+  if (type == "smc_equivalent_adaptive")
+    return make.operator()<EquivalentAdaptiveSmcController>(read_equivalent_adaptive(t, n));
+  if (type == "regularized_smc")
+    return make.operator()<RegularizedSmcController>(read_regularized(t, n, L, epsilon));
   if (type == "adaptive_smc_observer") {
     ObserverSmcConfig c;
     c.params = read_observer_law(t, n, L);
     c.x1_hat0 = t.has("x1_hat0") ? t.vector("x1_hat0", n) : Eigen::VectorXd::Zero(n);
     c.x2_hat0 = t.has("x2_hat0") ? t.vector("x2_hat0", n) : Eigen::VectorXd::Zero(n);
-    return build(t, [&] { return std::make_unique<ObserverSmcController>(plant, c); });
+    return make.operator()<ObserverSmcController>(c);
   }
-
-  if (type == "pid") {
-    PidConfig c;
-    c.kp = per_axis(t, "kp", n, 10.0);
-    c.ki = per_axis(t, "ki", n, 1.0);
-    c.kd = per_axis(t, "kd", n, 5.0);
-    c.x1_target = target(t, n);
-    c.invert_g = t.boolean("invert_g", false);
-    c.gravity_compensation = t.boolean("gravity_compensation", false);
-    if (c.gravity_compensation && !c.invert_g)
-      t.fail("gravity_compensation", "needs invert_g = true (the compensation is g^-1 f(x1, 0))");
-    return build(t, [&] { return std::make_unique<PidController>(plant, c); });
-  }
-
-  if (type == "adaptive_pid") {
-    AdaptivePidConfig c;
-    c.x1_target = target(t, n);
-    c.K = t.positive("K", 10.0);
-    c.eta = t.has("eta") ? Eigen::Vector3d(t.vector("eta", 3)) : c.eta;
-    c.w0 = t.has("w0") ? Eigen::Vector3d(t.vector("w0", 3)) : c.w0;
-    if ((c.eta.array() < 0.0).any()) t.fail("eta", "learning rates must be >= 0");
-    if (!(c.w0.cwiseAbs().sum() > 0.0)) t.fail("w0", "must not be all zero");
-    c.invert_g = t.boolean("invert_g", false);
-    c.gravity_compensation = t.boolean("gravity_compensation", false);
-    if (c.gravity_compensation && !c.invert_g)
-      t.fail("gravity_compensation", "needs invert_g = true (the compensation is g^-1 f(x1, 0))");
-    return build(t, [&] { return std::make_unique<AdaptivePidController>(plant, c); });
-  }
-
-  // smc_lowpass_differentiator
-  LowpassDifferentiatorConfig c;
-  c.smc = smc_config(t, n, L);
-  if (c.smc.gain_mode == SmcGainMode::StateNorm) t.fail("gain", "must be fixed or bound here");
-  c.tau_prefilter = t.positive("tau_prefilter", 0.01);
-  c.tau_derivative = t.positive("tau_derivative", 0.01);
-  c.y0 = t.has("y0") ? t.vector("y0", n) : Eigen::VectorXd::Zero(n);
-  return build(t, [&] { return std::make_unique<LowpassDifferentiatorSmcController>(plant, c); });
+  if (type == "pid") return make.operator()<PidController>(read_pid(t, n));
+  if (type == "adaptive_pid")
+    return make.operator()<AdaptivePidController>(read_adaptive_pid(t, n));
+  return make.operator()<LowpassDifferentiatorSmcController>(read_lowpass(t, n, L));
 }
 
 }  // namespace asmc::app

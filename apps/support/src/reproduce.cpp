@@ -387,143 +387,191 @@ std::string pareto_table(const std::vector<ParetoSpec>& specs) {
   return md.str() + "\n";
 }
 
+/// The manifest, parsed and validated before anything runs (bad input writes nothing).
+struct Manifest {
+  std::string title;
+  std::vector<StudySpec> studies;
+  std::vector<VerificationSpec> verifications;
+  std::vector<SingularityMapSpec> maps;
+  std::vector<fs::path> suites;  // property suites (docs/check.md), run without --only
+  std::vector<ParetoSpec> pareto;
+};
+
+Manifest load_manifest(const ReproduceOptions& opt) {
+  const TomlDocument doc = TomlDocument::load(opt.manifest);
+  const TomlSection root = doc.root();
+  const fs::path base = opt.manifest.parent_path();
+  Manifest m;
+  m.title = root.string("title", "asmc reproduce");
+  for (const auto& s : root.sections("study")) {
+    StudySpec st = parse_study(s, base, opt.quick);
+    if (opt.only.empty() || std::find(opt.only.begin(), opt.only.end(), st.id) != opt.only.end())
+      m.studies.push_back(std::move(st));
+  }
+  m.verifications = parse_verifications(root, base, opt.out, opt.only);
+  m.maps = parse_singularity_maps(root, base, opt.only, opt.quick);
+  if (root.has("suites"))
+    for (const auto& f : root.strings("suites")) m.suites.push_back(base / f);
+  m.pareto = parse_pareto(root);
+  doc.finish();
+  if (m.studies.empty() && m.verifications.empty() && m.maps.empty())
+    throw InputError("--only", "no study of " + opt.manifest.string() + " matches");
+  for (const auto& st : m.studies)
+    for (const auto& r : st.runs) (void)load_scenario(r.scenario, r.overrides);
+  return m;
+}
+
+struct ClaimTally {
+  int reproduced = 0, partly = 0, not_reproduced = 0;
+};
+
+/// Progress over the runs of every study, on a terminal only.
+struct RunProgress {
+  int total = 0, done = 0;
+  void next(const std::string& study, const std::string& run) {
+    ++done;
+    if (show_progress())
+      std::cerr << "\r[" << done << "/" << total << "] " << study << " " << run
+                << "                    " << std::flush;
+  }
+};
+
+/// One row of a study's run table (the leg-stroke cell for hexapod runs).
+std::string run_row(const RunSpec& r, const RunData& data, const nlohmann::json& summary,
+                    const fs::path& base) {
+  std::ostringstream row;
+  row << "| " << r.name << " | `" << fs::relative(r.scenario, base).string() << "` | "
+      << data.scenario.controller_type << " | " << to_string(data.scenario.settings.mode) << " | "
+      << fmt(data.scenario.settings.h) << " | " << stepper_name(data.scenario) << " | "
+      << data.result.counters.steps << " | " << data.result.counters.rhs_calls << " | "
+      << fmt(data.result.wall_time_s) << " | " << fmt(summary["final_error"].get<double>()) << " | "
+      << settling_cell(summary) << " | " << fmt(data.result.max_abs_u)
+      << (data.result.diverged ? " (diverged: " + data.result.message + ")" : "") << " |";
+  if (data.scenario.hexapod) row << " " << leg_stroke_cell(summary) << " |";
+  row << "\n";
+  return row.str();
+}
+
+std::string run_table(const std::string& rows, bool hexapod_runs) {
+  std::ostringstream md;
+  md << "| run | scenario | controller | mode | h [s] | stepper | steps | RHS calls | wall [s] | "
+        "final error | settling [s] | max abs u |"
+     << (hexapod_runs ? " leg stroke |" : "")
+     << "\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+     << (hexapod_runs ? " --- |" : "") << "\n"
+     << rows;
+  if (hexapod_runs)
+    md << "\nLeg stroke: every recorded pose's leg lengths (4.6) against the actuators' "
+          "stroke [leg_length_min, leg_length_max] (docs/hexapod.md, \"Leg strokes\"); a "
+          "hexapod run without a table value uses the default +-14.1 mm about the home leg "
+          "lengths.\n";
+  return md.str();
+}
+
+/// The claims of one study: their rows (also appended to the report's claims table).
+std::string claim_rows(const StudySpec& st, const std::map<std::string, RunData>& runs, bool quick,
+                       ClaimTally& tally, std::ostringstream& claims_md) {
+  std::ostringstream md;
+  md << "| claim | the seed says | asmc measures | verdict |\n| --- | --- | --- | --- |\n";
+  for (const auto& c : st.claims) {
+    const MeasureValue mv = evaluate_measure(c.measure, c.table, runs);
+    const RunCheck pre =
+        quick ? quick_precondition(c.table, runs) : check_claim_precondition(c.table, runs);
+    const std::string v = pre.ok ? verdict(c, mv.value) : "not reproduced";
+    const std::string reason = verdict_reason(c, pre, mv.value);
+    (v == "reproduced" ? tally.reproduced : v == "partly" ? tally.partly : tally.not_reproduced)++;
+    std::string measured = fmt(mv.value) + (c.unit.empty() ? "" : " " + c.unit) + " (" + mv.detail +
+                           "; reproduced in [" + fmt(c.lo) + ", " + fmt(c.hi) + "])";
+    std::string why =
+        (reason.empty() ? "" : " (" + reason + ")") + (c.note.empty() ? "" : " " + c.note);
+    const std::string row = cell(c.text) + " | " + cell(c.seed) + " | " + cell(measured) + " | **" +
+                            v + "**" + cell(why) + " |\n";
+    md << "| " << row;
+    claims_md << "| " << st.id << " | " << row;
+  }
+  md << "\n";
+  return md.str();
+}
+
+/// Runs one study (its runs, figures and claims); returns its report section. `failures`
+/// counts diverged runs.
+std::string run_study(const StudySpec& st, const ReproduceOptions& opt, OutputDir& out,
+                      RunProgress& progress, int& failures, ClaimTally& tally,
+                      std::ostringstream& claims_md) {
+  std::ostringstream md;
+  std::map<std::string, RunData> runs;
+  md << "\n## " << st.id << " " << st.title << "\n\n";
+  if (!st.summary.empty()) md << st.summary << "\n\n";
+  std::string rows;
+  bool hexapod_runs = false;
+  std::ostringstream metrics_md;
+  metrics_md << "Chattering and performance metrics (control/metrics.hpp, docs/simulate.md): "
+                "steady window from the reaching time + 0.1 s, high-frequency RMS above a "
+                "tenth of the sampling rate 1/h, on the recorded samples.\n\n"
+                "| run | h [s] | stepper | reaching [s] | settling [s] | TV(u)/s | HF RMS(u) | "
+                "switches/s | RMS sigma | peak abs u | energy |\n"
+                "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const auto& r : st.runs) {
+    progress.next(st.id, r.name);
+    RunData data{load_scenario(r.scenario, r.overrides), {}};
+    data.result = simulate_scenario(data.scenario);
+    const auto summary =
+        write_run(out, "runs/" + st.id + "/" + r.name + "/", data.scenario, data.result, false);
+    if (data.result.diverged) ++failures;
+    rows += run_row(r, data, summary, opt.manifest.parent_path());
+    if (data.scenario.hexapod) {
+      hexapod_runs = true;
+      if (const std::string w = leg_stroke_warning(summary); !w.empty())
+        std::cerr << (show_progress() ? "\n" : "") << "asmc reproduce: warning: " << st.id << "/"
+                  << r.name << ": " << w << "\n";
+    }
+    metrics_md << metrics_row(r.name, data.scenario, summary);
+    runs.emplace(r.name, std::move(data));
+  }
+  md << run_table(rows, hexapod_runs) << "\n" << metrics_md.str() << "\n";
+  for (const auto& fig : st.figures) {
+    draw_figure(fig, runs, "runs/" + st.id, out);
+    md << "![" << fig.caption << "](" << fig.file << ")\n\n*" << fig.file << ": " << fig.caption
+       << "*\n\n";
+  }
+  if (!st.claims.empty()) md << claim_rows(st, runs, opt.quick, tally, claims_md);
+  return md.str();
+}
+
+std::string suites_section(const Manifest& m, const ReproduceOptions& opt) {
+  if (!opt.only.empty() || m.suites.empty()) return {};
+  std::ostringstream md;
+  md << "## Property suites (asmc check)\n\n| suite | property | type | failures | "
+        "worst margin | verdict |\n| --- | --- | --- | --- | --- | --- |\n";
+  for (const auto& f : m.suites) {
+    const std::string sub = "suites/" + f.stem().string();
+    md << check_suite_rows(f, opt.out / sub, sub);
+  }
+  md << "\n";
+  return md.str();
+}
+
 }  // namespace
 
 int run_reproduce(const ReproduceOptions& opt) {
-  const TomlDocument doc = TomlDocument::load(opt.manifest);
-  const TomlSection root = doc.root();
-  const std::string title = root.string("title", "asmc reproduce");
-  std::vector<StudySpec> studies;
-  for (const auto& s : root.sections("study")) {
-    StudySpec st = parse_study(s, opt.manifest.parent_path(), opt.quick);
-    if (opt.only.empty() || std::find(opt.only.begin(), opt.only.end(), st.id) != opt.only.end())
-      studies.push_back(std::move(st));
-  }
-  const auto verifications =
-      parse_verifications(root, opt.manifest.parent_path(), opt.out, opt.only);
-  const auto maps = parse_singularity_maps(root, opt.manifest.parent_path(), opt.only, opt.quick);
-  // property suites (docs/check.md), run with the whole manifest (not with --only)
-  std::vector<fs::path> suites;
-  if (root.has("suites"))
-    for (const auto& f : root.strings("suites")) suites.push_back(opt.manifest.parent_path() / f);
-  const auto pareto = parse_pareto(root);
-  doc.finish();
-  if (studies.empty() && verifications.empty() && maps.empty())
-    throw InputError("--only", "no study of " + opt.manifest.string() + " matches");
-  // Validate every scenario before running anything: bad input writes nothing.
-  for (const auto& st : studies)
-    for (const auto& r : st.runs) (void)load_scenario(r.scenario, r.overrides);
-
+  const Manifest m = load_manifest(opt);
   OutputDir out(opt.out);
   std::ostringstream md, claims_md;
-  int total_runs = 0, done_runs = 0, failures = 0;
-  for (const auto& st : studies) total_runs += static_cast<int>(st.runs.size());
-  struct Tally {
-    int reproduced = 0, partly = 0, not_reproduced = 0;
-  } tally;
+  int failures = 0;
+  RunProgress progress;
+  for (const auto& st : m.studies) progress.total += static_cast<int>(st.runs.size());
+  ClaimTally tally;
   claims_md << "| study | claim | the seed says | asmc measures | verdict |\n| --- | --- | --- | "
                "--- | --- |\n";
-
-  for (const auto& st : studies) {
-    std::map<std::string, RunData> runs;
-    md << "\n## " << st.id << " " << st.title << "\n\n";
-    if (!st.summary.empty()) md << st.summary << "\n\n";
-    std::ostringstream run_rows;
-    bool hexapod_runs = false;
-    std::ostringstream metrics_md;
-    metrics_md << "Chattering and performance metrics (control/metrics.hpp, docs/simulate.md): "
-                  "steady window from the reaching time + 0.1 s, high-frequency RMS above a "
-                  "tenth of the sampling rate 1/h, on the recorded samples.\n\n"
-                  "| run | h [s] | stepper | reaching [s] | settling [s] | TV(u)/s | HF RMS(u) | "
-                  "switches/s | RMS sigma | peak abs u | energy |\n"
-                  "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
-    for (const auto& r : st.runs) {
-      ++done_runs;
-      if (show_progress())
-        std::cerr << "\r[" << done_runs << "/" << total_runs << "] " << st.id << " " << r.name
-                  << "                    " << std::flush;
-      RunData data{load_scenario(r.scenario, r.overrides), {}};
-      data.result = simulate_scenario(data.scenario);
-      const std::string dir = "runs/" + st.id + "/" + r.name + "/";
-      const auto summary = write_run(out, dir, data.scenario, data.result, false);
-      if (data.result.diverged) ++failures;
-      run_rows << "| " << r.name << " | `"
-               << fs::relative(r.scenario, opt.manifest.parent_path()).string() << "` | "
-               << data.scenario.controller_type << " | " << to_string(data.scenario.settings.mode)
-               << " | " << fmt(data.scenario.settings.h) << " | " << stepper_name(data.scenario)
-               << " | " << data.result.counters.steps << " | " << data.result.counters.rhs_calls
-               << " | " << fmt(data.result.wall_time_s) << " | "
-               << fmt(summary["final_error"].get<double>()) << " | " << settling_cell(summary)
-               << " | " << fmt(data.result.max_abs_u)
-               << (data.result.diverged ? " (diverged: " + data.result.message + ")" : "") << " |";
-      if (data.scenario.hexapod) {
-        hexapod_runs = true;
-        run_rows << " " << leg_stroke_cell(summary) << " |";
-        if (const std::string w = leg_stroke_warning(summary); !w.empty())
-          std::cerr << (show_progress() ? "\n" : "") << "asmc reproduce: warning: " << st.id << "/"
-                    << r.name << ": " << w << "\n";
-      }
-      run_rows << "\n";
-      metrics_md << metrics_row(r.name, data.scenario, summary);
-      runs.emplace(r.name, std::move(data));
-    }
-    md << "| run | scenario | controller | mode | h [s] | stepper | steps | RHS calls | wall [s] | "
-          "final error | settling [s] | max abs u |"
-       << (hexapod_runs ? " leg stroke |" : "")
-       << "\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
-       << (hexapod_runs ? " --- |" : "") << "\n"
-       << run_rows.str();
-    if (hexapod_runs)
-      md << "\nLeg stroke: every recorded pose's leg lengths (4.6) against the actuators' "
-            "stroke [leg_length_min, leg_length_max] (docs/hexapod.md, \"Leg strokes\"); a "
-            "hexapod run without a table value uses the default +-14.1 mm about the home leg "
-            "lengths.\n";
-    md << "\n" << metrics_md.str() << "\n";
-    for (const auto& fig : st.figures) {
-      draw_figure(fig, runs, "runs/" + st.id, out);
-      md << "![" << fig.caption << "](" << fig.file << ")\n\n*" << fig.file << ": " << fig.caption
-         << "*\n\n";
-    }
-    if (!st.claims.empty()) {
-      md << "| claim | the seed says | asmc measures | verdict |\n| --- | --- | --- | --- |\n";
-      for (const auto& c : st.claims) {
-        const MeasureValue mv = evaluate_measure(c.measure, c.table, runs);
-        const RunCheck pre =
-            opt.quick ? quick_precondition(c.table, runs) : check_claim_precondition(c.table, runs);
-        const std::string v = pre.ok ? verdict(c, mv.value) : "not reproduced";
-        const std::string reason = verdict_reason(c, pre, mv.value);
-        (v == "reproduced" ? tally.reproduced
-         : v == "partly"   ? tally.partly
-                           : tally.not_reproduced)++;
-        std::string measured = fmt(mv.value) + (c.unit.empty() ? "" : " " + c.unit) + " (" +
-                               mv.detail + "; reproduced in [" + fmt(c.lo) + ", " + fmt(c.hi) +
-                               "])";
-        std::string why =
-            (reason.empty() ? "" : " (" + reason + ")") + (c.note.empty() ? "" : " " + c.note);
-        const std::string row = cell(c.text) + " | " + cell(c.seed) + " | " + cell(measured) +
-                                " | **" + v + "**" + cell(why) + " |\n";
-        md << "| " << row;
-        claims_md << "| " << st.id << " | " << row;
-      }
-      md << "\n";
-    }
-  }
+  for (const auto& st : m.studies)
+    md << run_study(st, opt, out, progress, failures, tally, claims_md);
   if (show_progress()) std::cerr << "\n";
   VerificationTally vtally;
-  md << run_verifications(verifications, out, vtally);
-  md << run_singularity_maps(maps, out);
-  std::ostringstream suites_md;
-  if (opt.only.empty() && !suites.empty()) {
-    suites_md << "## Property suites (asmc check)\n\n| suite | property | type | failures | "
-                 "worst margin | verdict |\n| --- | --- | --- | --- | --- | --- |\n";
-    for (const auto& f : suites) {
-      const std::string sub = "suites/" + f.stem().string();
-      suites_md << check_suite_rows(f, opt.out / sub, sub);
-    }
-    suites_md << "\n";
-  }
+  md << run_verifications(m.verifications, out, vtally);
+  md << run_singularity_maps(m.maps, out);
+  const std::string suites_md = suites_section(m, opt);
   std::ofstream report(out.file("report.md"));
-  report << "# " << title << "\n\nGenerated by `asmc reproduce --out " << opt.out.string() << "`"
+  report << "# " << m.title << "\n\nGenerated by `asmc reproduce --out " << opt.out.string() << "`"
          << (opt.quick ? " --quick (every horizon capped at 2 s: a smoke run, not the study; claim "
                          "preconditions reduced to 'no divergence')"
                        : "")
@@ -532,17 +580,16 @@ int run_reproduce(const ReproduceOptions& opt) {
          << "(trajectory.csv, summary.json).\n\n## Claims\n\n"
          << tally.reproduced << " reproduced, " << tally.partly << " partly, "
          << tally.not_reproduced << " not reproduced."
-         << (verifications.empty() ? std::string()
-                                   : " Interval verification: " + std::to_string(vtally.agree) +
-                                         " of " + std::to_string(verifications.size()) +
-                                         " verdicts as expected (section at the end).")
+         << (m.verifications.empty() ? std::string()
+                                     : " Interval verification: " + std::to_string(vtally.agree) +
+                                           " of " + std::to_string(m.verifications.size()) +
+                                           " verdicts as expected (section at the end).")
          << "\n\n"
          << claims_md.str() << "\n"
-         << suites_md.str() << (opt.only.empty() ? pareto_table(pareto) : std::string())
-         << md.str();
+         << suites_md << (opt.only.empty() ? pareto_table(m.pareto) : std::string()) << md.str();
   report.close();
   out.commit();
-  std::cout << "asmc reproduce: " << studies.size() << " studies, " << total_runs
+  std::cout << "asmc reproduce: " << m.studies.size() << " studies, " << progress.total
             << " runs; claims: " << tally.reproduced << " reproduced, " << tally.partly
             << " partly, " << tally.not_reproduced << " not reproduced -> "
             << (opt.out / "report.md").string() << "\n";

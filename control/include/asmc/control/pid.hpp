@@ -63,9 +63,26 @@ VecN<Scalar> apply(VecN<Scalar> u, const LawPoint<Scalar>& p, bool gravity_compe
 }
 }  // namespace pid_output
 
+/// What both PID laws read of the plant (their output stage, pid_output::apply): f at rest
+/// for the gravity compensation, g for the task-space inverse. A base of the law (CRTP), so
+/// the law stays an aggregate of its gains.
+template <class Law, class Scalar>
+struct PidOutputStage {
+  int dof() const { return static_cast<int>(law().x1_target.size()); }
+  bool needs_drift() const { return law().gravity_compensation; }
+  bool needs_input_matrix() const { return law().invert_g; }
+  /// f is read at (x1, 0): the gravity term of the compensation.
+  PlantArguments<Scalar> plant_arguments(const LawPoint<Scalar>& p) const {
+    return pid_output::at_rest(p);
+  }
+
+ private:
+  const Law& law() const { return static_cast<const Law&>(*this); }
+};
+
 /// The PID baseline as a law: z = integral of e, u = PID (or g^{-1} PID with `invert_g`).
 template <class Scalar>
-struct PidLawTpl {
+struct PidLawTpl : PidOutputStage<PidLawTpl<Scalar>, Scalar> {
   VecN<Scalar> kp, ki, kd, x1_target;
   bool invert_g = false;  // u = g^{-1} u_pid (task-space PID)
   /// u = g^{-1} (u_pid - f(x1, 0, t)): the velocity-free drift (gravity) cancelled; needs
@@ -74,7 +91,8 @@ struct PidLawTpl {
 
   template <class S>
   PidLawTpl<S> cast() const {
-    return {kp.template cast<S>(),
+    return {{},
+            kp.template cast<S>(),
             ki.template cast<S>(),
             kd.template cast<S>(),
             x1_target.template cast<S>(),
@@ -82,21 +100,14 @@ struct PidLawTpl {
             gravity_compensation};
   }
   std::string name() const { return "pid"; }
-  int dof() const { return static_cast<int>(x1_target.size()); }
-  bool needs_drift() const { return gravity_compensation; }
-  bool needs_input_matrix() const { return invert_g; }
-  /// f is read at (x1, 0): the gravity term of the compensation.
-  PlantArguments<Scalar> plant_arguments(const LawPoint<Scalar>& p) const {
-    return pid_output::at_rest(p);
-  }
   void prepare(int n) const {
     law_check::size(name(), "kp", kp, n);
     law_check::size(name(), "ki", ki, n);
     law_check::size(name(), "kd", kd, n);
     law_check::size(name(), "x1_target", x1_target, n);
   }
-  VecZ<double> initial_state() const { return VecZ<double>::Zero(dof()); }
-  std::vector<std::string> state_names() const { return numbered_names("int_e", dof()); }
+  VecZ<double> initial_state() const { return VecZ<double>::Zero(this->dof()); }
+  std::vector<std::string> state_names() const { return numbered_names("int_e", this->dof()); }
 
   /// e = x1* - x1.
   VecN<Scalar> error(const LawPoint<Scalar>& p) const { return x1_target - p.x1; }
@@ -109,7 +120,7 @@ struct PidLawTpl {
     return error(p);
   }
   bool has_switching_form() const { return false; }
-  std::vector<std::string> signal_names() const { return numbered_names("e", dof()); }
+  std::vector<std::string> signal_names() const { return numbered_names("e", this->dof()); }
   VecZ<Scalar> signals(const LawPoint<Scalar>& p) const { return error(p); }
 };
 using PidLaw = PidLawTpl<double>;
@@ -117,7 +128,7 @@ using PidLaw = PidLawTpl<double>;
 /// The single-neuron adaptive PID as a law: z = (integral of e (n), weights (w_i, w_p, w_d)
 /// per axis (3n)), inputs q_i = (z_i, e_i, -x2_i).
 template <class Scalar>
-struct AdaptivePidLawTpl {
+struct AdaptivePidLawTpl : PidOutputStage<AdaptivePidLawTpl<Scalar>, Scalar> {
   using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
   VecN<Scalar> x1_target;
   Scalar K = Scalar(10);                                                           // neuron gain
@@ -128,17 +139,11 @@ struct AdaptivePidLawTpl {
 
   template <class S>
   AdaptivePidLawTpl<S> cast() const {
-    return {x1_target.template cast<S>(), S(K),     eta.template cast<S>(),
-            w0.template cast<S>(),        invert_g, gravity_compensation};
+    return {
+        {},       x1_target.template cast<S>(), S(K), eta.template cast<S>(), w0.template cast<S>(),
+        invert_g, gravity_compensation};
   }
   std::string name() const { return "adaptive_pid"; }
-  int dof() const { return static_cast<int>(x1_target.size()); }
-  bool needs_drift() const { return gravity_compensation; }
-  bool needs_input_matrix() const { return invert_g; }
-  /// f is read at (x1, 0): the gravity term of the compensation.
-  PlantArguments<Scalar> plant_arguments(const LawPoint<Scalar>& p) const {
-    return pid_output::at_rest(p);
-  }
   void prepare(int n) const {
     law_check::size(name(), "x1_target", x1_target, n);
     law_check::positive(name(), "K", K);
@@ -146,14 +151,14 @@ struct AdaptivePidLawTpl {
     if (!(w0.cwiseAbs().sum() > 0.0)) law_check::fail(name(), "w0 must not be all zero");
   }
   VecZ<double> initial_state() const {
-    const int n = dof();
+    const int n = this->dof();
     VecZ<double> z = VecZ<double>::Zero(4 * n);
     for (int i = 0; i < n; ++i) z.segment(n + 3 * i, 3) = w0;
     return z;
   }
   std::vector<std::string> state_names() const {
-    auto names = numbered_names("int_e", dof());
-    for (int i = 1; i <= dof(); ++i)
+    auto names = numbered_names("int_e", this->dof());
+    for (int i = 1; i <= this->dof(); ++i)
       names = concat(
           names, {"wi" + std::to_string(i), "wp" + std::to_string(i), "wd" + std::to_string(i)});
     return names;
@@ -162,19 +167,19 @@ struct AdaptivePidLawTpl {
   VecN<Scalar> error(const LawPoint<Scalar>& p) const { return x1_target - p.x1; }
   /// Axis i: the neuron's output u_i and its weight rates dw.
   Scalar axis(const LawPoint<Scalar>& p, const VecN<Scalar>& e, int i, Vec3& dw) const {
-    const Vec3 q(p.z(i), e(i), -p.x2(i)), w = p.z.segment(dof() + 3 * i, 3);
+    const Vec3 q(p.z(i), e(i), -p.x2(i)), w = p.z.segment(this->dof() + 3 * i, 3);
     return compute_neuron_pid<Scalar>(K, eta, w, q, e(i), dw);
   }
   VecN<Scalar> switching(const LawPoint<Scalar>&) const { return {}; }
   VecN<Scalar> control(const LawPoint<Scalar>& p, const VecN<Scalar>&) const {
     const VecN<Scalar> e = error(p);
-    VecN<Scalar> u(dof());
+    VecN<Scalar> u(this->dof());
     Vec3 dw;
-    for (int i = 0; i < dof(); ++i) u(i) = axis(p, e, i, dw);
+    for (int i = 0; i < this->dof(); ++i) u(i) = axis(p, e, i, dw);
     return pid_output::apply(std::move(u), p, gravity_compensation, invert_g);
   }
   VecZ<Scalar> rate(const LawPoint<Scalar>& p, const VecN<Scalar>&, const VecN<Scalar>&) const {
-    const int n = dof();
+    const int n = this->dof();
     const VecN<Scalar> e = error(p);
     VecZ<Scalar> dz(4 * n);
     dz.head(n) = e;
@@ -186,7 +191,7 @@ struct AdaptivePidLawTpl {
     return dz;
   }
   bool has_switching_form() const { return false; }
-  std::vector<std::string> signal_names() const { return numbered_names("e", dof()); }
+  std::vector<std::string> signal_names() const { return numbered_names("e", this->dof()); }
   VecZ<Scalar> signals(const LawPoint<Scalar>& p) const { return error(p); }
 };
 using AdaptivePidLaw = AdaptivePidLawTpl<double>;
