@@ -19,6 +19,7 @@ option(ASMC_WERROR "Warnings of project code are errors" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(asmc_helpers)
+include(asmc_package)
 include(asmc_dependencies)
 
 # Modules, in the dependency order of SPEC section 2.

@@ -32,6 +32,15 @@ target_link_libraries(asmc PRIVATE asmc::app_support asmc::sim asmc::lyapunov as
 asmc_project_flags(asmc)
 target_compile_definitions(asmc PRIVATE
   ASMC_DEFAULT_MANIFEST="${PROJECT_SOURCE_DIR}/scenarios/chapter5/studies.toml")
+# Installed (cmake --install, README.md): the binary and the scenarios; an installed binary's
+# `reproduce` defaults to the installed manifest, found relative to the binary, so it never
+# reads the source tree it was built from (docs/reproduce.md). Tests and benchmarks: never.
+install(TARGETS asmc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/asmc/scenarios)
+file(RELATIVE_PATH ASMC_INSTALLED_MANIFEST /prefix/${CMAKE_INSTALL_BINDIR}
+     /prefix/${CMAKE_INSTALL_DATADIR}/asmc/scenarios/chapter5/studies.toml)
+set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/cmd_reproduce.cpp APPEND PROPERTY
+  COMPILE_DEFINITIONS "ASMC_INSTALLED_MANIFEST=\"${ASMC_INSTALLED_MANIFEST}\"")
 # `asmc info` prints the build type and the flags the project code was compiled with.
 string(TOUPPER "${CMAKE_BUILD_TYPE}" ASMC_BUILD_TYPE_UPPER)
 string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${ASMC_BUILD_TYPE_UPPER}}" ASMC_BUILD_FLAGS)

@@ -1,25 +1,13 @@
 # Third-party dependencies, all from Debian 12 packages (see scripts/install_deps.sh).
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(Boost 1.74 REQUIRED)
-find_package(Threads REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
-# The chattering metrics' real FFT (any length in O(n log n)).
-pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
-find_package(CGAL REQUIRED)
+# The libraries the modules link are found by the recipes of asmcDependencies.cmake, which the
+# installed package (asmcConfig.cmake) uses too; the rest serve apps/, tests and benchmarks.
+include(asmcDependencies)
+foreach(recipe Eigen3 Boost Threads FFTW3 GINAC CGAL SuiteSparse)
+  asmc_find_dependency(${recipe})
+endforeach()
 find_package(nlohmann_json REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
-# SuiteSparse on Debian 12 ships no CMake config: headers in <suitesparse/...>.
-find_library(ASMC_CHOLMOD_LIB cholmod)
-find_library(ASMC_UMFPACK_LIB umfpack)
-find_library(ASMC_KLU_LIB klu)
-find_library(ASMC_SUITESPARSECONFIG_LIB suitesparseconfig)
-find_path(ASMC_SUITESPARSE_INCLUDE suitesparse/cholmod.h)
-add_library(asmc_suitesparse INTERFACE)
-target_include_directories(asmc_suitesparse SYSTEM INTERFACE ${ASMC_SUITESPARSE_INCLUDE})
-target_link_libraries(asmc_suitesparse INTERFACE ${ASMC_KLU_LIB} ${ASMC_UMFPACK_LIB}
-                      ${ASMC_CHOLMOD_LIB} ${ASMC_SUITESPARSECONFIG_LIB})
 if(ASMC_BUILD_TESTS)
   find_package(rapidcheck REQUIRED)
 endif()

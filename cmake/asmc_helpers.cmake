@@ -32,12 +32,17 @@ function(asmc_project_flags target)
   endif()
 endfunction()
 
-# asmc_add_module(name SOURCES ... DEPENDS ...): library asmc_<name>, alias asmc::<name>.
+# asmc_add_module(name SOURCES ... DEPENDS ... PRIVATE_DEPENDS ...): library asmc_<name>,
+# alias asmc::<name>, installed with its headers as component <name> of the asmc package
+# (cmake/asmc_package.cmake: its component and third-party dependencies are read from what
+# it links, nothing to declare twice).
 function(asmc_add_module name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
+  set(include_dir $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   if(ARG_SOURCES)
     add_library(asmc_${name} STATIC ${ARG_SOURCES})
-    target_include_directories(asmc_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_include_directories(asmc_${name} PUBLIC ${include_dir})
     target_link_libraries(asmc_${name} PUBLIC ${ARG_DEPENDS} PRIVATE ${ARG_PRIVATE_DEPENDS})
     asmc_project_flags(asmc_${name})
     target_precompile_headers(asmc_${name} PRIVATE <Eigen/Dense> <string> <vector>)
@@ -46,10 +51,11 @@ function(asmc_add_module name)
     endif()
   else()
     add_library(asmc_${name} INTERFACE)
-    target_include_directories(asmc_${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_include_directories(asmc_${name} INTERFACE ${include_dir})
     target_link_libraries(asmc_${name} INTERFACE ${ARG_DEPENDS})
   endif()
   add_library(asmc::${name} ALIAS asmc_${name})
+  asmc_install_module(${name})
 endfunction()
 
 # asmc_add_test(name SOURCES ... DEPENDS ... [MODULE m] [TIMEOUT s]): a Catch2 executable
