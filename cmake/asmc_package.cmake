@@ -7,6 +7,7 @@
 # without a recipe stops the configure, so no module can be installed half-described.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
+include(${CMAKE_CURRENT_LIST_DIR}/asmcDependencies.cmake)  # asmc_dependency_of
 set(ASMC_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/asmc)
 
 function(asmc_install_module name)

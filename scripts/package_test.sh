@@ -7,6 +7,7 @@
 #   3. a consumer asking only COMPONENTS model configures without CGAL, GiNaC or FFTW being
 #      searched (CMake trace), the same consumer asking for singularity does search CGAL
 #      (the check can fail), and an unknown component fails the configure with a message;
+#      a module linking a target without a recipe stops the build's configure;
 #   4. the installed `asmc` runs and its `reproduce` defaults to the installed manifest.
 # Usage: scripts/package_test.sh [BUILD_DIR]   (default build/release, already built)
 set -euo pipefail
@@ -80,6 +81,25 @@ if configure unknown "model;nosuch"; then
 fi
 grep -q "unknown component 'nosuch'" "$work/unknown.log" ||
   { cat "$work/unknown.log"; fail "COMPONENTS nosuch: no clear message"; }
+
+# A module linking an imported target without a recipe (cmake/asmcDependencies.cmake) stops
+# the configure: no module can be installed without its dependencies.
+mkdir -p "$work/norecipe/m/src"
+cat >"$work/norecipe/CMakeLists.txt" <<CMAKE
+cmake_minimum_required(VERSION 3.25)
+project(asmc VERSION 0.1.0 LANGUAGES CXX)
+list(APPEND CMAKE_MODULE_PATH "$src/cmake")
+include(asmc_helpers)
+include(asmc_package)
+add_library(Unknown::Unknown INTERFACE IMPORTED)
+asmc_add_module(m SOURCES m/src/m.cpp DEPENDS Unknown::Unknown)
+CMAKE
+echo 'int m() { return 0; }' >"$work/norecipe/m/src/m.cpp"
+if cmake -S "$work/norecipe" -B "$work/norecipe-build" -G Ninja >"$work/norecipe.log" 2>&1; then
+  fail "a module linking Unknown::Unknown configured"
+fi
+grep -q "module m links 'Unknown::Unknown'" "$work/norecipe.log" ||
+  { cat "$work/norecipe.log"; fail "no recipe: no clear message"; }
 
 "$prefix/bin/asmc" info >/dev/null || fail "installed asmc info"
 "$prefix/bin/asmc" reproduce --help | grep -qF "$prefix/share/asmc/scenarios/chapter5/studies.toml" ||
