@@ -12,7 +12,7 @@ function(asmc_dependency_of target out)
   set(pairs "Eigen3::Eigen=Eigen3" "Boost::headers=Boost" "Threads::Threads=Threads"
             "PkgConfig::FFTW3=FFTW3" "PkgConfig::GINAC=GINAC" "CGAL::CGAL=CGAL"
             "SuiteSparse::SuiteSparse=SuiteSparse" "MPI::MPI_CXX=MPI"
-            "nlohmann_json::nlohmann_json=nlohmann_json")
+            "nlohmann_json::nlohmann_json=nlohmann_json" "tomlplusplus::tomlplusplus=tomlplusplus")
   set(${out} "" PARENT_SCOPE)
   foreach(pair IN LISTS pairs)
     string(REPLACE "=" ";" pair "${pair}")
@@ -38,6 +38,8 @@ macro(asmc_find_dependency recipe)
     _asmc_find_package(MPI COMPONENTS CXX)
   elseif("${recipe}" STREQUAL "nlohmann_json")
     _asmc_find_package(nlohmann_json)
+  elseif("${recipe}" STREQUAL "tomlplusplus")
+    _asmc_find_package(tomlplusplus)
   elseif("${recipe}" STREQUAL "FFTW3")  # the chattering metrics' real FFT
     _asmc_find_pkg_config(FFTW3 fftw3)
   elseif("${recipe}" STREQUAL "GINAC")  # the formula parser

@@ -9,6 +9,7 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 include(${CMAKE_CURRENT_LIST_DIR}/asmcDependencies.cmake)  # asmc_dependency_of
 set(ASMC_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/asmc)
+set(ASMC_PACKAGE_SOURCE_DIR ${CMAKE_CURRENT_LIST_DIR})  # asmcConfig.cmake.in, the recipes
 
 function(asmc_install_module name)
   set_target_properties(asmc_${name} PROPERTIES EXPORT_NAME ${name})
@@ -34,7 +35,10 @@ function(asmc_module_dependencies m modules components_out packages_out)
   set(packages "")
   foreach(lib IN LISTS links interface_links)
     string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" lib "${lib}")
-    if(lib MATCHES "NOTFOUND$" OR lib STREQUAL "")
+    # not exported: build-only entries, and the ::@(dir) markers of target_link_libraries
+    # called from another directory
+    if(lib MATCHES "NOTFOUND$" OR lib STREQUAL "" OR lib MATCHES "^::@" OR
+       lib MATCHES "^\\$<BUILD_INTERFACE:")
       continue()
     endif()
     if(lib MATCHES "^asmc(::|_)(.+)$" AND CMAKE_MATCH_2 IN_LIST modules)
@@ -44,7 +48,8 @@ function(asmc_module_dependencies m modules components_out packages_out)
     asmc_dependency_of("${lib}" recipe)
     if(NOT recipe)
       message(FATAL_ERROR "module ${m} links '${lib}', which an installed asmc cannot find: "
-                          "add a recipe to cmake/asmcDependencies.cmake")
+                          "a third-party target needs a recipe in cmake/asmcDependencies.cmake, "
+                          "a library of this build must be a module (asmc_add_module)")
     endif()
     list(APPEND packages ${recipe})
   endforeach()
@@ -66,12 +71,12 @@ function(asmc_write_package)
   endforeach()
   set(dir ${PROJECT_BINARY_DIR}/asmc_package)
   file(CONFIGURE OUTPUT ${dir}/asmcComponents.cmake CONTENT "${text}")
-  configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/asmcConfig.cmake.in
+  configure_package_config_file(${ASMC_PACKAGE_SOURCE_DIR}/asmcConfig.cmake.in
                                 ${dir}/asmcConfig.cmake INSTALL_DESTINATION ${ASMC_INSTALL_CMAKEDIR})
   write_basic_package_version_file(${dir}/asmcConfigVersion.cmake
                                    COMPATIBILITY SameMinorVersion)
   install(FILES ${dir}/asmcConfig.cmake ${dir}/asmcConfigVersion.cmake
-                ${dir}/asmcComponents.cmake ${PROJECT_SOURCE_DIR}/cmake/asmcDependencies.cmake
+                ${dir}/asmcComponents.cmake ${ASMC_PACKAGE_SOURCE_DIR}/asmcDependencies.cmake
           DESTINATION ${ASMC_INSTALL_CMAKEDIR})
 endfunction()
 cmake_language(DEFER CALL asmc_write_package)
