@@ -23,6 +23,7 @@ include(asmc_dependencies)
 
 # Modules, in the dependency order of SPEC section 2.
 add_subdirectory(model)
+add_subdirectory(expr)
 add_subdirectory(control)
 add_subdirectory(filippov)
 add_subdirectory(singularity)

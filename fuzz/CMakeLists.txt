@@ -4,7 +4,7 @@
 #    replays the seed corpus and the regression inputs once (ctest label `fuzz`; under the
 #    `asan` preset also with the sanitizers, scripts/sanitize.sh).
 set(ASMC_FUZZ_TARGETS formula set_override scenario)
-set(fuzz_formula_deps asmc::filippov)
+set(fuzz_formula_deps asmc::expr)
 set(fuzz_set_override_deps asmc_app_toml)
 set(fuzz_scenario_deps asmc::app_support)
 # what each replay reads: checked-in seeds, the scenario files, the regression inputs

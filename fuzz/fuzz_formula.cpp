@@ -10,14 +10,14 @@
 #include <vector>
 
 #include "asmc/common/errors.hpp"
-#include "asmc/filippov/formula.hpp"
+#include "asmc/expr/formula.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   const std::vector<std::string> symbols = {"x1", "x2", "u", "k", "t"};
   const std::vector<double> point = {0.25, -1.5, 2.0, 3.0, 0.125};
   try {
-    const auto e = asmc::filippov::Expression::parse(text, symbols, "fuzz: formula");
+    const auto e = asmc::expr::Expression::parse(text, symbols, "fuzz: formula");
     (void)e.compile().eval<double>(point);
     (void)e.diff("x1").compile().eval<double>(point);
     (void)e.is_affine_in("u");

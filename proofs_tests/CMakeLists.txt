@@ -8,7 +8,7 @@ target_include_directories(asmc_catch_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
 target_compile_definitions(asmc_catch_main PUBLIC
   ASMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ASMC_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
-foreach(module model control filippov singularity sim lyapunov apps)
+foreach(module model expr control filippov singularity sim lyapunov apps)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
   if(sources)
     if(module STREQUAL "apps")

@@ -6,6 +6,10 @@
 
 namespace asmc::filippov {
 
+using expr::Expression;
+using expr::is_jointly_affine;
+using expr::Program;
+
 void DiscontinuousSystem::surface_rates(double, const Vec&, Vec& ht) const {
   ht.setZero(surface_count());
 }

@@ -18,9 +18,9 @@ MarginProperty<FormulaMargins> make_formula_property(const std::string& name,
   for (std::size_t i = 0; i < claims.size(); ++i) {
     const std::string at = where_prefix + "[" + std::to_string(i) + "]";
     FormulaMargins::Compiled c;
-    c.margin = filippov::Expression::parse(claims[i].margin, variables, at + ".margin").compile();
+    c.margin = expr::Expression::parse(claims[i].margin, variables, at + ".margin").compile();
     if (!claims[i].where.empty()) {
-      c.where = filippov::Expression::parse(claims[i].where, variables, at + ".where").compile();
+      c.where = expr::Expression::parse(claims[i].where, variables, at + ".where").compile();
       c.has_where = true;
     }
     compiled->push_back(std::move(c));

@@ -8,6 +8,7 @@
 #include "asmc/app/flexible_scenario.hpp"
 #include "asmc/app/singularity_setup.hpp"
 #include "asmc/common/errors.hpp"
+#include "asmc/expr/formula_plant.hpp"
 
 namespace asmc::app {
 namespace {
@@ -35,6 +36,31 @@ std::unique_ptr<Plant> make_linear(const TomlSection& t) {
   std::vector<std::string> names;
   for (int i = 0; i < n; ++i) names.push_back("q" + std::to_string(i + 1));
   return std::make_unique<PlantAdapter<LinearAffinePlant>>(LinearAffinePlant(K, B, g), names);
+}
+
+/// [plant] type = "formula" (docs/scenarios.md, "Formula plants").
+std::unique_ptr<Plant> make_formula(const TomlSection& t) {
+  expr::FormulaPlantSpec spec;
+  spec.dof = static_cast<int>(t.integer_in("dof", 1, 1, 6));
+  spec.where_dof = t.where("dof");
+  spec.where_parameters = t.where("params");
+  spec.where_f = t.where("f");
+  spec.where_g = t.where("g");
+  if (const auto params = t.optional_section("params"))
+    for (const auto& name : params->keys()) spec.parameters.emplace_back(name, params->number(name));
+  const std::vector<std::string> f = t.strings("f");
+  for (std::size_t i = 0; i < f.size(); ++i)
+    spec.f.push_back({f[i], spec.where_f + "[" + std::to_string(i) + "]"});
+  const auto g = t.string_rows("g");
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    spec.g.emplace_back();
+    for (std::size_t j = 0; j < g[i].size(); ++j)
+      spec.g.back().push_back(
+          {g[i][j], spec.where_g + "[" + std::to_string(i) + "][" + std::to_string(j) + "]"});
+  }
+  const expr::FormulaPlant plant(expr::compile_formula_plant(spec));
+  return std::make_unique<PlantAdapter<expr::FormulaPlant>>(plant,
+                                                            plant.program().coordinate_names);
 }
 
 Disturbance read_disturbance(const TomlSection& d, int dof, double* bound) {
@@ -126,10 +152,11 @@ HexapodParameters read_hexapod_parameters(const TomlSection& t, bool singular_ho
 }
 
 std::unique_ptr<Plant> make_plant(const TomlSection& t, std::string* type_out) {
-  const std::string type = t.choice("type", {"tss", "hexapod", "linear"}, "tss");
+  const std::string type = t.choice("type", {"tss", "hexapod", "linear", "formula"}, "tss");
   if (type_out) *type_out = type;
   if (type == "tss") return make_tss(t);
   if (type == "linear") return make_linear(t);
+  if (type == "formula") return make_formula(t);
   return make_hexapod(t);
 }
 

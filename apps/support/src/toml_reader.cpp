@@ -284,6 +284,24 @@ std::vector<std::string> TomlSection::strings(const std::string& key) const {
   }
   return out;
 }
+std::vector<std::vector<std::string>> TomlSection::string_rows(const std::string& key) const {
+  const auto* n = ASMC_NODE(key);
+  if (n == nullptr) fail(key, "missing (an array of rows of strings is required)");
+  const toml::array* a = n->as_array();
+  if (a == nullptr) fail(key, "expected an array of rows of strings, got " + type_name(*n));
+  std::vector<std::vector<std::string>> out;
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const std::string rk = key + "[" + std::to_string(i) + "]";
+    const toml::array* row = (*a)[i].as_array();
+    if (row == nullptr) fail(rk, "expected an array of strings");
+    out.emplace_back();
+    for (const auto& e : *row) {
+      if (!e.is_string()) fail(rk, "expected strings only");
+      out.back().push_back(e.value<std::string>().value());
+    }
+  }
+  return out;
+}
 std::vector<std::string> TomlSection::distinct_strings(const std::string& key) const {
   const auto v = strings(key);
   if (v.empty()) fail(key, "empty (at least one name is needed)");

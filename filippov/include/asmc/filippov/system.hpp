@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "asmc/filippov/formula.hpp"
+#include "asmc/expr/formula.hpp"
 
 namespace asmc::filippov {
 

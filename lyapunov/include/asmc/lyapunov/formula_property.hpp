@@ -3,8 +3,8 @@
 /// \file
 /// A user's own problem given by formulas (SPEC 1, property 6 of issue 6), the way dReal is
 /// used for Lyapunov checks: variables with a box, claims `margin < 0` (or `<= 0`), each
-/// optionally restricted to where a formula is positive. Formulas are parsed by the Filippov
-/// module's GiNaC layer (asmc/filippov/formula.hpp: exact decimals, symbolic) and evaluated
+/// optionally restricted to where a formula is positive. Formulas are parsed by the
+/// expr module's GiNaC layer (asmc/expr/formula.hpp: exact decimals, symbolic) and evaluated
 /// in double, Interval and AutoDiff-over-Interval from the same compiled program.
 #include <memory>
 #include <string>
@@ -12,7 +12,7 @@
 
 #include "asmc/lyapunov/property.hpp"
 // interval.hpp before formula.hpp: the formula evaluator finds sign() of intervals.
-#include "asmc/filippov/formula.hpp"
+#include "asmc/expr/formula.hpp"
 
 namespace asmc::lyapunov {
 
@@ -24,7 +24,7 @@ struct FormulaClaim {
 /// The margin functor of a formula problem (compiled programs, shared).
 struct FormulaMargins {
   struct Compiled {
-    filippov::Program margin, where;
+    expr::Program margin, where;
     bool has_where = false;
   };
   std::shared_ptr<const std::vector<Compiled>> claims;

@@ -51,6 +51,8 @@ class TomlSection {
   /// An array of number arrays, all of length `cols` (>= 0 enforces).
   Eigen::MatrixXd matrix(const std::string& key, int cols = -1) const;
   std::vector<std::string> strings(const std::string& key) const;
+  /// An array of string arrays (a matrix of formulas, by rows); rows may differ in length.
+  std::vector<std::vector<std::string>> string_rows(const std::string& key) const;
   /// A non-empty array of distinct, non-empty strings (names of states, variables).
   std::vector<std::string> distinct_strings(const std::string& key) const;
 

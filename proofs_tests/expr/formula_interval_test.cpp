@@ -3,14 +3,14 @@
 // whose sign lives in namespace asmc is declared before formula.hpp, as documented there).
 #include "asmc/scalar/interval.hpp"
 // (order matters: interval.hpp first)
-#include "asmc/filippov/formula.hpp"
+#include "asmc/expr/formula.hpp"
 #include "asmc_test/rc.hpp"
 
 using asmc::Interval;
-using asmc::filippov::Expression;
+using asmc::expr::Expression;
 
 TEST_CASE("formula: interval evaluation encloses every point of the box",
-          "[formula][filippov][interval]") {
+          "[formula][expr][interval]") {
   const std::vector<std::string> s = {"x", "y"};
   const auto e = Expression::parse(
       "0.1*x^3 - sin(y)*exp(-x/2) + sqrt(1 + x^2)*cos(x*y) - abs(y)*sign(x - 0.3)", s, "w");

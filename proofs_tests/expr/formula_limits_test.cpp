@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Bounded formulas (issue 18, docs/filippov.md "Formulas"): exponents, exact powers of
+// Bounded formulas (issue 18, docs/expr.md "Formulas"): exponents, exact powers of
 // numbers and constants outside the double range are clean refusals (InputError naming the
 // key), never an internal error, a hang or a crash. The inputs of proofs_tests/fuzz/formula/
 // are the regression inputs of the formula fuzz target (fuzz/fuzz_formula.cpp).
@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "asmc/common/errors.hpp"
-#include "asmc/filippov/formula.hpp"
+#include "asmc/expr/formula.hpp"
 
-using asmc::filippov::Expression;
+using asmc::expr::Expression;
 
 namespace {
 
@@ -41,7 +41,7 @@ std::string refusal(const std::string& text, const std::string& where) {
 }  // namespace
 
 TEST_CASE("formula: every fuzz regression input is a clean refusal naming the key",
-          "[formula][filippov][trust]") {
+          "[formula][expr][trust]") {
   namespace fs = std::filesystem;
   int n = 0;
   for (const auto& f :
@@ -57,7 +57,7 @@ TEST_CASE("formula: every fuzz regression input is a clean refusal naming the ke
   CHECK(n >= 9);
 }
 
-TEST_CASE("formula: exponents, exact powers and constants are bounded", "[formula][filippov]") {
+TEST_CASE("formula: exponents, exact powers and constants are bounded", "[formula][expr]") {
   const std::string w = "s.toml: system.f[0]";
   CHECK(refusal("x1^99999999999", w).find("exponent beyond +-1000") != std::string::npos);
   CHECK(refusal("x1^(-1001)", w).find("exponent beyond +-1000") != std::string::npos);

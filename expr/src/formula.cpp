@@ -2,7 +2,7 @@
 // Formula layer: a small recursive-descent parser that builds GiNaC expressions and knows
 // the column of every token (GiNaC's own parser reports none), symbolic derivatives, and
 // compilation of GiNaC trees to postfix programs.
-#include "asmc/filippov/formula.hpp"
+#include "asmc/expr/formula.hpp"
 
 #include <ginac/ginac.h>
 
@@ -13,7 +13,7 @@
 
 #include "asmc/common/errors.hpp"
 
-namespace asmc::filippov {
+namespace asmc::expr {
 
 // sign(x): derivative 0 off the surface (the set-valued part is the constructions' job).
 DECLARE_FUNCTION_1P(asmc_sign)
@@ -43,9 +43,13 @@ struct Expression::Impl {
 
 namespace {
 
+const std::vector<std::string> kFunctions = {"sin", "cos", "exp", "sqrt", "abs", "sign"};
+const std::vector<std::string> kConstants = {"pi", "e"};
+
 class Parser {
  public:
-  Parser(const std::string& text, const Expression::Impl& ctx) : s_(text), ctx_(ctx) {}
+  Parser(const std::string& text, const Expression::Impl& ctx, const ParseOptions& options)
+      : s_(text), ctx_(ctx), options_(options) {}
 
   GiNaC::ex parse() {
     skip();
@@ -121,7 +125,8 @@ class Parser {
     if (accept('^')) {
       GiNaC::ex ex = unary();
       if (!GiNaC::is_a<GiNaC::numeric>(ex) || !(ex * 2).info(GiNaC::info_flags::integer))
-        fail(at, "exponent must be an integer or half an integer (got " + to_string(ex) + ")");
+        fail(at, "exponent must be an integer or half an integer (got " + to_string(ex) + ")" +
+                     (b.is_equal(GiNaC::exp(GiNaC::ex(1))) ? "; write e^x as exp(x)" : ""));
       const GiNaC::numeric k = GiNaC::ex_to<GiNaC::numeric>(ex);
       if (GiNaC::abs(k) > kMaxExponent)
         fail(at, "exponent beyond +-" + std::to_string(kMaxExponent) + " (got " +
@@ -195,9 +200,7 @@ class Parser {
         name += s_[p_++];
       skip();
       if (p_ < s_.size() && s_[p_] == '(') {
-        static const std::vector<std::string> fns = {"sin", "cos", "exp", "sqrt", "abs", "sign"};
-        if (std::find(fns.begin(), fns.end(), name) == fns.end())
-          fail(start, "unknown function '" + name + "' (known: sin cos exp sqrt abs sign)");
+        function_allowed(name, start);
         ++p_;
         GiNaC::ex a = expr();
         skip();
@@ -209,6 +212,8 @@ class Parser {
         if (name == "abs") return GiNaC::abs(a);
         return asmc_sign(a);
       }
+      if (name == "pi") return GiNaC::Pi;
+      if (name == "e") return GiNaC::exp(GiNaC::ex(1));
       for (std::size_t i = 0; i < ctx_.names.size(); ++i)
         if (ctx_.names[i] == name) return ctx_.syms[i];
       std::string known;
@@ -218,11 +223,27 @@ class Parser {
     fail(p_, std::string("unexpected '") + c + "'");
   }
 
-  static constexpr int kMaxNesting = 200;  // docs/filippov.md, "Formulas"
+  /// Refuses a function outside the grammar (min and max by name) or, for smooth formulas,
+  /// a non-smooth one, at its column.
+  void function_allowed(const std::string& name, std::size_t at) const {
+    if (name == "min" || name == "max")
+      fail(at, name + "() is not in the formula grammar (functions: sin cos exp sqrt abs sign)" +
+                   (options_.smooth_reason.empty()
+                        ? std::string("; min(a, b) = (a + b - abs(a - b))/2")
+                        : "; it is non-smooth, and non-smooth functions are not allowed " +
+                              options_.smooth_reason));
+    if (std::find(kFunctions.begin(), kFunctions.end(), name) == kFunctions.end())
+      fail(at, "unknown function '" + name + "' (known: sin cos exp sqrt abs sign)");
+    if (!options_.smooth_reason.empty() && (name == "sign" || name == "abs"))
+      fail(at, name + "() is not allowed " + options_.smooth_reason);
+  }
+
+  static constexpr int kMaxNesting = 200;  // docs/expr.md, "Formulas"
   static constexpr int kMaxExponent = 1000;
   static constexpr long kMaxExactBits = 1L << 20;
   const std::string& s_;
   const Expression::Impl& ctx_;
+  const ParseOptions& options_;
   std::size_t p_ = 0;
   int depth_ = 0;
 };
@@ -268,7 +289,7 @@ struct Compiler {
   void push(Instruction in) {
     using Op = Instruction::Op;
     code.push_back(in);
-    if (in.op == Op::Const || in.op == Op::Load) {
+    if (in.op == Op::Const || in.op == Op::Pi || in.op == Op::Load) {
       max_depth = std::max(max_depth, ++depth);
     } else if (in.op == Op::Add || in.op == Op::Sub || in.op == Op::Mul || in.op == Op::Div) {
       --depth;
@@ -280,6 +301,12 @@ struct Compiler {
     throw InputError(ctx.where, what + ": " + o.str());
   }
   void constant(const GiNaC::numeric& n) {
+    if (!n.is_real())
+      throw InputError(ctx.where, "a complex constant: " + [&] {
+        std::ostringstream o;
+        o << n;
+        return o.str();
+      }());
     if (!n.is_rational()) {
       push({Instruction::Op::Const, 0, n.to_double(), 1.0});
       return;
@@ -307,6 +334,8 @@ struct Compiler {
     using Op = Instruction::Op;
     if (GiNaC::is_a<GiNaC::numeric>(e)) {
       constant(GiNaC::ex_to<GiNaC::numeric>(e));
+    } else if (e.is_equal(GiNaC::Pi)) {
+      push({Op::Pi});
     } else if (GiNaC::is_a<GiNaC::symbol>(e)) {
       for (std::size_t i = 0; i < ctx.syms.size(); ++i)
         if (e.is_equal(ctx.syms[i])) {
@@ -361,21 +390,22 @@ struct Compiler {
 }  // namespace
 
 Expression Expression::parse(const std::string& text, const std::vector<std::string>& symbols,
-                             const std::string& where) {
+                             const std::string& where, const ParseOptions& options) {
   auto impl = std::make_shared<Impl>();
   impl->names = symbols;
   impl->where = where;
   for (const auto& n : symbols) {
     if (n.empty() || !(std::isalpha(static_cast<unsigned char>(n[0])) || n[0] == '_'))
       throw InputError(where, "invalid symbol name '" + n + "'");
-    static const std::vector<std::string> fns = {"sin", "cos", "exp", "sqrt", "abs", "sign"};
-    if (std::find(fns.begin(), fns.end(), n) != fns.end())
+    if (std::find(kFunctions.begin(), kFunctions.end(), n) != kFunctions.end())
       throw InputError(where, "symbol name '" + n + "' is a function name");
+    if (std::find(kConstants.begin(), kConstants.end(), n) != kConstants.end())
+      throw InputError(where, "symbol name '" + n + "' is a constant (pi, e)");
     if (std::count(symbols.begin(), symbols.end(), n) > 1)
       throw InputError(where, "symbol '" + n + "' declared twice");
     impl->syms.emplace_back(n);
   }
-  Parser p(text, *impl);
+  Parser p(text, *impl, options);
   impl->e = p.parse();
   return Expression(impl);
 }
@@ -436,4 +466,4 @@ bool is_jointly_affine(const std::vector<Expression>& exprs,
   return true;
 }
 
-}  // namespace asmc::filippov
+}  // namespace asmc::expr

@@ -13,13 +13,20 @@
 ///
 /// Grammar: expr := term (('+'|'-') term)*; term := unary (('*'|'/') unary)*;
 /// unary := ('-'|'+') unary | power; power := primary ('^' unary)?;
-/// primary := number | symbol | function '(' expr ')' | '(' expr ')'.
-/// Functions: sin cos exp sqrt abs sign. Decimal numbers are read exactly (0.1 is 1/10),
+/// primary := number | constant | symbol | function '(' expr ')' | '(' expr ')'.
+/// Functions: sin cos exp sqrt abs sign (min and max are not in the grammar). Constants:
+/// `pi` and `e`, exact symbolic GiNaC constants (Pi and exp(1): sin(pi) is 0, cos(pi/3) is
+/// 1/2); a program evaluates them in the scalar's own arithmetic (`ScalarConstants`: the
+/// nearest double, an enclosure for intervals), so interval programs stay sound.
+/// `pi` and `e` cannot be symbol names. Decimal numbers are read exactly (0.1 is 1/10),
 /// so intervals see the rational the user wrote. Exponents must be integers or halves of
 /// integers (x^(3/2) = sqrt(x)^3) once parsed; anything else is refused with its position.
 ///
 /// Errors: InputError(where, "column C: ...") for syntax errors, unknown symbols (the
 /// message lists the known ones) and unsupported exponents; columns count from 1.
+///
+/// Smooth formulas (plants, `ParseOptions::smooth_reason`): sign and abs are refused at
+/// parse time with their column and the reason.
 ///
 /// Scalars: `eval` calls sin, cos, exp, sqrt, abs unqualified (with std:: versions in
 /// scope) and asmc::sign. A scalar whose sign overload lives in namespace asmc must be
@@ -33,12 +40,14 @@
 #include "asmc/scalar/autodiff.hpp"
 #include "asmc/scalar/scalar.hpp"
 
-namespace asmc::filippov {
+namespace asmc::expr {
 
 /// One postfix instruction. `Const` pushes num/den (exact for rationals whose numerator
-/// and denominator are exact doubles), `Load` pushes vars[index], `PowInt` raises to `index`.
+/// and denominator are exact doubles), `Pi` pushes ScalarConstants<Scalar>::pi() (e is
+/// compiled as exp(1): the scalar's own exp), `Load` pushes vars[index], `PowInt` raises
+/// to `index`.
 struct Instruction {
-  enum class Op { Const, Load, Add, Sub, Mul, Div, Neg, PowInt, Sin, Cos, Exp, Sqrt, Abs, Sign };
+  enum class Op { Const, Pi, Load, Add, Sub, Mul, Div, Neg, PowInt, Sin, Cos, Exp, Sqrt, Abs, Sign };
   Op op = Op::Const;
   int index = 0;
   double num = 0.0, den = 1.0;
@@ -52,15 +61,23 @@ class Program {
       : code_(std::move(code)), arity_(arity), max_stack_(max_stack) {}
 
   int arity() const { return arity_; }
+  /// The stack depth eval needs (the size of a caller's workspace).
+  int max_stack() const { return max_stack_; }
   const std::vector<Instruction>& code() const { return code_; }
   /// True when the program is the constant 0 (e.g. a derivative that vanishes).
   bool is_zero() const {
     return code_.size() == 1 && code_[0].op == Instruction::Op::Const && code_[0].num == 0.0;
   }
 
+  /// Evaluates with `stack` as workspace; stack.size() >= max_stack() (no allocation).
+  template <class Scalar>
+  Scalar eval(std::span<const Scalar> vars, std::span<Scalar> stack) const;
   /// Evaluates with `stack` as workspace (resized once; no allocation afterwards).
   template <class Scalar>
-  Scalar eval(std::span<const Scalar> vars, std::vector<Scalar>& stack) const;
+  Scalar eval(std::span<const Scalar> vars, std::vector<Scalar>& stack) const {
+    if (stack.size() < static_cast<std::size_t>(max_stack_)) stack.resize(max_stack_);
+    return eval<Scalar>(vars, std::span<Scalar>(stack.data(), stack.size()));
+  }
   template <class Scalar>
   Scalar eval(std::span<const Scalar> vars) const {
     std::vector<Scalar> stack;
@@ -77,13 +94,20 @@ class Program {
   int max_stack_ = 0;
 };
 
+/// What a parse accepts beyond the grammar's defaults.
+struct ParseOptions {
+  /// Non-empty: the formula must be smooth; sign() and abs() are refused with the message
+  /// "<name>() is not allowed <smooth_reason>" (e.g. "in a plant (non-smooth); ...").
+  std::string smooth_reason;
+};
+
 /// A symbolic expression (GiNaC inside). Cheap to copy (shared, immutable).
 class Expression {
  public:
   /// Parses `text` over `symbols` (their order is the variable order of compile()).
   /// `where` names file and key for messages. Throws InputError.
   static Expression parse(const std::string& text, const std::vector<std::string>& symbols,
-                          const std::string& where);
+                          const std::string& where, const ParseOptions& options = {});
   /// d/d symbol, `order` times (symbolic).
   Expression diff(const std::string& symbol, int order = 1) const;
   /// Replaces `symbol` by the exact value `num/den`.
@@ -115,19 +139,21 @@ bool is_jointly_affine(const std::vector<Expression>& exprs,
 // ---- definitions ------------------------------------------------------------------------
 
 template <class Scalar>
-Scalar Program::eval(std::span<const Scalar> vars, std::vector<Scalar>& stack) const {
+Scalar Program::eval(std::span<const Scalar> vars, std::span<Scalar> stack) const {
   using std::abs;
   using std::cos;
   using std::exp;
   using std::sin;
   using std::sqrt;
   using Op = Instruction::Op;
-  if (stack.size() < static_cast<std::size_t>(max_stack_)) stack.resize(max_stack_);
   std::size_t top = 0;  // number of live entries
   for (const Instruction& in : code_) {
     switch (in.op) {
       case Op::Const:
         stack[top++] = in.den == 1.0 ? Scalar(in.num) : Scalar(in.num) / Scalar(in.den);
+        break;
+      case Op::Pi:
+        stack[top++] = ScalarConstants<Scalar>::pi();
         break;
       case Op::Load:
         stack[top++] = vars[in.index];
@@ -187,4 +213,4 @@ Scalar Program::eval(std::span<const Scalar> vars, std::vector<Scalar>& stack) c
   return stack[0];
 }
 
-}  // namespace asmc::filippov
+}  // namespace asmc::expr

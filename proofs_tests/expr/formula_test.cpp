@@ -4,10 +4,10 @@
 #include <cmath>
 
 #include "asmc/common/errors.hpp"
-#include "asmc/filippov/formula.hpp"
+#include "asmc/expr/formula.hpp"
 #include "asmc_test/rc.hpp"
 
-using asmc::filippov::Expression;
+using asmc::expr::Expression;
 
 namespace {
 std::string message_of(const std::string& text, const std::vector<std::string>& syms) {
@@ -21,7 +21,7 @@ std::string message_of(const std::string& text, const std::vector<std::string>& 
 }  // namespace
 
 TEST_CASE("formula: syntax errors and unknown symbols name file, key and column",
-          "[formula][filippov]") {
+          "[formula][expr]") {
   const std::vector<std::string> syms = {"x", "u", "k"};
   CHECK(message_of("x + y", syms) ==
         "s.toml: system.f[0]: column 5: unknown symbol 'y' (known: x, u, k) in \"x + y\"");
@@ -37,7 +37,7 @@ TEST_CASE("formula: syntax errors and unknown symbols name file, key and column"
   CHECK(message_of("x*u + k", syms).empty());
 }
 
-TEST_CASE("formula: decimals are exact rationals", "[formula][filippov]") {
+TEST_CASE("formula: decimals are exact rationals", "[formula][expr]") {
   // 0.1 + 0.2 - 0.3 is exactly 0 as rationals (not in binary floating point)
   CHECK(Expression::parse("0.1 + 0.2 - 0.3", {}, "w").is_zero());
   CHECK(Expression::parse("2.5e-1*x - x/4", {"x"}, "w").is_zero());
@@ -46,12 +46,12 @@ TEST_CASE("formula: decimals are exact rationals", "[formula][filippov]") {
   bool exact = false;
   for (const auto& in : p.code())
     exact = exact ||
-            (in.op == asmc::filippov::Instruction::Op::Const && in.num == 1.0 && in.den == 10.0);
+            (in.op == asmc::expr::Instruction::Op::Const && in.num == 1.0 && in.den == 10.0);
   CHECK(exact);
   CHECK(p.eval<double>(std::vector<double>{3.0}) == (1.0 / 10.0) * 3.0);
 }
 
-TEST_CASE("formula: affine in u decided symbolically", "[formula][filippov]") {
+TEST_CASE("formula: affine in u decided symbolically", "[formula][expr]") {
   const std::vector<std::string> s = {"x", "u", "v"};
   CHECK(Expression::parse("sin(x)*u + x^2 - 3*u", s, "w").is_affine_in("u"));
   CHECK_FALSE(Expression::parse("u^2 + x", s, "w").is_affine_in("u"));
@@ -60,11 +60,11 @@ TEST_CASE("formula: affine in u decided symbolically", "[formula][filippov]") {
   const auto e = Expression::parse("u*v + x", s, "w");
   CHECK(e.is_affine_in("u"));
   CHECK(e.is_affine_in("v"));
-  CHECK_FALSE(asmc::filippov::is_jointly_affine({e}, {"u", "v"}));
-  CHECK(asmc::filippov::is_jointly_affine({Expression::parse("u + 2*v*x", s, "w")}, {"u", "v"}));
+  CHECK_FALSE(asmc::expr::is_jointly_affine({e}, {"u", "v"}));
+  CHECK(asmc::expr::is_jointly_affine({Expression::parse("u + 2*v*x", s, "w")}, {"u", "v"}));
 }
 
-TEST_CASE("formula: compiled program equals the closed form", "[formula][filippov]") {
+TEST_CASE("formula: compiled program equals the closed form", "[formula][expr]") {
   const auto e =
       Expression::parse("-k*x^3 + sqrt(x)^3 / (1 + exp(-x)) - abs(x - 2)*sign(x - 1) + cos(u)^(-2)",
                         {"x", "u", "k"}, "w");
@@ -81,7 +81,7 @@ TEST_CASE("formula: compiled program equals the closed form", "[formula][filippo
 }
 
 TEST_CASE("formula: symbolic gradient == AutoDiff gradient of the same program",
-          "[formula][filippov]") {
+          "[formula][expr]") {
   const std::vector<std::string> s = {"x", "y"};
   const auto e =
       Expression::parse("x^2*sin(y) - exp(x*y)/(2 + cos(x)) + sqrt(1 + x^2 + y^2)", s, "w");
@@ -103,7 +103,7 @@ TEST_CASE("formula: symbolic gradient == AutoDiff gradient of the same program",
   });
 }
 
-TEST_CASE("formula: derivative of sign is zero, of abs is the sign", "[formula][filippov]") {
+TEST_CASE("formula: derivative of sign is zero, of abs is the sign", "[formula][expr]") {
   const std::vector<std::string> s = {"x"};
   CHECK(Expression::parse("sign(x)", s, "w").diff("x").is_zero());
   const auto d = Expression::parse("abs(x)", s, "w").diff("x").compile();
