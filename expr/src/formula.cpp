@@ -302,11 +302,12 @@ struct Compiler {
   }
   void constant(const GiNaC::numeric& n) {
     if (!n.is_real())
-      throw InputError(ctx.where, "a complex constant: " + [&] {
-        std::ostringstream o;
-        o << n;
-        return o.str();
-      }());
+      throw InputError(
+          ctx.where, "a complex constant: " + [&] {
+            std::ostringstream o;
+            o << n;
+            return o.str();
+          }());
     if (!n.is_rational()) {
       push({Instruction::Op::Const, 0, n.to_double(), 1.0});
       return;

@@ -22,9 +22,9 @@ std::vector<std::string> symbol_layout(const FormulaPlantSpec& spec) {
   for (const auto& [name, value] : spec.parameters) {
     (void)Expression::parse("0", {name}, spec.where_parameters);  // a valid, free name
     if (std::find(s.begin(), s.end(), name) != s.end())
-      throw InputError(spec.where_parameters,
-                       "parameter '" + name + "' has the name of a state or of t (q1.." +
-                           "qn, v1..vn, t are the plant's own symbols)");
+      throw InputError(spec.where_parameters, "parameter '" + name +
+                                                  "' has the name of a state or of t (q1.." +
+                                                  "qn, v1..vn, t are the plant's own symbols)");
     s.push_back(name);
   }
   return s;
@@ -32,12 +32,11 @@ std::vector<std::string> symbol_layout(const FormulaPlantSpec& spec) {
 
 void check_sizes(const FormulaPlantSpec& spec) {
   const int n = spec.dof;
-  if (n < 1 || n > 6)
-    throw InputError(spec.where_dof, "must be in 1..6, got " + std::to_string(n));
+  if (n < 1 || n > 6) throw InputError(spec.where_dof, "must be in 1..6, got " + std::to_string(n));
   if (static_cast<int>(spec.f.size()) != n)
     throw InputError(spec.where_f, "expected " + std::to_string(n) + " formulas (one per " +
-                                       "degree of freedom, dof = " + std::to_string(n) +
-                                       "), got " + std::to_string(spec.f.size()));
+                                       "degree of freedom, dof = " + std::to_string(n) + "), got " +
+                                       std::to_string(spec.f.size()));
   if (static_cast<int>(spec.g.size()) != n)
     throw InputError(spec.where_g, "expected " + std::to_string(n) + " rows (g is dof x dof, " +
                                        "dof = " + std::to_string(n) + "), got " +

@@ -8,6 +8,7 @@
 #include <cstdlib>
 
 #include "asmc/control/controllers.hpp"
+#include "asmc/expr/formula_plant.hpp"
 #include "asmc/model/tss.hpp"
 #include "asmc/sim/simulate.hpp"
 
@@ -92,4 +93,19 @@ TEST_CASE("closed loop: no heap allocation per right-hand-side call or sample", 
     check_no_allocation_per_call(asmc::ObserverSmcController(*plant, obs), *plant, noise, false);
     check_no_allocation_per_call(asmc::PidController(*plant, pid), *plant, noise, true);
   }
+}
+
+TEST_CASE("closed loop: a formula plant allocates nothing per right-hand-side call or sample",
+          "[sim][speed][formula_plant]") {
+  asmc::expr::FormulaPlantSpec spec;
+  spec.dof = 2;
+  spec.parameters = {{"k", 4.0}, {"b", 0.1}};
+  spec.f = {{"-k*sin(q1) - b*v1 + q2*v2", "f[0]"}, {"-2*q2 - pi*v2/10 + cos(t)", "f[1]"}};
+  spec.g = {{{"1/(2 + cos(q2))", "g[0][0]"}, {"0", "g[0][1]"}},
+            {{"sin(q1)/10", "g[1][0]"}, {"e", "g[1][1]"}}};
+  const asmc::PlantAdapter<asmc::expr::FormulaPlant> plant(
+      asmc::expr::FormulaPlant(asmc::expr::compile_formula_plant(spec)), {"q1", "q2"});
+  asmc::ConventionalSmcLaw smc;
+  smc.c = two(2, 2), smc.x1_target = two(0.5, 0), smc.rho = 1, smc.boundary_layer = 0.05;
+  check_no_allocation_per_call(asmc::ConventionalSmcController(plant, smc), plant, 0.0, true);
 }

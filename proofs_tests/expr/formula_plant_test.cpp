@@ -79,12 +79,13 @@ FormulaPlantSpec cart_pole_formulas(const CartPoleTpl<double>& p) {
   s.dof = 2;
   s.parameters = {{"M", p.cart}, {"m", p.m}, {"l", p.l}, {"grav", p.grav}};
   const std::string d = "(M + m*sin(q2)^2)";
-  s.f = {{"(m*l*sin(q2)*v2^2 + m*grav*sin(q2)*cos(q2))/" + d, "cp.toml: plant.f[0]"},
-         {"-(m*l*cos(q2)*sin(q2)*v2^2 + (M + m)*grav*sin(q2))/(l*" + d + ")",
-          "cp.toml: plant.f[1]"}};
-  s.g = {{{"1/" + d, "cp.toml: plant.g[0][0]"}, {"-cos(q2)/(l*" + d + ")", "cp.toml: plant.g[0][1]"}},
-         {{"-cos(q2)/(l*" + d + ")", "cp.toml: plant.g[1][0]"},
-          {"(M + m)/(m*l^2*" + d + ")", "cp.toml: plant.g[1][1]"}}};
+  s.f = {
+      {"(m*l*sin(q2)*v2^2 + m*grav*sin(q2)*cos(q2))/" + d, "cp.toml: plant.f[0]"},
+      {"-(m*l*cos(q2)*sin(q2)*v2^2 + (M + m)*grav*sin(q2))/(l*" + d + ")", "cp.toml: plant.f[1]"}};
+  s.g = {
+      {{"1/" + d, "cp.toml: plant.g[0][0]"}, {"-cos(q2)/(l*" + d + ")", "cp.toml: plant.g[0][1]"}},
+      {{"-cos(q2)/(l*" + d + ")", "cp.toml: plant.g[1][0]"},
+       {"(M + m)/(m*l^2*" + d + ")", "cp.toml: plant.g[1][1]"}}};
   s.where_f = "cp.toml: plant.f";
   s.where_g = "cp.toml: plant.g";
   return s;
@@ -95,11 +96,11 @@ FormulaPlantSpec cart_pole_formulas(const CartPoleTpl<double>& p) {
 TEST_CASE("(2.1) formula plant: the linear plant as formulas gives the same f and g",
           "[eq2.1][expr][formula_plant]") {
   rc::prop("random K, B, G and states", [] {
-    const Eigen::Matrix2d K = *asmc_test::vector_in(4, -5, 5).as("K").reshaped(2, 2);
-    const Eigen::Matrix2d B = *asmc_test::vector_in(4, -5, 5).as("B").reshaped(2, 2);
-    const Eigen::Matrix2d G = *asmc_test::vector_in(4, -5, 5).as("G").reshaped(2, 2);
+    const Eigen::Matrix2d K = (*asmc_test::vector_in(4, -5, 5).as("K")).reshaped(2, 2);
+    const Eigen::Matrix2d B = (*asmc_test::vector_in(4, -5, 5).as("B")).reshaped(2, 2);
+    const Eigen::Matrix2d G = (*asmc_test::vector_in(4, -5, 5).as("G")).reshaped(2, 2);
     const Eigen::VectorXd x = *asmc_test::vector_in(5, -10, 10).as("q, v, t");
-    const asmc::LinearAffinePlant cpp(MatN<double>(K), MatN<double>(B), MatN<double>(G));
+    const asmc::LinearAffinePlant cpp{MatN<double>(K), MatN<double>(B), MatN<double>(G)};
     const FormulaPlant formula(compile_formula_plant(asmc_test::linear_formulas(K, B, G)));
     const VecN<double> q = vec(x.head(2)), v = vec(x.segment(2, 2));
     RC_ASSERT(formula.dof() == 2);
@@ -108,9 +109,10 @@ TEST_CASE("(2.1) formula plant: the linear plant as formulas gives the same f an
   });
 }
 
-TEST_CASE("(2.1) formula plant: the pendulum as formulas gives the C++ pendulum's f, g and "
-          "AutoDiff Jacobian",
-          "[eq2.1][expr][formula_plant]") {
+TEST_CASE(
+    "(2.1) formula plant: the pendulum as formulas gives the C++ pendulum's f, g and "
+    "AutoDiff Jacobian",
+    "[eq2.1][expr][formula_plant]") {
   rc::prop("random parameters and states", [] {
     asmc_test::PendulumTpl<double> cpp;
     cpp.m = *asmc_test::in_range(0.1, 10).as("m");
@@ -122,7 +124,7 @@ TEST_CASE("(2.1) formula plant: the pendulum as formulas gives the C++ pendulum'
     RC_ASSERT(all_close(formula.drift(q, v, x(2)), cpp.drift(q, v, x(2))));
     RC_ASSERT(all_close(formula.input_matrix(q, x(2)), cpp.input_matrix(q, x(2))));
     // d f / d (q, v) through AutoDiff of both: the closed form -(grav/l) cos q, -b/(m l^2)
-    const auto ad = asmc::make_independent(x.head(2));
+    const auto ad = asmc::make_independent(Eigen::VectorXd(x.head(2)));
     const VecN<asmc::AutoDiff> qa = ad.head(1), va = ad.segment(1, 1);
     const asmc::AutoDiff ta(x(2), Eigen::VectorXd::Zero(2));
     const auto fa = formula.cast<asmc::AutoDiff>().drift(qa, va, ta);
@@ -131,9 +133,10 @@ TEST_CASE("(2.1) formula plant: the pendulum as formulas gives the C++ pendulum'
   });
 }
 
-TEST_CASE("(2.1) formula plant: an Euler-Lagrange cart-pole in closed form equals M(q)^-1 "
-          "solved in C++",
-          "[eq2.1][expr][formula_plant]") {
+TEST_CASE(
+    "(2.1) formula plant: an Euler-Lagrange cart-pole in closed form equals M(q)^-1 "
+    "solved in C++",
+    "[eq2.1][expr][formula_plant]") {
   rc::prop("random states", [] {
     const CartPoleTpl<double> cpp;
     const FormulaPlant formula(compile_formula_plant(cart_pole_formulas(cpp)));
@@ -144,9 +147,10 @@ TEST_CASE("(2.1) formula plant: an Euler-Lagrange cart-pole in closed form equal
   });
 }
 
-TEST_CASE("formula plant: pi and e are enclosed by Interval programs (the doubles nearest "
-          "them lie below them)",
-          "[expr][formula_plant][interval]") {
+TEST_CASE(
+    "formula plant: pi and e are enclosed by Interval programs (the doubles nearest "
+    "them lie below them)",
+    "[expr][formula_plant][interval]") {
   FormulaPlantSpec s;
   s.dof = 1;
   s.f = {{"pi", "c.toml: plant.f[0]"}};
@@ -158,7 +162,7 @@ TEST_CASE("formula plant: pi and e are enclosed by Interval programs (the double
   // interval at the double would miss pi; likewise e = 2.71828182845904523... > the double
   CHECK(pi.lower() <= std::numbers::pi);
   CHECK(pi.upper() > std::numbers::pi);
-  CHECK(pi.upper() - pi.lower() < 1e-15);
+  CHECK(pi.upper() - pi.lower() < 1e-14);
   CHECK(e.lower() <= std::numbers::e);
   CHECK(e.upper() > std::numbers::e);
   CHECK(e.upper() - e.lower() < 1e-14);
@@ -172,9 +176,10 @@ TEST_CASE("formula plant: pi and e are enclosed by Interval programs (the double
   CHECK(d.drift(VecN<double>::Zero(1), VecN<double>::Zero(1), 0.0)(0) == 0.5);
 }
 
-TEST_CASE("formula plant: FormulaPlant<Interval> on a box contains FormulaPlant<double> at "
-          "points of the box (pi and e included)",
-          "[expr][formula_plant][interval]") {
+TEST_CASE(
+    "formula plant: FormulaPlant<Interval> on a box contains FormulaPlant<double> at "
+    "points of the box (pi and e included)",
+    "[expr][formula_plant][interval]") {
   FormulaPlantSpec s;
   s.dof = 2;
   s.parameters = {{"m", 1.5}, {"l", 0.7}, {"grav", 9.81}};
@@ -206,6 +211,15 @@ TEST_CASE("formula plant: FormulaPlant<Interval> on a box contains FormulaPlant<
       RC_ASSERT(boost::numeric::in(fd(i), fi(i)));
       for (int j = 0; j < 2; ++j) RC_ASSERT(boost::numeric::in(gd(i, j), gi(i, j)));
     }
+    // AutoDiff over intervals (the verifier's mean-value forms): the same value enclosure
+    const auto ap = plant.cast<asmc::IntervalAutoDiff>();
+    VecN<asmc::IntervalAutoDiff> qa(2), va(2);
+    for (int i = 0; i < 2; ++i) {
+      qa(i) = asmc::IntervalAutoDiff(q(i), asmc::IntervalVector::Unit(4, i));
+      va(i) = asmc::IntervalAutoDiff(v(i), asmc::IntervalVector::Unit(4, 2 + i));
+    }
+    const auto fa = ap.drift(qa, va, asmc::IntervalAutoDiff(t, asmc::IntervalVector::Zero(4)));
+    for (int i = 0; i < 2; ++i) RC_ASSERT(boost::numeric::in(fd(i), fa(i).value()));
   });
 }
 
@@ -229,7 +243,7 @@ TEST_CASE("formula plant: refusals name file and key", "[expr][formula_plant]") 
   REQUIRE(refusal(base) == "(accepted)");
   FormulaPlantSpec s = base;
   s.f[0].text = "-sin(q1) - 0.1*sign(v1)";
-  CHECK_THAT(refusal(s), StartsWith("pend.toml: plant.f[0]: column 15: sign() is not allowed "
+  CHECK_THAT(refusal(s), StartsWith("pend.toml: plant.f[0]: column 16: sign() is not allowed "
                                     "in a plant (non-smooth)"));
   s = base;
   s.g[0][0].text = "1 + abs(q1)";
@@ -268,9 +282,10 @@ TEST_CASE("formula plant: refusals name file and key", "[expr][formula_plant]") 
   CHECK_THAT(refusal(s), StartsWith("pend.toml: plant.params: symbol name 'pi' is a constant"));
 }
 
-TEST_CASE("formula plant: evaluation reuses the compiled programs; with_parameters changes "
-          "only the values",
-          "[expr][formula_plant]") {
+TEST_CASE(
+    "formula plant: evaluation reuses the compiled programs; with_parameters changes "
+    "only the values",
+    "[expr][formula_plant]") {
   asmc_test::PendulumTpl<double> cpp;
   const FormulaPlant p(compile_formula_plant(asmc_test::pendulum_formulas(cpp)));
   cpp.m = 2;

@@ -45,8 +45,8 @@ TEST_CASE("formula: decimals are exact rationals", "[formula][expr]") {
   const auto p = Expression::parse("0.1*x", {"x"}, "w").compile();
   bool exact = false;
   for (const auto& in : p.code())
-    exact = exact ||
-            (in.op == asmc::expr::Instruction::Op::Const && in.num == 1.0 && in.den == 10.0);
+    exact =
+        exact || (in.op == asmc::expr::Instruction::Op::Const && in.num == 1.0 && in.den == 10.0);
   CHECK(exact);
   CHECK(p.eval<double>(std::vector<double>{3.0}) == (1.0 / 10.0) * 3.0);
 }

@@ -60,9 +60,10 @@ TEST_CASE("(2.1) formula plant: the pendulum as formulas and in C++ simulate ali
   }
 }
 
-TEST_CASE("(2.1) formula plant: a 2-dof linear plant as formulas and LinearAffinePlant "
-          "simulate alike",
-          "[eq2.1][sim][formula_plant]") {
+TEST_CASE(
+    "(2.1) formula plant: a 2-dof linear plant as formulas and LinearAffinePlant "
+    "simulate alike",
+    "[eq2.1][sim][formula_plant]") {
   Eigen::Matrix2d K, B, G;
   K << 4, -1, 0.5, 2;
   B << 0.3, 0, 0.1, 0.2;

@@ -47,7 +47,8 @@ std::unique_ptr<Plant> make_formula(const TomlSection& t) {
   spec.where_f = t.where("f");
   spec.where_g = t.where("g");
   if (const auto params = t.optional_section("params"))
-    for (const auto& name : params->keys()) spec.parameters.emplace_back(name, params->number(name));
+    for (const auto& name : params->keys())
+      spec.parameters.emplace_back(name, params->number(name));
   const std::vector<std::string> f = t.strings("f");
   for (std::size_t i = 0; i < f.size(); ++i)
     spec.f.push_back({f[i], spec.where_f + "[" + std::to_string(i) + "]"});

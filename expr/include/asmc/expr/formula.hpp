@@ -30,7 +30,8 @@
 ///
 /// Scalars: `eval` calls sin, cos, exp, sqrt, abs unqualified (with std:: versions in
 /// scope) and asmc::sign. A scalar whose sign overload lives in namespace asmc must be
-/// declared before this header is included (AutoDiff's is, through autodiff.hpp).
+/// declared before this header is included (AutoDiff's is, through autodiff.hpp; include
+/// interval.hpp first for intervals).
 #include <cmath>
 #include <memory>
 #include <span>
@@ -38,6 +39,7 @@
 #include <vector>
 
 #include "asmc/scalar/autodiff.hpp"
+#include "asmc/scalar/constants.hpp"
 #include "asmc/scalar/scalar.hpp"
 
 namespace asmc::expr {
@@ -47,7 +49,23 @@ namespace asmc::expr {
 /// compiled as exp(1): the scalar's own exp), `Load` pushes vars[index], `PowInt` raises
 /// to `index`.
 struct Instruction {
-  enum class Op { Const, Pi, Load, Add, Sub, Mul, Div, Neg, PowInt, Sin, Cos, Exp, Sqrt, Abs, Sign };
+  enum class Op {
+    Const,
+    Pi,
+    Load,
+    Add,
+    Sub,
+    Mul,
+    Div,
+    Neg,
+    PowInt,
+    Sin,
+    Cos,
+    Exp,
+    Sqrt,
+    Abs,
+    Sign
+  };
   Op op = Op::Const;
   int index = 0;
   double num = 0.0, den = 1.0;

@@ -62,8 +62,8 @@ struct FormulaPlantProgram {
   int max_stack = 0;  ///< the deepest program's stack
   std::vector<std::string> parameter_names;
   std::vector<double> parameter_values;
-  std::vector<Program> f;  ///< dof programs
-  std::vector<Program> g;  ///< dof * dof programs, row-major
+  std::vector<Program> f;                     ///< dof programs
+  std::vector<Program> g;                     ///< dof * dof programs, row-major
   std::vector<std::string> coordinate_names;  ///< q1..qn
 };
 
@@ -112,7 +112,8 @@ class FormulaPlantTpl {
     SlotBuffer<Scalar> stack(static_cast<std::size_t>(program_->max_stack));
     load(vars, x1, &x2, t);
     VecN<Scalar> out(n);
-    for (int i = 0; i < n; ++i) out(i) = program_->f[i].template eval<Scalar>(view(vars), stack.span());
+    for (int i = 0; i < n; ++i)
+      out(i) = program_->f[i].template eval<Scalar>(view(vars), stack.span());
     return out;
   }
   /// g(x1, t) of (2.1) (the programs see zero velocities: g does not depend on them).

@@ -39,14 +39,6 @@ double value_of(const Eigen::AutoDiffScalar<D>& x) {
   return x.value();
 }
 
-/// pi and e as AutoDiff constants (no derivative) of the value type's constants.
-template <class D>
-struct ScalarConstants<Eigen::AutoDiffScalar<D>> {
-  using Value = typename Eigen::AutoDiffScalar<D>::Scalar;
-  static Eigen::AutoDiffScalar<D> pi() { return Eigen::AutoDiffScalar<D>(ScalarConstants<Value>::pi()); }
-  static Eigen::AutoDiffScalar<D> e() { return Eigen::AutoDiffScalar<D>(ScalarConstants<Value>::e()); }
-};
-
 /// Seed x as the independent variables: x_i gets the unit derivative e_i.
 inline Eigen::Matrix<AutoDiff, Eigen::Dynamic, 1> make_independent(const Eigen::VectorXd& x) {
   const Eigen::Index n = x.size();

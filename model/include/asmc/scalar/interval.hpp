@@ -138,16 +138,6 @@ using IntervalPolicies = boost::numeric::interval_lib::policies<
 /// The verified scalar: a closed interval of doubles with outward rounding.
 using Interval = boost::numeric::interval<double, IntervalPolicies>;
 
-/// pi as Boost's two-double enclosure; e as exp([1, 1]) (widened outward like every exp).
-template <>
-struct ScalarConstants<Interval> {
-  static Interval pi() { return boost::numeric::interval_lib::pi<Interval>(); }
-  static Interval e() {
-    using std::exp;
-    return exp(Interval(1.0));
-  }
-};
-
 }  // namespace asmc
 
 namespace Eigen {

@@ -9,7 +9,6 @@
 /// the answer is never unknown. Generic code that must branch asks `certainly(...)` or
 /// `possibly(...)` explicitly, so intervals never throw inside a search.
 #include <cmath>
-#include <numbers>
 #include <type_traits>
 
 namespace asmc {
@@ -64,26 +63,5 @@ template <class Scalar>
 Scalar ratio(int p, int q) {
   return Scalar(p) / Scalar(q);
 }
-
-/// The constants pi and e in a scalar's own arithmetic (formula programs' `pi`, `e`).
-/// The primary template computes them by the scalar's atan and exp (sound for any scalar
-/// whose atan and exp are); double takes the correctly rounded values, AutoDiff a constant
-/// of its value type (autodiff.hpp), Interval a two-double enclosure (interval.hpp).
-template <class Scalar>
-struct ScalarConstants {
-  static Scalar pi() {
-    using std::atan;
-    return Scalar(4) * atan(Scalar(1));
-  }
-  static Scalar e() {
-    using std::exp;
-    return exp(Scalar(1));
-  }
-};
-template <>
-struct ScalarConstants<double> {
-  static double pi() { return std::numbers::pi; }
-  static double e() { return std::numbers::e; }
-};
 
 }  // namespace asmc
