@@ -295,3 +295,24 @@ TEST_CASE(
   CHECK(close(heavy.drift(q, v, 0)(0), cpp.drift(q, v, 0)(0)));
   CHECK(close(heavy.input_matrix(q, 0)(0, 0), 1 / (2 * 0.25)));
 }
+
+TEST_CASE("formula plant: more variables than the inline workspace holds use the heap one",
+          "[expr][formula_plant]") {
+  // 2 dof + 1 + 45 parameters = 48 variables > kInlineSlots: the SlotBuffer heap path
+  FormulaPlantSpec s;
+  s.dof = 1;
+  std::string sum = "q1";
+  double expected = 0.25;  // q1
+  for (int k = 1; k <= 45; ++k) {
+    s.parameters.push_back({"p" + std::to_string(k), k});
+    sum += " + p" + std::to_string(k);
+    expected += k;
+  }
+  REQUIRE(static_cast<std::size_t>(2 * s.dof + 1 + 45) > asmc::expr::kInlineSlots);
+  s.f = {{sum, "w.toml: plant.f[0]"}};
+  s.g = {{{"p45 - p44", "w.toml: plant.g[0][0]"}}};
+  const FormulaPlant p(compile_formula_plant(s));
+  const VecN<double> q = VecN<double>::Constant(1, 0.25), v = VecN<double>::Zero(1);
+  CHECK(p.drift(q, v, 0)(0) == expected);  // integers and 1/4: exact in any order
+  CHECK(p.input_matrix(q, 0)(0, 0) == 1.0);
+}
