@@ -182,8 +182,11 @@ TEST_CASE("ideal mode refuses laws without a Sign(sigma) switching form", "[sim]
   SmcConfig bl = smc_config(1, 1.0, 1.0, 0.0);
   bl.boundary_layer = 0.1;
   ConventionalSmcController layer(plant, bl);
-  PidController pid(plant, {Eigen::VectorXd::Ones(1), Eigen::VectorXd::Ones(1),
-                            Eigen::VectorXd::Ones(1), Eigen::VectorXd::Zero(1)});
+  PidController pid(plant, {{},
+                            Eigen::VectorXd::Ones(1),
+                            Eigen::VectorXd::Ones(1),
+                            Eigen::VectorXd::Ones(1),
+                            Eigen::VectorXd::Zero(1)});
   for (const Controller* c :
        {static_cast<const Controller*>(&layer), static_cast<const Controller*>(&pid)}) {
     SimProblem p{&plant, c, NoDisturbance{}, {}, Eigen::Vector2d(1.0, 0.0)};

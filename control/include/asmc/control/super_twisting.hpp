@@ -47,16 +47,24 @@ struct SuperTwistingParams {
 template <class Scalar>
 Scalar compute_eta1(const SuperTwistingParams<Scalar>& p) {
   using std::sqrt;
-  return p.gamma * sqrt(p.p1 / Scalar(2)) + (p.p1 + sqrt(Scalar(2) * p.L_f) * p.p2) * p.e2_plus;
+  // each term named: AutoDiff sums two derivative expressions only when they are evaluated
+  // (an unevaluated constant term has an empty derivative; Eigen asserts on the sizes)
+  const Scalar gain_term = p.gamma * sqrt(p.p1 / Scalar(2));
+  const Scalar error_term = (p.p1 + sqrt(Scalar(2) * p.L_f) * p.p2) * p.e2_plus;
+  return gain_term + error_term;
 }
 
 template <class Scalar>
 Scalar compute_eta0(const SuperTwistingParams<Scalar>& p, int n) {
   using std::sqrt;
   const Scalar two(2);
-  return p.p2 * p.e2_plus *
-             (p.alpha * sqrt(Scalar(n)) + sqrt(two) * p.xi_plus + sqrt(two * p.L_f) * p.e2_plus) +
-         p.gamma * sqrt(p.p2 / two) * p.e2_plus;
+  const Scalar alpha_term = p.alpha * sqrt(Scalar(n));
+  const Scalar xi_term = sqrt(two) * p.xi_plus;
+  const Scalar lf_term = sqrt(two * p.L_f) * p.e2_plus;
+  const Scalar bracket = Scalar(alpha_term + xi_term) + lf_term;
+  const Scalar first = p.p2 * p.e2_plus * bracket;
+  const Scalar second = p.gamma * sqrt(p.p2 / two) * p.e2_plus;
+  return first + second;
 }
 
 /// The mu-zone radius (for sqrt(V)) of (3.15)/(3.17), re-derived.
@@ -64,8 +72,10 @@ template <class Scalar>
 Scalar compute_mu_zone(const SuperTwistingParams<Scalar>& p, int n) {
   using std::sqrt;
   const Scalar two(2);
-  return compute_eta0(p, n) + sqrt(p.p2 / two) * p.e2_plus +
-         Scalar(4) / Scalar(27) * p.eps * p.eps * (compute_eta1(p) + sqrt(p.p1 / two));
+  const Scalar e2_term = sqrt(p.p2 / two) * p.e2_plus;
+  const Scalar eta1_term = compute_eta1(p) + Scalar(sqrt(p.p1 / two));
+  const Scalar eps_term = Scalar(4) / Scalar(27) * p.eps * p.eps * eta1_term;
+  return Scalar(compute_eta0(p, n) + e2_term) + eps_term;
 }
 
 /// max(r, eps) for any scalar: exact on each side; where the side is not certain (an
