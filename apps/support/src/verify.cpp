@@ -17,7 +17,6 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
-#include <type_traits>
 
 #include "asmc/app/command.hpp"
 #include "asmc/app/controller_factory.hpp"
@@ -28,16 +27,10 @@
 #include "asmc/app/toml_reader.hpp"
 #include "asmc/app/verify_search.hpp"
 #include "asmc/common/errors.hpp"
-#include "asmc/lyapunov/adaptive_condition.hpp"
 #include "asmc/lyapunov/branch_and_bound.hpp"
 #include "asmc/lyapunov/formula_property.hpp"
-#include "asmc/lyapunov/observer_storage.hpp"
-#include "asmc/lyapunov/sigma_min_sliding.hpp"
-#include "asmc/lyapunov/smc_properties.hpp"
+#include "asmc/lyapunov/problems.hpp"
 #include "asmc/model/hexapod.hpp"
-#include "asmc/model/tss.txx"
-// after tss.txx: instantiates TssTpl for Interval and AutoDiff-over-Interval
-#include "asmc/model/tss.hxx"
 
 namespace asmc::app {
 namespace {
@@ -70,21 +63,6 @@ IntervalVector rows(const TomlSection& s, const std::string& key, int n) {
   }
   return b;
 }
-
-struct LinearFactory {
-  asmc::MatN<double> K, B, G;
-  template <class S>
-  asmc::LinearAffinePlantTpl<S> operator()(const Eigen::Matrix<S, Eigen::Dynamic, 1>&) const {
-    return asmc::LinearAffinePlantTpl<S>(K.cast<S>(), B.cast<S>(), G.cast<S>());
-  }
-};
-struct TssFactory {
-  asmc::TssParameters p;
-  template <class S>
-  asmc::TssTpl<S> operator()(const Eigen::Matrix<S, Eigen::Dynamic, 1>&) const {
-    return asmc::TssTpl<S>(p.template cast<S>());
-  }
-};
 
 /// A TOML number that reads back as a float (TOML integers and floats are different types).
 std::string toml_number(double v) {
@@ -218,51 +196,6 @@ std::string hexapod_plant_toml(const asmc::HexapodParameters& p) {
   return t.str();
 }
 
-/// Calls fn(factory, n, coordinate names, parameters) for the hexapod of section 4.2 (the
-/// [plant] keys of `asmc simulate`'s hexapod, docs/hexapod.md).
-template <class Fn>
-void with_hexapod(const TomlSection& root, Fn&& fn) {
-  const asmc::HexapodParameters p = read_hexapod_parameters(root.section("plant"));
-  fn(ly::HexapodPlant{asmc::Hexapod(p)}, 6,
-     std::vector<std::string>{"X", "Y", "Z", "phi1", "phi2", "phi3"}, p);
-}
-
-/// Calls fn(factory, n, coordinate names, [plant] table of a replay scenario).
-template <class Fn>
-void with_plant(const TomlSection& root, Fn&& fn) {
-  const auto plant = root.section("plant");
-  const std::string model = plant_model(root);
-  if (model == "hexapod")
-    plant.fail("model",
-               "the hexapod is verified for property = \"sliding_existence\", "
-               "\"lyapunov_decrease\" or \"reaching_time\" only");
-  std::ostringstream t;
-  if (model == "tss") {
-    const asmc::TssParameters p = read_tss_parameters(plant);
-    t << "type = \"tss\"\nI_s = " << toml_number(p.inertia_s)
-      << "\nI_y = " << toml_number(p.inertia_y) << "\nI_Pi = " << toml_number(p.inertia_pi)
-      << "\nomega_z = " << toml_number(p.omega_z) << "\nmu = " << toml_number(p.mu)
-      << "\nr = " << toml_number(p.orbit_radius) << "\nM = " << toml_number(p.mass)
-      << "\nl = " << toml_number(p.tether_length) << "\n";
-    fn(TssFactory{p}, 2, std::vector<std::string>{"alpha", "beta"}, t.str());
-    return;
-  }
-  const Eigen::MatrixXd G = plant.matrix("input");
-  const int n = static_cast<int>(G.rows());
-  if (n < 1 || n > 3 || G.cols() != n)
-    plant.fail("input", "needs a square n x n matrix, 1 <= n <= 3");
-  if (std::abs(G.determinant()) < 1e-12) plant.fail("input", "g must be invertible (2.4)");
-  const Eigen::MatrixXd K =
-      plant.has("stiffness") ? plant.matrix("stiffness", n) : Eigen::MatrixXd::Zero(n, n);
-  const Eigen::MatrixXd B =
-      plant.has("damping") ? plant.matrix("damping", n) : Eigen::MatrixXd::Zero(n, n);
-  if (K.rows() != n) plant.fail("stiffness", "needs n x n");
-  if (B.rows() != n) plant.fail("damping", "needs n x n");
-  t << "type = \"linear\"\ndof = " << n << "\nstiffness = " << toml_matrix(K)
-    << "\ndamping = " << toml_matrix(B) << "\ng = " << toml_matrix(G) << "\n";
-  fn(LinearFactory{K, B, G}, n, std::vector<std::string>{}, t.str());
-}
-
 Interval positive_range(const TomlSection& s, const std::string& key) {
   const Interval r = range(s, key);
   if (!(r.lower() > 0)) s.fail(key, "must be positive");
@@ -305,290 +238,6 @@ void replay_mismatch(ReplaySpec& R, const asmc::Hexapod& nominal, int base, int 
   R.what += "; the true mass and inertia in [plant], the law's in [controller.model]";
 }
 
-/// The regularized SMC (2.23)-(2.26): u = -g^T (g g^T + eps^2 I)^{-1} [k Sign(sigma) + C x2 + f].
-template <class Factory>
-std::unique_ptr<ly::Property> make_regularized(const TomlSection& root, const TomlSection& law,
-                                               Factory factory, int n,
-                                               const std::vector<std::string>& coords,
-                                               ly::SmcClaim claim, Problem& P) {
-  if (claim != ly::SmcClaim::SlidingExistence)
-    law.fail("type", "the regularized SMC is verified for property = \"sliding_existence\"");
-  P.equations = "(2.23)-(2.26)";
-  ly::RegularizedSmcMargins<Factory> f;
-  f.n = n;
-  f.plant = std::move(factory);
-  f.c = positive_slopes(law, n);
-  f.x1_target = law.vector("x1_target", n);
-  f.gain_param = 0;
-  f.eps_param = 1;
-  const Interval k = positive_range(law, "k"), eps = range(law, "eps");
-  if (!(eps.lower() >= 0)) law.fail("eps", "must be >= 0");
-  const auto box = root.section("box");
-  const IntervalVector x1 = rows(box, "x1", n), x2 = rows(box, "x2", n);
-  const IntervalVector xi =
-      box.has("xi") ? rows(box, "xi", n) : IntervalVector::Constant(n, Interval(0.0));
-  IntervalVector domain(3 * n + 2);
-  domain << x1, x2, xi, k, eps;
-  P.c = f.c;
-  P.x1_target = f.x1_target;
-  P.rho = k;
-  set_replay(P, smc_replay(n, [c = f.c, t = f.x1_target, n](const Eigen::VectorXd& x) {
-               return regularized_controller(c, t, x(3 * n), x(3 * n + 1));
-             }));
-  return std::make_unique<ly::MarginProperty<ly::RegularizedSmcMargins<Factory>>>(
-      f, P.name, ly::smc_variable_names(n, {"k", "eps"}, coords), domain, true);
-}
-
-/// The conventional law's gain keys: gain = "bound_plus_rho" (rho, L; k = L + rho) or
-/// "fixed" (k); cancel_known. Appends the parameter names and ranges.
-void read_smc_gain(const TomlSection& law, ly::SmcLawData& d, std::vector<std::string>& params,
-                   std::vector<Interval>& values) {
-  d.c = positive_slopes(law, static_cast<int>(d.x1_target.size()));
-  const std::string gain = law.choice("gain", {"bound_plus_rho", "fixed"}, "bound_plus_rho");
-  d.gain_from_bound = gain == "bound_plus_rho";
-  d.cancel_known = law.boolean("cancel_known", true);
-  d.gain_param = static_cast<int>(params.size());
-  if (d.gain_from_bound) {
-    params.insert(params.end(), {"rho", "L"});
-    values.push_back(positive_range(law, "rho"));
-    values.push_back(range(law, "L"));
-    if (!(values.back().lower() >= 0)) law.fail("L", "disturbance bound must be >= 0");
-    d.bound_param = d.gain_param + 1;
-  } else {
-    params.push_back("k");
-    values.push_back(positive_range(law, "k"));
-  }
-}
-
-/// The [box] of an SMC problem: x1, x2 and xi (default [-L, L] with L the gain's bound, or 0).
-IntervalVector smc_domain(const TomlSection& root, int n, const ly::SmcLawData& d,
-                          const std::vector<Interval>& values) {
-  const auto box = root.section("box");
-  const IntervalVector x1 = rows(box, "x1", n), x2 = rows(box, "x2", n);
-  IntervalVector xi(n);
-  if (box.has("xi")) {
-    xi = rows(box, "xi", n);
-  } else {
-    const double L = d.gain_from_bound && d.bound_param >= 0 ? values[d.bound_param].upper() : 0.0;
-    for (int i = 0; i < n; ++i) xi(i) = Interval(-L, L);
-  }
-  IntervalVector domain(3 * n + static_cast<int>(values.size()));
-  domain << x1, x2, xi, Eigen::Map<const IntervalVector>(values.data(), values.size());
-  return domain;
-}
-
-/// Sliding existence certified with an interval lower bound on sigma_min(g) (plants with a
-/// near-singular g, the hexapod): lyapunov/sigma_min_sliding.hpp. Reports the bound.
-template <class Factory>
-std::unique_ptr<ly::Property> make_sigma_min(const TomlSection& root, const TomlSection& law,
-                                             Factory factory, int n,
-                                             const std::vector<std::string>& coords,
-                                             bool regularized, ly::SmcClaim claim, Problem& P) {
-  ly::SigmaMinSlidingMargins<Factory> f(std::move(factory));
-  f.n = n;
-  f.claim = claim;
-  f.smc.x1_target = law.vector("x1_target", n);
-  std::vector<std::string> params;
-  std::vector<Interval> values;
-  if (regularized) {
-    P.equations =
-        claim == ly::SmcClaim::SlidingExistence ? "(2.23)-(2.26)" : "(2.3)-(2.5), (2.23)-(2.26)";
-    f.law = ly::SmcLaw::Regularized;
-    f.smc.c = positive_slopes(law, n);
-    f.smc.gain_from_bound = false;
-    params = {"k", "eps"};
-    values = {positive_range(law, "k"), range(law, "eps")};
-    if (!(values[1].lower() >= 0)) law.fail("eps", "must be >= 0");
-    f.smc.gain_param = 0;
-    f.eps_param = 1;
-  } else {
-    read_smc_gain(law, f.smc, params, values);
-  }
-  if (claim == ly::SmcClaim::LyapunovDecrease) {
-    if (law.has("rate")) {
-      params.push_back("rate");
-      values.push_back(positive_range(law, "rate"));
-      f.smc.rate_param = static_cast<int>(params.size()) - 1;
-    } else if (regularized || !f.smc.gain_from_bound) {
-      law.fail("rate", "the claimed rho of (2.5) is needed with a fixed gain");
-    }
-  }
-  // [box] mass, inertia (hexapod): the plant's true values, the law keeps [plant]'s
-  std::vector<int> mismatch_params;
-  if constexpr (std::is_same_v<Factory, ly::HexapodPlant>) {
-    const auto box = root.section("box");
-    if (box.has("mass")) {
-      if (regularized)
-        box.fail("mass", "a mass/inertia mismatch is verified for the conventional law");
-      f.plant.mass_param = static_cast<int>(params.size());
-      mismatch_params.push_back(f.plant.mass_param);
-      params.push_back("mass");
-      values.push_back(positive_range(box, "mass"));
-    }
-    if (box.has("inertia")) {
-      if (regularized)
-        box.fail("inertia", "a mass/inertia mismatch is verified for the conventional law");
-      const IntervalVector J = rows(box, "inertia", 3);
-      for (int i = 0; i < 3; ++i)
-        if (!(J(i).lower() > 0)) box.fail("inertia", "principal moments must be positive");
-      f.plant.inertia_param = static_cast<int>(params.size());
-      for (int i = 0; i < 3; ++i) {
-        mismatch_params.push_back(f.plant.inertia_param + i);
-        params.push_back(std::string("J") + "xyz"[i]);
-        values.push_back(J(i));
-      }
-    }
-  }
-  const IntervalVector domain = smc_domain(root, n, f.smc, values);
-  f.scale.resize(2 * n);
-  for (int i = 0; i < 2 * n; ++i) f.scale(i) = boost::numeric::width(domain(i));
-  f.param_scale = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(params.size()));
-  for (const int j : mismatch_params) f.param_scale(j) = boost::numeric::width(domain(3 * n + j));
-  P.c = f.smc.c;
-  P.x1_target = f.smc.x1_target;
-  P.rho = f.smc.rate_param >= 0 ? values[f.smc.rate_param] : values[0];
-  if (regularized)
-    set_replay(P, smc_replay(n, [c = f.smc.c, t = f.smc.x1_target, n](const Eigen::VectorXd& x) {
-                 return regularized_controller(c, t, x(3 * n), x(3 * n + 1));
-               }));
-  else
-    set_replay(P, smc_replay(n, [law = f.smc, n](const Eigen::VectorXd& x) {
-                 return smc_controller(n, law, x);
-               }));
-  if constexpr (std::is_same_v<Factory, ly::HexapodPlant>)
-    if (f.plant.has_mismatch())
-      replay_mismatch(*P.replay, f.plant.nominal, 3 * n, f.plant.mass_param, f.plant.inertia_param);
-  P.extra_key = "sigma_min";
-  P.extra = [f, n, regularized](const ly::BnbResult& r) {
-    // the certified lower bound on sigma_min(g) over the whole box: the least over the
-    // final boxes (they cover the domain), and the largest m(eps) of (2.25) it allows
-    double lower = std::numeric_limits<double>::infinity(), m_upper = 0;
-    for (const auto& leaf : r.leaves) {
-      const IntervalVector P = leaf.box.tail(leaf.box.size() - 3 * n);
-      const Interval s = f.law_sigma_min(leaf.box);
-      lower = std::min(lower, s.lower());
-      if (regularized) {
-        const Interval e = boost::numeric::square(P(1));
-        m_upper = std::max(m_upper, (e / (boost::numeric::square(s) + e)).upper());
-      }
-    }
-    json j = {{"sigma_min_g_lower", lower},
-              {"what",
-               "a lower bound on the smallest singular value of g over the whole box "
-               "(singularity/singular_value_bound.hpp), the least over the final boxes"}};
-    if (regularized) j["m_eps_upper"] = m_upper;
-    return j;
-  };
-  return std::make_unique<ly::MarginProperty<ly::SigmaMinSlidingMargins<Factory>>>(
-      f, P.name, ly::smc_variable_names(n, params, coords), domain,
-      claim == ly::SmcClaim::SlidingExistence);
-}
-
-template <class Factory>
-std::unique_ptr<ly::Property> make_smc(const TomlSection& root, Factory factory, int n,
-                                       const std::vector<std::string>& coords, ly::SmcClaim claim,
-                                       Problem& P) {
-  const auto law = root.section("law");
-  const bool regularized =
-      law.choice("type", {"conventional", "regularized"}, "conventional") == "regularized";
-  if (law.choice("certificate", {"closed_loop", "sigma_min"}, "closed_loop") == "sigma_min") {
-    return make_sigma_min(root, law, std::move(factory), n, coords, regularized, claim, P);
-  }
-  if (regularized) return make_regularized(root, law, std::move(factory), n, coords, claim, P);
-  ly::SmcMargins<Factory> f;
-  f.n = n;
-  f.claim = claim;
-  f.plant = std::move(factory);
-  f.law.x1_target = law.vector("x1_target", n);
-  std::vector<std::string> params;
-  std::vector<Interval> values;
-  read_smc_gain(law, f.law, params, values);
-  if (claim == ly::SmcClaim::LyapunovDecrease) {
-    if (law.has("rate")) {
-      params.push_back("rate");
-      values.push_back(positive_range(law, "rate"));
-      f.law.rate_param = static_cast<int>(params.size()) - 1;
-    } else if (!f.law.gain_from_bound) {
-      law.fail("rate", "the claimed rho of (2.5) is needed with gain = \"fixed\"");
-    }
-  }
-  const IntervalVector domain = smc_domain(root, n, f.law, values);
-  P.c = f.law.c;
-  P.x1_target = f.law.x1_target;
-  P.rho = f.law.rate_param >= 0 ? values[f.law.rate_param] : values[0];
-  set_replay(P, smc_replay(n, [law = f.law, n](const Eigen::VectorXd& x) {
-               return smc_controller(n, law, x);
-             }));
-  const bool strict = claim == ly::SmcClaim::SlidingExistence;
-  return std::make_unique<ly::MarginProperty<ly::SmcMargins<Factory>>>(
-      f, P.name, ly::smc_variable_names(n, params, coords), domain, strict);
-}
-
-/// The adaptive law's condition (section 2.3.2, the (2.13)):
-/// lyapunov/adaptive_condition.hpp.
-template <class Factory>
-std::unique_ptr<ly::Property> make_adaptive(const TomlSection& root, Factory factory, int n,
-                                            const std::vector<std::string>& coords, Problem& P) {
-  const auto law = root.section("law");
-  ly::AdaptiveConditionMargins<Factory> f;
-  f.n = n;
-  f.plant = std::move(factory);
-  f.c = positive_slopes(law, n);
-  f.cancel_known = law.boolean("cancel_known", true);
-  f.per_component = law.boolean("per_component", true);
-  const int gains = f.per_component ? n : 1;
-  const Interval gamma0 = positive_range(law, "gamma0"), mu = positive_range(law, "k_min"),
-                 varrho = positive_range(law, "varrho");
-  if (!(varrho.upper() < 1)) law.fail("varrho", "must lie in (0, 1) (docs/errata/control.md, 5)");
-  try {
-    f.k_max = Eigen::VectorXd::Constant(gains, law.number("k_max"));
-  } catch (const asmc::InputError&) {
-    f.k_max = law.vector("k_max", gains);
-  }
-  for (int i = 0; i < gains; ++i)
-    if (!(f.k_max(i) >= mu.upper())) law.fail("k_max", "k_plus must be >= k_min (2.17)");
-  const auto box = root.section("box");
-  const IntervalVector x1 = rows(box, "x1", n), x2 = rows(box, "x2", n);
-  const IntervalVector zero = IntervalVector::Constant(n, Interval(0.0));
-  const IntervalVector xi = box.has("xi") ? rows(box, "xi", n) : zero;
-  const IntervalVector xi_rate = box.has("xi_rate") ? rows(box, "xi_rate", n) : zero;
-  IntervalVector domain(4 * n + 3);
-  domain << x1, x2, xi, xi_rate, gamma0, mu, varrho;
-  P.no_replay =
-      "a condition on the adaptation parameters, not a trajectory: see "
-      "adaptive_condition.required_gamma0";
-  P.extra_key = "adaptive_condition";
-  P.extra = [f, gamma0](const ly::BnbResult& r) {
-    // sup over the box of the gamma0 the condition asks for: an upper bound from the
-    // interval enclosure on every final box (they cover the domain), a lower bound attained
-    // at their midpoints (double).
-    double upper = 0, lower = 0;
-    for (const auto& leaf : r.leaves) {
-      Tri exact = Tri::False;
-      const auto enc = f.required(IntervalVector(leaf.box), &exact);
-      const auto at = f.required(Eigen::VectorXd(ly::midpoint(leaf.box)), &exact);
-      if (f.per_component) {
-        for (std::size_t i = 0; i < enc.size(); ++i) {
-          upper = std::max(upper, enc[i].upper());
-          lower = std::max(lower, at[i]);
-        }
-      } else {
-        upper = std::max(upper, enc[0].upper());
-        if (certainly(exact)) lower = std::max(lower, at[1]);
-      }
-    }
-    return json{{"condition", "gamma0 > k_plus h_der_plus / (varrho mu^2)"},
-                {"h", f.cancel_known ? "xi (known f and C x2 cancelled)" : "C x2 + f + xi"},
-                {"per_component", f.per_component},
-                {"k_plus", std::vector<double>(f.k_max.data(), f.k_max.data() + f.k_max.size())},
-                {"gamma0", {gamma0.lower(), gamma0.upper()}},
-                {"required_gamma0", {{"upper", upper}, {"attained_lower", lower}}},
-                {"holds_for_all_gamma0_in_box", lower < gamma0.lower() && upper < gamma0.lower()}};
-  };
-  return std::make_unique<ly::MarginProperty<ly::AdaptiveConditionMargins<Factory>>>(
-      f, P.name, ly::adaptive_condition_variable_names(n, coords), domain, true);
-}
-
 /// [controller] of the observer-controller (3.10)-(3.13) with the problem's law, the observer
 /// started at (x1_hat0, x2_hat0).
 std::string observer_controller(const asmc::SuperTwistingParams<double>& q,
@@ -606,44 +255,299 @@ std::string observer_controller(const asmc::SuperTwistingParams<double>& q,
   return t.str();
 }
 
-/// sup of ||v|| over a box (its farthest corner).
-double sup_norm(const IntervalVector& b) {
-  double s = 0;
-  for (Eigen::Index i = 0; i < b.size(); ++i)
-    s += std::pow(std::max(std::abs(b(i).lower()), std::abs(b(i).upper())), 2);
-  return std::sqrt(s);
+/// The problem's plant and the [plant] table of its replay scenario.
+struct PlantRead {
+  ly::ProblemPlant plant;
+  std::string toml;
+};
+
+/// [plant] of a linear or TSS problem (`asmc simulate`'s [plant] keys for the TSS).
+PlantRead read_plant(const TomlSection& root) {
+  const auto plant = root.section("plant");
+  const std::string model = plant_model(root);
+  if (model == "hexapod")
+    plant.fail("model",
+               "the hexapod is verified for property = \"sliding_existence\", "
+               "\"lyapunov_decrease\" or \"reaching_time\" only");
+  std::ostringstream t;
+  if (model == "tss") {
+    const asmc::TssParameters p = read_tss_parameters(plant);
+    t << "type = \"tss\"\nI_s = " << toml_number(p.inertia_s)
+      << "\nI_y = " << toml_number(p.inertia_y) << "\nI_Pi = " << toml_number(p.inertia_pi)
+      << "\nomega_z = " << toml_number(p.omega_z) << "\nmu = " << toml_number(p.mu)
+      << "\nr = " << toml_number(p.orbit_radius) << "\nM = " << toml_number(p.mass)
+      << "\nl = " << toml_number(p.tether_length) << "\n";
+    return {p, t.str()};
+  }
+  const Eigen::MatrixXd G = plant.matrix("input");
+  const int n = static_cast<int>(G.rows());
+  if (n < 1 || n > 3 || G.cols() != n)
+    plant.fail("input", "needs a square n x n matrix, 1 <= n <= 3");
+  if (std::abs(G.determinant()) < 1e-12) plant.fail("input", "g must be invertible (2.4)");
+  const Eigen::MatrixXd K =
+      plant.has("stiffness") ? plant.matrix("stiffness", n) : Eigen::MatrixXd::Zero(n, n);
+  const Eigen::MatrixXd B =
+      plant.has("damping") ? plant.matrix("damping", n) : Eigen::MatrixXd::Zero(n, n);
+  if (K.rows() != n) plant.fail("stiffness", "needs n x n");
+  if (B.rows() != n) plant.fail("damping", "needs n x n");
+  t << "type = \"linear\"\ndof = " << n << "\nstiffness = " << toml_matrix(K)
+    << "\ndamping = " << toml_matrix(B) << "\ng = " << toml_matrix(G) << "\n";
+  return {ly::LinearPlantConfig{K, B, G}, t.str()};
+}
+
+/// [box] x1, x2 and the optional xi of an SMC problem.
+void read_smc_box(const TomlSection& root, int n, ly::SmcProblemConfig& c) {
+  const auto box = root.section("box");
+  c.x1 = rows(box, "x1", n);
+  c.x2 = rows(box, "x2", n);
+  if (box.has("xi")) c.xi = rows(box, "xi", n);
+}
+
+/// The conventional law's gain keys: gain = "bound_plus_rho" (rho, L; k = L + rho) or
+/// "fixed" (k); cancel_known.
+void read_smc_gain(const TomlSection& law, int n, ly::SmcProblemConfig& c) {
+  c.c = positive_slopes(law, n);
+  c.gain_from_bound =
+      law.choice("gain", {"bound_plus_rho", "fixed"}, "bound_plus_rho") == "bound_plus_rho";
+  c.cancel_known = law.boolean("cancel_known", true);
+  if (c.gain_from_bound) {
+    c.rho = positive_range(law, "rho");
+    c.L = range(law, "L");
+    if (!(c.L.lower() >= 0)) law.fail("L", "disturbance bound must be >= 0");
+  } else {
+    c.k = positive_range(law, "k");
+  }
+}
+
+/// The regularized law's k and eps.
+void read_regularized_gain(const TomlSection& law, ly::SmcProblemConfig& c) {
+  c.k = positive_range(law, "k");
+  c.eps = range(law, "eps");
+  if (!(c.eps.lower() >= 0)) law.fail("eps", "must be >= 0");
+}
+
+/// The claimed rate of (2.5) of a Lyapunov-decrease problem; `needed`: the message when it
+/// is missing and the law has no bound to take it from (empty: optional).
+void read_rate(const TomlSection& law, ly::SmcProblemConfig& c, const std::string& needed) {
+  if (c.claim != ly::SmcClaim::LyapunovDecrease) return;
+  if (law.has("rate"))
+    c.rate = positive_range(law, "rate");
+  else if (!needed.empty())
+    law.fail("rate", needed);
+}
+
+/// [box] mass, inertia of a hexapod problem (the plant's true values; the law keeps [plant]'s).
+void read_mismatch(const TomlSection& root, ly::SmcProblemConfig& c) {
+  const auto box = root.section("box");
+  const auto conventional_only = [&](const char* key) {
+    if (c.regularized)
+      box.fail(key, "a mass/inertia mismatch is verified for the conventional law");
+  };
+  if (box.has("mass")) {
+    conventional_only("mass");
+    c.mass = positive_range(box, "mass");
+  }
+  if (box.has("inertia")) {
+    conventional_only("inertia");
+    c.inertia = rows(box, "inertia", 3);
+    for (int i = 0; i < 3; ++i)
+      if (!((*c.inertia)(i).lower() > 0)) box.fail("inertia", "principal moments must be positive");
+  }
+}
+
+/// [law] and [box] of an SMC problem: lyapunov/problems.hpp's SmcProblemConfig.
+ly::SmcProblemConfig read_smc(const TomlSection& root, int n, ly::SmcClaim claim, bool hexapod) {
+  const auto law = root.section("law");
+  ly::SmcProblemConfig c;
+  c.claim = claim;
+  c.regularized =
+      law.choice("type", {"conventional", "regularized"}, "conventional") == "regularized";
+  c.sigma_min = hexapod ? law.choice("certificate", {"sigma_min"}, "sigma_min") == "sigma_min"
+                        : law.choice("certificate", {"closed_loop", "sigma_min"}, "closed_loop") ==
+                              "sigma_min";
+  if (c.regularized && !c.sigma_min) {
+    if (claim != ly::SmcClaim::SlidingExistence)
+      law.fail("type", "the regularized SMC is verified for property = \"sliding_existence\"");
+    c.c = positive_slopes(law, n);
+    c.x1_target = law.vector("x1_target", n);
+    read_regularized_gain(law, c);
+    read_smc_box(root, n, c);
+    return c;
+  }
+  c.x1_target = law.vector("x1_target", n);
+  if (c.regularized) {
+    c.c = positive_slopes(law, n);
+    read_regularized_gain(law, c);
+  } else {
+    read_smc_gain(law, n, c);
+  }
+  const bool fixed = c.regularized || !c.gain_from_bound;
+  read_rate(law, c,
+            !fixed        ? ""
+            : c.sigma_min ? "the claimed rho of (2.5) is needed with a fixed gain"
+                          : "the claimed rho of (2.5) is needed with gain = \"fixed\"");
+  if (hexapod) read_mismatch(root, c);
+  read_smc_box(root, n, c);
+  return c;
+}
+
+/// The replay of an SMC counterexample and the sigma_min report section.
+void smc_report_parts(const ly::SmcProblemConfig& c, ly::SmcProblem& built, int n,
+                      const std::optional<asmc::HexapodParameters>& hexapod, Problem& P) {
+  const ly::SmcLawData law = built.law;
+  if (c.regularized)
+    set_replay(P, smc_replay(n, [law, n](const Eigen::VectorXd& x) {
+                 return regularized_controller(law.c, law.x1_target, x(3 * n), x(3 * n + 1));
+               }));
+  else
+    set_replay(
+        P, smc_replay(n, [law, n](const Eigen::VectorXd& x) { return smc_controller(n, law, x); }));
+  if (hexapod && (built.mass_param >= 0 || built.inertia_param >= 0))
+    replay_mismatch(*P.replay, asmc::Hexapod(*hexapod), 3 * n, built.mass_param,
+                    built.inertia_param);
+  if (!built.sigma_min) return;
+  P.extra_key = "sigma_min";
+  P.extra = [summary = built.sigma_min](const ly::BnbResult& r) {
+    const ly::SigmaMinSummary s = summary(r);
+    json j = {{"sigma_min_g_lower", s.sigma_min_g_lower},
+              {"what",
+               "a lower bound on the smallest singular value of g over the whole box "
+               "(singularity/singular_value_bound.hpp), the least over the final boxes"}};
+    if (s.m_eps_upper) j["m_eps_upper"] = *s.m_eps_upper;
+    return j;
+  };
+}
+
+/// sliding_existence, lyapunov_decrease, reaching_time: the SMC problems.
+void load_smc(const TomlSection& root, Problem& P) {
+  const auto claim = P.property == "sliding_existence" ? ly::SmcClaim::SlidingExistence
+                                                       : ly::SmcClaim::LyapunovDecrease;
+  std::optional<asmc::HexapodParameters> hexapod;
+  PlantRead plant;
+  P.replay = ReplaySpec{};
+  if (plant_model(root) == "hexapod") {
+    hexapod = read_hexapod_parameters(root.section("plant"));
+    plant.plant = *hexapod;
+    P.replay->plant_toml = hexapod_plant_toml(*hexapod);
+    P.replay->hexapod_plant = [p = *hexapod](double mass, const Eigen::Vector3d& inertia) {
+      asmc::HexapodParameters q = p;
+      q.mass = mass;
+      q.inertia = inertia;
+      return hexapod_plant_toml(q);
+    };
+  } else {
+    plant = read_plant(root);
+    P.replay->plant_toml = plant.toml;
+  }
+  const int n = ly::plant_dof(plant.plant);
+  ly::SmcProblemConfig config = read_smc(root, n, claim, hexapod.has_value());
+  config.name = P.name;
+  ly::SmcProblem built = ly::build_smc_problem(config, plant.plant);
+  P.equations = built.equations;
+  P.c = built.law.c;
+  P.x1_target = built.law.x1_target;
+  P.rho = built.rate;
+  smc_report_parts(config, built, n, hexapod, P);
+  P.prop = std::move(built.property);
+}
+
+/// [reaching] of a reaching-time problem (2.5): the initial box inside the verified one.
+void load_reaching(const TomlSection& root, Problem& P) {
+  P.equations = "(2.5)";
+  P.reaching = true;
+  const auto r = root.section("reaching");
+  const int n = static_cast<int>(P.c.size());
+  P.x1_0 = rows(r, "x1", n);
+  P.x2_0 = rows(r, "x2", n);
+  P.t_max = r.nonnegative("t_max", -1);
+  const IntervalVector d = P.prop->domain();
+  for (int i = 0; i < n; ++i) {
+    if (!boost::numeric::subset(P.x1_0(i), d(i)))
+      r.fail("x1", "the initial box must lie inside the verified box");
+    if (!boost::numeric::subset(P.x2_0(i), d(n + i)))
+      r.fail("x2", "the initial box must lie inside the verified box");
+  }
+}
+
+/// The adaptive law's condition (section 2.3.2, the (2.13)):
+/// lyapunov/adaptive_condition.hpp.
+void load_adaptive(const TomlSection& root, Problem& P) {
+  P.equations = "(2.17)-(2.20), section 2.3.2";
+  const PlantRead plant = read_plant(root);
+  const int n = ly::plant_dof(plant.plant);
+  const auto law = root.section("law");
+  ly::AdaptiveProblemConfig c;
+  c.name = P.name;
+  c.c = positive_slopes(law, n);
+  c.cancel_known = law.boolean("cancel_known", true);
+  c.per_component = law.boolean("per_component", true);
+  const int gains = c.per_component ? n : 1;
+  c.gamma0 = positive_range(law, "gamma0");
+  c.k_min = positive_range(law, "k_min");
+  c.varrho = positive_range(law, "varrho");
+  if (!(c.varrho.upper() < 1)) law.fail("varrho", "must lie in (0, 1) (docs/errata/control.md, 5)");
+  try {
+    c.k_max = Eigen::VectorXd::Constant(gains, law.number("k_max"));
+  } catch (const asmc::InputError&) {
+    c.k_max = law.vector("k_max", gains);
+  }
+  for (int i = 0; i < gains; ++i)
+    if (!(c.k_max(i) >= c.k_min.upper())) law.fail("k_max", "k_plus must be >= k_min (2.17)");
+  const auto box = root.section("box");
+  c.x1 = rows(box, "x1", n);
+  c.x2 = rows(box, "x2", n);
+  if (box.has("xi")) c.xi = rows(box, "xi", n);
+  if (box.has("xi_rate")) c.xi_rate = rows(box, "xi_rate", n);
+  ly::AdaptiveProblem built = ly::build_adaptive_problem(c, plant.plant);
+  P.no_replay =
+      "a condition on the adaptation parameters, not a trajectory: see "
+      "adaptive_condition.required_gamma0";
+  P.extra_key = "adaptive_condition";
+  P.extra = [c, summary = built.summary](const ly::BnbResult& r) {
+    const ly::AdaptiveSummary s = summary(r);
+    return json{{"condition", "gamma0 > k_plus h_der_plus / (varrho mu^2)"},
+                {"h", c.cancel_known ? "xi (known f and C x2 cancelled)" : "C x2 + f + xi"},
+                {"per_component", c.per_component},
+                {"k_plus", std::vector<double>(c.k_max.data(), c.k_max.data() + c.k_max.size())},
+                {"gamma0", {c.gamma0.lower(), c.gamma0.upper()}},
+                {"required_gamma0",
+                 {{"upper", s.required_upper}, {"attained_lower", s.required_attained_lower}}},
+                {"holds_for_all_gamma0_in_box", s.holds_for_all_gamma0}};
+  };
+  P.prop = std::move(built.property);
+}
+
+/// [law] and [box] of property 5 (the observer-controller's storage function).
+ly::ObserverProblemConfig read_observer(const TomlSection& root, int n) {
+  const auto law = root.section("law");
+  ly::ObserverProblemConfig c;
+  c.law = read_observer_law(law, n, 10.0);
+  c.rate = law.positive("rate", c.law.gamma);
+  const auto box = root.section("box");
+  c.x1_hat = rows(box, "x1_hat", n);
+  c.x2_hat = rows(box, "x2_hat", n);
+  c.e1 = rows(box, "e1", n);
+  c.e2 = rows(box, "e2", n);
+  if (box.has("xi")) c.xi = rows(box, "xi", n);
+  if (ly::sup_norm(c.e2) > c.law.e2_plus)
+    box.fail("e2", "the box must lie in ||e2|| <= e2+ (the premise (3.18) of the theorem)");
+  if (c.xi && ly::sup_norm(*c.xi) > c.law.xi_plus)
+    box.fail("xi", "the box must lie in ||xi|| <= xi+");
+  return c;
 }
 
 /// Property 5: the storage function (3.14) outside the mu-zone, lyapunov/observer_storage.hpp.
-template <class Factory>
-std::unique_ptr<ly::Property> make_observer(const TomlSection& root, Factory factory, int n,
-                                            const std::vector<std::string>& coords, Problem& P) {
-  const auto law = root.section("law");
-  ly::ObserverStorageMargins<Factory> f;
-  f.n = n;
-  f.plant = std::move(factory);
-  f.law.params = read_observer_law(law, n, 10.0);
-  const auto& q = f.law.params;
-  f.mu = f.law.mu_zone();
-  f.claim_gamma = law.positive("rate", q.gamma);
-  const auto box = root.section("box");
-  const IntervalVector x1h = rows(box, "x1_hat", n), x2h = rows(box, "x2_hat", n),
-                       e1 = rows(box, "e1", n), e2 = rows(box, "e2", n);
-  const IntervalVector xi =
-      box.has("xi") ? rows(box, "xi", n) : IntervalVector::Constant(n, Interval(0.0));
-  if (sup_norm(e2) > q.e2_plus)
-    box.fail("e2", "the box must lie in ||e2|| <= e2+ (the premise (3.18) of the theorem)");
-  if (sup_norm(xi) > q.xi_plus) box.fail("xi", "the box must lie in ||xi|| <= xi+");
-  IntervalVector domain(5 * n);
-  domain << x1h, x2h, e1, e2, xi;
-  std::vector<std::string> names;
-  for (const std::string part : {"x1_hat_", "x2_hat_", "e1_", "e2_", "xi_"})
-    for (int i = 0; i < n; ++i)
-      names.push_back(part + (coords.size() == static_cast<std::size_t>(n)
-                                  ? coords[i]
-                                  : std::to_string(i + 1)));
+void load_observer(const TomlSection& root, Problem& P) {
+  P.equations = "(3.11)-(3.14), (3.19)-(3.27)";
+  const PlantRead plant = read_plant(root);
+  P.replay = ReplaySpec{};
+  P.replay->plant_toml = plant.toml;
+  const int n = ly::plant_dof(plant.plant);
+  ly::ObserverProblemConfig c = read_observer(root, n);
+  c.name = P.name;
+  ly::ObserverProblem built = ly::build_observer_problem(c, plant.plant);
   ReplaySpec replay;
-  replay.tables = [n, q](const Eigen::VectorXd& x) {
+  replay.tables = [n, q = c.law](const Eigen::VectorXd& x) {
     const Eigen::VectorXd x1h = x.segment(0, n), x2h = x.segment(n, n);
     return initial_tables(x1h + x.segment(2 * n, n), x2h + x.segment(3 * n, n),
                           x.segment(4 * n, n)) +
@@ -655,21 +559,55 @@ std::unique_ptr<ly::Property> make_observer(const TomlSection& root, Factory fac
       "problem's law; sampled at 1e-4 s for 0.01 s";
   set_replay(P, std::move(replay));
   P.extra_key = "observer_storage";
-  P.extra = [f](const ly::BnbResult& r) {
-    double upper = 0;
-    for (const auto& leaf : r.leaves)
-      upper = std::max(upper, boost::numeric::sqrt(f.storage(IntervalVector(leaf.box))).upper());
+  P.extra = [rate = c.rate, summary = built.summary](const ly::BnbResult& r) {
+    const ly::ObserverSummary s = summary(r);
+    const bool vacuous = s.sqrt_V_upper <= s.mu;
     return json{{"claim", "V' <= -rate sqrt(V) where sqrt(V) > mu, ||e2|| <= e2+"},
-                {"mu", f.mu},
-                {"rate", f.claim_gamma},
-                {"sqrt_V_upper", upper},
-                {"vacuous", upper <= f.mu},
-                {"note", upper <= f.mu ? "the whole box lies inside the mu-zone: the claim "
-                                         "applies nowhere on it"
-                                       : "the claim applies on part of the box"}};
+                {"mu", s.mu},
+                {"rate", rate},
+                {"sqrt_V_upper", s.sqrt_V_upper},
+                {"vacuous", vacuous},
+                {"note", vacuous ? "the whole box lies inside the mu-zone: the claim "
+                                   "applies nowhere on it"
+                                 : "the claim applies on part of the box"}};
   };
-  return std::make_unique<ly::MarginProperty<ly::ObserverStorageMargins<Factory>>>(f, P.name, names,
-                                                                                   domain, false);
+  P.prop = std::move(built.property);
+}
+
+/// property = "formula": the user's margins on a box (lyapunov/formula_property.hpp).
+void load_formula(const TomlSection& root, Problem& P) {
+  P.equations = "user formulas";
+  P.no_replay = "a formula problem has no plant to simulate";
+  const auto fs = root.section("formula");
+  const auto vars = fs.distinct_strings("variables");
+  const IntervalVector box = rows(fs, "box", static_cast<int>(vars.size()));
+  std::vector<ly::FormulaClaim> claims;
+  for (const auto& c : fs.sections("claim"))
+    claims.push_back({c.string("margin"), c.string("where", "")});
+  if (claims.empty()) fs.fail("claim", "at least one [[formula.claim]] is needed");
+  const bool strict = fs.boolean("strict", true);
+  P.prop = std::make_unique<ly::MarginProperty<ly::FormulaMargins>>(
+      ly::make_formula_property(P.name, vars, box, claims, strict, fs.where("claim")));
+}
+
+/// [search]: the branch and bound's settings.
+void read_search(const TomlSection& root, ly::BnbSettings& settings) {
+  const auto s = root.optional_section("search");
+  if (!s) return;
+  settings.max_boxes = s->positive_integer("max_boxes", settings.max_boxes);
+  settings.min_width = s->positive("min_width", settings.min_width);
+  if (settings.min_width >= 1) s->fail("min_width", "must be < 1 (a fraction of the box)");
+  settings.split = s->choice("split", {"smear", "largest"}, "smear") == "smear"
+                       ? ly::SplitRule::Smear
+                       : ly::SplitRule::LargestWidth;
+  const std::string form = s->choice("form", {"best", "natural", "mean_value"}, "best");
+  settings.form = form == "best" ? ly::EnclosureForm::Best
+                                 : (form == "natural" ? ly::EnclosureForm::Natural
+                                                      : ly::EnclosureForm::MeanValue);
+  settings.threads = worker_threads(checked_threads(s->integer("threads", 2), s->where("threads")));
+  settings.batch = static_cast<int>(s->integer_in("batch", 64, 1, 1000000));
+  settings.use_hints = s->boolean("sign_splits", true);
+  settings.stop_at_counterexample = s->boolean("stop_at_counterexample", false);
 }
 
 }  // namespace
@@ -677,107 +615,26 @@ std::unique_ptr<ly::Property> make_observer(const TomlSection& root, Factory fac
 std::shared_ptr<VerifyProblem> load_verify_problem(const Options& o) {
   auto doc = TomlDocument::load(o.problem, o.overrides);
   const auto root = doc.root();
-  auto PP = std::make_shared<Problem>();
-  Problem& P = *PP;
-  P.options = o;
-  P.name = root.string("name", std::filesystem::path(o.problem).stem().string());
-  P.property = root.choice("property",
-                           {"sliding_existence", "lyapunov_decrease", "reaching_time",
-                            "adaptive_condition", "observer_storage", "formula"},
-                           "sliding_existence");
-  if (P.property == "formula") {
-    P.equations = "user formulas";
-    P.no_replay = "a formula problem has no plant to simulate";
-    const auto fs = root.section("formula");
-    const auto vars = fs.distinct_strings("variables");
-    const IntervalVector box = rows(fs, "box", static_cast<int>(vars.size()));
-    std::vector<ly::FormulaClaim> claims;
-    for (const auto& c : fs.sections("claim"))
-      claims.push_back({c.string("margin"), c.string("where", "")});
-    if (claims.empty()) fs.fail("claim", "at least one [[formula.claim]] is needed");
-    const bool strict = fs.boolean("strict", true);
-    P.prop = std::make_unique<ly::MarginProperty<ly::FormulaMargins>>(
-        ly::make_formula_property(P.name, vars, box, claims, strict, fs.where("claim")));
-  } else if (P.property == "observer_storage") {
-    P.equations = "(3.11)-(3.14), (3.19)-(3.27)";
-    with_plant(root, [&](auto factory, int n, const std::vector<std::string>& coords,
-                         const std::string& plant_toml) {
-      P.replay = ReplaySpec{};
-      P.replay->plant_toml = plant_toml;
-      P.prop = make_observer(root, std::move(factory), n, coords, P);
-    });
-  } else if (P.property == "adaptive_condition") {
-    P.equations = "(2.17)-(2.20), section 2.3.2";
-    with_plant(
-        root, [&](auto factory, int n, const std::vector<std::string>& coords, const std::string&) {
-          P.prop = make_adaptive(root, std::move(factory), n, coords, P);
-        });
+  auto P = std::make_shared<Problem>();
+  P->options = o;
+  P->name = root.string("name", std::filesystem::path(o.problem).stem().string());
+  P->property = root.choice("property",
+                            {"sliding_existence", "lyapunov_decrease", "reaching_time",
+                             "adaptive_condition", "observer_storage", "formula"},
+                            "sliding_existence");
+  if (P->property == "formula") {
+    load_formula(root, *P);
+  } else if (P->property == "observer_storage") {
+    load_observer(root, *P);
+  } else if (P->property == "adaptive_condition") {
+    load_adaptive(root, *P);
   } else {
-    const auto claim = P.property == "sliding_existence" ? ly::SmcClaim::SlidingExistence
-                                                         : ly::SmcClaim::LyapunovDecrease;
-    P.equations = claim == ly::SmcClaim::SlidingExistence ? "(2.4)-(2.6)" : "(2.3)-(2.5)";
-    if (plant_model(root) == "hexapod") {
-      with_hexapod(root, [&](auto factory, int n, const std::vector<std::string>& coords,
-                             const asmc::HexapodParameters& p) {
-        P.replay = ReplaySpec{};
-        P.replay->plant_toml = hexapod_plant_toml(p);
-        P.replay->hexapod_plant = [p](double mass, const Eigen::Vector3d& inertia) {
-          asmc::HexapodParameters q = p;
-          q.mass = mass;
-          q.inertia = inertia;
-          return hexapod_plant_toml(q);
-        };
-        const auto law = root.section("law");
-        const bool reg =
-            law.choice("type", {"conventional", "regularized"}, "conventional") == "regularized";
-        law.choice("certificate", {"sigma_min"}, "sigma_min");
-        P.prop = make_sigma_min(root, law, std::move(factory), n, coords, reg, claim, P);
-      });
-    } else {
-      with_plant(root, [&](auto factory, int n, const std::vector<std::string>& coords,
-                           const std::string& plant_toml) {
-        P.replay = ReplaySpec{};
-        P.replay->plant_toml = plant_toml;
-        P.prop = make_smc(root, std::move(factory), n, coords, claim, P);
-      });
-    }
-    if (P.property == "reaching_time") {
-      P.equations = "(2.5)";
-      P.reaching = true;
-      const auto r = root.section("reaching");
-      const int n = static_cast<int>(P.c.size());
-      P.x1_0 = rows(r, "x1", n);
-      P.x2_0 = rows(r, "x2", n);
-      P.t_max = r.nonnegative("t_max", -1);
-      const IntervalVector d = P.prop->domain();
-      for (int i = 0; i < n; ++i) {
-        if (!boost::numeric::subset(P.x1_0(i), d(i)))
-          r.fail("x1", "the initial box must lie inside the verified box");
-        if (!boost::numeric::subset(P.x2_0(i), d(n + i)))
-          r.fail("x2", "the initial box must lie inside the verified box");
-      }
-    }
+    load_smc(root, *P);
+    if (P->property == "reaching_time") load_reaching(root, *P);
   }
-  const auto s = root.optional_section("search");
-  if (s) {
-    P.settings.max_boxes = s->positive_integer("max_boxes", P.settings.max_boxes);
-    P.settings.min_width = s->positive("min_width", P.settings.min_width);
-    if (P.settings.min_width >= 1) s->fail("min_width", "must be < 1 (a fraction of the box)");
-    P.settings.split = s->choice("split", {"smear", "largest"}, "smear") == "smear"
-                           ? ly::SplitRule::Smear
-                           : ly::SplitRule::LargestWidth;
-    const std::string form = s->choice("form", {"best", "natural", "mean_value"}, "best");
-    P.settings.form = form == "best" ? ly::EnclosureForm::Best
-                                     : (form == "natural" ? ly::EnclosureForm::Natural
-                                                          : ly::EnclosureForm::MeanValue);
-    P.settings.threads =
-        worker_threads(checked_threads(s->integer("threads", 2), s->where("threads")));
-    P.settings.batch = static_cast<int>(s->integer_in("batch", 64, 1, 1000000));
-    P.settings.use_hints = s->boolean("sign_splits", true);
-    P.settings.stop_at_counterexample = s->boolean("stop_at_counterexample", false);
-  }
+  read_search(root, P->settings);
   doc.finish();
-  return PP;
+  return P;
 }
 
 namespace {
@@ -810,151 +667,184 @@ std::string replay_scenario(const Problem& P, const ly::Counterexample& cx) {
 
 }  // namespace
 
+namespace {
+
+/// The verdict of the report: the search's, undecided where a reaching-time bound exceeds
+/// t_max or a refutation has no re-checked point; `reason` says why it is undecided.
+struct Decision {
+  ly::Verdict verdict;
+  std::string reason;
+  json reaching = nullptr;
+};
+
+Decision decide(const Problem& P, const ly::BnbResult& r) {
+  Decision d{r.verdict, "", nullptr};
+  if (P.reaching) {
+    const auto b = ly::compute_reaching_time_bound(P.x1_0, P.x2_0, P.c, P.x1_target, P.rho);
+    bool within = P.t_max < 0 || b.upper <= P.t_max;
+    d.reaching = {{"bound_upper", b.upper},
+                  {"bound_attained_lower", b.lower},
+                  {"cells", b.cells},
+                  {"t_max", P.t_max < 0 ? json(nullptr) : json(P.t_max)},
+                  {"within_t_max", within},
+                  {"premise",
+                   "V' <= -rho sqrt(2V) certified on the whole box and trajectories stay in it "
+                   "until sigma = 0"}};
+    // (2.5) bounds the reaching time from above: a bound beyond t_max proves nothing either
+    // way, so it is undecided, never refuted (refuted means a counterexample exists).
+    if (d.verdict == ly::Verdict::Certified && !within) {
+      d.verdict = ly::Verdict::Undecided;
+      d.reason = "the certified bound " + shortest_text(b.upper) +
+                 " s exceeds t_max = " + shortest_text(P.t_max) +
+                 " s; (2.5) is an upper bound, so this is not a counterexample";
+    }
+  }
+  if (d.verdict == ly::Verdict::Refuted && !r.counterexample) {
+    d.verdict = ly::Verdict::Undecided;
+    d.reason = "a box failed everywhere but no point counterexample was re-checked";
+  }
+  if (d.verdict == ly::Verdict::Undecided && d.reason.empty())
+    d.reason = r.budget_exhausted ? "the box budget (search.max_boxes) ran out"
+                                  : "boxes reached search.min_width undecided";
+  return d;
+}
+
+json settings_json(const ly::BnbSettings& settings) {
+  return {{"max_boxes", settings.max_boxes},
+          {"min_width", settings.min_width},
+          {"split", ly::to_string(settings.split)},
+          {"form", ly::to_string(settings.form)},
+          {"sign_splits", settings.use_hints},
+          {"threads", settings.threads},
+          {"batch", settings.batch},
+          {"stop_at_counterexample", settings.stop_at_counterexample}};
+}
+
+/// report.json before the counterexample, the checkpoint and the property's own section.
+json report_json(const Problem& P, const ly::BnbSettings& settings, const ly::BnbResult& r,
+                 const Decision& d) {
+  const auto names = P.prop->variables();
+  const IntervalVector domain = P.prop->domain();
+  json vars = json::array();
+  for (std::size_t i = 0; i < names.size(); ++i)
+    vars.push_back({{"name", names[i]}, {"lo", domain(i).lower()}, {"hi", domain(i).upper()}});
+  return {{"problem", P.name},
+          {"file", P.options.problem.string()},
+          {"property", P.property},
+          {"equations", P.equations},
+          {"claim", P.prop->name()},
+          {"strict", P.prop->strict()},
+          {"verdict", ly::to_string(d.verdict)},
+          {"reason", d.reason.empty() ? json(nullptr) : json(d.reason)},
+          {"fractions",
+           {{"certified", r.certified_fraction},
+            {"refuted", r.refuted_fraction},
+            {"undecided", r.undecided_fraction}}},
+          {"counterexample", nullptr},
+          {"replay", nullptr},
+          {"counters",
+           {{"boxes", r.boxes},
+            {"max_depth", r.max_depth},
+            {"leaves", r.leaves.size()},
+            {"mean_value_helped", r.mean_value_helped},
+            {"budget_exhausted", r.budget_exhausted},
+            {"seconds", r.seconds}}},
+          {"settings", settings_json(settings)},
+          {"variables", vars},
+          {"reaching_time", d.reaching}};
+}
+
+/// The counterexample's section and, for a plant problem, its replay scenario.
+void write_counterexample(const Problem& P, const ly::Counterexample& cx, OutputDir& out,
+                          const std::string& prefix, json& report) {
+  const std::filesystem::path where = P.options.out / prefix;
+  report["counterexample"] = {{"point", point_json(P.prop->variables(), cx.point)},
+                              {"margin_double", cx.margin_double},
+                              {"rechecked_in_double", cx.rechecked}};
+  if (!P.replay) {
+    report["replay"] = {{"unavailable", P.no_replay}};
+    return;
+  }
+  std::ofstream f(out.file(prefix + "replay.toml"));
+  f << replay_scenario(P, cx);
+  const std::string scenario = (where / "replay.toml").string();
+  report["replay"] = {
+      {"scenario", scenario},
+      {"command", "asmc simulate " + scenario + " --out " + (where / "replay").string()},
+      {"what", P.replay->what}};
+}
+
+/// paving.dat and paving.png of a problem with two free variables.
+void write_paving(const Problem& P, const ly::BnbResult& r, ly::Verdict verdict, OutputDir& out,
+                  const std::string& prefix) {
+  const auto names = P.prop->variables();
+  const IntervalVector domain = P.prop->domain();
+  std::vector<int> free;
+  for (Eigen::Index i = 0; i < domain.size(); ++i)
+    if (boost::numeric::width(domain(i)) > 0) free.push_back(static_cast<int>(i));
+  if (free.size() != 2 || P.options.no_figure) return;
+  const int a = free[0], b = free[1];
+  {
+    std::ofstream f(out.file(prefix + "paving.dat"));
+    f << std::setprecision(17) << "# x y xlo xhi ylo yhi color(verdict)\n";
+    for (const auto& l : r.leaves) {
+      const char* color = l.verdict == ly::BoxVerdict::Certified
+                              ? "0x2ca02c"
+                              : (l.verdict == ly::BoxVerdict::Refuted ? "0xd62728" : "0xffbf00");
+      f << value_of(l.box(a)) << " " << value_of(l.box(b)) << " " << l.box(a).lower() << " "
+        << l.box(a).upper() << " " << l.box(b).lower() << " " << l.box(b).upper() << " " << color
+        << "\n";
+    }
+  }
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 900,800 font 'sans,11' noenhanced\nset output "
+     << gnuplot_quoted(prefix + "paving.png") << "\n"
+     << "set title "
+     << gnuplot_quoted(P.name + ": " + ly::to_string(verdict) +
+                       " (green certified, red refuted, amber undecided)")
+     << "\nset xlabel " << gnuplot_quoted(names[a]) << "\nset ylabel " << gnuplot_quoted(names[b])
+     << "\n"
+     << "set xrange [" << domain(a).lower() << ":" << domain(a).upper() << "]\n"
+     << "set yrange [" << domain(b).lower() << ":" << domain(b).upper() << "]\n"
+     << "set style fill solid 0.7 border rgb '#404040'\nunset key\n";
+  if (r.counterexample)
+    gp << "set label 1 'counterexample' at " << r.counterexample->point(a) << ","
+       << r.counterexample->point(b) << " point pt 7 ps 1.5 lc rgb 'black' offset 1,1 front\n";
+  gp << "plot " << gnuplot_quoted(prefix + "paving.dat")
+     << " using 1:2:3:4:5:6:7 with boxxyerror lc rgb variable\n";
+  out.file(prefix + "paving.png");
+  run_gnuplot(gp.str(), out.staging());
+}
+
+}  // namespace
+
 nlohmann::json run_verify(const VerifyProblem& problem, OutputDir& out, const std::string& prefix) {
   const Problem& P = problem;
   ly::BnbSettings settings = P.settings;
   if (P.options.threads != 0) settings.threads = worker_threads(P.options.threads);
   asmc::check_interval_rounding();
   settings.keep_leaves = true;
-  const std::filesystem::path where = P.options.out / prefix;
   const std::string fp =
       fingerprint({TomlDocument::load(P.options.problem, P.options.overrides).text(), P.property});
   std::optional<json> resume;
-  if (P.options.resume) resume = load_checkpoint(where, fp);
+  if (P.options.resume) resume = load_checkpoint(P.options.out / prefix, fp);
   const ly::BnbRun run =
       search(*P.prop, settings, P.options.interruptible, resume, P.options.local);
   const ly::BnbResult& r = run.result;
-  const auto names = P.prop->variables();
-  const IntervalVector domain = P.prop->domain();
-
-  ly::Verdict verdict = r.verdict;
-  std::string reason;  // why the verdict is undecided (empty otherwise)
-  json reach = nullptr;
-  if (P.reaching) {
-    const auto b = ly::compute_reaching_time_bound(P.x1_0, P.x2_0, P.c, P.x1_target, P.rho);
-    bool within = P.t_max < 0 || b.upper <= P.t_max;
-    reach = {{"bound_upper", b.upper},
-             {"bound_attained_lower", b.lower},
-             {"cells", b.cells},
-             {"t_max", P.t_max < 0 ? json(nullptr) : json(P.t_max)},
-             {"within_t_max", within},
-             {"premise",
-              "V' <= -rho sqrt(2V) certified on the whole box and trajectories stay in it "
-              "until sigma = 0"}};
-    // (2.5) bounds the reaching time from above: a bound beyond t_max proves nothing either
-    // way, so it is undecided, never refuted (refuted means a counterexample exists).
-    if (verdict == ly::Verdict::Certified && !within) {
-      verdict = ly::Verdict::Undecided;
-      reason = "the certified bound " + shortest_text(b.upper) +
-               " s exceeds t_max = " + shortest_text(P.t_max) +
-               " s; (2.5) is an upper bound, so this is not a counterexample";
-    }
-  }
-  if (verdict == ly::Verdict::Refuted && !r.counterexample) {
-    verdict = ly::Verdict::Undecided;
-    reason = "a box failed everywhere but no point counterexample was re-checked";
-  }
-  if (verdict == ly::Verdict::Undecided && reason.empty())
-    reason = r.budget_exhausted ? "the box budget (search.max_boxes) ran out"
-                                : "boxes reached search.min_width undecided";
-
-  json vars = json::array();
-  for (std::size_t i = 0; i < names.size(); ++i)
-    vars.push_back({{"name", names[i]}, {"lo", domain(i).lower()}, {"hi", domain(i).upper()}});
-  json report = {{"problem", P.name},
-                 {"file", P.options.problem.string()},
-                 {"property", P.property},
-                 {"equations", P.equations},
-                 {"claim", P.prop->name()},
-                 {"strict", P.prop->strict()},
-                 {"verdict", ly::to_string(verdict)},
-                 {"reason", reason.empty() ? json(nullptr) : json(reason)},
-                 {"fractions",
-                  {{"certified", r.certified_fraction},
-                   {"refuted", r.refuted_fraction},
-                   {"undecided", r.undecided_fraction}}},
-                 {"counterexample", nullptr},
-                 {"replay", nullptr},
-                 {"counters",
-                  {{"boxes", r.boxes},
-                   {"max_depth", r.max_depth},
-                   {"leaves", r.leaves.size()},
-                   {"mean_value_helped", r.mean_value_helped},
-                   {"budget_exhausted", r.budget_exhausted},
-                   {"seconds", r.seconds}}},
-                 {"settings",
-                  {{"max_boxes", settings.max_boxes},
-                   {"min_width", settings.min_width},
-                   {"split", ly::to_string(settings.split)},
-                   {"form", ly::to_string(settings.form)},
-                   {"sign_splits", settings.use_hints},
-                   {"threads", settings.threads},
-                   {"batch", settings.batch},
-                   {"stop_at_counterexample", settings.stop_at_counterexample}}},
-                 {"variables", vars},
-                 {"reaching_time", reach}};
+  const Decision d = decide(P, r);
+  json report = report_json(P, settings, r, d);
   if (!P.extra_key.empty()) report[P.extra_key] = P.extra(r);
   report["partial"] = run.interrupted;
   if (run.interrupted) {  // the finished part only; the checkpoint holds the rest
     report["verdict"] = "partial";
     write_checkpoint(out, fp, bnb_state_json(run.state), prefix);
   }
-  if (r.counterexample) {
-    report["counterexample"] = {{"point", point_json(names, r.counterexample->point)},
-                                {"margin_double", r.counterexample->margin_double},
-                                {"rechecked_in_double", r.counterexample->rechecked}};
-    if (P.replay) {
-      std::ofstream f(out.file(prefix + "replay.toml"));
-      f << replay_scenario(P, *r.counterexample);
-      const std::string scenario = (where / "replay.toml").string();
-      report["replay"] = {
-          {"scenario", scenario},
-          {"command", "asmc simulate " + scenario + " --out " + (where / "replay").string()},
-          {"what", P.replay->what}};
-    } else {
-      report["replay"] = {{"unavailable", P.no_replay}};
-    }
-  }
+  if (r.counterexample) write_counterexample(P, *r.counterexample, out, prefix, report);
   {
     std::ofstream f(out.file(prefix + "report.json"));
     f << std::setprecision(17) << report.dump(2) << "\n";
   }
-  std::vector<int> free;
-  for (Eigen::Index i = 0; i < domain.size(); ++i)
-    if (boost::numeric::width(domain(i)) > 0) free.push_back(static_cast<int>(i));
-  if (free.size() == 2 && !P.options.no_figure) {
-    const int a = free[0], b = free[1];
-    {
-      std::ofstream f(out.file(prefix + "paving.dat"));
-      f << std::setprecision(17) << "# x y xlo xhi ylo yhi color(verdict)\n";
-      for (const auto& l : r.leaves) {
-        const char* color = l.verdict == ly::BoxVerdict::Certified
-                                ? "0x2ca02c"
-                                : (l.verdict == ly::BoxVerdict::Refuted ? "0xd62728" : "0xffbf00");
-        f << value_of(l.box(a)) << " " << value_of(l.box(b)) << " " << l.box(a).lower() << " "
-          << l.box(a).upper() << " " << l.box(b).lower() << " " << l.box(b).upper() << " " << color
-          << "\n";
-      }
-    }
-    std::ostringstream gp;
-    gp << "set terminal pngcairo size 900,800 font 'sans,11' noenhanced\nset output "
-       << gnuplot_quoted(prefix + "paving.png") << "\n"
-       << "set title "
-       << gnuplot_quoted(P.name + ": " + ly::to_string(verdict) +
-                         " (green certified, red refuted, amber undecided)")
-       << "\nset xlabel " << gnuplot_quoted(names[a]) << "\nset ylabel " << gnuplot_quoted(names[b])
-       << "\n"
-       << "set xrange [" << domain(a).lower() << ":" << domain(a).upper() << "]\n"
-       << "set yrange [" << domain(b).lower() << ":" << domain(b).upper() << "]\n"
-       << "set style fill solid 0.7 border rgb '#404040'\nunset key\n";
-    if (r.counterexample)
-      gp << "set label 1 'counterexample' at " << r.counterexample->point(a) << ","
-         << r.counterexample->point(b) << " point pt 7 ps 1.5 lc rgb 'black' offset 1,1 front\n";
-    gp << "plot " << gnuplot_quoted(prefix + "paving.dat")
-       << " using 1:2:3:4:5:6:7 with boxxyerror lc rgb variable\n";
-    out.file(prefix + "paving.png");
-    run_gnuplot(gp.str(), out.staging());
-  }
+  write_paving(P, r, d.verdict, out, prefix);
   return report;
 }
 
