@@ -22,12 +22,14 @@ include(asmc_helpers)
 include(asmc_dependencies)
 
 # Modules, in the dependency order of SPEC section 2.
+add_subdirectory(exec)
 add_subdirectory(model)
 add_subdirectory(control)
 add_subdirectory(filippov)
 add_subdirectory(singularity)
 add_subdirectory(sim)
 add_subdirectory(lyapunov)
+add_subdirectory(analysis)
 add_subdirectory(apps)
 
 if(ASMC_BUILD_TESTS)

@@ -11,18 +11,9 @@ file(GLOB ASMC_APP_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 list(REMOVE_ITEM ASMC_APP_SUPPORT_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/support/src/toml_reader.cpp)
 add_library(asmc_app_support STATIC ${ASMC_APP_SUPPORT_SOURCES})
 target_include_directories(asmc_app_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support/include)
-target_link_libraries(asmc_app_support PUBLIC asmc_app_toml asmc::sim asmc::lyapunov asmc::control asmc::model tomlplusplus::tomlplusplus
+target_link_libraries(asmc_app_support PUBLIC asmc_app_toml asmc::exec asmc::analysis asmc::sim asmc::lyapunov asmc::control asmc::model tomlplusplus::tomlplusplus
                       nlohmann_json::nlohmann_json CLI11::CLI11)
 asmc_project_flags(asmc_app_support)
-# MPI (optional): check, sweep, singularity map and verify split their work across ranks
-# (docs/check.md).
-find_package(MPI QUIET COMPONENTS CXX)
-option(ASMC_WITH_MPI "Split check, sweep, singularity map and verify across MPI ranks (OpenMPI)" ${MPI_CXX_FOUND})
-if(ASMC_WITH_MPI)
-  find_package(MPI REQUIRED COMPONENTS CXX)
-  target_link_libraries(asmc_app_support PUBLIC MPI::MPI_CXX)
-  target_compile_definitions(asmc_app_support PRIVATE ASMC_WITH_MPI=1)
-endif()
 add_library(asmc::app_support ALIAS asmc_app_support)
 
 file(GLOB ASMC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)

@@ -3,4 +3,4 @@ file(GLOB ASMC_LYAPUNOV_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sr
 asmc_add_module(lyapunov
   SOURCES ${ASMC_LYAPUNOV_SOURCES}
   DEPENDS asmc::model asmc::control asmc::filippov asmc::singularity Threads::Threads
-  PRIVATE_DEPENDS )
+  PRIVATE_DEPENDS asmc::exec)

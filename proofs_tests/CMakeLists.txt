@@ -8,7 +8,7 @@ target_include_directories(asmc_catch_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
 target_compile_definitions(asmc_catch_main PUBLIC
   ASMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ASMC_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
-foreach(module model control filippov singularity sim lyapunov apps)
+foreach(module exec model control filippov singularity sim lyapunov analysis apps)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
   if(sources)
     if(module STREQUAL "apps")
@@ -41,12 +41,12 @@ if(ASMC_WITH_MPI AND TARGET asmc)
                    -DSRC=${PROJECT_SOURCE_DIR} -DWORK=${PROJECT_BINARY_DIR}/test-scratch/mpi
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/mpi_check.cmake)
 endif()
-# The executor on two ranks (proofs_tests/apps/executor_test.cpp, the hidden [.mpi2] cases).
-if(ASMC_WITH_MPI AND TARGET test_apps)
-  add_test(NAME "apps: executor on 2 ranks"
+# The executor on two ranks (proofs_tests/exec/executor_test.cpp, the hidden [.mpi2] cases).
+if(ASMC_WITH_MPI AND TARGET test_exec)
+  add_test(NAME "exec: executor on 2 ranks"
            COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -n 2
-                   $<TARGET_FILE:test_apps> [mpi2] --warn NoTests)
-  set_tests_properties("apps: executor on 2 ranks" PROPERTIES LABELS "apps;mpi" TIMEOUT 300)
+                   $<TARGET_FILE:test_exec> [mpi2] --warn NoTests)
+  set_tests_properties("exec: executor on 2 ranks" PROPERTIES LABELS "exec;mpi" TIMEOUT 300)
 endif()
 
 # Golden outputs (docs/golden.md): one entry per case of golden/cases.tsv, and one that

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "asmc/common/errors.hpp"
+#include "asmc/exec/worker_pool.hpp"
 
 namespace asmc::lyapunov {
 
@@ -84,100 +85,17 @@ double largest_width(const IntervalVector& box, const IntervalVector& domain, in
   return best;
 }
 
-/// A persistent pool for the batches: threads - 1 workers started once per search, the
-/// caller works too. Jobs are taken from an atomic counter (load balancing); each job writes
-/// only its own slot, so results do not depend on which thread ran what.
-class BatchPool {
- public:
-  /// A thread that cannot start stops the ones already started and is reported
-  /// (NumericalFailure), never a hang.
-  explicit BatchPool(int threads) {
-    try {
-      for (int t = 1; t < threads; ++t) workers_.emplace_back([this] { loop(); });
-    } catch (const std::system_error& e) {
-      const std::size_t started = workers_.size() + 1;
-      stop_all();
-      throw NumericalFailure("could not start search thread " + std::to_string(started + 1) +
-                             " of " + std::to_string(threads) + ": " + e.what());
-    }
+/// A persistent pool for the batches (exec's WorkerPool): threads - 1 workers started once
+/// per search, the caller works too. A thread that cannot start stops the ones already
+/// started and is reported (NumericalFailure), never a hang.
+exec::WorkerPool batch_pool(int threads) {
+  try {
+    return exec::WorkerPool(threads - 1);
+  } catch (const exec::ThreadStartFailure& e) {
+    throw NumericalFailure("could not start search thread " + std::to_string(e.started() + 1) +
+                           " of " + std::to_string(threads) + ": " + e.what());
   }
-  ~BatchPool() { stop_all(); }
-  void stop_all() {
-    {
-      std::lock_guard<std::mutex> lk(m_);
-      stop_ = true;
-      ++generation_;
-    }
-    wake_.notify_all();
-    for (auto& w : workers_)
-      if (w.joinable()) w.join();
-    workers_.clear();
-  }
-  BatchPool(const BatchPool&) = delete;
-  BatchPool& operator=(const BatchPool&) = delete;
-
-  /// job(k) for every k in [0, count); returns when all are done (rethrows the first error).
-  void run(std::size_t count, const std::function<void(std::size_t)>& job) {
-    if (workers_.empty() || count <= 1) {
-      for (std::size_t k = 0; k < count; ++k) job(k);
-      return;
-    }
-    {
-      std::lock_guard<std::mutex> lk(m_);
-      job_ = &job;
-      count_ = count;
-      next_.store(0);
-      active_ = workers_.size();
-      error_ = nullptr;
-      ++generation_;
-    }
-    wake_.notify_all();
-    drain();
-    std::unique_lock<std::mutex> lk(m_);
-    done_.wait(lk, [this] { return active_ == 0; });
-    job_ = nullptr;
-    if (error_) std::rethrow_exception(error_);
-  }
-
- private:
-  void drain() {
-    for (;;) {
-      const std::size_t k = next_.fetch_add(1);
-      if (k >= count_) return;
-      try {
-        (*job_)(k);
-      } catch (...) {
-        std::lock_guard<std::mutex> lk(m_);
-        if (!error_) error_ = std::current_exception();
-      }
-    }
-  }
-  void loop() {
-    std::uint64_t seen = 0;
-    for (;;) {
-      {
-        std::unique_lock<std::mutex> lk(m_);
-        wake_.wait(lk, [&] { return generation_ != seen; });
-        seen = generation_;
-        if (stop_) return;
-      }
-      drain();
-      std::lock_guard<std::mutex> lk(m_);
-      if (--active_ == 0) done_.notify_one();
-    }
-  }
-
-  std::vector<std::thread> workers_;
-  std::mutex m_;
-  std::condition_variable wake_, done_;
-  const std::function<void(std::size_t)>* job_ = nullptr;
-  std::size_t count_ = 0;
-  std::atomic<std::size_t> next_{0};
-  std::size_t active_ = 0;
-  std::uint64_t generation_ = 0;
-  bool stop_ = false;
-  std::exception_ptr error_;
-};
+}
 
 struct Outcome {
   BoxCheck check;
@@ -245,7 +163,7 @@ BnbRun verify(const Property& property, const BnbSettings& s, const BnbDistribut
   const int batch = std::max(1, s.batch);
   const auto size = static_cast<std::size_t>(std::max(1, dist.size));
   const auto rank = static_cast<std::size_t>(std::max(0, dist.rank));
-  BatchPool pool(threads);
+  exec::WorkerPool pool = batch_pool(threads);
 
   auto finish = [&](const Node& n, BoxVerdict v) {
     const double vol = normalized_volume(n.box, domain);

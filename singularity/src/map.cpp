@@ -5,9 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <thread>
 
 #include "asmc/common/errors.hpp"
+#include "asmc/exec/worker_pool.hpp"
 
 namespace asmc::singularity {
 
@@ -111,28 +111,22 @@ MapResult compute_map(const Hexapod& h, double geometry_length, const MapSpec& s
   r.length = s.length > 0 ? s.length : geometry_length;
   const int nu = s.points[0], nv = s.points[1];
   r.points.resize(static_cast<std::size_t>(nu) * static_cast<std::size_t>(nv));
-  std::atomic<int> next_row{0}, rows_done{0};
-  auto worker = [&] {
-    for (int j; (j = next_row.fetch_add(1)) < nv;) {
-      const auto row = compute_map_rows(h, r.length, s, j, j + 1);
-      std::copy(row.begin(), row.end(), r.points.begin() + static_cast<std::ptrdiff_t>(j) * nu);
-      rows_done.fetch_add(1);
-    }
+  // rows from exec's pool; with a progress callback the calling thread only reports,
+  // otherwise it works too
+  exec::WorkerPool pool(progress ? s.threads : s.threads - 1);
+  const auto row = [&](std::size_t j) {
+    const int jj = static_cast<int>(j);
+    const auto points = compute_map_rows(h, r.length, s, jj, jj + 1);
+    std::copy(points.begin(), points.end(),
+              r.points.begin() + static_cast<std::ptrdiff_t>(jj) * nu);
   };
-  std::vector<std::thread> pool;
-  // with a progress callback the calling thread only reports; otherwise it works too
-  const int spawned = progress ? s.threads : s.threads - 1;
-  for (int t = 0; t < spawned; ++t) pool.emplace_back(worker);
-  if (progress) {
-    while (rows_done.load() < nv) {
-      progress(static_cast<double>(rows_done.load()) / nv);
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-  } else {
-    worker();
-  }
-  for (auto& t : pool) t.join();
-  if (progress) progress(1.0);
+  if (progress)
+    pool.run(
+        static_cast<std::size_t>(nv), row,
+        [&](std::size_t done) { progress(static_cast<double>(done) / nv); },
+        std::chrono::milliseconds(100));
+  else
+    pool.run(static_cast<std::size_t>(nv), row);
   r.locus = sign_change_cells(r.points, nu, nv, &MapPoint::det);
   return r;
 }

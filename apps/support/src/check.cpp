@@ -7,6 +7,7 @@
 #include <optional>
 #include <sstream>
 
+#include "asmc/analysis/shrink.hpp"
 #include "asmc/app/check.hpp"
 #include "asmc/app/command.hpp"
 #include "asmc/app/progress.hpp"
@@ -397,105 +398,6 @@ void preflight(Suite& s, const SuiteRunOptions& o) {
   }
 }
 
-/// Round values that stay inside [lo, hi]: 0, then 1, 2, 3 significant digits.
-std::vector<double> rounder(double v, double lo, double hi) {
-  std::vector<double> out;
-  auto add = [&](double r) {
-    if (r >= lo && r <= hi && r != v && std::find(out.begin(), out.end(), r) == out.end())
-      out.push_back(r);
-  };
-  add(0.0);
-  if (v != 0) {
-    const double e = std::floor(std::log10(std::abs(v)));
-    for (int d = 0; d < 3; ++d) {
-      const double scale = std::pow(10.0, e - d);
-      // std::round(v / scale) * scale is not exact in binary: print and parse back
-      add(std::stod(number_text(std::round(v / scale) * scale)));
-    }
-  }
-  return out;
-}
-
-struct Shrunk {
-  CaseValues values;
-  double t_end = 0;
-  json result;
-  int evaluations = 0, accepted = 0;
-  bool interrupted = false;
-};
-
-/// RapidCheck-style greedy shrinking of a failing case: revert parameters to the scenario's
-/// own values, round them, shorten the horizon; a candidate is accepted when the same
-/// property still fails. Candidates of one pass are simulated in parallel, the first
-/// failing one (in a fixed order) wins, so the result does not depend on threads.
-Shrunk shrink(const Suite& s, const CaseValues& start, const json& start_result, int property,
-              int threads) {
-  Shrunk cur{start, s.t_end, start_result, 0, 0, false};
-  const bool horizon = s.properties[static_cast<std::size_t>(property)].horizon_shrinkable();
-  for (bool progress = true; progress && cur.evaluations < s.shrink_budget;) {
-    progress = false;
-    for (int pass = 0; pass < 3 && !progress; ++pass) {
-      std::vector<std::pair<CaseValues, double>> cand;
-      for (std::size_t i = 0; i < s.parameters.size(); ++i) {
-        if (cur.values[i].is_null()) continue;
-        const ParameterSpec& p = s.parameters[i];
-        if (pass == 0) {
-          CaseValues c = cur.values;
-          c[i] = nullptr;
-          cand.emplace_back(c, cur.t_end);
-        } else if (pass == 1 && p.values.empty()) {
-          const json& v = cur.values[i];
-          for (Eigen::Index k = 0; k < p.low.size(); ++k) {
-            const double x =
-                p.vector ? v[static_cast<std::size_t>(k)].get<double>() : v.get<double>();
-            for (double r : rounder(x, p.low(k), p.high(k))) {
-              CaseValues c = cur.values;
-              if (p.vector)
-                c[i][static_cast<std::size_t>(k)] = r;
-              else
-                c[i] = r;
-              cand.emplace_back(c, cur.t_end);
-            }
-          }
-        }
-      }
-      if (pass == 2 && horizon) {
-        const double w =
-            number_or_nan(cur.result["properties"][static_cast<std::size_t>(property)]["witness"]);
-        std::vector<double> ts;
-        if (std::isfinite(w)) ts.push_back(std::stod(number_text(std::ceil(w * 1.05 / s.h) * s.h)));
-        for (double f : {0.25, 0.5, 0.75}) ts.push_back(std::stod(number_text(f * cur.t_end)));
-        std::sort(ts.begin(), ts.end());
-        for (double t : ts)
-          if (t < cur.t_end && t >= 10 * s.h) cand.emplace_back(cur.values, t);
-      }
-      const int room = s.shrink_budget - cur.evaluations;
-      if (static_cast<int>(cand.size()) > room) cand.resize(static_cast<std::size_t>(room));
-      if (cand.empty()) continue;
-      std::vector<json> results;
-      const bool done = run_parallel(
-          cand.size(),
-          [&](std::size_t i) { return evaluate_case(s, cand[i].first, cand[i].second); }, threads,
-          results);
-      if (!done) {
-        cur.interrupted = true;
-        return cur;
-      }
-      cur.evaluations += static_cast<int>(cand.size());
-      for (std::size_t i = 0; i < cand.size(); ++i)
-        if (!results[i]["properties"][static_cast<std::size_t>(property)]["holds"].get<bool>()) {
-          cur.values = cand[i].first;
-          cur.t_end = cand[i].second;
-          cur.result = results[i];
-          ++cur.accepted;
-          progress = true;
-          break;
-        }
-    }
-  }
-  return cur;
-}
-
 json named_values(const Suite& s, const CaseValues& v) {
   json j = json::object();
   for (std::size_t i = 0; i < s.parameters.size(); ++i)
@@ -595,10 +497,15 @@ int run_check(const SuiteRunOptions& o) {
       failing_case = static_cast<int>(i);
       failing_property = k;
     }
-  Shrunk shrunk;
+  analysis::Shrunk shrunk;
   if (failing_case >= 0) {
     const json& r = results[static_cast<std::size_t>(failing_case)];
-    shrunk = shrink(s, r["values"].get<CaseValues>(), r, failing_property, threads);
+    const analysis::ShrinkSettings settings{
+        s.shrink_budget, s.t_end, s.h,
+        s.properties[static_cast<std::size_t>(failing_property)].horizon_shrinkable(), threads};
+    shrunk = analysis::shrink(
+        s.parameters, r["values"].get<CaseValues>(), r, failing_property, settings,
+        [&s](const CaseValues& v, double t_end) { return evaluate_case(s, v, t_end); });
     complete = !shrunk.interrupted;
   }
 

@@ -13,22 +13,6 @@ namespace fs = std::filesystem;
 namespace asmc::app {
 namespace {
 
-/// splitmix64: a small, well-mixed, portable generator (the same draws on every platform).
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
-/// Uniform in [0, 1) from 53 random bits of the draw (seed, case, parameter, component).
-double unit(std::uint64_t seed, std::size_t index, std::size_t param, Eigen::Index comp) {
-  std::uint64_t h = mix(seed);
-  h = mix(h ^ static_cast<std::uint64_t>(index));
-  h = mix(h ^ (static_cast<std::uint64_t>(param) << 32) ^ static_cast<std::uint64_t>(comp));
-  return static_cast<double>(h >> 11) * 0x1.0p-53;
-}
-
 Eigen::VectorXd bound_vector(const TomlSection& t, const std::string& key, bool* is_vector) {
   if (!t.has(key)) t.fail(key, "missing (a number, or an array for an array key)");
   try {
@@ -42,10 +26,6 @@ Eigen::VectorXd bound_vector(const TomlSection& t, const std::string& key, bool*
 }
 
 }  // namespace
-
-double unit_draw(std::uint64_t seed, std::size_t a, std::size_t b, std::size_t c) {
-  return unit(seed, a, b, static_cast<Eigen::Index>(c));
-}
 
 std::vector<ParameterSpec> read_parameters(const TomlSection& suite, bool sweep) {
   std::vector<ParameterSpec> out;
@@ -95,12 +75,6 @@ std::vector<ParameterSpec> read_parameters(const TomlSection& suite, bool sweep)
   return out;
 }
 
-std::string number_text(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.12g", v);
-  return buf;
-}
-
 std::string value_text(const nlohmann::json& v) {
   if (v.is_null()) return "";
   if (v.is_string()) return v.get<std::string>();
@@ -136,30 +110,6 @@ std::vector<std::string> case_overrides(const std::vector<ParameterSpec>& specs,
   for (std::size_t i = 0; i < specs.size() && i < values.size(); ++i)
     if (!values[i].is_null()) out.push_back(specs[i].key + "=" + toml_text(values[i]));
   out.insert(out.end(), extra.begin(), extra.end());
-  return out;
-}
-
-CaseValues sample_case(const std::vector<ParameterSpec>& specs, std::uint64_t seed,
-                       std::size_t index) {
-  CaseValues out;
-  for (std::size_t p = 0; p < specs.size(); ++p) {
-    const ParameterSpec& s = specs[p];
-    if (!s.values.empty()) {
-      const auto k = static_cast<std::size_t>(unit(seed, index, p, 0) * s.values.size());
-      out.push_back(s.values[std::min(k, s.values.size() - 1)]);
-      continue;
-    }
-    nlohmann::json v = nlohmann::json::array();
-    for (Eigen::Index i = 0; i < s.low.size(); ++i) {
-      const double u = unit(seed, index, p, i);
-      const double x =
-          s.distribution == "log_uniform"
-              ? std::exp(std::log(s.low(i)) + u * (std::log(s.high(i)) - std::log(s.low(i))))
-              : s.low(i) + u * (s.high(i) - s.low(i));
-      v.push_back(std::clamp(x, s.low(i), s.high(i)));
-    }
-    out.push_back(s.vector ? v : v[0]);
-  }
   return out;
 }
 

@@ -95,20 +95,11 @@ Sweep read_sweep(const SuiteRunOptions& o) {
   doc.finish();
 
   // the points: a grid (cartesian product, first parameter slowest) or a Latin hypercube
-  auto at = [](const ParameterSpec& p, double u) {
-    return p.distribution == "log_uniform"
-               ? std::exp(std::log(p.low(0)) + u * (std::log(p.high(0)) - std::log(p.low(0))))
-               : p.low(0) + u * (p.high(0) - p.low(0));
-  };
   if (s.method == "grid") {
     std::vector<std::vector<json>> axes;
     std::size_t total = 1;
     for (const auto& p : s.parameters) {
-      std::vector<json> axis = p.values;
-      if (axis.empty())
-        for (int k = 0; k < p.steps; ++k)
-          axis.emplace_back(
-              std::stod(number_text(at(p, p.steps == 1 ? 0.0 : double(k) / (p.steps - 1)))));
+      std::vector<json> axis = analysis::grid_axis(p);
       if (axis.empty() || total > kMaxRuns / axis.size())  // checked: no wrap-around
         root.fail("parameter", "more than " + std::to_string(kMaxRuns) + " grid points");
       total *= axis.size();
@@ -116,32 +107,11 @@ Sweep read_sweep(const SuiteRunOptions& o) {
     }
     if (total > kMaxRuns / s.series.size())
       root.fail("series", "more than " + std::to_string(kMaxRuns) + " runs (grid points x series)");
-    for (std::size_t i = 0; i < total; ++i) {
-      CaseValues v(axes.size());
-      std::size_t r = i;
-      for (std::size_t a = axes.size(); a-- > 0;) {
-        v[a] = axes[a][r % axes[a].size()];
-        r /= axes[a].size();
-      }
-      s.points.push_back(v);
-    }
+    s.points = analysis::grid_points(axes);
   } else {
-    const std::size_t n = s.samples;
-    if (n > kMaxRuns / s.series.size())
+    if (s.samples > kMaxRuns / s.series.size())
       root.fail("series", "more than " + std::to_string(kMaxRuns) + " runs (samples x series)");
-    s.points.assign(n, CaseValues(s.parameters.size()));
-    for (std::size_t a = 0; a < s.parameters.size(); ++a) {
-      std::vector<std::size_t> strata(n);
-      std::iota(strata.begin(), strata.end(), 0);
-      for (std::size_t i = n; i-- > 1;) {  // seeded Fisher-Yates
-        const auto j = static_cast<std::size_t>(unit_draw(s.seed, a, i, 0) * double(i + 1));
-        std::swap(strata[i], strata[std::min(j, i)]);
-      }
-      for (std::size_t i = 0; i < n; ++i) {
-        const double u = (double(strata[i]) + unit_draw(s.seed, a, i, 1)) / double(n);
-        s.points[i][a] = std::stod(number_text(at(s.parameters[a], u)));
-      }
-    }
+    s.points = analysis::latin_hypercube(s.parameters, s.samples, s.seed);
   }
   std::ostringstream text;
   text << std::ifstream(o.suite).rdbuf();

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "asmc/exec/executor.hpp"
+
 namespace asmc::app {
 
 using Action = std::function<int()>;
@@ -31,7 +33,7 @@ std::vector<CommandSpec> registered_commands();
 
 /// The thread-count rule of every command (docs/trust.md): a count is -1 (all cores, at
 /// most kMaxThreads) or 1 to kMaxThreads; anything else is refused.
-inline constexpr int kMaxThreads = 256;
+inline constexpr int kMaxThreads = exec::kMaxThreads;
 /// `--threads` under that rule (CLI11 reports a refusal with exit 2).
 CLI::Validator threads_rule();
 /// A count read from a file under that rule: returned as is, or InputError(where, ...).

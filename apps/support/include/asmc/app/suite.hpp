@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file
-/// What `asmc check` and `asmc sweep` share (docs/check.md, docs/sweep.md): sampled scenario
-/// parameters applied through the --set mechanism, seeded per-case draws; threads, MPI,
-/// interruption and checkpoints come from distributed.hpp.
+/// What `asmc check` and `asmc sweep` share (docs/check.md, docs/sweep.md): the
+/// [[parameter]] tables read into analysis/'s ParameterSpec (the seeded draws live there),
+/// applied through the --set mechanism; threads, MPI, interruption and checkpoints come from
+/// distributed.hpp.
 #include <Eigen/Dense>
 #include <cstdint>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "asmc/analysis/sampling.hpp"
 #include "asmc/app/claims.hpp"
 #include "asmc/app/distributed.hpp"
 #include "asmc/app/output_dir.hpp"
@@ -19,20 +21,11 @@
 
 namespace asmc::app {
 
-/// One parameter of a suite: a scenario key path (any key a scenario file has, e.g.
-/// "disturbance.amplitude" or "initial.x1") and how its values are drawn.
-struct ParameterSpec {
-  std::string key;
-  std::string distribution;            // uniform | log_uniform | choice
-  Eigen::VectorXd low, high;           // componentwise range (size 1 for a scalar key)
-  bool vector = false;                 // the key holds an array
-  std::vector<nlohmann::json> values;  // choice / explicit sweep values
-  int steps = 0;                       // grid points (sweep)
-  std::string where;                   // "suite.toml: parameter[i]", for messages
-};
-
-/// The value of each parameter in one case (spec order); null = the scenario's own value.
-using CaseValues = std::vector<nlohmann::json>;
+using analysis::CaseValues;
+using analysis::number_text;
+using analysis::ParameterSpec;
+using analysis::sample_case;
+using analysis::unit_draw;
 
 /// Reads the `[[parameter]]` tables. `sweep` accepts `steps`/`scale` for grids.
 std::vector<ParameterSpec> read_parameters(const TomlSection& suite, bool sweep);
@@ -42,16 +35,8 @@ std::vector<std::string> case_overrides(const std::vector<ParameterSpec>& specs,
                                         const CaseValues& values,
                                         const std::vector<std::string>& extra = {});
 
-/// Seeded draw of case `index`: depends only on (seed, index), not on other cases or threads.
-CaseValues sample_case(const std::vector<ParameterSpec>& specs, std::uint64_t seed,
-                       std::size_t index);
-
-/// Uniform in [0, 1) determined by (seed, a, b, c) alone (portable splitmix64 draws).
-double unit_draw(std::uint64_t seed, std::size_t a, std::size_t b, std::size_t c);
-
 /// A value as text for CSV cells and reports ("0.25", "0.1;0.2", "implicit").
 std::string value_text(const nlohmann::json& v);
-std::string number_text(double v);
 /// Finite doubles as JSON numbers, NaN and infinities as null (and back).
 nlohmann::json finite_or_null(double v);
 double number_or_nan(const nlohmann::json& v);

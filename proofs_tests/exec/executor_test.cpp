@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The executor of the long workloads (apps/support/distributed.hpp, docs/check.md "Threads,
+// The executor of the long workloads (exec/include/asmc/exec/executor.hpp, docs/check.md "Threads,
 // MPI, interruption"): run_parallel and run_distributed put every result at its index
 // whatever the thread count, call `done` with 1..n, skip the indices already done (resume),
 // stop at an interrupt with the unstarted entries null, rethrow a worker's error; RankShares
@@ -12,10 +12,10 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "asmc/app/distributed.hpp"
+#include "asmc/exec/executor.hpp"
 
 using nlohmann::json;
-namespace app = asmc::app;
+namespace app = asmc::exec;
 
 namespace {
 
@@ -47,7 +47,7 @@ void restore_default_signals() {
 }  // namespace
 
 TEST_CASE("executor: run_parallel puts every result at its index for 1, 2 and 5 threads",
-          "[apps][executor]") {
+          "[exec]") {
   const std::size_t n = 37;
   for (int threads : {1, 2, 5}) {
     INFO("threads " << threads);
@@ -67,7 +67,7 @@ TEST_CASE("executor: run_parallel puts every result at its index for 1, 2 and 5 
   }
 }
 
-TEST_CASE("executor: run_parallel resumes, computing only the null entries", "[apps][executor]") {
+TEST_CASE("executor: run_parallel resumes, computing only the null entries", "[exec]") {
   const std::size_t n = 20;
   std::vector<json> results(n);
   for (std::size_t i : {0u, 3u, 4u, 19u}) results[i] = unit(i);
@@ -80,7 +80,7 @@ TEST_CASE("executor: run_parallel resumes, computing only the null entries", "[a
 }
 
 TEST_CASE("executor: an interrupt stops run_parallel, unstarted entries stay null; resume ends it",
-          "[apps][executor][resume]") {
+          "[exec][resume]") {
   const std::size_t n = 40;
   app::install_interrupt_handlers();
   std::vector<json> results;
@@ -106,7 +106,7 @@ TEST_CASE("executor: an interrupt stops run_parallel, unstarted entries stay nul
   restore_default_signals();
 }
 
-TEST_CASE("executor: a worker's exception is rethrown by run_parallel", "[apps][executor]") {
+TEST_CASE("executor: a worker's exception is rethrown by run_parallel", "[exec]") {
   std::vector<json> results;
   const auto failing = [](std::size_t i) -> json {
     if (i == 7) throw std::runtime_error("unit 7 failed");
@@ -116,7 +116,7 @@ TEST_CASE("executor: a worker's exception is rethrown by run_parallel", "[apps][
 }
 
 TEST_CASE("executor: one rank: run_distributed is run_parallel, RankShares keeps everything",
-          "[apps][executor]") {
+          "[exec]") {
   REQUIRE(app::mpi_ranks().size == 1);
   CountingWork w;
   std::vector<json> results(12);
