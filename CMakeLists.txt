@@ -23,6 +23,7 @@ include(asmc_package)
 include(asmc_dependencies)
 
 # Modules, in the dependency order of SPEC section 2.
+add_subdirectory(exec)
 add_subdirectory(model)
 add_subdirectory(expr)
 add_subdirectory(control)
@@ -30,6 +31,7 @@ add_subdirectory(filippov)
 add_subdirectory(singularity)
 add_subdirectory(sim)
 add_subdirectory(lyapunov)
+add_subdirectory(analysis)
 add_subdirectory(apps)
 
 if(ASMC_BUILD_TESTS)
