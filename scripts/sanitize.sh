@@ -2,7 +2,10 @@
 # The ASan+UBSan subset (docs/trust.md, "Sanitizers"): builds the preset `asan` (gcc, -O1,
 # asserts on, -fsanitize=address,undefined -fno-sanitize-recover=all) for the targets below
 # and runs the tests chosen by value: the formula parser and its limits, the Filippov/Utkin
-# constructions and the event-driven integrator, and the fuzz replays of the formula and
+# constructions and the event-driven integrator, the control laws (identity of controller and
+# law in double and Interval), the interval-soundness properties of the laws and models in
+# Interval and AutoDiff<Interval> (Eigen's asserts are on: mismatched derivative sizes abort),
+# and the fuzz replays of the formula and
 # --set parsers (the TOML reader and printer). Any
 # sanitizer report fails the test that triggered it. CI (.ci/run) calls it after
 # scripts/test.sh.
@@ -10,9 +13,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh
-TARGETS=(test_expr test_filippov replay_formula replay_set_override)
+TARGETS=(test_expr test_filippov test_control test_lyapunov replay_formula replay_set_override)
 # ctest names "<module>: <case>" (docs/contributing.md); the subset, by value
-SUBSET='^(fuzz: replay (formula|set_override)|filippov: |expr: )'
+SUBSET='^(fuzz: replay (formula|set_override)|filippov: |expr: |control: |lyapunov: interval soundness)'
 cmake --preset asan >/dev/null
 nice -n 10 cmake --build --preset asan -j "$(nproc)" --target "${TARGETS[@]}"
 export RC_PARAMS="${RC_PARAMS:-seed=20261215}"

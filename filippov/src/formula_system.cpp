@@ -26,6 +26,15 @@ std::vector<std::string> DiscontinuousSystem::state_names() const {
 
 namespace {
 
+/// Every formula of a system is smooth: a discontinuity is a surface with switching inputs
+/// or pieces, where the event-driven integrator sees it (a hidden sign() would be stepped
+/// over as if smooth).
+expr::ParseOptions smooth_only() {
+  return {
+      "in a discontinuous system's formulas: write the discontinuity as a surface with "
+      "[[inputs]] (u = minus/plus) or pieces (docs/filippov.md)"};
+}
+
 class FormulaSystem final : public DiscontinuousSystem {
  public:
   explicit FormulaSystem(const FormulaSystemSpec& spec) : spec_(spec) {
@@ -45,8 +54,9 @@ class FormulaSystem final : public DiscontinuousSystem {
     u0_ = static_cast<int>(names_.size());
     for (const auto& in : spec.inputs) names_.push_back(in.name);
     const std::vector<std::string> no_inputs(names_.begin(), names_.begin() + u0_);
+    const expr::ParseOptions smooth = smooth_only();
     for (const auto& h : spec.surfaces) {
-      auto e = Expression::parse(h.text, no_inputs, h.where);
+      auto e = Expression::parse(h.text, no_inputs, h.where, smooth);
       moving_ = moving_ || e.depends_on("t");
       ht_.push_back(e.diff("t").compile());
       h_.push_back(e.compile());
@@ -64,14 +74,16 @@ class FormulaSystem final : public DiscontinuousSystem {
         throw InputError(spec.field.empty() ? spec.where : spec.field[0].where,
                          "needs " + std::to_string(n_) + " components, one per state");
       std::vector<Expression> fe;
-      for (const auto& f : spec.field) fe.push_back(Expression::parse(f.text, names_, f.where));
+      for (const auto& f : spec.field)
+        fe.push_back(Expression::parse(f.text, names_, f.where, smooth));
       for (const auto& in : spec.inputs) {
         if (in.surface < 0 || in.surface >= k_)
           throw InputError(in.minus.where, "input '" + in.name + "' switches with surface " +
                                                std::to_string(in.surface) +
                                                ", which does not exist");
-        um_.push_back(Expression::parse(in.minus.text, no_inputs, in.minus.where).compile());
-        up_.push_back(Expression::parse(in.plus.text, no_inputs, in.plus.where).compile());
+        um_.push_back(
+            Expression::parse(in.minus.text, no_inputs, in.minus.where, smooth).compile());
+        up_.push_back(Expression::parse(in.plus.text, no_inputs, in.plus.where, smooth).compile());
         surf_of_.push_back(in.surface);
       }
       for (const auto& e : fe) {
@@ -93,7 +105,7 @@ class FormulaSystem final : public DiscontinuousSystem {
                            "needs " + std::to_string(n_) + " components, one per state");
         std::vector<Program> comps;
         for (const auto& f : piece)
-          comps.push_back(Expression::parse(f.text, no_inputs, f.where).compile());
+          comps.push_back(Expression::parse(f.text, no_inputs, f.where, smooth).compile());
         pieces_.push_back(std::move(comps));
       }
     }

@@ -43,6 +43,16 @@ VecN<double> vec(const Eigen::VectorXd& v) {
   return VecN<double>(v);
 }
 
+/// f and g of the formula plant equal those of the C++ plant at x = (q, v, t), n = dof.
+template <class Cpp>
+void assert_same_plant(const FormulaPlant& formula, const Cpp& cpp, const Eigen::VectorXd& x,
+                       int n) {
+  const VecN<double> q = vec(x.head(n)), v = vec(x.segment(n, n));
+  const double t = x(2 * n);
+  RC_ASSERT(all_close(formula.drift(q, v, t), cpp.drift(q, v, t)));
+  RC_ASSERT(all_close(formula.input_matrix(q, t), cpp.input_matrix(q, t)));
+}
+
 /// Fully actuated cart-pole (force on the cart, torque on the pole), pole angle q2 from
 /// the downward vertical, point mass m at distance l:
 ///   T = (M+m)/2 x'^2 + m l x' q2' cos q2 + m l^2 q2'^2 / 2,  V = -m grav l cos q2,
@@ -102,10 +112,8 @@ TEST_CASE("(2.1) formula plant: the linear plant as formulas gives the same f an
     const Eigen::VectorXd x = *asmc_test::vector_in(5, -10, 10).as("q, v, t");
     const asmc::LinearAffinePlant cpp{MatN<double>(K), MatN<double>(B), MatN<double>(G)};
     const FormulaPlant formula(compile_formula_plant(asmc_test::linear_formulas(K, B, G)));
-    const VecN<double> q = vec(x.head(2)), v = vec(x.segment(2, 2));
     RC_ASSERT(formula.dof() == 2);
-    RC_ASSERT(all_close(formula.drift(q, v, x(4)), cpp.drift(q, v, x(4))));
-    RC_ASSERT(all_close(formula.input_matrix(q, x(4)), cpp.input_matrix(q, x(4))));
+    assert_same_plant(formula, cpp, x, 2);
   });
 }
 
@@ -120,9 +128,7 @@ TEST_CASE(
     cpp.b = *asmc_test::in_range(0, 2).as("b");
     const Eigen::VectorXd x = *asmc_test::vector_in(3, -10, 10).as("q, v, t");
     const FormulaPlant formula(compile_formula_plant(asmc_test::pendulum_formulas(cpp)));
-    const VecN<double> q = vec(x.head(1)), v = vec(x.segment(1, 1));
-    RC_ASSERT(all_close(formula.drift(q, v, x(2)), cpp.drift(q, v, x(2))));
-    RC_ASSERT(all_close(formula.input_matrix(q, x(2)), cpp.input_matrix(q, x(2))));
+    assert_same_plant(formula, cpp, x, 1);
     // d f / d (q, v) through AutoDiff of both: the closed form -(grav/l) cos q, -b/(m l^2)
     const auto ad = asmc::make_independent(Eigen::VectorXd(x.head(2)));
     const VecN<asmc::AutoDiff> qa = ad.head(1), va = ad.segment(1, 1);
@@ -140,10 +146,7 @@ TEST_CASE(
   rc::prop("random states", [] {
     const CartPoleTpl<double> cpp;
     const FormulaPlant formula(compile_formula_plant(cart_pole_formulas(cpp)));
-    const Eigen::VectorXd x = *asmc_test::vector_in(5, -4, 4).as("q, v, t");
-    const VecN<double> q = vec(x.head(2)), v = vec(x.segment(2, 2));
-    RC_ASSERT(all_close(formula.drift(q, v, x(4)), cpp.drift(q, v, x(4))));
-    RC_ASSERT(all_close(formula.input_matrix(q, x(4)), cpp.input_matrix(q, x(4))));
+    assert_same_plant(formula, cpp, *asmc_test::vector_in(5, -4, 4).as("q, v, t"), 2);
   });
 }
 

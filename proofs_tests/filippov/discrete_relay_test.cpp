@@ -90,3 +90,16 @@ TEST_CASE("discrete relay: bad arguments are refused", "[filippov][relay]") {
       integrate_discrete_relay(*two, RelayScheme::ExplicitEuler, Vec::Zero(2), 0, 1, 0.1),
       asmc::InputError);
 }
+
+TEST_CASE("a discontinuous system's formulas are smooth: sign() and abs() are refused by key",
+          "[filippov][trust]") {
+  // a sign() inside the field would hide a discontinuity from the event detection
+  const auto hidden = input_system({"x"}, {"x - 1"}, {"u - sign(x)"}, {"u"}, {{"1", "-1"}});
+  CHECK_THROWS_WITH(make_formula_system(hidden),
+                    Catch::Contains("system.field[0]") && Catch::Contains("sign() is not allowed"));
+  const auto kinked = input_system({"x"}, {"abs(x) - 1"}, {"u"}, {"u"}, {{"1", "-1"}});
+  CHECK_THROWS_WITH(make_formula_system(kinked), Catch::Contains("system.surfaces[0]") &&
+                                                     Catch::Contains("abs() is not allowed"));
+  const auto input = input_system({"x"}, {"x"}, {"u"}, {"u"}, {{"sign(x)", "-1"}});
+  CHECK_THROWS_WITH(make_formula_system(input), Catch::Contains("inputs.minus"));
+}
