@@ -188,118 +188,140 @@ Verdict upper_limit(double value, double limit, double witness, const std::strin
   return v;
 }
 
-Verdict evaluate(const Property& p, const RunData& run, double rho) {
-  const Recording& rec = run.result.recording;
-  const int n = run.scenario.plant->dof();
-  const double t_final = run.result.t_final;
-  const auto sigma_cols = recorded_columns(rec, "sigma");
-  const auto u_cols = recorded_columns(rec, "u");
-  auto metrics = [&](double sigma_tolerance, double window_start) {
+/// What evaluate's kinds share: the run's recording and its sigma and u columns.
+struct RunColumns {
+  const RunData& run;
+  const Recording& rec;
+  std::vector<std::size_t> sigma, u;
+  explicit RunColumns(const RunData& r)
+      : run(r),
+        rec(r.result.recording),
+        sigma(recorded_columns(rec, "sigma")),
+        u(recorded_columns(rec, "u")) {}
+
+  /// The run's metrics; with sigma_tolerance > 0, at the property's own reaching tolerance.
+  std::optional<RunMetrics> metrics(double sigma_tolerance, double window_start) const {
     if (sigma_tolerance <= 0) return compute_run_metrics(run.scenario, run.result, window_start);
-    // the reaching tolerance of the property: control/metrics.hpp with its own option
-    MetricsOptions o;
+    MetricsOptions o;  // control/metrics.hpp with the property's reaching tolerance
     o.sampling_period = run.scenario.settings.h;
     o.sigma_tolerance = sigma_tolerance;
     RunMetrics out;
     out.has_sigma = true;
-    out.metrics = compute_metrics(rec.column("t"), columns_matrix(rec, u_cols),
-                                  columns_matrix(rec, sigma_cols), o);
-    return std::optional<RunMetrics>(out);
-  };
-  if (p.type == "reaching_time") {
-    double s0 = 0;
-    for (auto j : sigma_cols) s0 += rec.at(0, j) * rec.at(0, j);
-    s0 = std::sqrt(s0);
-    const double limit = p.bound_2_5 ? p.factor * s0 / rho : p.max;
-    const PerformanceMetrics m = metrics(std::max(1e-12, p.tolerance * s0), -1)->metrics;
-    if (m.reached)
-      return upper_limit(m.reaching_time, limit, limit * 1.02,
-                         "first t with ||sigma|| <= " + number_text(p.tolerance) + " ||sigma(0)||");
+    out.metrics =
+        compute_metrics(rec.column("t"), columns_matrix(rec, u), columns_matrix(rec, sigma), o);
+    return out;
+  }
+};
+
+Verdict reaching_time_verdict(const Property& p, const RunColumns& c, double rho) {
+  double s0 = 0;
+  for (auto j : c.sigma) s0 += c.rec.at(0, j) * c.rec.at(0, j);
+  s0 = std::sqrt(s0);
+  const double limit = p.bound_2_5 ? p.factor * s0 / rho : p.max;
+  const PerformanceMetrics m = c.metrics(std::max(1e-12, p.tolerance * s0), -1)->metrics;
+  if (m.reached)
+    return upper_limit(m.reaching_time, limit, limit * 1.02,
+                       "first t with ||sigma|| <= " + number_text(p.tolerance) + " ||sigma(0)||");
+  const double t_final = c.run.result.t_final;
+  Verdict v;
+  v.limit = limit;
+  v.value = t_final;
+  v.margin = limit - t_final;
+  v.holds = t_final <= limit;  // not reached within a horizon shorter than the bound: untested
+  v.witness = v.holds ? kNaN : limit * 1.02;
+  v.detail = v.holds ? "not reached by t_end < bound (untested)" : "not reached by t_end";
+  return v;
+}
+
+/// sigma_zone, observer_error, max_du_dt: the largest of a per-row quantity after t0.
+Verdict window_max_verdict(const Property& p, const RunColumns& c) {
+  const Recording& rec = c.rec;
+  const int n = c.run.scenario.plant->dof();
+  const double t_final = c.run.result.t_final;
+  std::function<double(std::size_t)> f;
+  double t0 = p.t_from;
+  std::string detail;
+  std::vector<std::size_t> hat;
+  if (p.type == "sigma_zone") {
+    t0 = p.by;
+    f = [&](std::size_t i) {
+      double m = 0;
+      for (auto j : c.sigma) m = std::max(m, std::abs(rec.at(i, j)));
+      return m;
+    };
+    detail = "max |sigma_i| for t >= " + number_text(p.by);
+  } else if (p.type == "observer_error") {
+    hat = observer_columns(rec, n);
+    t0 = std::isfinite(p.by) ? p.by : t_final;
+    f = [&](std::size_t i) {
+      double m = 0;
+      for (int k = 0; k < n; ++k)
+        m = std::max(m, std::abs(rec.at(i, hat[static_cast<std::size_t>(k)]) - rec.at(i, 1 + k)));
+      return m;
+    };
+    detail = "max |x1_hat_i - x1_i| for t >= " + number_text(t0);
+  } else {
+    f = [&](std::size_t i) {
+      if (i == 0) return 0.0;
+      const double dt = rec.at(i, 0) - rec.at(i - 1, 0);
+      double m = 0;
+      for (auto j : c.u) m = std::max(m, std::abs(rec.at(i, j) - rec.at(i - 1, j)) / dt);
+      return m;
+    };
+    detail = "max |u_i(t_j) - u_i(t_j-1)| / (t_j - t_j-1) for t >= " + number_text(t0);
+  }
+  if (t_final < t0) {
     Verdict v;
-    v.limit = limit;
-    v.value = t_final;
-    v.margin = limit - t_final;
-    v.holds = t_final <= limit;  // not reached within a horizon shorter than the bound: untested
-    v.witness = v.holds ? kNaN : limit * 1.02;
-    v.detail = v.holds ? "not reached by t_end < bound (untested)" : "not reached by t_end";
+    v.limit = p.max;
+    v.detail = "horizon ends before t = " + number_text(t0) + " (untested)";
     return v;
   }
-  if (p.type == "sigma_zone" || p.type == "max_du_dt" || p.type == "observer_error") {
-    std::function<double(std::size_t)> f;
-    double t0 = p.t_from;
-    std::string detail;
-    std::vector<std::size_t> hat;
-    if (p.type == "sigma_zone") {
-      t0 = p.by;
-      f = [&](std::size_t i) {
-        double m = 0;
-        for (auto j : sigma_cols) m = std::max(m, std::abs(rec.at(i, j)));
-        return m;
-      };
-      detail = "max |sigma_i| for t >= " + number_text(p.by);
-    } else if (p.type == "observer_error") {
-      hat = observer_columns(rec, n);
-      t0 = std::isfinite(p.by) ? p.by : t_final;
-      f = [&](std::size_t i) {
-        double m = 0;
-        for (int k = 0; k < n; ++k)
-          m = std::max(m, std::abs(rec.at(i, hat[static_cast<std::size_t>(k)]) - rec.at(i, 1 + k)));
-        return m;
-      };
-      detail = "max |x1_hat_i - x1_i| for t >= " + number_text(t0);
-    } else {
-      f = [&](std::size_t i) {
-        if (i == 0) return 0.0;
-        const double dt = rec.at(i, 0) - rec.at(i - 1, 0);
-        double m = 0;
-        for (auto j : u_cols) m = std::max(m, std::abs(rec.at(i, j) - rec.at(i - 1, j)) / dt);
-        return m;
-      };
-      detail = "max |u_i(t_j) - u_i(t_j-1)| / (t_j - t_j-1) for t >= " + number_text(t0);
+  const auto [m, first] = max_after(rec, t0, p.max, f);
+  return upper_limit(m, p.max, first, detail);
+}
+
+Verdict max_abs_u_verdict(const Property& p, const RunColumns& c) {
+  const double peak = peak_abs_u(c.run, p.t_from, kInf);
+  const auto [m, first] = max_after(c.rec, p.t_from, p.max, [&](std::size_t i) {
+    double a = 0;
+    for (auto j : c.u) a = std::max(a, std::abs(c.rec.at(i, j)));
+    return a;
+  });
+  (void)m;
+  return upper_limit(peak, p.max, first, "max |u_i| for t >= " + number_text(p.t_from));
+}
+
+Verdict gain_range_verdict(const Property& p, const RunColumns& c) {
+  const auto cols = numbered_columns(c.rec, p.column);
+  double lo = kInf, hi = -kInf, first = kNaN;
+  for (std::size_t i = 0; i < c.rec.rows(); ++i)
+    for (auto j : cols) {
+      const double k = c.rec.at(i, j);
+      lo = std::min(lo, k);
+      hi = std::max(hi, k);
+      if ((k < p.lower || k > p.upper) && std::isnan(first)) first = c.rec.at(i, 0);
     }
-    if (t_final < t0) {
-      Verdict v;
-      v.limit = p.max;
-      v.detail = "horizon ends before t = " + number_text(t0) + " (untested)";
-      return v;
-    }
-    const auto [m, first] = max_after(rec, t0, p.max, f);
-    return upper_limit(m, p.max, first, detail);
-  }
-  if (p.type == "max_abs_u") {
-    const double peak = peak_abs_u(run, p.t_from, kInf);
-    const auto [m, first] = max_after(rec, p.t_from, p.max, [&](std::size_t i) {
-      double a = 0;
-      for (auto j : u_cols) a = std::max(a, std::abs(rec.at(i, j)));
-      return a;
-    });
-    (void)m;
-    return upper_limit(peak, p.max, first, "max |u_i| for t >= " + number_text(p.t_from));
-  }
-  if (p.type == "gain_range") {
-    const auto cols = numbered_columns(rec, p.column);
-    double lo = kInf, hi = -kInf, first = kNaN;
-    for (std::size_t i = 0; i < rec.rows(); ++i)
-      for (auto j : cols) {
-        const double k = rec.at(i, j);
-        lo = std::min(lo, k);
-        hi = std::max(hi, k);
-        if ((k < p.lower || k > p.upper) && std::isnan(first)) first = rec.at(i, 0);
-      }
-    Verdict v;
-    v.limit = p.upper;
-    v.margin = std::min(lo - p.lower, p.upper - hi);
-    v.value = lo - p.lower < p.upper - hi ? lo : hi;
-    v.holds = v.margin >= 0;
-    v.witness = first;
-    v.detail = p.column + " in [" + number_text(lo) + ", " + number_text(hi) + "], required [" +
-               number_text(p.lower) + ", " + number_text(p.upper) + "]";
-    return v;
-  }
+  Verdict v;
+  v.limit = p.upper;
+  v.margin = std::min(lo - p.lower, p.upper - hi);
+  v.value = lo - p.lower < p.upper - hi ? lo : hi;
+  v.holds = v.margin >= 0;
+  v.witness = first;
+  v.detail = p.column + " in [" + number_text(lo) + ", " + number_text(hi) + "], required [" +
+             number_text(p.lower) + ", " + number_text(p.upper) + "]";
+  return v;
+}
+
+Verdict evaluate(const Property& p, const RunData& run, double rho) {
+  const RunColumns c(run);
+  if (p.type == "reaching_time") return reaching_time_verdict(p, c, rho);
+  if (p.type == "sigma_zone" || p.type == "max_du_dt" || p.type == "observer_error")
+    return window_max_verdict(p, c);
+  if (p.type == "max_abs_u") return max_abs_u_verdict(p, c);
+  if (p.type == "gain_range") return gain_range_verdict(p, c);
   if (p.type == "final_error")
     return upper_limit(final_tracking_error(run), p.max, kNaN, "||x1(t_end) - x1*||");
-  // chattering
-  const auto m = metrics(-1, p.t_from);
+  const auto m = c.metrics(-1, p.t_from);  // chattering
   if (!m) return upper_limit(kNaN, p.max, kNaN, "fewer than 3 recorded rows");
   return upper_limit(metric_value(*m, p.metric), p.max, kNaN,
                      p.metric + " over [" + number_text(m->metrics.window_start) + ", t_end]");
@@ -464,6 +486,146 @@ std::string joined(const std::vector<std::string>& v) {
   return s;
 }
 
+namespace {
+
+/// The first failing case (lowest index) and its shrunk form.
+struct Failure {
+  int case_index = -1, property = -1;
+  analysis::Shrunk shrunk;
+  bool found() const { return case_index >= 0; }
+};
+
+Failure shrink_first_failure(const Suite& s, const std::vector<json>& results, int threads,
+                             bool& complete) {
+  Failure f;
+  for (std::size_t i = 0; complete && i < results.size() && f.case_index < 0; ++i)
+    if (const int k = first_failure(results[i]); k >= 0) {
+      f.case_index = static_cast<int>(i);
+      f.property = k;
+    }
+  if (!f.found()) return f;
+  const json& r = results[static_cast<std::size_t>(f.case_index)];
+  const analysis::ShrinkSettings settings{
+      s.shrink_budget, s.t_end, s.h,
+      s.properties[static_cast<std::size_t>(f.property)].horizon_shrinkable(), threads};
+  f.shrunk = analysis::shrink(
+      s.parameters, r["values"].get<CaseValues>(), r, f.property, settings,
+      [&s](const CaseValues& v, double t_end) { return evaluate_case(s, v, t_end); });
+  complete = !f.shrunk.interrupted;
+  return f;
+}
+
+json parameters_json(const Suite& s) {
+  json all = json::array();
+  for (const auto& p : s.parameters) {
+    json j{{"key", p.key}, {"distribution", p.distribution}};
+    if (p.values.empty()) {
+      j["low"] = std::vector<double>(p.low.data(), p.low.data() + p.low.size());
+      j["high"] = std::vector<double>(p.high.data(), p.high.data() + p.high.size());
+    } else {
+      j["values"] = p.values;
+    }
+    all.push_back(j);
+  }
+  return all;
+}
+
+/// One property's summary over the cases, with its interval verdict (asmc verify) when the
+/// suite names a problem and the run is complete.
+json property_summary(const Property& p, std::size_t k, const std::vector<json>& results,
+                      bool complete, OutputDir& out, const fs::path& out_dir) {
+  std::size_t failures = 0;
+  double worst = kInf;
+  json worst_case, worst_value;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    if (results[i].is_null()) continue;
+    const json& v = results[i]["properties"][k];
+    if (!v["holds"].get<bool>()) ++failures;
+    const double m = number_or_nan(v["margin"]);
+    if (std::isfinite(m) && m < worst) {
+      worst = m;
+      worst_case = i;
+      worst_value = v["value"];
+    }
+  }
+  json interval;
+  std::string verdict = failures > 0 ? "falsified" : "only tested";
+  if (!p.verify.empty() && complete) {
+    const std::string v = interval_verdict(p, out, out_dir);
+    interval = {{"problem", p.verify.filename().string()},
+                {"verdict", v},
+                {"report", "verify/" + p.name + "/report.json"}};
+    if (failures == 0 && v == "certified") verdict = "certified";
+    if (failures == 0 && v == "refuted") verdict = "refuted by intervals, not seen in simulation";
+  }
+  return {{"name", p.name},           {"type", p.type},
+          {"failures", failures},     {"worst_margin", finite_or_null(worst)},
+          {"worst_case", worst_case}, {"worst_value", worst_value},
+          {"interval", interval},     {"verdict", verdict}};
+}
+
+/// counterexample.toml (the scenario with the shrunk values) and its report entry.
+json write_counterexample(const Suite& s, const Failure& f, const std::vector<json>& results,
+                          OutputDir& out) {
+  const Property& p = s.properties[static_cast<std::size_t>(f.property)];
+  const json& v = f.shrunk.result["properties"][static_cast<std::size_t>(f.property)];
+  std::vector<std::string> extra = s.set;
+  if (f.shrunk.t_end != s.t_end) extra.push_back("sim.t_end=" + number_text(f.shrunk.t_end));
+  const auto overrides = case_overrides(s.parameters, f.shrunk.values, extra);
+  std::ofstream(out.file("counterexample.toml"))
+      << "# asmc check " << toml_quoted(s.name) << ": the shrunk counterexample of property "
+      << toml_quoted(p.name) << " (case " << f.case_index << ")\n"
+      << TomlDocument::load(s.scenario, overrides).text();
+  const auto& original = results[static_cast<std::size_t>(f.case_index)]["values"];
+  return {{"case", f.case_index},
+          {"property", p.name},
+          {"original", named_values(s, original.get<CaseValues>())},
+          {"shrunk", named_values(s, f.shrunk.values)},
+          {"t_end", f.shrunk.t_end},
+          {"value", v["value"]},
+          {"limit", v["limit"]},
+          {"margin", v["margin"]},
+          {"detail", v["detail"]},
+          {"overrides", overrides},
+          {"shrink_evaluations", f.shrunk.evaluations},
+          {"shrink_steps", f.shrunk.accepted},
+          {"file", "counterexample.toml"},
+          {"replay", "asmc simulate counterexample.toml --out replay"}};
+}
+
+void write_report_md(const fs::path& file, const Suite& s, const json& report, const Failure& f,
+                     bool complete, std::size_t done) {
+  std::ofstream md(file);
+  md << "# asmc check: " << s.name << "\n\n"
+     << "Scenario `" << s.scenario.filename().string() << "`, " << s.cases << " cases, seed "
+     << s.seed << ". Status: **" << report["status"].get<std::string>() << "**";
+  if (!complete)
+    md << " (" << done << " of " << s.cases
+       << " cases done; `asmc check ... --resume` continues from checkpoint.json)";
+  md << ".\n\n| property | type | failures | worst margin | worst case | value there | "
+        "interval (asmc verify) | verdict |\n|---|---|---|---|---|---|---|---|\n";
+  for (const auto& p : report["properties"])
+    md << "| " << p["name"].get<std::string>() << " | " << p["type"].get<std::string>() << " | "
+       << p["failures"] << " | " << cell(p["worst_margin"]) << " | " << cell(p["worst_case"])
+       << " | " << cell(p["worst_value"]) << " | "
+       << (p["interval"].is_null() ? "-"
+                                   : p["interval"]["verdict"].get<std::string>() + " (" +
+                                         p["interval"]["problem"].get<std::string>() + ")")
+       << " | **" << p["verdict"].get<std::string>() << "** |\n";
+  if (f.found() && complete) {
+    const json& c = report["counterexample"];
+    md << "\n## Counterexample\n\nProperty `" << c["property"].get<std::string>()
+       << "` fails in case " << f.case_index << "; shrunk in " << f.shrunk.accepted << " steps ("
+       << f.shrunk.evaluations << " simulations) to " << c["shrunk"].dump()
+       << ", t_end = " << number_text(f.shrunk.t_end) << " s: value " << cell(c["value"])
+       << " against limit " << cell(c["limit"]) << " (" << c["detail"].get<std::string>()
+       << ").\n\n"
+       << "Replay (in the --out folder): `asmc simulate counterexample.toml --out replay`\n";
+  }
+}
+
+}  // namespace
+
 int run_check(const SuiteRunOptions& o) {
   Suite s = read_suite(o);
   preflight(s, o);
@@ -489,25 +651,7 @@ int run_check(const SuiteRunOptions& o) {
       threads, results, progress.callback());
   if (!ranks.root()) return 0;  // rank 0 gathered the results and writes the outputs
   OutputDir& out = *staged;
-
-  // the first failing case (lowest index), shrunk
-  int failing_case = -1, failing_property = -1;
-  for (std::size_t i = 0; complete && i < results.size() && failing_case < 0; ++i)
-    if (const int k = first_failure(results[i]); k >= 0) {
-      failing_case = static_cast<int>(i);
-      failing_property = k;
-    }
-  analysis::Shrunk shrunk;
-  if (failing_case >= 0) {
-    const json& r = results[static_cast<std::size_t>(failing_case)];
-    const analysis::ShrinkSettings settings{
-        s.shrink_budget, s.t_end, s.h,
-        s.properties[static_cast<std::size_t>(failing_property)].horizon_shrinkable(), threads};
-    shrunk = analysis::shrink(
-        s.parameters, r["values"].get<CaseValues>(), r, failing_property, settings,
-        [&s](const CaseValues& v, double t_end) { return evaluate_case(s, v, t_end); });
-    complete = !shrunk.interrupted;
-  }
+  const Failure failure = shrink_first_failure(s, results, threads, complete);
 
   json report;
   report["suite"] = s.name;
@@ -518,115 +662,18 @@ int run_check(const SuiteRunOptions& o) {
   for (const auto& r : results) done += r.is_null() ? 0 : 1;
   report["completed_cases"] = done;
   report["partial"] = !complete;
-  report["parameters"] = json::array();
-  for (const auto& p : s.parameters) {
-    json j{{"key", p.key}, {"distribution", p.distribution}};
-    if (p.values.empty()) {
-      j["low"] = std::vector<double>(p.low.data(), p.low.data() + p.low.size());
-      j["high"] = std::vector<double>(p.high.data(), p.high.data() + p.high.size());
-    } else {
-      j["values"] = p.values;
-    }
-    report["parameters"].push_back(j);
-  }
+  report["parameters"] = parameters_json(s);
   report["properties"] = json::array();
-  for (std::size_t k = 0; k < s.properties.size(); ++k) {
-    const Property& p = s.properties[k];
-    std::size_t failures = 0;
-    double worst = kInf;
-    json worst_case, worst_value;
-    for (std::size_t i = 0; i < results.size(); ++i) {
-      if (results[i].is_null()) continue;
-      const json& v = results[i]["properties"][k];
-      if (!v["holds"].get<bool>()) ++failures;
-      const double m = number_or_nan(v["margin"]);
-      if (std::isfinite(m) && m < worst) {
-        worst = m;
-        worst_case = i;
-        worst_value = v["value"];
-      }
-    }
-    json interval;
-    std::string verdict = failures > 0 ? "falsified" : "only tested";
-    if (!p.verify.empty() && complete) {
-      const std::string v = interval_verdict(p, out, o.out);
-      interval = {{"problem", p.verify.filename().string()},
-                  {"verdict", v},
-                  {"report", "verify/" + p.name + "/report.json"}};
-      if (failures == 0 && v == "certified") verdict = "certified";
-      if (failures == 0 && v == "refuted") verdict = "refuted by intervals, not seen in simulation";
-    }
-    report["properties"].push_back({{"name", p.name},
-                                    {"type", p.type},
-                                    {"failures", failures},
-                                    {"worst_margin", finite_or_null(worst)},
-                                    {"worst_case", worst_case},
-                                    {"worst_value", worst_value},
-                                    {"interval", interval},
-                                    {"verdict", verdict}});
-  }
-  const bool found = failing_case >= 0 && complete;
+  for (std::size_t k = 0; k < s.properties.size(); ++k)
+    report["properties"].push_back(
+        property_summary(s.properties[k], k, results, complete, out, o.out));
+  const bool found = failure.found() && complete;
   report["status"] = !complete ? "partial" : (found ? "failed" : "passed");
   report["counterexample"] = nullptr;
-  if (found) {
-    const Property& p = s.properties[static_cast<std::size_t>(failing_property)];
-    const json& v = shrunk.result["properties"][static_cast<std::size_t>(failing_property)];
-    std::vector<std::string> extra = s.set;
-    if (shrunk.t_end != s.t_end) extra.push_back("sim.t_end=" + number_text(shrunk.t_end));
-    const auto overrides = case_overrides(s.parameters, shrunk.values, extra);
-    std::ofstream(out.file("counterexample.toml"))
-        << "# asmc check " << toml_quoted(s.name) << ": the shrunk counterexample of property "
-        << toml_quoted(p.name) << " (case " << failing_case << ")\n"
-        << TomlDocument::load(s.scenario, overrides).text();
-    report["counterexample"] = {
-        {"case", failing_case},
-        {"property", p.name},
-        {"original",
-         named_values(s,
-                      results[static_cast<std::size_t>(failing_case)]["values"].get<CaseValues>())},
-        {"shrunk", named_values(s, shrunk.values)},
-        {"t_end", shrunk.t_end},
-        {"value", v["value"]},
-        {"limit", v["limit"]},
-        {"margin", v["margin"]},
-        {"detail", v["detail"]},
-        {"overrides", overrides},
-        {"shrink_evaluations", shrunk.evaluations},
-        {"shrink_steps", shrunk.accepted},
-        {"file", "counterexample.toml"},
-        {"replay", "asmc simulate counterexample.toml --out replay"}};
-  }
+  if (found) report["counterexample"] = write_counterexample(s, failure, results, out);
   std::ofstream(out.file("report.json")) << report.dump(2) << "\n";
   write_cases_csv(out.file("cases.csv"), s, results);
-  {
-    std::ofstream md(out.file("report.md"));
-    md << "# asmc check: " << s.name << "\n\n"
-       << "Scenario `" << s.scenario.filename().string() << "`, " << s.cases << " cases, seed "
-       << s.seed << ". Status: **" << report["status"].get<std::string>() << "**";
-    if (!complete)
-      md << " (" << done << " of " << s.cases
-         << " cases done; `asmc check ... --resume` continues from checkpoint.json)";
-    md << ".\n\n| property | type | failures | worst margin | worst case | value there | "
-          "interval (asmc verify) | verdict |\n|---|---|---|---|---|---|---|---|\n";
-    for (const auto& p : report["properties"])
-      md << "| " << p["name"].get<std::string>() << " | " << p["type"].get<std::string>() << " | "
-         << p["failures"] << " | " << cell(p["worst_margin"]) << " | " << cell(p["worst_case"])
-         << " | " << cell(p["worst_value"]) << " | "
-         << (p["interval"].is_null() ? "-"
-                                     : p["interval"]["verdict"].get<std::string>() + " (" +
-                                           p["interval"]["problem"].get<std::string>() + ")")
-         << " | **" << p["verdict"].get<std::string>() << "** |\n";
-    if (found) {
-      const json& c = report["counterexample"];
-      md << "\n## Counterexample\n\nProperty `" << c["property"].get<std::string>()
-         << "` fails in case " << failing_case << "; shrunk in " << shrunk.accepted << " steps ("
-         << shrunk.evaluations << " simulations) to " << c["shrunk"].dump()
-         << ", t_end = " << number_text(shrunk.t_end) << " s: value " << cell(c["value"])
-         << " against limit " << cell(c["limit"]) << " (" << c["detail"].get<std::string>()
-         << ").\n\n"
-         << "Replay (in the --out folder): `asmc simulate counterexample.toml --out replay`\n";
-    }
-  }
+  write_report_md(out.file("report.md"), s, report, failure, complete, done);
   for (const auto& p : s.properties)  // a folder replaces a folder: drop the older one first
     if (!p.verify.empty() && complete) fs::remove_all(o.out / "verify" / p.name);
   const int rc = commit_resumable(out, complete, fp, results, "check");
@@ -635,8 +682,8 @@ int run_check(const SuiteRunOptions& o) {
   if (rc != 0) return rc;
   if (found) {
     std::cout << "counterexample of '"
-              << s.properties[static_cast<std::size_t>(failing_property)].name
-              << "' (shrunk from case " << failing_case << "); replay with:\n  asmc simulate "
+              << s.properties[static_cast<std::size_t>(failure.property)].name
+              << "' (shrunk from case " << failure.case_index << "); replay with:\n  asmc simulate "
               << (o.out / "counterexample.toml").string() << " --out "
               << (o.out / "replay").string() << "\n";
     return 1;
