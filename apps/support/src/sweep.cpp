@@ -183,10 +183,11 @@ void write_figure(const Sweep& s, OutputDir& out) {
 
 }  // namespace
 
-int run_sweep(const SuiteRunOptions& o) {
-  const Sweep s = read_sweep(o);
-  const std::size_t runs = s.points.size() * s.series.size();
-  try {  // bad keys or values of the first run of each series: exit 2 before any output
+namespace {
+
+/// Bad keys or values of the first run of each series: exit 2 before any output.
+void preflight_series(const Sweep& s, const SuiteRunOptions& o) {
+  try {
     for (std::size_t i = 0; i < s.series.size(); ++i) {
       auto ov = run_overrides(s, i * s.points.size());
       (void)load_scenario(s.scenario, ov);
@@ -195,6 +196,48 @@ int run_sweep(const SuiteRunOptions& o) {
     throw InputError(o.suite.string() + ": parameter/series",
                      std::string("the first run does not load: ") + e.what());
   }
+}
+
+/// metrics.csv; returns the number of completed runs.
+std::size_t write_metrics_csv(const fs::path& file, const Sweep& s,
+                              const std::vector<json>& results) {
+  std::size_t done = 0;
+  std::ofstream f(file);
+  f << "series,run";
+  for (const auto& p : s.parameters) f << "," << csv_field(p.key);
+  f << ",status";
+  for (const auto& m : s.metrics) f << "," << m;
+  f << "\n";
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    if (results[i].is_null()) continue;
+    ++done;
+    f << csv_field(s.series[i / s.points.size()].label) << "," << i;
+    for (const auto& v : s.points[i % s.points.size()]) f << "," << value_text(v);
+    f << "," << results[i]["status"].get<std::string>();
+    for (const auto& v : results[i]["metrics"]) f << "," << value_text(v);
+    f << "\n";
+  }
+  return done;
+}
+
+void write_report_md(const fs::path& file, const Sweep& s, const json& report, bool complete,
+                     std::size_t done) {
+  std::ofstream md(file);
+  md << "# asmc sweep: " << s.name << "\n\nScenario `" << s.scenario.filename().string() << "`, "
+     << s.method << " of " << s.points.size() << " points x " << s.series.size()
+     << " series = " << report["runs"] << " runs";
+  if (!complete) md << "; PARTIAL: " << done << " done, continue with --resume";
+  md << ". Table: metrics.csv.";
+  if (report["figure"].is_string()) md << "\n\n![" << s.figure_metric << "](sweep.png)";
+  md << "\n";
+}
+
+}  // namespace
+
+int run_sweep(const SuiteRunOptions& o) {
+  const Sweep s = read_sweep(o);
+  const std::size_t runs = s.points.size() * s.series.size();
+  preflight_series(s, o);
   const int threads = worker_threads(o.threads != 0 ? o.threads : s.threads);
   std::ostringstream over;
   for (const auto& x : o.overrides) over << x << "\n";
@@ -221,24 +264,7 @@ int run_sweep(const SuiteRunOptions& o) {
       threads, results, progress.callback());
   if (!ranks.root()) return 0;  // rank 0 gathered the results and writes the outputs
   OutputDir& out = *staged;
-  std::size_t done = 0;
-  {
-    std::ofstream f(out.file("metrics.csv"));
-    f << "series,run";
-    for (const auto& p : s.parameters) f << "," << csv_field(p.key);
-    f << ",status";
-    for (const auto& m : s.metrics) f << "," << m;
-    f << "\n";
-    for (std::size_t i = 0; i < runs; ++i) {
-      if (results[i].is_null()) continue;
-      ++done;
-      f << csv_field(s.series[i / s.points.size()].label) << "," << i;
-      for (const auto& v : s.points[i % s.points.size()]) f << "," << value_text(v);
-      f << "," << results[i]["status"].get<std::string>();
-      for (const auto& v : results[i]["metrics"]) f << "," << value_text(v);
-      f << "\n";
-    }
-  }
+  const std::size_t done = write_metrics_csv(out.file("metrics.csv"), s, results);
   json report{{"sweep", s.name},        {"scenario", s.scenario.filename().string()},
               {"method", s.method},     {"runs", runs},
               {"completed_runs", done}, {"partial", !complete},
@@ -252,16 +278,7 @@ int run_sweep(const SuiteRunOptions& o) {
     report["figure"] = "sweep.png";
   }
   std::ofstream(out.file("report.json")) << report.dump(2) << "\n";
-  {
-    std::ofstream md(out.file("report.md"));
-    md << "# asmc sweep: " << s.name << "\n\nScenario `" << s.scenario.filename().string() << "`, "
-       << s.method << " of " << s.points.size() << " points x " << s.series.size()
-       << " series = " << runs << " runs";
-    if (!complete) md << "; PARTIAL: " << done << " done, continue with --resume";
-    md << ". Table: metrics.csv.";
-    if (report["figure"].is_string()) md << "\n\n![" << s.figure_metric << "](sweep.png)";
-    md << "\n";
-  }
+  write_report_md(out.file("report.md"), s, report, complete, done);
   const int rc = commit_resumable(out, complete, fp, results, "sweep");
   std::cout << "asmc sweep: " << s.name << ": " << done << "/" << runs << " runs -> "
             << o.out.string() << "\n";
