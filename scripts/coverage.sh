@@ -36,7 +36,7 @@ python3 - "$PWD" "$build/coverage.info" "$files" <<'EOF'
 import sys
 from collections import defaultdict
 root, info, list_files = sys.argv[1] + "/", sys.argv[2], sys.argv[3] == "1"
-MODULES = ["model", "expr", "control", "filippov", "singularity", "sim", "lyapunov", "apps/support",
+MODULES = ["exec", "model", "expr", "control", "filippov", "singularity", "sim", "lyapunov", "analysis", "apps/support",
            "apps"]
 per_file = defaultdict(dict)  # file -> line -> hit (a header is counted once over all objects)
 name = None

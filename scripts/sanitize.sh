@@ -13,9 +13,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh
-TARGETS=(test_expr test_filippov test_control test_lyapunov replay_formula replay_set_override)
+TARGETS=(test_expr test_filippov test_control replay_formula replay_set_override)
 # ctest names "<module>: <case>" (docs/contributing.md); the subset, by value
-SUBSET='^(fuzz: replay (formula|set_override)|filippov: |expr: |control: |lyapunov: interval soundness)'
+SUBSET='^(fuzz: replay (formula|set_override)|filippov: |expr: |control: )'
 cmake --preset asan >/dev/null
 nice -n 10 cmake --build --preset asan -j "$(nproc)" --target "${TARGETS[@]}"
 export RC_PARAMS="${RC_PARAMS:-seed=20261215}"

@@ -44,13 +44,24 @@ struct SuperTwistingParams {
   bool seed_gain = false;  // k = (rho + kappa + gamma sqrt(p0/2)) / p0 as printed in (3.12)
 };
 
+// The generic formulas below name every intermediate: Eigen's AutoDiff makes the operands of
+// a binary operation coherent by resizing an empty derivative, which it can do only for an
+// evaluated operand. A parameter's derivative may already have been resized by an earlier
+// operation with a state (make_coherent writes through const references), so an unevaluated
+// constant sub-expression next to it would have a different size (Eigen asserts; UB with
+// NDEBUG). One operation per statement keeps both operands evaluated.
 template <class Scalar>
 Scalar compute_eta1(const SuperTwistingParams<Scalar>& p) {
   using std::sqrt;
-  // each term named: AutoDiff sums two derivative expressions only when they are evaluated
-  // (an unevaluated constant term has an empty derivative; Eigen asserts on the sizes)
-  const Scalar gain_term = p.gamma * sqrt(p.p1 / Scalar(2));
-  const Scalar error_term = (p.p1 + sqrt(Scalar(2) * p.L_f) * p.p2) * p.e2_plus;
+  const Scalar two(2);
+  const Scalar half_p1 = p.p1 / two;
+  const Scalar root_half_p1 = sqrt(half_p1);
+  const Scalar gain_term = p.gamma * root_half_p1;
+  const Scalar two_lf = two * p.L_f;
+  const Scalar root_two_lf = sqrt(two_lf);
+  const Scalar lf_p2 = root_two_lf * p.p2;
+  const Scalar bracket = p.p1 + lf_p2;
+  const Scalar error_term = bracket * p.e2_plus;
   return gain_term + error_term;
 }
 
@@ -58,12 +69,21 @@ template <class Scalar>
 Scalar compute_eta0(const SuperTwistingParams<Scalar>& p, int n) {
   using std::sqrt;
   const Scalar two(2);
-  const Scalar alpha_term = p.alpha * sqrt(Scalar(n));
-  const Scalar xi_term = sqrt(two) * p.xi_plus;
-  const Scalar lf_term = sqrt(two * p.L_f) * p.e2_plus;
-  const Scalar bracket = Scalar(alpha_term + xi_term) + lf_term;
-  const Scalar first = p.p2 * p.e2_plus * bracket;
-  const Scalar second = p.gamma * sqrt(p.p2 / two) * p.e2_plus;
+  const Scalar root_n = sqrt(Scalar(n));
+  const Scalar alpha_term = p.alpha * root_n;
+  const Scalar root_two = sqrt(two);
+  const Scalar xi_term = root_two * p.xi_plus;
+  const Scalar two_lf = two * p.L_f;
+  const Scalar root_two_lf = sqrt(two_lf);
+  const Scalar lf_term = root_two_lf * p.e2_plus;
+  const Scalar partial = alpha_term + xi_term;
+  const Scalar bracket = partial + lf_term;
+  const Scalar p2_e2 = p.p2 * p.e2_plus;
+  const Scalar first = p2_e2 * bracket;
+  const Scalar half_p2 = p.p2 / two;
+  const Scalar root_half_p2 = sqrt(half_p2);
+  const Scalar gamma_root = p.gamma * root_half_p2;
+  const Scalar second = gamma_root * p.e2_plus;
   return first + second;
 }
 
@@ -72,10 +92,20 @@ template <class Scalar>
 Scalar compute_mu_zone(const SuperTwistingParams<Scalar>& p, int n) {
   using std::sqrt;
   const Scalar two(2);
-  const Scalar e2_term = sqrt(p.p2 / two) * p.e2_plus;
-  const Scalar eta1_term = compute_eta1(p) + Scalar(sqrt(p.p1 / two));
-  const Scalar eps_term = Scalar(4) / Scalar(27) * p.eps * p.eps * eta1_term;
-  return Scalar(compute_eta0(p, n) + e2_term) + eps_term;
+  const Scalar half_p2 = p.p2 / two;
+  const Scalar root_half_p2 = sqrt(half_p2);
+  const Scalar e2_term = root_half_p2 * p.e2_plus;
+  const Scalar half_p1 = p.p1 / two;
+  const Scalar root_half_p1 = sqrt(half_p1);
+  const Scalar eta1 = compute_eta1(p);
+  const Scalar eta1_term = eta1 + root_half_p1;
+  const Scalar four_27 = Scalar(4) / Scalar(27);
+  const Scalar eps_1 = four_27 * p.eps;
+  const Scalar eps_2 = eps_1 * p.eps;
+  const Scalar eps_term = eps_2 * eta1_term;
+  const Scalar eta0 = compute_eta0(p, n);
+  const Scalar partial = eta0 + e2_term;
+  return partial + eps_term;
 }
 
 /// max(r, eps) for any scalar: exact on each side; where the side is not certain (an
@@ -97,7 +127,12 @@ Scalar compute_observer_lambda(const SuperTwistingParams<Scalar>& p, const VecN<
   using std::sqrt;
   const Scalar r = sqrt(e1.norm());
   const Scalar den = compute_floor(r, p.eps);
-  return Scalar((compute_eta1(p) + sqrt(Scalar(p.p1 / Scalar(2)))) / Scalar(p.p1 * den));
+  const Scalar eta1 = compute_eta1(p);
+  const Scalar half_p1 = p.p1 / Scalar(2);
+  const Scalar root_half_p1 = sqrt(half_p1);
+  const Scalar num = eta1 + root_half_p1;
+  const Scalar p1_den = p.p1 * den;
+  return num / p1_den;
 }
 
 /// lambda ||e1||^{1/2} Sign(e1): the output injection of the first observer equation.
@@ -121,9 +156,16 @@ Scalar compute_kappa(const SuperTwistingParams<Scalar>& p, const VecN<Scalar>& f
 template <class Scalar>
 Scalar compute_observer_smc_gain(const SuperTwistingParams<Scalar>& p, const Scalar& kappa) {
   using std::sqrt;
-  const Scalar extra = p.gamma * sqrt(p.p0 / Scalar(2));
-  if (p.seed_gain) return Scalar((p.rho + kappa + extra) / p.p0);
-  return Scalar(kappa + Scalar(p.rho + extra) / p.p0);
+  const Scalar half_p0 = p.p0 / Scalar(2);
+  const Scalar root_half_p0 = sqrt(half_p0);
+  const Scalar extra = p.gamma * root_half_p0;
+  const Scalar rho_extra = p.rho + extra;
+  if (p.seed_gain) {
+    const Scalar all = rho_extra + kappa;
+    return all / p.p0;
+  }
+  const Scalar scaled = rho_extra / p.p0;
+  return kappa + scaled;
 }
 
 /// Observer right-hand side (3.11): (x1_hat', x2_hat') given f_hat = f(x_hat), g_hat u.
@@ -140,15 +182,20 @@ void compute_observer_rate(const SuperTwistingParams<Scalar>& p, const VecN<Scal
 template <class Scalar>
 Scalar compute_storage(const SuperTwistingParams<Scalar>& p, const VecN<Scalar>& sigma_hat,
                        const VecN<Scalar>& e1, const VecN<Scalar>& e2) {
-  return (p.p0 * sigma_hat.squaredNorm() + p.p1 * e1.squaredNorm() + p.p2 * e2.squaredNorm()) /
-         Scalar(2);
+  const Scalar s2 = sigma_hat.squaredNorm(), e1_2 = e1.squaredNorm(), e2_2 = e2.squaredNorm();
+  const Scalar a = p.p0 * s2, b = p.p1 * e1_2, c = p.p2 * e2_2;
+  const Scalar ab = a + b;
+  const Scalar abc = ab + c;
+  return abc / Scalar(2);
 }
 
 /// W = [sqrt(V) - mu]_+^2 of (3.15)/(3.22) ([.]_+ the positive part).
 template <class Scalar>
 Scalar compute_zone_distance(const Scalar& V, const Scalar& mu) {
   using std::sqrt;
-  const Scalar d = pos(Scalar(sqrt(V) - mu));
+  const Scalar root_V = sqrt(V);
+  const Scalar excess = root_V - mu;
+  const Scalar d = pos(excess);
   return d * d;
 }
 
@@ -156,7 +203,9 @@ Scalar compute_zone_distance(const Scalar& V, const Scalar& mu) {
 template <class Scalar>
 Scalar compute_zone_time(const Scalar& W0, const Scalar& gamma) {
   using std::sqrt;
-  return Scalar(2) * sqrt(W0) / gamma;
+  const Scalar root_W0 = sqrt(W0);
+  const Scalar twice = Scalar(2) * root_W0;
+  return twice / gamma;
 }
 
 /// The adaptive SMC with the super-twisting observer (3.10)-(3.13) as one law (law.hpp):

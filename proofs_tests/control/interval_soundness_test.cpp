@@ -181,7 +181,7 @@ Eigen::Matrix<S, Eigen::Dynamic, 1> elementary(const Eigen::Matrix<S, Eigen::Dyn
 
 }  // namespace
 
-TEST_CASE("interval self-test: directed rounding is honoured", "[interval][lyapunov]") {
+TEST_CASE("interval self-test: directed rounding is honoured", "[interval][control]") {
   REQUIRE_NOTHROW(asmc::check_interval_rounding());
   const Interval third = Interval(1.0) / Interval(3.0);
   CHECK(third.lower() < third.upper());
@@ -196,7 +196,7 @@ TEST_CASE("interval self-test: directed rounding is honoured", "[interval][lyapu
 }
 
 TEST_CASE("interval customization points: set-valued sign and three-valued predicates",
-          "[eq2.4][interval][lyapunov]") {
+          "[eq2.4][interval][control]") {
   CHECK(asmc::sign(Interval(-2.0, 3.0)).lower() == -1.0);
   CHECK(asmc::sign(Interval(-2.0, 3.0)).upper() == 1.0);
   CHECK(asmc::sign(Interval(0.0)).lower() == -1.0);
@@ -218,7 +218,7 @@ TEST_CASE("interval customization points: set-valued sign and three-valued predi
 TEST_CASE(
     "interval soundness: elementary functions (sin, cos, exp, log, sqrt, atan, pow, tanh, sat, "
     "pos, sign)",
-    "[interval][lyapunov]") {
+    "[interval][control]") {
   rc::prop("every point value lies in the box enclosure", [] {
     const auto bp = *box_and_points(2, -4.0, 4.0, 3.0);
     const int misses = count_misses([](const auto& x) { return elementary(x); }, bp);
@@ -227,7 +227,7 @@ TEST_CASE(
 }
 
 TEST_CASE("interval soundness: (2.2) sigma and (2.4)-(2.6) conventional SMC on a linear plant",
-          "[eq2.2][eq2.4][eq2.6][interval][lyapunov]") {
+          "[eq2.2][eq2.4][eq2.6][interval][control]") {
   rc::prop("every point value lies in the box enclosure", [] {
     const auto bp = *box_and_points(4, -2.0, 2.0, 1.0);
     const auto cl = [](const auto& x) {
@@ -262,7 +262,7 @@ TEST_CASE("interval soundness: (2.2) sigma and (2.4)-(2.6) conventional SMC on a
 }
 
 TEST_CASE("interval soundness: TSS (4.1)-(4.4) drift f and input matrix g with Table 1 parameters",
-          "[eq4.3][interval][lyapunov]") {
+          "[eq4.3][interval][control]") {
   rc::prop("every point value lies in the box enclosure", [] {
     const auto bp = *box_and_points(4, -1.5, 1.5, 0.5);
     const auto tss = [](const auto& x) {
@@ -284,7 +284,7 @@ TEST_CASE("interval soundness: TSS (4.1)-(4.4) drift f and input matrix g with T
 TEST_CASE(
     "interval soundness: (3.11)-(3.15) super-twisting observer laws, values and gradient "
     "enclosures (AutoDiff over intervals)",
-    "[eq3.11][eq3.12][eq3.13][eq3.14][eq3.15][interval][lyapunov]") {
+    "[eq3.11][eq3.12][eq3.13][eq3.14][eq3.15][interval][control]") {
   long finite_total = 0;
   rc::prop("every point value and gradient lies in the box enclosure", [&] {
     // e1 near 0 and sqrt||e1|| across eps = 1/4 on purpose: the floor of (3.13) and Sign(e1)
