@@ -86,10 +86,7 @@ bool mean_value_regular(const Hexapod& h, const Box& b, double L) {
   return enclose_line_matrix_sigma_min(h, pose, L, PoseEnclosure::Best).lower() > 0.0;
 }
 
-}  // namespace
-
-CertifyResult certify_box(const Hexapod& h, double geometry_length, const CertifySpec& s,
-                          const std::string& where) {
+void check_spec(const CertifySpec& s, const std::string& where) {
   if (s.lower.size() != 6 || s.upper.size() != 6 || !s.lower.allFinite() || !s.upper.allFinite())
     throw InputError(where + ".lower", "six finite numbers expected for lower and upper");
   for (int k = 0; k < 6; ++k)
@@ -97,19 +94,44 @@ CertifyResult certify_box(const Hexapod& h, double geometry_length, const Certif
       throw InputError(where + ".upper", "needs lower <= upper in every coordinate");
   if (s.max_boxes < 1) throw InputError(where + ".max_boxes", "must be positive");
   if (!(s.min_width > 0)) throw InputError(where + ".min_width", "must be positive");
-  check_interval_rounding();
+}
 
+/// det E of the orientation coordinates over the box, as an interval: may it vanish?
+bool coordinates_possibly_singular(const Hexapod& h, const CertifySpec& s) {
+  Eigen::Matrix<Interval, 3, 1> phi;
+  for (int k = 0; k < 3; ++k) phi(k) = Interval(s.lower(3 + k), s.upper(3 + k));
+  const Interval d = hexapod_rate_map_determinant<Interval>(h.orientation(), phi);
+  return d.lower() <= 0.0 && d.upper() >= 0.0;
+}
+
+/// det changes sign between the root's centre and c (or vanishes at c): the singular pose on
+/// the segment between them, located by TOMS 748, ends the search.
+void record_singular_pose(const Hexapod& h, const VecN<double>& centre, const VecN<double>& c,
+                          double det0, double dc, double L, CertifyResult& r) {
+  auto f = [&](double t) { return det_at(h, VecN<double>(centre + t * (c - centre)), L); };
+  boost::uintmax_t iters = 200;
+  const auto root_t =
+      dc == 0.0 ? std::pair<double, double>(1.0, 1.0)
+                : boost::math::tools::toms748_solve(
+                      f, 0.0, 1.0, det0, dc, boost::math::tools::eps_tolerance<double>(52), iters);
+  const double t = 0.5 * (root_t.first + root_t.second);
+  r.singular_pose = VecN<double>(centre + t * (c - centre));
+  r.singular_det = f(t);
+  r.outcome = "singular";
+  r.undecided_fraction = 1 - r.certified_fraction;
+}
+
+}  // namespace
+
+CertifyResult certify_box(const Hexapod& h, double geometry_length, const CertifySpec& s,
+                          const std::string& where) {
+  check_spec(s, where);
+  check_interval_rounding();
   CertifyResult r;
   r.length = s.length > 0 ? s.length : geometry_length;
   const double L = r.length;
   const HexapodTpl<Interval> hi = h.cast<Interval>();
-  {
-    // orientation coordinates over the box: det E as an interval
-    Eigen::Matrix<Interval, 3, 1> phi;
-    for (int k = 0; k < 3; ++k) phi(k) = Interval(s.lower(3 + k), s.upper(3 + k));
-    const Interval d = hexapod_rate_map_determinant<Interval>(h.orientation(), phi);
-    r.coordinates_possibly_singular = d.lower() <= 0.0 && d.upper() >= 0.0;
-  }
+  r.coordinates_possibly_singular = coordinates_possibly_singular(h, s);
   const Box root{s.lower, s.upper};
   auto volume = [&](const Box& b) {
     double v = 1;
@@ -138,18 +160,7 @@ CertifyResult certify_box(const Hexapod& h, double geometry_length, const Certif
     const VecN<double> c = 0.5 * (b.lo + b.hi);
     const double dc = det_at(h, c, L);
     if ((dc < 0) != (det0 < 0) || dc == 0.0) {
-      // a sign change between the two centres: a singular pose on the segment
-      auto f = [&](double t) { return det_at(h, VecN<double>(centre + t * (c - centre)), L); };
-      boost::uintmax_t iters = 200;
-      const auto root_t = dc == 0.0 ? std::pair<double, double>(1.0, 1.0)
-                                    : boost::math::tools::toms748_solve(
-                                          f, 0.0, 1.0, det0, dc,
-                                          boost::math::tools::eps_tolerance<double>(52), iters);
-      const double t = 0.5 * (root_t.first + root_t.second);
-      r.singular_pose = VecN<double>(centre + t * (c - centre));
-      r.singular_det = f(t);
-      r.outcome = "singular";
-      r.undecided_fraction = 1 - r.certified_fraction;
+      record_singular_pose(h, centre, c, det0, dc, L, r);
       return r;
     }
     if (certainly_regular(hi, h, b, L) || mean_value_regular(h, b, L)) {
