@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "asmc/app/closed_loop_system.hpp"
 #include "asmc/app/command.hpp"
 #include "asmc/app/output_dir.hpp"
 #include "asmc/app/quote.hpp"
@@ -83,7 +84,10 @@ std::vector<fl::FormulaText> formulas(const asmc::app::TomlSection& s, const std
 }
 
 Loaded load(const Options& o) {
-  auto doc = asmc::app::TomlDocument::load(o.scenario, o.overrides);
+  // a simulate scenario: its SMC closed loop (docs/filippov.md, "A simulate scenario")
+  const auto closed = asmc::app::closed_loop_compare_text(o.scenario, o.overrides);
+  auto doc = closed ? asmc::app::TomlDocument::parse(*closed, o.scenario + " (closed loop)")
+                    : asmc::app::TomlDocument::load(o.scenario, o.overrides);
   const auto root = doc.root();
   Loaded L;
   L.name = root.string("name", std::filesystem::path(o.scenario).stem().string());

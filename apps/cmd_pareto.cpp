@@ -10,6 +10,7 @@
 #include "asmc/app/command.hpp"
 #include "asmc/app/output_dir.hpp"
 #include "asmc/common/errors.hpp"
+#include "asmc/common/shortest.hpp"
 #include "asmc/control/pareto.hpp"
 
 namespace {
@@ -69,9 +70,10 @@ const bool registered = asmc::app::register_command(
           asmc::app::OutputDir dir(o->out);
           std::ofstream out(dir.file("pareto.csv"));
           if (!out) throw asmc::InputError("--out", "cannot write in " + o->out);
-          out << "p1,p2,F1,F2\n" << std::setprecision(17);
+          out << "p1,p2,F1,F2\n";
           for (const auto& q : r.pareto_set)
-            out << q.p1 << "," << q.p2 << "," << q.F1 << "," << q.F2 << "\n";
+            out << asmc::shortest(q.p1) << "," << asmc::shortest(q.p2) << ","
+                << asmc::shortest(q.F1) << "," << asmc::shortest(q.F2) << "\n";
           out.close();
           dir.commit();
         }

@@ -17,6 +17,7 @@
 #include "asmc/app/singularity_map.hpp"
 #include "asmc/app/toml_reader.hpp"
 #include "asmc/common/errors.hpp"
+#include "asmc/common/shortest.hpp"
 #include "asmc/singularity/analyser.hpp"
 #include "asmc/singularity/certify.hpp"
 #include "asmc/singularity/grassmann.hpp"
@@ -458,11 +459,11 @@ double determinant_scale(const asmc::Hexapod& h, const sg::MeshSpec& box) {
 /// gnuplot data: one closed triangle per block.
 void write_triangles(const sg::TriangleMesh& m, const std::filesystem::path& path) {
   std::ofstream f(path);
-  f << std::setprecision(9);
   for (const auto& t : m.triangles) {
     for (int k : {0, 1, 2, 0}) {
       const auto& v = m.vertices[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])];
-      f << v.x() << " " << v.y() << " " << v.z() << "\n";
+      f << asmc::shortest(v.x()) << " " << asmc::shortest(v.y()) << " " << asmc::shortest(v.z())
+        << "\n";
     }
     f << "\n\n";
   }

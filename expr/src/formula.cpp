@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cctype>
 #include <map>
+#include <mutex>
 #include <sstream>
 
 #include "asmc/common/errors.hpp"
@@ -388,11 +389,33 @@ struct Compiler {
   }
 };
 
+/// GiNaC is not thread-safe: its expressions share nodes (the numbers 0, 1, ... among
+/// them) whose reference counts are not atomic. Every GiNaC operation of this file, and the
+/// destruction of an Impl, holds this lock, so formulas may be parsed and dropped on any
+/// thread (check and sweep load each case's scenario on a worker). Evaluating a compiled
+/// Program touches no GiNaC object and takes no lock.
+std::recursive_mutex& ginac_mutex() {
+  static std::recursive_mutex m;
+  return m;
+}
+using GinacLock = std::lock_guard<std::recursive_mutex>;
+
+/// An Impl whose GiNaC members are destroyed under the lock.
+template <class... Args>
+std::shared_ptr<Expression::Impl> new_impl(Args&&... args) {
+  return std::shared_ptr<Expression::Impl>(new Expression::Impl(std::forward<Args>(args)...),
+                                           [](Expression::Impl* p) {
+                                             GinacLock lock(ginac_mutex());
+                                             delete p;
+                                           });
+}
+
 }  // namespace
 
 Expression Expression::parse(const std::string& text, const std::vector<std::string>& symbols,
                              const std::string& where, const ParseOptions& options) {
-  auto impl = std::make_shared<Impl>();
+  GinacLock lock(ginac_mutex());
+  auto impl = new_impl();
   impl->names = symbols;
   impl->where = where;
   for (const auto& n : symbols) {
@@ -418,30 +441,36 @@ static const GiNaC::realsymbol& symbol_of(const Expression::Impl& impl, const st
 }
 
 Expression Expression::diff(const std::string& symbol, int order) const {
-  auto impl = std::make_shared<Impl>(*impl_);
+  GinacLock lock(ginac_mutex());
+  auto impl = new_impl(*impl_);
   impl->e = impl_->e.diff(symbol_of(*impl_, symbol), order);
   return Expression(impl);
 }
 
 Expression Expression::substitute(const std::string& symbol, double value) const {
-  auto impl = std::make_shared<Impl>(*impl_);
+  GinacLock lock(ginac_mutex());
+  auto impl = new_impl(*impl_);
   impl->e = impl_->e.subs(symbol_of(*impl_, symbol) == GiNaC::numeric(value));
   return Expression(impl);
 }
 
 bool Expression::is_zero() const {
+  GinacLock lock(ginac_mutex());
   return GiNaC::normal(impl_->e).is_zero();
 }
 
 bool Expression::is_affine_in(const std::string& symbol) const {
+  GinacLock lock(ginac_mutex());
   return GiNaC::normal(impl_->e.diff(symbol_of(*impl_, symbol), 2)).is_zero();
 }
 
 bool Expression::depends_on(const std::string& symbol) const {
+  GinacLock lock(ginac_mutex());
   return impl_->e.has(symbol_of(*impl_, symbol));
 }
 
 std::string Expression::str() const {
+  GinacLock lock(ginac_mutex());
   std::ostringstream o;
   o << impl_->e;
   return o.str();
@@ -452,6 +481,7 @@ const std::vector<std::string>& Expression::symbols() const {
 }
 
 Program Expression::compile() const {
+  GinacLock lock(ginac_mutex());
   Compiler c{*impl_, {}, 0, 0};
   c.emit(impl_->e);
   return Program(std::move(c.code), static_cast<int>(impl_->names.size()),

@@ -33,12 +33,24 @@ struct TssFactory {
   }
 };
 
+/// The formula plant in the box's scalar (the programs are shared, the parameters cast).
+struct FormulaFactory {
+  std::shared_ptr<const expr::FormulaPlantProgram> program;
+  std::vector<double> parameters;
+  template <class S>
+  expr::FormulaPlantTpl<S> operator()(const Eigen::Matrix<S, Eigen::Dynamic, 1>&) const {
+    return expr::FormulaPlantTpl<S>(program, std::vector<S>(parameters.begin(), parameters.end()));
+  }
+};
+
 /// Calls fn(factory) with the plant's factory; `hexapod`: whether fn takes the hexapod.
 template <bool hexapod, class Fn>
 auto with_factory(const ProblemPlant& plant, Fn&& fn) {
   if (const auto* l = std::get_if<LinearPlantConfig>(&plant))
     return fn(LinearFactory{l->stiffness, l->damping, l->input});
   if (const auto* t = std::get_if<TssParameters>(&plant)) return fn(TssFactory{*t});
+  if (const auto* e = std::get_if<expr::FormulaPlant>(&plant))
+    return fn(FormulaFactory{e->program_ptr(), e->parameters()});
   if constexpr (hexapod) {
     return fn(HexapodPlant{Hexapod(std::get<HexapodParameters>(plant))});
   } else {
@@ -261,6 +273,7 @@ AdaptiveSummary adaptive_summary(const auto& f, const Interval& gamma0, const Bn
 int plant_dof(const ProblemPlant& plant) {
   if (const auto* l = std::get_if<LinearPlantConfig>(&plant))
     return static_cast<int>(l->input.rows());
+  if (const auto* e = std::get_if<expr::FormulaPlant>(&plant)) return e->dof();
   return std::holds_alternative<TssParameters>(plant) ? 2 : 6;
 }
 
@@ -268,6 +281,7 @@ std::vector<std::string> plant_coordinates(const ProblemPlant& plant) {
   if (std::holds_alternative<TssParameters>(plant)) return {"alpha", "beta"};
   if (std::holds_alternative<HexapodParameters>(plant))
     return {"X", "Y", "Z", "phi1", "phi2", "phi3"};
+  if (const auto* e = std::get_if<expr::FormulaPlant>(&plant)) return e->program().coordinate_names;
   return {};
 }
 

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "asmc/sim/recorder.hpp"
+#include "asmc/common/shortest.hpp"
 
 #include <fstream>
 #include <iomanip>
@@ -60,9 +61,9 @@ void Recording::write_csv(const std::filesystem::path& file) const {
   std::ofstream out(file);
   if (!out) throw std::runtime_error("cannot write " + file.string());
   for (std::size_t j = 0; j < columns_.size(); ++j) out << (j ? "," : "") << columns_[j];
-  out << "\n" << std::setprecision(17);
+  out << "\n";
   for (std::size_t i = 0; i < rows(); ++i) {
-    for (std::size_t j = 0; j < columns_.size(); ++j) out << (j ? "," : "") << at(i, j);
+    for (std::size_t j = 0; j < columns_.size(); ++j) out << (j ? "," : "") << shortest(at(i, j));
     out << "\n";
   }
 }

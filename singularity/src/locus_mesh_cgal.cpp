@@ -14,6 +14,7 @@
 #include <map>
 
 #include "asmc/common/errors.hpp"
+#include "asmc/common/shortest.hpp"
 #include "asmc/singularity/locus_mesh.hpp"
 #include "asmc/singularity/plucker.hpp"
 
@@ -191,8 +192,8 @@ void write_off(const TriangleMesh& m, const std::filesystem::path& file) {
   std::ofstream out(file);
   if (!out) throw std::runtime_error("cannot write " + file.string());
   out << "OFF\n" << m.vertices.size() << " " << m.triangles.size() << " 0\n";
-  out << std::setprecision(17);
-  for (const auto& v : m.vertices) out << v.x() << " " << v.y() << " " << v.z() << "\n";
+  for (const auto& v : m.vertices)
+    out << shortest(v.x()) << " " << shortest(v.y()) << " " << shortest(v.z()) << "\n";
   for (const auto& t : m.triangles) out << "3 " << t[0] << " " << t[1] << " " << t[2] << "\n";
 }
 

@@ -370,29 +370,94 @@ int first_failure(const json& result) {
   return -1;
 }
 
+/// The keys shared by a suite file's top level and a scenario's [check] table.
+void read_suite_keys(const TomlSection& t, const fs::path& file, std::size_t default_cases,
+                     Suite& s) {
+  s.cases =
+      static_cast<std::size_t>(t.positive_integer("cases", static_cast<long long>(default_cases)));
+  if (s.cases > 1000000) t.fail("cases", "at most 1e6 cases");
+  s.seed = static_cast<std::uint64_t>(t.integer("seed", 1));
+  s.threads = checked_threads(t.integer("threads", -1), t.where("threads"));
+  s.shrink_budget = static_cast<int>(t.integer_in("shrink_budget", 64, 0, 1000000));
+  if (t.has("set")) {
+    const auto set = t.strings("set");
+    s.set.insert(s.set.end(), set.begin(), set.end());
+  }
+  s.parameters = read_parameters(t, false);
+  for (const TomlSection& p : t.sections("property"))
+    s.properties.push_back(read_property(p, file));
+}
+
+/// A scenario checked as it is (docs/check.md, "A simulate scenario"): by default its
+/// initial state varies by +- [check] radius, and the SMC's (2.5) reaching time and sigma
+/// zone are checked (a diverged run fails every property).
+void scenario_defaults(const TomlSection& root, const std::optional<TomlSection>& t,
+                       const SuiteRunOptions& o, Suite& s) {
+  const Scenario sc = load_scenario(o.suite, o.overrides);
+  const double radius = t ? t->positive("radius", 0.1) : 0.1;
+  const int n = sc.plant->dof();
+  const std::string where = o.suite.string() + ": check.radius";
+  if (s.parameters.empty())
+    for (const char* key : {"initial.x1", "initial.x2"}) {
+      ParameterSpec p;
+      p.key = key;
+      p.distribution = "uniform";
+      p.vector = true;
+      const Eigen::VectorXd x = std::string(key) == "initial.x1" ? sc.x0.head(n) : sc.x0.tail(n);
+      p.low = x.array() - radius;
+      p.high = x.array() + radius;
+      p.where = where;
+      s.parameters.push_back(p);
+    }
+  if (!s.properties.empty()) return;
+  const auto ctl = root.section("controller");
+  const bool smc = sc.controller_type == "smc" || sc.controller_type == "smc_equivalent_adaptive";
+  if (!smc)
+    root.fail("check", "no default property for controller type \"" + sc.controller_type +
+                           "\": add [[check.property]] tables (docs/check.md)");
+  if (sc.controller_type == "smc" && ctl.string("gain", "bound") == "bound") {
+    Property reach;
+    reach.name = reach.type = "reaching_time";
+    reach.where = where;
+    reach.bound_2_5 = true;
+    s.properties.push_back(reach);
+  }
+  Property zone;
+  zone.name = zone.type = "sigma_zone";
+  zone.where = o.suite.string() + ": check.zone";
+  zone.max = t ? t->positive("zone", 0.05) : 0.05;
+  zone.by = 0.75 * sc.settings.t_end;
+  s.properties.push_back(zone);
+}
+
 Suite read_suite(const SuiteRunOptions& o) {
   const TomlDocument doc = TomlDocument::load(o.suite, o.overrides);
   const TomlSection root = doc.root();
   Suite s;
   s.file = o.suite;
-  s.name = root.string("name", o.suite.stem().string());
-  s.scenario = resolve_scenario(root, "scenario", o.suite);
-  s.cases = static_cast<std::size_t>(root.positive_integer("cases", 32));
-  if (s.cases > 1000000) root.fail("cases", "at most 1e6 cases");
-  s.seed = static_cast<std::uint64_t>(root.integer("seed", 1));
-  s.threads = checked_threads(root.integer("threads", -1), root.where("threads"));
-  s.shrink_budget = static_cast<int>(root.integer_in("shrink_budget", 64, 0, 1000000));
-  if (root.has("set")) s.set = root.strings("set");
-  s.parameters = read_parameters(root, false);
-  for (const TomlSection& t : root.sections("property"))
-    s.properties.push_back(read_property(t, o.suite));
-  if (s.properties.empty()) root.fail("property", "missing (at least one [[property]] table)");
+  const bool scenario_mode = !root.has("scenario") && root.has("controller");
+  if (scenario_mode) {  // the file is the scenario; --set reaches every case's run
+    const auto t = root.optional_section("check");
+    s.name = root.string("name", o.suite.stem().string());
+    s.scenario = fs::path(o.suite).lexically_normal();
+    s.set = o.overrides;
+    if (t) read_suite_keys(*t, o.suite, 16, s);
+    scenario_defaults(root, t, o, s);
+  } else {
+    s.name = root.string("name", o.suite.stem().string());
+    s.scenario = resolve_scenario(root, "scenario", o.suite);
+    read_suite_keys(root, o.suite, 32, s);
+    if (s.properties.empty()) root.fail("property", "missing (at least one [[property]] table)");
+  }
   for (std::size_t i = 0; i < s.properties.size(); ++i)
     for (std::size_t k = 0; k < i; ++k)
       if (s.properties[i].name == s.properties[k].name)
         throw InputError(s.properties[i].where + ".name",
                          "two properties named '" + s.properties[i].name + "'");
-  doc.finish();
+  if (scenario_mode)
+    doc.finish_only("check");  // the rest is the scenario's, checked by load_scenario
+  else
+    doc.finish();
   std::ostringstream text;
   text << std::ifstream(o.suite).rdbuf();
   s.text = text.str();
@@ -430,7 +495,8 @@ json named_values(const Suite& s, const CaseValues& v) {
 void write_cases_csv(const fs::path& file, const Suite& s, const std::vector<json>& results) {
   std::ofstream f(file);
   f << "case";
-  for (const auto& p : s.parameters) f << "," << csv_field(p.key);
+  for (const auto& p : s.parameters)
+    for (const auto& c : value_columns(p)) f << "," << c;
   f << ",status";
   for (const auto& p : s.properties)
     f << "," << csv_field(p.name) << "," << csv_field(p.name + "_margin") << ","
@@ -440,7 +506,8 @@ void write_cases_csv(const fs::path& file, const Suite& s, const std::vector<jso
     const json& r = results[i];
     if (r.is_null()) continue;
     f << i;
-    for (const auto& v : r["values"]) f << "," << value_text(v);
+    for (std::size_t k = 0; k < s.parameters.size(); ++k)
+      f << value_cells(s.parameters[k], r["values"][k]);
     f << "," << r["status"].get<std::string>();
     for (const auto& v : r["properties"])
       f << "," << value_text(v["value"]) << "," << value_text(v["margin"]) << ","

@@ -58,6 +58,13 @@ SmcConfig smc_config(const TomlSection& t, int n, double L) {
 
 }  // namespace
 
+SmcConfig read_smc_law(const TomlSection& t, int n, double disturbance_bound) {
+  SmcConfig c = smc_config(t, n, disturbance_bound);
+  c.discretization = discretization(t);
+  c.cancel_known = t.boolean("cancel_known", true);
+  return c;
+}
+
 const std::vector<std::string>& controller_types() {
   static const std::vector<std::string> types{"none",
                                               "smc",
@@ -187,12 +194,10 @@ std::unique_ptr<asmc::Controller> make_controller(const TomlSection& t, const as
       return std::make_unique<C>(plant, config);
     });
   };
-  if (type == "smc" || type == "smc_boundary_layer") {
+  if (type == "smc") return make.operator()<ConventionalSmcController>(read_smc_law(t, n, L));
+  if (type == "smc_boundary_layer") {
     SmcConfig c = smc_config(t, n, L);
-    if (type == "smc_boundary_layer")
-      c.boundary_layer = t.positive("phi", 0.05);
-    else
-      c.discretization = discretization(t);
+    c.boundary_layer = t.positive("phi", 0.05);
     c.cancel_known = t.boolean("cancel_known", true);
     return make.operator()<ConventionalSmcController>(c);
   }

@@ -22,44 +22,16 @@ std::unique_ptr<Plant> make_hexapod(const TomlSection& t) {
 }
 
 std::unique_ptr<Plant> make_linear(const TomlSection& t) {
-  const int n = static_cast<int>(t.integer_in("dof", 1, 1, 6));
-  auto square = [&](const std::string& key, const Eigen::MatrixXd& fallback) {
-    if (!t.has(key)) return fallback;
-    Eigen::MatrixXd m = t.matrix(key, n);
-    if (m.rows() != n) t.fail(key, "expected " + std::to_string(n) + " rows");
-    return m;
-  };
-  const Eigen::MatrixXd K = square("stiffness", Eigen::MatrixXd::Zero(n, n));
-  const Eigen::MatrixXd B = square("damping", Eigen::MatrixXd::Zero(n, n));
-  const Eigen::MatrixXd g = square("g", Eigen::MatrixXd::Identity(n, n));
-  if (std::abs(g.determinant()) < 1e-12) t.fail("g", "input matrix is singular");
+  const LinearPlantMatrices m = read_linear_plant(t);
   std::vector<std::string> names;
-  for (int i = 0; i < n; ++i) names.push_back("q" + std::to_string(i + 1));
-  return std::make_unique<PlantAdapter<LinearAffinePlant>>(LinearAffinePlant(K, B, g), names);
+  for (int i = 0; i < m.input.rows(); ++i) names.push_back("q" + std::to_string(i + 1));
+  return std::make_unique<PlantAdapter<LinearAffinePlant>>(
+      LinearAffinePlant(m.stiffness, m.damping, m.input), names);
 }
 
 /// [plant] type = "formula" (docs/scenarios.md, "Formula plants").
 std::unique_ptr<Plant> make_formula(const TomlSection& t) {
-  expr::FormulaPlantSpec spec;
-  spec.dof = static_cast<int>(t.integer_in("dof", 1, 1, 6));
-  spec.where_dof = t.where("dof");
-  spec.where_parameters = t.where("params");
-  spec.where_f = t.where("f");
-  spec.where_g = t.where("g");
-  if (const auto params = t.optional_section("params"))
-    for (const auto& name : params->keys())
-      spec.parameters.emplace_back(name, params->number(name));
-  const std::vector<std::string> f = t.strings("f");
-  for (std::size_t i = 0; i < f.size(); ++i)
-    spec.f.push_back({f[i], spec.where_f + "[" + std::to_string(i) + "]"});
-  const auto g = t.string_rows("g");
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    spec.g.emplace_back();
-    for (std::size_t j = 0; j < g[i].size(); ++j)
-      spec.g.back().push_back(
-          {g[i][j], spec.where_g + "[" + std::to_string(i) + "][" + std::to_string(j) + "]"});
-  }
-  const expr::FormulaPlant plant(expr::compile_formula_plant(spec));
+  const expr::FormulaPlant plant(expr::compile_formula_plant(read_formula_plant_spec(t)));
   return std::make_unique<PlantAdapter<expr::FormulaPlant>>(plant,
                                                             plant.program().coordinate_names);
 }
@@ -96,6 +68,45 @@ Disturbance read_disturbance(const TomlSection& d, int dof, double* bound) {
 }
 
 }  // namespace
+
+LinearPlantMatrices read_linear_plant(const TomlSection& t) {
+  const int n = static_cast<int>(t.integer_in("dof", 1, 1, 6));
+  auto square = [&](const std::string& key, const Eigen::MatrixXd& fallback) {
+    if (!t.has(key)) return fallback;
+    Eigen::MatrixXd m = t.matrix(key, n);
+    if (m.rows() != n) t.fail(key, "expected " + std::to_string(n) + " rows");
+    return m;
+  };
+  LinearPlantMatrices m;
+  m.stiffness = square("stiffness", Eigen::MatrixXd::Zero(n, n));
+  m.damping = square("damping", Eigen::MatrixXd::Zero(n, n));
+  m.input = square("g", Eigen::MatrixXd::Identity(n, n));
+  if (std::abs(m.input.determinant()) < 1e-12) t.fail("g", "input matrix is singular");
+  return m;
+}
+
+expr::FormulaPlantSpec read_formula_plant_spec(const TomlSection& t) {
+  expr::FormulaPlantSpec spec;
+  spec.dof = static_cast<int>(t.integer_in("dof", 1, 1, 6));
+  spec.where_dof = t.where("dof");
+  spec.where_parameters = t.where("params");
+  spec.where_f = t.where("f");
+  spec.where_g = t.where("g");
+  if (const auto params = t.optional_section("params"))
+    for (const auto& name : params->keys())
+      spec.parameters.emplace_back(name, params->number(name));
+  const std::vector<std::string> f = t.strings("f");
+  for (std::size_t i = 0; i < f.size(); ++i)
+    spec.f.push_back({f[i], spec.where_f + "[" + std::to_string(i) + "]"});
+  const auto g = t.string_rows("g");
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    spec.g.emplace_back();
+    for (std::size_t j = 0; j < g[i].size(); ++j)
+      spec.g.back().push_back(
+          {g[i][j], spec.where_g + "[" + std::to_string(i) + "][" + std::to_string(j) + "]"});
+  }
+  return spec;
+}
 
 TssParameters read_tss_parameters(const TomlSection& t) {
   TssParameters p;
@@ -238,7 +249,7 @@ Scenario load_scenario(const std::filesystem::path& file,
         sc.plant_type == "tss" ? read_tss_parameters(root.section("plant")) : TssParameters{});
   if (sc.flexible && sc.settings.mode != SimMode::Sampled)
     sim.fail("mode", "the flexible tether ([flexible]) runs the sampled loop only");
-  doc.finish();
+  doc.finish_except({"verify", "check", "compare"});  // the tables of those commands
   return sc;
 }
 

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "asmc/app/singularity_map.hpp"
+#include "asmc/common/shortest.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -17,12 +18,9 @@ using nlohmann::json;
 namespace asmc::app {
 namespace {
 
-/// Appends the shortest text that reads back as v exactly (0.3 rather than %.17g's
-/// 0.29999999999999999): ~10 % fewer bytes of map.csv to write.
+/// asmc/common/shortest.hpp: ~10 % fewer bytes of map.csv than %.17g.
 void append_number(std::string& s, double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  s.append(buf, r.ptr);
+  append_shortest(s, v);
 }
 
 /// log10 sigma_min as float32 bytes in hex (the figure's pixels travel as JSON text).

@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "asmc/app/suite.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 
+#include "asmc/app/quote.hpp"
 #include "asmc/app/scenario.hpp"
 #include "asmc/common/errors.hpp"
+#include "asmc/common/shortest.hpp"
 
 namespace fs = std::filesystem;
 
@@ -83,11 +86,43 @@ std::string value_text(const nlohmann::json& v) {
     for (const auto& e : v) s += (s.empty() ? "" : ";") + value_text(e);
     return s;
   }
-  return number_text(v.get<double>());
+  return shortest_text(v.get<double>());
 }
 
 namespace {
-/// TOML text of a value: 17 significant digits, so the case replays bit for bit.
+/// The number of components of p's values (1 for a scalar key).
+std::size_t value_width(const ParameterSpec& p) {
+  std::size_t w = p.vector ? static_cast<std::size_t>(p.low.size()) : 1;
+  for (const auto& v : p.values)
+    if (v.is_array()) w = std::max(w, v.size());
+  return std::max<std::size_t>(w, 1);
+}
+}  // namespace
+
+std::vector<std::string> value_columns(const ParameterSpec& p) {
+  const std::size_t w = value_width(p);
+  const bool array = p.vector || std::any_of(p.values.begin(), p.values.end(),
+                                             [](const auto& v) { return v.is_array(); });
+  if (!array) return {csv_field(p.key)};
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < w; ++i)
+    out.push_back(csv_field(p.key + "[" + std::to_string(i) + "]"));
+  return out;
+}
+
+std::string value_cells(const ParameterSpec& p, const nlohmann::json& v) {
+  const std::size_t n = value_columns(p).size();
+  std::string s;
+  for (std::size_t i = 0; i < n; ++i) {
+    const nlohmann::json& e =
+        v.is_array() ? (i < v.size() ? v[i] : nlohmann::json()) : (i == 0 ? v : nlohmann::json());
+    s += "," + (e.is_string() ? csv_field(e.get<std::string>()) : value_text(e));
+  }
+  return s;
+}
+
+namespace {
+/// TOML text of a value: the shortest round-trip number, so the case replays bit for bit.
 std::string toml_text(const nlohmann::json& v) {
   if (v.is_string()) return nlohmann::json(v).dump();
   if (v.is_array()) {
@@ -95,11 +130,7 @@ std::string toml_text(const nlohmann::json& v) {
     for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + toml_text(v[i]);
     return s + "]";
   }
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v.get<double>());
-  std::string s = buf;
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // a TOML float
-  return s;
+  return toml_float_text(v.get<double>());
 }
 }  // namespace
 

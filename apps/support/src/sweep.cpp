@@ -204,7 +204,8 @@ std::size_t write_metrics_csv(const fs::path& file, const Sweep& s,
   std::size_t done = 0;
   std::ofstream f(file);
   f << "series,run";
-  for (const auto& p : s.parameters) f << "," << csv_field(p.key);
+  for (const auto& p : s.parameters)
+    for (const auto& c : value_columns(p)) f << "," << c;
   f << ",status";
   for (const auto& m : s.metrics) f << "," << m;
   f << "\n";
@@ -212,7 +213,9 @@ std::size_t write_metrics_csv(const fs::path& file, const Sweep& s,
     if (results[i].is_null()) continue;
     ++done;
     f << csv_field(s.series[i / s.points.size()].label) << "," << i;
-    for (const auto& v : s.points[i % s.points.size()]) f << "," << value_text(v);
+    const auto& point = s.points[i % s.points.size()];
+    for (std::size_t k = 0; k < s.parameters.size(); ++k)
+      f << value_cells(s.parameters[k], point[k]);
     f << "," << results[i]["status"].get<std::string>();
     for (const auto& v : results[i]["metrics"]) f << "," << value_text(v);
     f << "\n";

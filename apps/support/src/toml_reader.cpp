@@ -386,11 +386,34 @@ std::string TomlDocument::text() const {
   return os.str() + "\n";
 }
 
+namespace {
+/// Whether `key` is the table `prefix` or lies inside it.
+bool under(const std::string& key, const std::string& prefix) {
+  return key.rfind(prefix, 0) == 0 &&
+         (key.size() == prefix.size() || key[prefix.size()] == '.' || key[prefix.size()] == '[');
+}
+}  // namespace
+
 void TomlDocument::finish() const {
+  finish_except({});
+}
+
+void TomlDocument::finish_except(const std::vector<std::string>& tables) const {
+  std::vector<std::string> leaves;
+  collect_leaves(state_->root, "", leaves);
+  for (const auto& key : leaves) {
+    const bool skipped = std::any_of(tables.begin(), tables.end(),
+                                     [&](const std::string& t) { return under(key, t); });
+    if (!skipped && state_->read.count(key) == 0)
+      throw InputError(state_->file + ": " + key, "unknown key (see docs/scenarios.md)");
+  }
+}
+
+void TomlDocument::finish_only(const std::string& table) const {
   std::vector<std::string> leaves;
   collect_leaves(state_->root, "", leaves);
   for (const auto& key : leaves)
-    if (state_->read.count(key) == 0)
+    if (under(key, table) && state_->read.count(key) == 0)
       throw InputError(state_->file + ": " + key, "unknown key (see docs/scenarios.md)");
 }
 

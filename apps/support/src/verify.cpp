@@ -6,6 +6,7 @@
 // for a refuted SMC problem replay.toml (the counterexample as an `asmc simulate` scenario).
 // Every key and output: docs/verification.md.
 #include "asmc/app/verify.hpp"
+#include "asmc/common/shortest.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -66,11 +67,7 @@ IntervalVector rows(const TomlSection& s, const std::string& key, int n) {
 
 /// A TOML number that reads back as a float (TOML integers and floats are different types).
 std::string toml_number(double v) {
-  std::ostringstream os;
-  os << std::setprecision(17) << v;
-  std::string s = os.str();
-  if (s.find_first_of(".eEni") == std::string::npos) s += ".0";
-  return s;
+  return toml_float_text(v);
 }
 std::string toml_vector(const Eigen::VectorXd& v) {
   std::string s = "[";
@@ -162,22 +159,17 @@ struct VerifyProblem {
   // a property's own report section (e.g. "adaptive_condition")
   std::string extra_key;
   std::function<json(const ly::BnbResult&)> extra;
+  // a simulate scenario verified as it is: what was taken from it and what defaulted
+  json source = nullptr;
 };
 
 namespace {
 
-/// The shortest text that reads back as v exactly (for messages).
-std::string shortest_text(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
 using Problem = VerifyProblem;
 
-/// [plant] model: "linear", "tss" or "hexapod".
+/// [plant] model: "linear", "tss", "hexapod" or "formula".
 std::string plant_model(const TomlSection& root) {
-  return root.section("plant").choice("model", {"linear", "tss", "hexapod"}, "linear");
+  return root.section("plant").choice("model", {"linear", "tss", "hexapod", "formula"}, "linear");
 }
 
 /// The hexapod's [plant] table for a replay scenario (geometry written out as "custom").
@@ -255,13 +247,47 @@ std::string observer_controller(const asmc::SuperTwistingParams<double>& q,
   return t.str();
 }
 
+/// A formula plant's [plant] table for a replay scenario (the formulas as the user wrote them).
+std::string formula_plant_toml(const expr::FormulaPlantSpec& spec) {
+  std::ostringstream t;
+  t << "type = \"formula\"\ndof = " << spec.dof << "\nparams = {";
+  for (std::size_t i = 0; i < spec.parameters.size(); ++i)
+    t << (i ? ", " : " ") << toml_quoted(spec.parameters[i].first) << " = "
+      << toml_number(spec.parameters[i].second);
+  t << (spec.parameters.empty() ? "}" : " }") << "\nf = [";
+  for (std::size_t i = 0; i < spec.f.size(); ++i)
+    t << (i ? ", " : "") << toml_quoted(spec.f[i].text);
+  t << "]\ng = [";
+  for (std::size_t i = 0; i < spec.g.size(); ++i) {
+    t << (i ? ", [" : "[");
+    for (std::size_t j = 0; j < spec.g[i].size(); ++j)
+      t << (j ? ", " : "") << toml_quoted(spec.g[i][j].text);
+    t << "]";
+  }
+  t << "]\n";
+  return t.str();
+}
+
+/// The TSS's [plant] table for a replay scenario (simulate's keys).
+std::string tss_plant_toml(const TomlSection& plant) {
+  const asmc::TssParameters p = read_tss_parameters(plant);
+  std::ostringstream t;
+  t << "type = \"tss\"\nI_s = " << toml_number(p.inertia_s)
+    << "\nI_y = " << toml_number(p.inertia_y) << "\nI_Pi = " << toml_number(p.inertia_pi)
+    << "\nomega_z = " << toml_number(p.omega_z) << "\nmu = " << toml_number(p.mu)
+    << "\nr = " << toml_number(p.orbit_radius) << "\nM = " << toml_number(p.mass)
+    << "\nl = " << toml_number(p.tether_length) << "\n";
+  return t.str();
+}
+
 /// The problem's plant and the [plant] table of its replay scenario.
 struct PlantRead {
   ly::ProblemPlant plant;
   std::string toml;
 };
 
-/// [plant] of a linear or TSS problem (`asmc simulate`'s [plant] keys for the TSS).
+/// [plant] of a linear, TSS or formula problem (`asmc simulate`'s [plant] keys for the TSS and
+/// the formula plant).
 PlantRead read_plant(const TomlSection& root) {
   const auto plant = root.section("plant");
   const std::string model = plant_model(root);
@@ -270,15 +296,11 @@ PlantRead read_plant(const TomlSection& root) {
                "the hexapod is verified for property = \"sliding_existence\", "
                "\"lyapunov_decrease\" or \"reaching_time\" only");
   std::ostringstream t;
-  if (model == "tss") {
-    const asmc::TssParameters p = read_tss_parameters(plant);
-    t << "type = \"tss\"\nI_s = " << toml_number(p.inertia_s)
-      << "\nI_y = " << toml_number(p.inertia_y) << "\nI_Pi = " << toml_number(p.inertia_pi)
-      << "\nomega_z = " << toml_number(p.omega_z) << "\nmu = " << toml_number(p.mu)
-      << "\nr = " << toml_number(p.orbit_radius) << "\nM = " << toml_number(p.mass)
-      << "\nl = " << toml_number(p.tether_length) << "\n";
-    return {p, t.str()};
+  if (model == "formula") {
+    const expr::FormulaPlantSpec spec = read_formula_plant_spec(plant);
+    return {expr::FormulaPlant(expr::compile_formula_plant(spec)), formula_plant_toml(spec)};
   }
+  if (model == "tss") return {read_tss_parameters(plant), tss_plant_toml(plant)};
   const Eigen::MatrixXd G = plant.matrix("input");
   const int n = static_cast<int>(G.rows());
   if (n < 1 || n > 3 || G.cols() != n)
@@ -418,29 +440,22 @@ void smc_report_parts(const ly::SmcProblemConfig& c, ly::SmcProblem& built, int 
   };
 }
 
-/// sliding_existence, lyapunov_decrease, reaching_time: the SMC problems.
-void load_smc(const TomlSection& root, Problem& P) {
-  const auto claim = P.property == "sliding_existence" ? ly::SmcClaim::SlidingExistence
-                                                       : ly::SmcClaim::LyapunovDecrease;
-  std::optional<asmc::HexapodParameters> hexapod;
-  PlantRead plant;
-  P.replay = ReplaySpec{};
-  if (plant_model(root) == "hexapod") {
-    hexapod = read_hexapod_parameters(root.section("plant"));
-    plant.plant = *hexapod;
-    P.replay->plant_toml = hexapod_plant_toml(*hexapod);
-    P.replay->hexapod_plant = [p = *hexapod](double mass, const Eigen::Vector3d& inertia) {
-      asmc::HexapodParameters q = p;
-      q.mass = mass;
-      q.inertia = inertia;
-      return hexapod_plant_toml(q);
-    };
-  } else {
-    plant = read_plant(root);
-    P.replay->plant_toml = plant.toml;
-  }
+/// A hexapod plant and the [plant] tables of its replays (a mass/inertia mismatch changes them).
+PlantRead hexapod_plant_read(const asmc::HexapodParameters& hexapod, Problem& P) {
+  P.replay->hexapod_plant = [p = hexapod](double mass, const Eigen::Vector3d& inertia) {
+    asmc::HexapodParameters q = p;
+    q.mass = mass;
+    q.inertia = inertia;
+    return hexapod_plant_toml(q);
+  };
+  return {hexapod, hexapod_plant_toml(hexapod)};
+}
+
+/// Builds an SMC problem from its config and plant; sets the reaching-time data and replay.
+void build_smc(ly::SmcProblemConfig config, const PlantRead& plant,
+               const std::optional<asmc::HexapodParameters>& hexapod, Problem& P) {
+  P.replay->plant_toml = plant.toml;
   const int n = ly::plant_dof(plant.plant);
-  ly::SmcProblemConfig config = read_smc(root, n, claim, hexapod.has_value());
   config.name = P.name;
   ly::SmcProblem built = ly::build_smc_problem(config, plant.plant);
   P.equations = built.equations;
@@ -449,6 +464,124 @@ void load_smc(const TomlSection& root, Problem& P) {
   P.rho = built.rate;
   smc_report_parts(config, built, n, hexapod, P);
   P.prop = std::move(built.property);
+}
+
+ly::SmcClaim smc_claim(const std::string& property) {
+  return property == "sliding_existence" ? ly::SmcClaim::SlidingExistence
+                                         : ly::SmcClaim::LyapunovDecrease;
+}
+
+/// sliding_existence, lyapunov_decrease, reaching_time: the SMC problems.
+void load_smc(const TomlSection& root, Problem& P) {
+  std::optional<asmc::HexapodParameters> hexapod;
+  P.replay = ReplaySpec{};
+  if (plant_model(root) == "hexapod") hexapod = read_hexapod_parameters(root.section("plant"));
+  const PlantRead plant = hexapod ? hexapod_plant_read(*hexapod, P) : read_plant(root);
+  const int n = ly::plant_dof(plant.plant);
+  build_smc(read_smc(root, n, smc_claim(P.property), hexapod.has_value()), plant, hexapod, P);
+}
+
+/// The [plant] of a simulate scenario (type = tss, linear, formula or hexapod; simulate's keys).
+PlantRead scenario_plant(const TomlSection& plant, const Scenario& sc, Problem& P) {
+  if (sc.hexapod) return hexapod_plant_read(*sc.hexapod, P);
+  std::ostringstream t;
+  if (sc.plant_type == "formula") {
+    const expr::FormulaPlantSpec spec = read_formula_plant_spec(plant);
+    return {expr::FormulaPlant(expr::compile_formula_plant(spec)), formula_plant_toml(spec)};
+  }
+  if (sc.plant_type == "tss") return {read_tss_parameters(plant), tss_plant_toml(plant)};
+  const LinearPlantMatrices m = read_linear_plant(plant);
+  t << "type = \"linear\"\ndof = " << m.input.rows() << "\nstiffness = " << toml_matrix(m.stiffness)
+    << "\ndamping = " << toml_matrix(m.damping) << "\ng = " << toml_matrix(m.input) << "\n";
+  return {ly::LinearPlantConfig{m.stiffness, m.damping, m.input}, t.str()};
+}
+
+/// [verify.box] x1, x2, xi, or the default box: the initial state +- verify.radius and every
+/// disturbance |xi_i| <= L, the scenario's bound (not the law's L: a law whose L is too small
+/// must be refuted, not certified against its own assumption).
+void scenario_box(const std::optional<TomlSection>& v, const Scenario& sc, int n,
+                  ly::SmcProblemConfig& c, nlohmann::json& source) {
+  const double radius = v ? v->positive("radius", 0.1) : 0.1;
+  const auto around = [&](const Eigen::VectorXd& x) {
+    IntervalVector b(n);
+    for (int i = 0; i < n; ++i) b(i) = Interval(x(i) - radius, x(i) + radius);
+    return b;
+  };
+  const auto box = v ? v->optional_section("box") : std::nullopt;
+  c.x1 = box && box->has("x1") ? rows(*box, "x1", n) : around(sc.x0.head(n));
+  c.x2 = box && box->has("x2") ? rows(*box, "x2", n) : around(sc.x0.tail(n));
+  c.xi = box && box->has("xi") ? rows(*box, "xi", n)
+                               : IntervalVector(IntervalVector::Constant(
+                                     n, Interval(-sc.disturbance_bound, sc.disturbance_bound)));
+  source["box"] = box ? "[verify.box], the initial state +- verify.radius where a key is missing"
+                      : "the initial state +- verify.radius (default 0.1) in every coordinate";
+  source["radius"] = radius;
+  source["disturbance_bound"] = sc.disturbance_bound;
+}
+
+/// The scenario's controller (type "smc", simulate's keys and defaults) as the verified law.
+ly::SmcProblemConfig scenario_law(const TomlSection& ctl, const std::optional<TomlSection>& v,
+                                  const Scenario& sc, int n, ly::SmcClaim claim) {
+  if (sc.controller_type != "smc")
+    ctl.fail("type",
+             "asmc verify proves the conventional SMC (2.4)-(2.6) of a simulate scenario (type "
+             "\"smc\"); for \"" +
+                 sc.controller_type + "\" write a verify problem (docs/verification.md)");
+  if (ctl.has("model"))
+    ctl.fail("model",
+             "a model mismatch is verified by a verify problem's [box] mass and inertia "
+             "(docs/verification.md)");
+  const SmcConfig law = read_smc_law(ctl, n, sc.disturbance_bound);
+  if (law.gain_mode == SmcGainMode::StateNorm)
+    ctl.fail("gain", "asmc verify takes gain = \"bound\" or \"fixed\" (k = L + rho or k)");
+  ly::SmcProblemConfig c;
+  c.claim = claim;
+  c.sigma_min = sc.hexapod.has_value();
+  c.c = law.c;
+  c.x1_target = law.x1_target;
+  c.cancel_known = law.cancel_known;
+  c.gain_from_bound = law.gain_mode == SmcGainMode::Bound;
+  c.k = Interval(law.k);
+  c.rho = Interval(law.rho);
+  c.L = Interval(law.bound_L);
+  if (claim == ly::SmcClaim::LyapunovDecrease && v && v->has("rate"))
+    c.rate = positive_range(*v, "rate");
+  else if (claim == ly::SmcClaim::LyapunovDecrease && !c.gain_from_bound)
+    ctl.fail("gain", "with gain = \"fixed\" the claimed rho of (2.5) is needed: verify.rate");
+  return c;
+}
+
+void read_search_table(const TomlSection& parent, const std::string& key,
+                       ly::BnbSettings& settings);
+
+/// A simulate scenario given to verify (docs/verification.md, "A simulate scenario"): the
+/// scenario's plant and controller; property, box and search from its [verify] table.
+void load_scenario_problem(const TomlSection& root, const Options& o, Problem& P) {
+  const Scenario sc = load_scenario(o.problem, o.overrides);  // validates simulate's keys
+  const auto v = root.optional_section("verify");
+  P.name = sc.name;
+  P.property =
+      v ? v->choice("property", {"sliding_existence", "lyapunov_decrease", "reaching_time"},
+                    "sliding_existence")
+        : "sliding_existence";
+  P.replay = ReplaySpec{};
+  const PlantRead plant = scenario_plant(root.section("plant"), sc, P);
+  const int n = ly::plant_dof(plant.plant);
+  nlohmann::json source = {{"controller", sc.controller_type}, {"plant", sc.plant_type}};
+  ly::SmcProblemConfig c =
+      scenario_law(root.section("controller"), v, sc, n, smc_claim(P.property));
+  scenario_box(v, sc, n, c, source);
+  build_smc(std::move(c), plant, sc.hexapod, P);
+  if (P.property == "reaching_time") {  // from the initial state, within the run's t_end
+    P.equations = "(2.5)";
+    P.reaching = true;
+    P.x1_0 = IntervalVector(sc.x0.head(n).cast<Interval>());
+    P.x2_0 = IntervalVector(sc.x0.tail(n).cast<Interval>());
+    P.t_max = v ? v->nonnegative("t_max", sc.settings.t_end) : sc.settings.t_end;
+    source["t_max"] = P.t_max;
+  }
+  P.source = source;
+  if (v) read_search_table(*v, "search", P.settings);
 }
 
 /// [reaching] of a reaching-time problem (2.5): the initial box inside the verified one.
@@ -591,8 +724,9 @@ void load_formula(const TomlSection& root, Problem& P) {
 }
 
 /// [search]: the branch and bound's settings.
-void read_search(const TomlSection& root, ly::BnbSettings& settings) {
-  const auto s = root.optional_section("search");
+void read_search_table(const TomlSection& parent, const std::string& key,
+                       ly::BnbSettings& settings) {
+  const auto s = parent.optional_section(key);
   if (!s) return;
   settings.max_boxes = s->positive_integer("max_boxes", settings.max_boxes);
   settings.min_width = s->positive("min_width", settings.min_width);
@@ -610,6 +744,11 @@ void read_search(const TomlSection& root, ly::BnbSettings& settings) {
   settings.stop_at_counterexample = s->boolean("stop_at_counterexample", false);
 }
 
+/// A simulate scenario has [controller]; a verify problem has [law] or [formula] instead.
+bool is_simulate_scenario(const TomlSection& root) {
+  return root.has("controller") && !root.has("law") && !root.has("formula");
+}
+
 }  // namespace
 
 std::shared_ptr<VerifyProblem> load_verify_problem(const Options& o) {
@@ -617,6 +756,11 @@ std::shared_ptr<VerifyProblem> load_verify_problem(const Options& o) {
   const auto root = doc.root();
   auto P = std::make_shared<Problem>();
   P->options = o;
+  if (is_simulate_scenario(root)) {
+    load_scenario_problem(root, o, *P);
+    doc.finish_only("verify");  // the rest is simulate's, checked by load_scenario
+    return P;
+  }
   P->name = root.string("name", std::filesystem::path(o.problem).stem().string());
   P->property = root.choice("property",
                             {"sliding_existence", "lyapunov_decrease", "reaching_time",
@@ -632,7 +776,7 @@ std::shared_ptr<VerifyProblem> load_verify_problem(const Options& o) {
     load_smc(root, *P);
     if (P->property == "reaching_time") load_reaching(root, *P);
   }
-  read_search(root, P->settings);
+  read_search_table(root, "search", P->settings);
   doc.finish();
   return P;
 }
@@ -786,14 +930,15 @@ void write_paving(const Problem& P, const ly::BnbResult& r, ly::Verdict verdict,
   const int a = free[0], b = free[1];
   {
     std::ofstream f(out.file(prefix + "paving.dat"));
-    f << std::setprecision(17) << "# x y xlo xhi ylo yhi color(verdict)\n";
+    f << "# x y xlo xhi ylo yhi color(verdict)\n";
     for (const auto& l : r.leaves) {
       const char* color = l.verdict == ly::BoxVerdict::Certified
                               ? "0x2ca02c"
                               : (l.verdict == ly::BoxVerdict::Refuted ? "0xd62728" : "0xffbf00");
-      f << value_of(l.box(a)) << " " << value_of(l.box(b)) << " " << l.box(a).lower() << " "
-        << l.box(a).upper() << " " << l.box(b).lower() << " " << l.box(b).upper() << " " << color
-        << "\n";
+      for (const double v : {value_of(l.box(a)), value_of(l.box(b)), l.box(a).lower(),
+                             l.box(a).upper(), l.box(b).lower(), l.box(b).upper()})
+        f << shortest(v) << " ";
+      f << color << "\n";
     }
   }
   std::ostringstream gp;
@@ -834,6 +979,7 @@ nlohmann::json run_verify(const VerifyProblem& problem, OutputDir& out, const st
   const Decision d = decide(P, r);
   json report = report_json(P, settings, r, d);
   if (!P.extra_key.empty()) report[P.extra_key] = P.extra(r);
+  if (!P.source.is_null()) report["scenario"] = P.source;
   report["partial"] = run.interrupted;
   if (run.interrupted) {  // the finished part only; the checkpoint holds the rest
     report["verdict"] = "partial";

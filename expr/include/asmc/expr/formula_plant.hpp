@@ -130,6 +130,7 @@ class FormulaPlantTpl {
   }
 
   const FormulaPlantProgram& program() const { return *program_; }
+  const std::shared_ptr<const FormulaPlantProgram>& program_ptr() const { return program_; }
   const std::vector<Scalar>& parameters() const { return parameters_; }
   /// The same formulas with other parameter values (one per parameter, spec order).
   FormulaPlantTpl with_parameters(std::vector<Scalar> values) const {

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "asmc/control/super_twisting.hpp"
+#include "asmc/expr/formula_plant.hpp"
 #include "asmc/lyapunov/branch_and_bound.hpp"
 #include "asmc/lyapunov/property.hpp"
 #include "asmc/lyapunov/smc_properties.hpp"
@@ -29,12 +30,16 @@ namespace asmc::lyapunov {
 struct LinearPlantConfig {
   Eigen::MatrixXd stiffness, damping, input;
 };
-/// The plant of a verification problem: linear, the tethered satellite system (n = 2) or
-/// the hexapod of section 4.2 (n = 6; SMC problems with the sigma_min certificate only).
-using ProblemPlant = std::variant<LinearPlantConfig, TssParameters, HexapodParameters>;
+/// The plant of a verification problem: linear, the tethered satellite system (n = 2), the
+/// hexapod of section 4.2 (n = 6; SMC problems with the sigma_min certificate only) or a
+/// formula plant (expr/formula_plant.hpp: evaluated in intervals from the same programs, so
+/// the bounds of f and g over a box are derived, never typed).
+using ProblemPlant =
+    std::variant<LinearPlantConfig, TssParameters, HexapodParameters, expr::FormulaPlant>;
 /// Its number of degrees of freedom n.
 int plant_dof(const ProblemPlant& plant);
-/// The names of its coordinates (empty for a linear plant: numbered ones).
+/// The names of its coordinates (empty for a linear plant: numbered ones; q1..qn for a
+/// formula plant).
 std::vector<std::string> plant_coordinates(const ProblemPlant& plant);
 
 /// The conventional or regularized SMC, sliding existence (2.4)-(2.6) or the decrease of

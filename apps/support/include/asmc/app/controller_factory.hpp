@@ -10,6 +10,7 @@
 
 #include "asmc/app/toml_reader.hpp"
 #include "asmc/control/controller.hpp"
+#include "asmc/control/controllers.hpp"
 #include "asmc/control/regularized_smc.hpp"
 #include "asmc/control/super_twisting.hpp"
 #include "asmc/model/plant.hpp"
@@ -27,6 +28,11 @@ std::unique_ptr<asmc::Controller> make_controller(const TomlSection& table,
 /// The law's keys of `adaptive_smc_observer` (c, x1_target, p0..p2, alpha, gamma, rho, eps,
 /// e2_plus, L_f, xi_plus (default `xi_plus`), gain_form); also read by `asmc verify`.
 SuperTwistingParams<double> read_observer_law(const TomlSection& table, int n, double xi_plus);
+
+/// The keys of type `smc` (c, x1_target, gain, k, rho, L (default `disturbance_bound`),
+/// discretization, cancel_known); also read by `asmc verify` on a simulate scenario, so the
+/// verified law is the simulated one.
+SmcConfig read_smc_law(const TomlSection& table, int n, double disturbance_bound);
 
 /// The accepted values of `type`.
 const std::vector<std::string>& controller_types();

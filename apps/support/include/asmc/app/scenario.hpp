@@ -11,6 +11,7 @@
 
 #include "asmc/app/toml_reader.hpp"
 #include "asmc/control/controller.hpp"
+#include "asmc/expr/formula_plant.hpp"
 #include "asmc/model/hexapod.hpp"
 #include "asmc/model/plant.hpp"
 #include "asmc/model/tss.hpp"
@@ -60,6 +61,15 @@ SimResult simulate_scenario(const Scenario& scenario);
 /// Reads the plant table ([plant]) alone: used by commands that need only the model.
 std::unique_ptr<Plant> make_plant(const TomlSection& plant_table, std::string* type = nullptr);
 
+/// The linear plant x1'' = -K x1 - B x2 + g u of a [plant] table (type = "linear": dof,
+/// stiffness, damping, g; docs/scenarios.md), validated.
+struct LinearPlantMatrices {
+  Eigen::MatrixXd stiffness, damping, input;
+};
+LinearPlantMatrices read_linear_plant(const TomlSection& plant_table);
+/// The formula keys of a [plant] table (type = "formula": dof, params, f, g; docs/scenarios.md
+/// "Formula plants"); compile_formula_plant checks the formulas and names their keys.
+expr::FormulaPlantSpec read_formula_plant_spec(const TomlSection& plant_table);
 /// The TSS keys of a [plant] table (docs/scenarios.md), Table 1 defaults, validated.
 TssParameters read_tss_parameters(const TomlSection& plant_table);
 /// The hexapod keys of a [plant] table (docs/scenarios.md), validated (geometry included).

@@ -35,8 +35,15 @@ std::vector<std::string> case_overrides(const std::vector<ParameterSpec>& specs,
                                         const CaseValues& values,
                                         const std::vector<std::string>& extra = {});
 
-/// A value as text for CSV cells and reports ("0.25", "0.1;0.2", "implicit").
+/// A value as text for reports ("0.25", "0.1;0.2", "implicit"), numbers in the shortest
+/// round-trip format (asmc/common/shortest.hpp).
 std::string value_text(const nlohmann::json& v);
+/// The CSV columns of a parameter, one value each: its key, or key[0], key[1], ... for an
+/// array-valued key (docs/check.md, "Outputs").
+std::vector<std::string> value_columns(const ParameterSpec& p);
+/// ",cell" per column of `p` for the value v (empty cells for null, the scenario's own
+/// value); strings are CSV-quoted.
+std::string value_cells(const ParameterSpec& p, const nlohmann::json& v);
 /// Finite doubles as JSON numbers, NaN and infinities as null (and back).
 nlohmann::json finite_or_null(double v);
 double number_or_nan(const nlohmann::json& v);

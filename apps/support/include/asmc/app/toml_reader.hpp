@@ -90,6 +90,11 @@ class TomlDocument {
   TomlSection root() const;
   /// Every key of the document must have been read; otherwise InputError naming it.
   void finish() const;
+  /// finish() but for the keys inside `tables` (tables other commands own: a simulate
+  /// scenario's [verify] and [check]).
+  void finish_except(const std::vector<std::string>& tables) const;
+  /// finish() for the keys inside `table` alone (the rest was checked by another reader).
+  void finish_only(const std::string& table) const;
   const std::filesystem::path& path() const;
   /// The document as TOML text, overrides applied (a replayable scenario file).
   std::string text() const;
