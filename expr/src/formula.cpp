@@ -454,6 +454,44 @@ Expression Expression::substitute(const std::string& symbol, double value) const
   return Expression(impl);
 }
 
+namespace {
+/// For a term of an expanded sum: S^k -> S^(k mod 2) where the term holds A (|x| = 0 kills
+/// it at x = 0, elsewhere S^2 = 1), else S^(2m+1) -> S and S^(2m) -> S^2 (sign(0) = 0).
+GiNaC::ex reduce_sign_powers(const GiNaC::ex& term, const GiNaC::symbol& A,
+                             const GiNaC::symbol& S) {
+  const int k = term.degree(S);
+  if (k < 2) return term;
+  const int keep = term.degree(A) >= 1 ? k % 2 : (k % 2 == 1 ? 1 : 2);
+  return (term / GiNaC::pow(S, k)) * GiNaC::pow(S, keep);
+}
+
+/// The normal form in one symbol x: sign(x) -> S, abs(x) -> A, x -> A S (x = |x| Sign(x) for
+/// every real x), powers of S reduced per term, collected in A; then S, A back. Only when the
+/// expression is a polynomial in x once sign(x) and abs(x) are set aside (x inside sin, exp,
+/// ... stays as it is: no rewrite).
+GiNaC::ex sign_abs_normal_form_in(const GiNaC::ex& e, const GiNaC::realsymbol& x) {
+  const GiNaC::ex sx = asmc_sign(x), ax = GiNaC::abs(x);
+  if (!e.has(sx) && !e.has(ax)) return e;
+  const GiNaC::symbol A("asmc_abs_placeholder"), S("asmc_sign_placeholder");
+  GiNaC::ex f = e.subs(GiNaC::lst{sx, ax}, GiNaC::lst{S, A});
+  if (!f.is_polynomial(x)) return e;
+  f = GiNaC::expand(f.subs(x == A * S));
+  GiNaC::ex sum = 0;
+  if (GiNaC::is_a<GiNaC::add>(f))
+    for (const auto& term : f) sum += reduce_sign_powers(term, A, S);
+  else
+    sum = reduce_sign_powers(f, A, S);
+  return GiNaC::collect(sum, A).subs(GiNaC::lst{S, A}, GiNaC::lst{sx, ax});
+}
+}  // namespace
+
+Expression Expression::sign_abs_normal_form() const {
+  GinacLock lock(ginac_mutex());
+  auto impl = new_impl(*impl_);
+  for (const auto& x : impl_->syms) impl->e = sign_abs_normal_form_in(impl->e, x);
+  return Expression(impl);
+}
+
 bool Expression::is_zero() const {
   GinacLock lock(ginac_mutex());
   return GiNaC::normal(impl_->e).is_zero();
@@ -473,7 +511,10 @@ std::string Expression::str() const {
   GinacLock lock(ginac_mutex());
   std::ostringstream o;
   o << impl_->e;
-  return o.str();
+  std::string text = o.str();  // the registered function's name back to the grammar's
+  for (auto at = text.find("asmc_sign("); at != std::string::npos; at = text.find("asmc_sign("))
+    text.erase(at, 5);
+  return text;
 }
 
 const std::vector<std::string>& Expression::symbols() const {

@@ -2,6 +2,7 @@
 // `asmc verify` on a formula plant (scenarios/verify/pendulum_formula_sliding.toml) and on a
 // simulate scenario as it is (docs/verification.md, "A simulate scenario, as it is").
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -138,4 +139,52 @@ TEST_CASE("asmc verify: a scenario's bad [verify] keys and unverifiable laws exi
     CHECK(r.output.find(c.key) != std::string::npos);
     CHECK(!fs::exists(out));
   }
+}
+
+// (2.3)-(2.4) written literally: sigma sigma' + rho |sigma| <= 0 with sigma' = -k Sign + xi
+// holds exactly where k >= rho + |xi|; the normal form |sigma| (rho - k + sign(sigma) xi)
+// certifies it at k = 2 (rho = 0.5, |xi| <= 1) and refutes k = 1.4 with a point.
+TEST_CASE("asmc verify: the literal sliding claim is decided through the sign/abs normal form",
+          "[eq2.3][eq2.4][apps][cli]") {
+  const std::string problem = source("scenarios/verify/literal_sliding_claim.toml");
+  const auto dir = scratch_dir("verify-literal");
+  auto r = run_asmc("verify " + problem + " --out " + (dir / "k2").string());
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK(report(dir / "k2")["verdict"] == "certified");
+  r = run_asmc("verify " + problem + " --out " + (dir / "k14").string() +
+               " --set 'formula.box=[[-1.0, 1.0], [-1.0, 1.0], [1.4, 1.4]]'");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 1);
+  const auto j = report(dir / "k14");
+  CHECK(j["verdict"] == "refuted");
+  const double s = j["counterexample"]["point"]["sigma"], xi = j["counterexample"]["point"]["xi"];
+  CHECK(s * (-1.4 * (s > 0 ? 1 : -1) + xi) + 0.5 * std::abs(s) > 0);
+}
+
+// x^2 - x over x in [0, 1]: natural [0,1] - [0,1] = [-1, 1]; mean value at c = 1/2 with
+// f'([0, 1]) = 2 [0, 1] - 1 = [-1, 1]: -1/4 + [-1, 1] [-1/2, 1/2] = [-3/4, 1/4]; best is their
+// intersection [-3/4, 1/4]. The literal sliding claim shows its normal form.
+TEST_CASE("asmc verify --enclose: natural, mean-value and best enclosures, derived by hand",
+          "[apps][cli][lyapunov]") {
+  auto r = run_asmc("verify --enclose 'x^2 - x' --var x=0,1");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.output.find("natural     [-1, 1]") != std::string::npos);
+  CHECK(r.output.find("mean_value  [-0.75, 0.25]") != std::string::npos);
+  CHECK(r.output.find("best        [-0.75, 0.25]") != std::string::npos);
+  r = run_asmc(
+      "verify --enclose 'sigma*(-2*sign(sigma) + xi) + 0.5*abs(sigma)' --var sigma=-1,1 "
+      "--var xi=-1,1");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  // the normal form |sigma| (-1.5 + sign(sigma) xi) is enclosed in [-2.5, 0]
+  CHECK(r.output.find("natural     [-2.5, 0]") != std::string::npos);
+  for (const std::string bad : {"--var x=1,0", "--var x=a", "--var =1", "--var y=0,1"}) {
+    r = run_asmc("verify --enclose 'x^2' " + bad);
+    INFO(bad << ": " << r.output);
+    CHECK(r.exit_code == 2);
+  }
+  r = run_asmc("verify --enclose 'x' --var x=0,1 " + kPendulumProblem);
+  CHECK(r.exit_code == 2);
 }

@@ -130,6 +130,14 @@ class Expression {
   Expression diff(const std::string& symbol, int order = 1) const;
   /// Replaces `symbol` by the exact value `num/den`.
   Expression substitute(const std::string& symbol, double value) const;
+  /// The same function in the sign/abs normal form (docs/verification.md, "Formula claims:
+  /// the sign/abs normal form"): for each symbol x the expression is written as
+  /// sum_j c_j(sign(x)) |x|^j using x = |x| sign(x) (exact for every real x, 0 included),
+  /// sign(x)^2 = 1 inside terms with |x| (exact: |x| = 0 where sign(x)^2 = 0) and
+  /// sign(x)^3 = sign(x), so that sigma (-k sign(sigma) + xi) + rho |sigma| becomes
+  /// |sigma| (rho - k + sign(sigma) xi), whose interval enclosure is <= 0 where k > rho + |xi|.
+  /// A symbol that also appears inside sin, exp, ... is left as it is.
+  Expression sign_abs_normal_form() const;
   /// True when the expression simplifies to 0.
   bool is_zero() const;
   /// True when the second derivative in `symbol` is identically zero (GiNaC decides).

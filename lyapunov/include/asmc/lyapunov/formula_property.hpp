@@ -46,4 +46,18 @@ MarginProperty<FormulaMargins> make_formula_property(const std::string& name,
                                                      const std::vector<FormulaClaim>& claims,
                                                      bool strict, const std::string& where_prefix);
 
+/// The enclosures of one formula over a box in the three forms of the search.
+struct Enclosures {
+  Interval natural, mean_value, best;
+};
+/// `asmc verify --enclose` (docs/verification.md, "Enclosures of a formula"): the formula as
+/// written and in its sign/abs normal form (the form the verifier encloses), over `box`.
+struct FormulaEnclosures {
+  std::string written, normal_form;  ///< GiNaC's print of each
+  Enclosures of_written, of_normal_form;
+};
+FormulaEnclosures enclose_formula(const std::string& text,
+                                  const std::vector<std::string>& variables,
+                                  const IntervalVector& box, const std::string& where);
+
 }  // namespace asmc::lyapunov

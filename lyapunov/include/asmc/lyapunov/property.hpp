@@ -176,6 +176,21 @@ class MarginProperty : public Property {
     return out;
   }
 
+  /// The enclosures of the margins over `box` in `form`: natural (one interval evaluation),
+  /// mean value (f(c) + f'(box) (box - c), whole where a derivative is unbounded) or best
+  /// (their intersection), as check() uses them; `asmc verify --enclose` prints them.
+  std::vector<Interval> enclose(const IntervalVector& box, EnclosureForm form) const {
+    MarginSet<Interval> nat;
+    nat.evaluate_all = true;
+    f_(box, nat);
+    std::vector<Interval> m(nat.entries.size());
+    for (std::size_t j = 0; j < m.size(); ++j) m[j] = nat.entries[j].margin;
+    bool helped = false;
+    if (form != EnclosureForm::Natural && has_mean_value_form)
+      mean_value(box, m, form == EnclosureForm::MeanValue, helped);
+    return m;
+  }
+
   /// A functor declaring `static constexpr bool natural_only = true` (e.g. one that
   /// differentiates internally) is only evaluated in double and Interval.
   static constexpr bool has_mean_value_form = [] {
