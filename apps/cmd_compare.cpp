@@ -19,6 +19,7 @@
 #include "asmc/common/errors.hpp"
 #include "asmc/filippov/discrete_relay.hpp"
 #include "asmc/filippov/event_driven.hpp"
+#include "asmc/filippov/format.hpp"
 #include "asmc/filippov/regularization.hpp"
 
 namespace {
@@ -124,6 +125,9 @@ Loaded load(const Options& o) {
   if (!(L.opt.zeno_ratio < 1.0)) run.fail("zeno_ratio", "must lie in (0, 1)");
   L.opt.tangency_tol = run.positive("tangency_tol", L.opt.tangency_tol);
   L.opt.touch_tol = run.positive("touch_tol", L.opt.touch_tol);
+  L.opt.zeno_continue = run.boolean("zeno_continue", L.opt.zeno_continue);
+  L.opt.record_weights = true;  // the lambda and u_eq columns
+  L.opt.filippov_sets = true;   // events.json: filippov_set on entries into intersections
   check_work(run, L.opt, L.spec.states.size());
   if (auto reg = root.optional_section("regularization")) {
     const Eigen::VectorXd w = reg->vector("widths");
@@ -160,27 +164,76 @@ json num(double v) {
   return std::isfinite(v) ? json(v) : json(nullptr);
 }
 
-json run_json(const fl::EventDrivenResult& r, double wall_time_s) {
+/// events.json of one run: the common event fields (run_report.hpp) and, on sliding entries
+/// into an intersection, `filippov_set: {dimension, min, max}` (docs/filippov.md).
+json events_with_sets(const fl::EventDrivenResult& r) {
+  json a = asmc::app::events_json(r.events);
+  for (std::size_t i = 0; i < r.events.size(); ++i)
+    if (const auto& s = r.events[i].filippov_set; s && !s->empty)
+      a[i]["filippov_set"] = {
+          {"dimension", s->dimension}, {"min", vec(s->min)}, {"max", vec(s->max)}};
+  return a;
+}
+
+/// Sliding entries into an intersection, and those where Filippov's set is more than a point.
+json intersections_json(const fl::EventDrivenResult& r) {
+  long entries = 0, nonunique = 0;
+  for (const auto& e : r.events)
+    if (e.filippov_set) {
+      ++entries;
+      if (e.filippov_set->dimension > 0) ++nonunique;
+    }
+  return {{"entries", entries}, {"filippov_set_not_a_point", nonunique}};
+}
+
+json run_json(const fl::EventDrivenResult& r, fl::Construction c, double wall_time_s) {
   return {{"status", fl::to_string(r.status)},
+          {"selection", c == fl::Construction::Filippov ? "bilinear" : "equivalent_control"},
+          {"intersections", intersections_json(r)},
           {"wall_time_s", wall_time_s},
           {"t_final", r.t_final},
           {"x_final", vec(r.x_final)},
           {"sliding_final", r.final_sliding},
           {"zeno_time", num(r.zeno_time)},
+          {"zeno_continued", r.zeno_continued},
           {"max_surface_drift", r.max_drift},
           {"counters", asmc::app::counters_json(r.counters)}};
 }
 
+/// A CSV cell: the shortest round-trip decimal; empty for NaN (a weight or an equivalent
+/// input where the surface is not sliding).
+std::string cell(double v) {
+  return std::isnan(v) ? std::string() : fl::shortest(v);
+}
+
+/// filippov.csv / utkin.csv: t, the states, the sliding mask, lambda_<j> per surface (the
+/// weight while j slides, blank otherwise) and u_eq_<input> per switching input (the input
+/// (1 - lambda) u^- + lambda u^+ of its surface's weight while that surface slides, blank
+/// otherwise).
 void write_csv(const std::filesystem::path& p, const std::vector<std::string>& names,
+               const fl::DiscontinuousSystem& sys, const fl::FormulaSystemSpec& spec,
                const fl::EventDrivenResult& r) {
   std::ofstream f(p);
-  f << std::setprecision(17) << "t";
+  f << "t";
   for (const auto& n : names) f << "," << n;
-  f << ",sliding\n";
+  f << ",sliding";
+  const int k = sys.surface_count();
+  for (int j = 0; j < k; ++j) f << ",lambda_" << j;
+  for (const auto& in : spec.inputs) f << ",u_eq_" << in.name;
+  f << "\n";
+  Eigen::VectorXd u;
   for (std::size_t i = 0; i < r.t.size(); ++i) {
-    f << r.t[i];
-    for (int j = 0; j < r.x[i].size(); ++j) f << "," << r.x[i](j);
-    f << "," << r.sliding[i] << "\n";
+    f << cell(r.t[i]);
+    for (int j = 0; j < r.x[i].size(); ++j) f << "," << cell(r.x[i](j));
+    f << "," << r.sliding[i];
+    const Eigen::VectorXd& l = r.lambda[i];
+    for (int j = 0; j < k; ++j) f << "," << cell(l(j));
+    sys.blended_inputs(r.t[i], r.x[i],
+                       l.unaryExpr([](double v) { return std::isnan(v) ? 0.0 : v; }), u);
+    for (std::size_t a = 0; a < spec.inputs.size(); ++a)
+      f << ","
+        << (std::isnan(l(spec.inputs[a].surface)) ? std::string() : cell(u(static_cast<int>(a))));
+    f << "\n";
   }
 }
 
@@ -299,23 +352,20 @@ int run(const Options& o) {
   const auto names = sys->state_names();
 
   asmc::app::OutputDir out(o.out);
-  write_csv(out.file("filippov.csv"), names, F);
-  write_csv(out.file("utkin.csv"), names, U);
+  write_csv(out.file("filippov.csv"), names, *sys, L.spec, F);
+  write_csv(out.file("utkin.csv"), names, *sys, L.spec, U);
   const auto [maxd, maxd_t] = write_difference(out.file("difference.csv"), names, F, U, L.opt.t0);
   {
     std::ofstream f(out.file("events.json"));
-    f << json{{"filippov", asmc::app::events_json(F.events)},
-              {"utkin", asmc::app::events_json(U.events)}}
-             .dump(2)
-      << "\n";
+    f << json{{"filippov", events_with_sets(F)}, {"utkin", events_with_sets(U)}}.dump(2) << "\n";
   }
   json summary = {{"scenario", L.name},
                   {"file", o.scenario},
                   {"states", names},
                   {"affine_in_u", aff.jointly_affine},
                   {"nonaffine", aff.nonaffine},
-                  {"filippov", run_json(F, wall_F)},
-                  {"utkin", run_json(U, wall_U)},
+                  {"filippov", run_json(F, fl::Construction::Filippov, wall_F)},
+                  {"utkin", run_json(U, fl::Construction::Utkin, wall_U)},
                   {"max_pointwise_difference", maxd},
                   {"max_difference_at", maxd_t},
                   {"final_difference", (F.x_final - U.x_final).norm()}};
@@ -336,7 +386,7 @@ int run(const Options& o) {
             << F.counters.crossings << " crossings, " << F.counters.entries << " entries, "
             << F.counters.exits << " exits), Utkin " << fl::to_string(U.status)
             << "; affine in u: " << (aff.jointly_affine ? "yes" : "no")
-            << "; max |x_F - x_U| = " << maxd << " -> " << o.out << "\n";
+            << "; max |x_F - x_U| = " << fl::shortest(maxd) << " -> " << o.out << "\n";
   if (F.status != fl::RunStatus::Completed || U.status != fl::RunStatus::Completed) {
     std::cerr << "asmc compare: a run stopped before t_end (" << fl::to_string(F.status) << ", "
               << fl::to_string(U.status) << "): results written, see summary.json\n";

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "asmc/common/errors.hpp"
+#include "asmc/filippov/format.hpp"
 #include "asmc/filippov/predicates.hpp"
 
 namespace asmc::filippov {
@@ -96,6 +97,8 @@ class SlidingEquation {
   /// h_t of the sliding surfaces (0 unless they move).
   const Vec& htS() const { return htS_; }
   const std::vector<int>& idx() const { return idx_; }
+  /// The 2^m corner fields (Filippov construction only).
+  const std::vector<Vec>& corners() const { return corners_; }
 
   unsigned corner_pattern(unsigned cidx) const {
     unsigned p = pattern_;
@@ -242,9 +245,11 @@ SlidingSolution compute_sliding(const DiscontinuousSystem& sys, Construction c, 
           ok = true;
           break;
         }
+        // a rank-deficient Jacobian (a curve of weights with the same residual, e.g. where a
+        // surface's normal velocity vanishes for every weight): the minimum-norm step
         Eigen::FullPivLU<Mat> lu(J);
-        if (!lu.isInvertible()) break;
-        const Vec step = lu.solve(r);
+        const Vec step = lu.isInvertible() ? Vec(lu.solve(r))
+                                           : Vec(J.completeOrthogonalDecomposition().solve(r));
         l -= step;
         if (!l.allFinite() || l.cwiseAbs().maxCoeff() > 10.0) break;
         if (step.cwiseAbs().maxCoeff() < 1e-15) {
@@ -291,6 +296,92 @@ SlidingSolution compute_sliding(const DiscontinuousSystem& sys, Construction c, 
   return sol;
 }
 
+namespace {
+
+/// The vertices of { w >= 0 : A w = b }: every basic solution (a set of rank(A) columns with a
+/// unique solution of A_B w_B = b) that is non-negative, to the tolerance tol.
+std::vector<Vec> polytope_vertices(const Mat& A, const Vec& b, double tol) {
+  const int N = static_cast<int>(A.cols());
+  Eigen::FullPivLU<Mat> lu(A);
+  lu.setThreshold(1e-12);
+  const int r = static_cast<int>(lu.rank());
+  std::vector<Vec> verts;
+  for (unsigned cols = 1; cols < (1u << N); ++cols) {
+    if (std::popcount(cols) != r) continue;
+    Mat AB(A.rows(), r);
+    std::vector<int> idx;
+    for (int c = 0; c < N; ++c)
+      if ((cols >> c) & 1u) {
+        AB.col(static_cast<int>(idx.size())) = A.col(c);
+        idx.push_back(c);
+      }
+    Eigen::FullPivLU<Mat> lb(AB);
+    lb.setThreshold(1e-12);
+    if (lb.rank() < r) continue;
+    const Vec wB = AB.colPivHouseholderQr().solve(b);
+    if ((AB * wB - b).cwiseAbs().maxCoeff() > tol || wB.minCoeff() < -tol) continue;
+    Vec w = Vec::Zero(N);
+    for (int a = 0; a < r; ++a) w(idx[a]) = std::max(0.0, wB(a));
+    bool dup = false;
+    for (const Vec& q : verts) dup = dup || (q - w).cwiseAbs().maxCoeff() <= tol;
+    if (!dup) verts.push_back(w);
+  }
+  return verts;
+}
+
+/// The affine dimension of a set of points (rank of their differences to the first).
+int affine_dimension(const std::vector<Vec>& pts, double tol) {
+  if (pts.size() < 2) return 0;
+  Mat D(pts[0].size(), static_cast<int>(pts.size()) - 1);
+  for (std::size_t i = 1; i < pts.size(); ++i) D.col(static_cast<int>(i) - 1) = pts[i] - pts[0];
+  Eigen::FullPivLU<Mat> lu(D);
+  lu.setThreshold(tol / std::max(tol, D.cwiseAbs().maxCoeff()));
+  return static_cast<int>(lu.rank());
+}
+
+}  // namespace
+
+FilippovSet compute_filippov_set(const DiscontinuousSystem& sys, double t, const Vec& x,
+                                 unsigned pattern, unsigned sliding) {
+  const int m = std::popcount(sliding);
+  if (m < 1 || m > 4)
+    throw InputError("sliding",
+                     "the Filippov set is computed on 1 to 4 surfaces, got " + std::to_string(m));
+  SlidingEquation eq(sys, Construction::Filippov, t, x, pattern, sliding);
+  const auto& f = eq.corners();
+  const int N = static_cast<int>(f.size()), n = sys.dimension();
+  // A w = b: the m tangency conditions and sum w = 1
+  Mat A(m + 1, N);
+  Vec b(m + 1);
+  for (int c = 0; c < N; ++c) {
+    A.col(c).head(m) = eq.GS() * f[c];
+    A(m, c) = 1.0;
+  }
+  b.head(m) = -eq.htS();
+  b(m) = 1.0;
+  const double scale = 1.0 + A.cwiseAbs().maxCoeff();
+  const std::vector<Vec> w = polytope_vertices(A, b, 1e-10 * scale);
+  FilippovSet s;
+  if (w.empty()) return s;
+  s.empty = false;
+  double vmax = 0.0;
+  for (const Vec& wi : w) {
+    Vec v = Vec::Zero(n);
+    for (int c = 0; c < N; ++c) v += wi(c) * f[c];
+    vmax = std::max(vmax, v.cwiseAbs().maxCoeff());
+    bool dup = false;
+    for (const Vec& q : s.vertices) dup = dup || (q - v).cwiseAbs().maxCoeff() <= 1e-12 * scale;
+    if (!dup) s.vertices.push_back(v);
+  }
+  s.min = s.max = s.vertices[0];
+  for (const Vec& v : s.vertices) {
+    s.min = s.min.cwiseMin(v);
+    s.max = s.max.cwiseMax(v);
+  }
+  s.dimension = affine_dimension(s.vertices, 1e-10 * (1.0 + vmax));
+  return s;
+}
+
 Vec compute_mode_field(const DiscontinuousSystem& sys, Construction c, double t, const Vec& x,
                        unsigned pattern, unsigned sliding, const SlidingOptions& opt) {
   if (sliding == 0) {
@@ -300,7 +391,7 @@ Vec compute_mode_field(const DiscontinuousSystem& sys, Construction c, double t,
   }
   SlidingSolution s = compute_sliding(sys, c, t, x, pattern, sliding, opt);
   if (s.status == RootStatus::None)
-    throw NumericalFailure("no sliding weight at t = " + std::to_string(t) + " for construction " +
+    throw NumericalFailure("no sliding weight at t = " + shortest(t) + " for construction " +
                            to_string(c));
   return s.field;
 }

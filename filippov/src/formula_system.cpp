@@ -18,6 +18,10 @@ void DiscontinuousSystem::blended_field(double, const Vec&, const Vec&, Vec&, Ma
   throw InputError("", "this system has no input form (2.32): Utkin's construction needs f(x, u)");
 }
 
+void DiscontinuousSystem::blended_inputs(double, const Vec&, const Vec&, Vec& u) const {
+  u.resize(0);
+}
+
 std::vector<std::string> DiscontinuousSystem::state_names() const {
   std::vector<std::string> n;
   for (int i = 0; i < dimension(); ++i) n.push_back("x" + std::to_string(i + 1));
@@ -165,6 +169,17 @@ class FormulaSystem final : public DiscontinuousSystem {
         for (int i = 0; i < m; ++i)
           if (!dfdu_[r][i].is_zero())
             (*dfdl)(r, surf_of_[i]) += dfdu_[r][i].eval<double>(span(), stack_) * du_(i);
+    }
+  }
+
+  void blended_inputs(double t, const Vec& x, const Vec& lambda, Vec& u) const override {
+    load(t, x);
+    const int m = static_cast<int>(um_.size());
+    u.resize(m);
+    for (int i = 0; i < m; ++i) {
+      const double l = lambda(surf_of_[i]);
+      u(i) =
+          (1.0 - l) * um_[i].eval<double>(span(), stack_) + l * up_[i].eval<double>(span(), stack_);
     }
   }
 

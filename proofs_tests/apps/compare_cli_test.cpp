@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "asmc_test/rc.hpp"
@@ -111,20 +112,116 @@ TEST_CASE("asmc compare: bad formula -> exit 2, file, key and column, no output"
   CHECK(!fs::exists(out / "summary.json"));
 }
 
-TEST_CASE("asmc compare: twisting scenario stops on Zeno, exit 3, accumulation time reported",
+TEST_CASE("asmc compare: twisting scenario continues at the origin after the Zeno accumulation",
           "[zeno][filippov][cli]") {
   const fs::path out = fresh_dir("twisting");
   const std::string scen = std::string(ASMC_SOURCE_DIR) + "/scenarios/compare/twisting.toml";
-  REQUIRE(run("compare " + scen + " --out " + out.string() + " --no-figure") == 3);
+  REQUIRE(run("compare " + scen + " --out " + out.string() + " --no-figure") == 0);
   const auto s = read_json(out / "summary.json");
   const double q = std::sqrt(1.0 / 3.0), t_acc = (1.0 / 3.0 + q) / (1 - q);
   for (const char* c : {"filippov", "utkin"}) {
-    CHECK(s[c]["status"] == "zeno");
-    CHECK(std::abs(s[c]["zeno_time"].get<double>() - t_acc) < 1e-9);
-    CHECK(s[c]["counters"]["sliding_entries"] == 0);
+    INFO(c);
+    CHECK(s[c]["status"] == "completed");
+    CHECK(s[c]["zeno_continued"] == true);
+    CHECK(std::abs(s[c]["zeno_time"].get<double>() - t_acc) < 1e-12);
+    CHECK(s[c]["t_final"].get<double>() == 4.0);
+    CHECK(std::abs(s[c]["x_final"][0].get<double>()) < 1e-12);
+    CHECK(std::abs(s[c]["x_final"][1].get<double>()) < 1e-12);
+    CHECK(s[c]["sliding_final"] == 3);
   }
   const auto ev = read_json(out / "events.json");
-  CHECK(ev["filippov"].back()["kind"] == "zeno");
+  bool zeno = false;
+  for (const auto& e : ev["filippov"])
+    if (e["kind"] == "zeno") {
+      zeno = true;
+      // the text carries the accumulation time in full precision
+      const std::string d = e["detail"];
+      const auto at = d.find("time ");
+      REQUIRE(at != std::string::npos);
+      CHECK(std::stod(d.substr(at + 5)) == s["filippov"]["zeno_time"].get<double>());
+    }
+  CHECK(zeno);
+  // the trajectory CSV goes on to t_end: the last row is t = 4 at the origin
+  std::ifstream csv(out / "filippov.csv");
+  std::string line, last;
+  while (std::getline(csv, line)) last = line;
+  CHECK(last.rfind("4,", 0) == 0);
+  // zeno_continue = false: the run stops at the accumulation, exit 3
+  const fs::path stop = fresh_dir("twisting-stop");
+  REQUIRE(run("compare " + scen + " --out " + stop.string() +
+              " --no-figure --set run.zeno_continue=false") == 3);
+  const auto st = read_json(stop / "summary.json");
+  CHECK(st["filippov"]["status"] == "zeno");
+  CHECK(st["filippov"]["t_final"].get<double>() < t_acc);
+  CHECK(std::abs(st["filippov"]["zeno_time"].get<double>() - t_acc) < 1e-9);
+}
+
+TEST_CASE("asmc compare: lambda and u_eq columns, x' = -sign(x) + a slides with lambda (1+a)/2",
+          "[eq2.31][eq2.36][filippov][cli]") {
+  // quadratic.toml: x1' = u + a, a = 1/2, u = 1 (x1 < 0) / -1 (x1 > 0), entry at t = 2/3.
+  // On x1 = 0: (1 - l)(1 + a) + l (a - 1) = 0, l = (1 + a)/2 = 3/4 (both constructions:
+  // x1' is affine in u), u_eq = (1 - l) - l = -a = -1/2. Before the entry: blank cells.
+  const std::string scen = std::string(ASMC_SOURCE_DIR) + "/scenarios/compare/quadratic.toml";
+  const fs::path out = fresh_dir("quadratic-lambda");
+  REQUIRE(run("compare " + scen + " --out " + out.string() + " --no-figure") == 0);
+  for (const char* file : {"filippov.csv", "utkin.csv"}) {
+    INFO(file);
+    std::ifstream csv(out / file);
+    std::string line;
+    std::getline(csv, line);
+    CHECK(line == "t,x1,x2,sliding,lambda_0,u_eq_u");
+    int before = 0, on = 0;
+    while (std::getline(csv, line)) {
+      std::vector<std::string> c;
+      std::stringstream ss(line);
+      for (std::string v; std::getline(ss, v, ',');) c.push_back(v);
+      if (line.back() == ',') c.push_back("");
+      REQUIRE(c.size() == 6);
+      const double t = std::stod(c[0]);
+      if (c[3] == "0") {
+        CHECK(t < 2.0 / 3.0 + 1e-12);
+        CHECK(c[4].empty());
+        CHECK(c[5].empty());
+        ++before;
+        continue;
+      }
+      ++on;
+      CHECK(t > 2.0 / 3.0 - 1e-12);
+      CHECK(std::abs(std::stod(c[4]) - 0.75) < 1e-12);
+      CHECK(std::abs(std::stod(c[5]) + 0.5) < 1e-12);
+    }
+    CHECK(before > 10);
+    CHECK(on > 10);
+  }
+}
+
+TEST_CASE("asmc compare: Filippov set on an intersection is a segment, bilinear selection",
+          "[codim2][filippov_set][filippov][cli]") {
+  // scenarios/compare/intersection.toml: at the origin, t = 2, tangency leaves
+  // x3' = 2 s, s in [0, 1/2] (derivation in the scenario); bilinear and Utkin take 1/2
+  const std::string scen = std::string(ASMC_SOURCE_DIR) + "/scenarios/compare/intersection.toml";
+  const fs::path out = fresh_dir("intersection");
+  REQUIRE(run("compare " + scen + " --out " + out.string() + " --no-figure") == 0);
+  const auto s = read_json(out / "summary.json");
+  CHECK(s["filippov"]["selection"] == "bilinear");
+  CHECK(s["utkin"]["selection"] == "equivalent_control");
+  CHECK(s["filippov"]["intersections"]["entries"] == 1);
+  CHECK(s["filippov"]["intersections"]["filippov_set_not_a_point"] == 1);
+  for (const char* c : {"filippov", "utkin"})
+    CHECK(std::abs(s[c]["x_final"][2].get<double>() - 0.5) < 1e-10);
+  const auto ev = read_json(out / "events.json");
+  int with_set = 0;
+  for (const auto& e : ev["filippov"]) {
+    if (!e.contains("filippov_set")) continue;
+    ++with_set;
+    CHECK(e["kind"] == "sliding_entry");
+    CHECK(std::abs(e["t"].get<double>() - 2.0) < 1e-12);
+    const auto& f = e["filippov_set"];
+    CHECK(f["dimension"] == 1);
+    CHECK(std::abs(f["min"][2].get<double>()) < 1e-12);
+    CHECK(std::abs(f["max"][2].get<double>() - 1.0) < 1e-12);
+  }
+  CHECK(with_set == 1);
 }
 
 TEST_CASE("asmc compare: [run] zeno_window, zeno_ratio, tangency_tol, touch_tol are keys",
@@ -132,9 +229,11 @@ TEST_CASE("asmc compare: [run] zeno_window, zeno_ratio, tangency_tol, touch_tol 
   const std::string scen = std::string(ASMC_SOURCE_DIR) + "/scenarios/compare/twisting.toml";
   // a shorter window detects the accumulation after fewer events: an earlier stop
   const fs::path d24 = fresh_dir("twisting-w24"), d6 = fresh_dir("twisting-w6");
-  REQUIRE(run("compare " + scen + " --out " + d24.string() + " --no-figure") == 3);
+  REQUIRE(run("compare " + scen + " --out " + d24.string() +
+              " --no-figure --set run.zeno_continue=false") == 3);
   REQUIRE(run("compare " + scen + " --out " + d6.string() +
-              " --no-figure --set run.zeno_window=6 --set run.tangency_tol=1e-8 --set "
+              " --no-figure --set run.zeno_continue=false --set run.zeno_window=6 --set "
+              "run.tangency_tol=1e-8 --set "
               "run.touch_tol=1e-8 --set run.zeno_ratio=0.9") == 3);
   const auto s24 = read_json(d24 / "summary.json"), s6 = read_json(d6 / "summary.json");
   CHECK(s6["filippov"]["t_final"].get<double>() < s24["filippov"]["t_final"].get<double>());

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Predicates (2.29) and constructions (2.31), (2.36), codimension 1 and 2.
+#include <array>
 #include <cmath>
 
 #include "asmc/common/errors.hpp"
@@ -21,6 +22,19 @@ TEST_CASE("(2.29) classification of a surface point", "[eq2.29][filippov]") {
   CHECK(classify_surface_point(1e-12, -3.0, 1e-9) == SurfaceRegion::Tangent);
   CHECK(is_attracting_sliding(0.5, -0.5));
   CHECK_FALSE(is_attracting_sliding(0.5, 0.5));
+}
+
+TEST_CASE("touch rule: a minimum within the threshold is a touch only after a start above it",
+          "[eq2.29][filippov][touch]") {
+  CHECK(classify_witness_minimum(1.0, 2.0, 1e-9) == WitnessMinimum::Clear);
+  CHECK(classify_witness_minimum(1.0, 5e-10, 1e-9) == WitnessMinimum::Touch);
+  CHECK(classify_witness_minimum(1.0, -5e-10, 1e-9) == WitnessMinimum::Touch);
+  CHECK(classify_witness_minimum(1.0, -2e-9, 1e-9) == WitnessMinimum::HiddenCrossing);
+  // starting on the zero (a departure from an event at the step start): not a touch, either
+  // sign of the rounding-level start
+  CHECK(classify_witness_minimum(6e-17, 1e-30, 1e-9) == WitnessMinimum::Clear);
+  CHECK(classify_witness_minimum(1e-9, 0.0, 1e-9) == WitnessMinimum::Clear);
+  CHECK(classify_witness_minimum(6e-17, -2e-9, 1e-9) == WitnessMinimum::HiddenCrossing);
 }
 
 TEST_CASE("(2.31) Filippov weight: tangent combination, normalization cancels",
@@ -151,4 +165,75 @@ TEST_CASE("formula system: bad input names file, key and column", "[filippov][in
   Vec ht;
   moving->surface_rates(1.5, Vec::Constant(1, 0.0), ht);
   CHECK(ht(0) == Approx(-3.0).epsilon(1e-15));
+}
+
+namespace {
+/// Four corner fields on h = (x1, x2) in R^3 (pattern bit 0: x1 > 0, bit 1: x2 > 0):
+/// f_00 = (c1, c2, a0), f_01 = (-c1, c2, a1), f_10 = (c1, -c2, a2), f_11 = (-c1, -c2, a3).
+/// Tangency forces w_00 = w_11 = s, w_01 = w_10 = 1/2 - s, s in [0, 1/2], so the sliding
+/// velocity is (0, 0, s (a0 + a3) + (1/2 - s)(a1 + a2)): the segment between (a0 + a3)/2 and
+/// (a1 + a2)/2, a point when a0 + a3 = a1 + a2 (as for every field affine in u).
+FormulaSystemSpec four_corners(int c1, int c2, const std::array<int, 4>& a) {
+  auto s = [](int v) { return std::to_string(v); };
+  return piecewise_system({"x1", "x2", "x3"}, {"x1", "x2"},
+                          {{s(c1), s(c2), s(a[0])},
+                           {s(-c1), s(c2), s(a[1])},
+                           {s(c1), s(-c2), s(a[2])},
+                           {s(-c1), s(-c2), s(a[3])}});
+}
+}  // namespace
+
+TEST_CASE("codim 2: the Filippov set of four corner fields is a segment or a point",
+          "[codim2][filippov_set][filippov]") {
+  SECTION("a = (2, 0, 0, 0): the segment [0, 1] of x3' (the bilinear selection takes 1/2)") {
+    auto sys = make_formula_system(four_corners(1, 1, {2, 0, 0, 0}));
+    const FilippovSet F = compute_filippov_set(*sys, 0.0, Vec::Zero(3), 0, 3);
+    REQUIRE_FALSE(F.empty);
+    CHECK(F.dimension == 1);
+    CHECK(F.vertices.size() == 2);
+    CHECK(std::abs(F.min(2)) < 1e-15);
+    CHECK(std::abs(F.max(2) - 1.0) < 1e-15);
+    CHECK(F.max.head(2).cwiseAbs().maxCoeff() < 1e-15);
+    CHECK(F.min.head(2).cwiseAbs().maxCoeff() < 1e-15);
+    const SlidingSolution B =
+        compute_sliding(*sys, Construction::Filippov, 0.0, Vec::Zero(3), 0, 3);
+    REQUIRE(B.status == RootStatus::Unique);
+    CHECK(std::abs(B.field(2) - 0.5) < 1e-14);
+  }
+  SECTION("the affine two-surface system of test problem 4: a point") {
+    auto sys = make_formula_system(input_system({"x1", "x2", "x3"}, {"x1", "x2"},
+                                                {"u1 + 1/2", "u2 - 1/2", "u1 + 2*u2"}, {"u1", "u2"},
+                                                {{"1", "-1"}, {"1", "-1"}}));
+    const FilippovSet F = compute_filippov_set(*sys, 0.0, Vec::Zero(3), 0, 3);
+    REQUIRE_FALSE(F.empty);
+    CHECK(F.dimension == 0);
+    CHECK(std::abs(F.min(2) - 0.5) < 1e-15);  // u = (-1/2, 1/2): x3' = 1/2
+    CHECK(std::abs(F.max(2) - 0.5) < 1e-15);
+  }
+  SECTION("no tangent vector in the hull: empty") {
+    // every corner field has x1' = 1: nothing is tangent to x1 = 0
+    auto sys = make_formula_system(
+        piecewise_system({"x1", "x2", "x3"}, {"x1", "x2"},
+                         {{"1", "1", "0"}, {"1", "1", "0"}, {"1", "-1", "0"}, {"1", "-1", "0"}}));
+    CHECK(compute_filippov_set(*sys, 0.0, Vec::Zero(3), 0, 3).empty);
+  }
+  rc::prop("range [(a1+a2)/2, (a0+a3)/2] of x3', dimension 1 unless equal", [] {
+    const int c1 = *rc::gen::inRange(1, 6), c2 = *rc::gen::inRange(1, 6);
+    std::array<int, 4> a;
+    for (int& v : a) v = *rc::gen::inRange(-20, 21);
+    auto sys = make_formula_system(four_corners(c1, c2, a));
+    const FilippovSet F = compute_filippov_set(*sys, 0.0, Vec::Zero(3), 0, 3);
+    RC_ASSERT(!F.empty);
+    const double p = 0.5 * (a[0] + a[3]), q = 0.5 * (a[1] + a[2]);
+    RC_ASSERT(F.dimension == (p == q ? 0 : 1));
+    RC_ASSERT(std::abs(F.min(2) - std::min(p, q)) <= 1e-13);
+    RC_ASSERT(std::abs(F.max(2) - std::max(p, q)) <= 1e-13);
+    RC_ASSERT(F.min.head(2).cwiseAbs().maxCoeff() <= 1e-13);
+    RC_ASSERT(F.max.head(2).cwiseAbs().maxCoeff() <= 1e-13);
+    // the bilinear selection (lambda = (1/2, 1/2): x3' = mean of a) lies in the set
+    const SlidingSolution B =
+        compute_sliding(*sys, Construction::Filippov, 0.0, Vec::Zero(3), 0, 3);
+    RC_ASSERT(B.status == RootStatus::Unique);
+    RC_ASSERT(std::abs(B.field(2) - 0.25 * (a[0] + a[1] + a[2] + a[3])) <= 1e-12);
+  });
 }

@@ -149,12 +149,20 @@ TEST_CASE("Zeno: twisting x'' = -2 sign(x) - sign(x') accumulates at the closed-
   const double a = 2, b = 1, q = std::sqrt((a - b) / (a + b));
   const double t_acc = (1 / (a + b) + q / (a - b)) / (1 - q);
   const Vec x0 = (Vec(2) << 0.0, 1.0).finished();
-  const auto r = integrate_event_driven(*sys, Construction::Filippov, x0, options(5.0));
+  auto stop = options(5.0);
+  stop.zeno_continue = false;
+  const auto r = integrate_event_driven(*sys, Construction::Filippov, x0, stop);
   REQUIRE(r.status == RunStatus::Zeno);
+  CHECK_FALSE(r.zeno_continued);
   CHECK(r.events.back().kind == EventKind::Zeno);
   CHECK(std::abs(r.zeno_time - t_acc) < 1e-9);
   CHECK(r.t_final < t_acc);
   CHECK(r.counters.crossings >= 24);
+  // the event's text carries the time in full (shortest round trip), not 6 digits
+  const std::string& d = r.events.back().detail;
+  const auto at = d.find("time ");
+  REQUIRE(at != std::string::npos);
+  CHECK(std::stod(d.substr(at + 5)) == r.zeno_time);
   // first crossing of v = 0 at t = 1/3, of x = 0 at 1/3 + q
   REQUIRE(r.events.size() > 2);
   CHECK(std::abs(r.events[0].t - 1.0 / 3.0) < 1e-12);
@@ -168,6 +176,53 @@ TEST_CASE("Zeno: twisting x'' = -2 sign(x) - sign(x') accumulates at the closed-
   CHECK(m.status == RunStatus::MaxEvents);
   CHECK(m.events.size() == 41);
   CHECK(m.events.back().kind == EventKind::MaxEvents);
+}
+
+TEST_CASE("Zeno continuation: twisting goes on at the origin after the accumulation time",
+          "[zeno][filippov]") {
+  // The Filippov solution reaches the origin at t_acc (closed form above) and stays there:
+  // at x = v = 0 the hull {(0, +-a +- b)} contains 0 (a > b), sliding on both surfaces.
+  auto pieces = make_formula_system(piecewise_system(
+      {"x", "v"}, {"x", "v"}, {{"v", "a + b"}, {"v", "-a + b"}, {"v", "a - b"}, {"v", "-a - b"}},
+      {{"a", 2.0}, {"b", 1.0}}));
+  auto inputs =
+      make_formula_system(input_system({"x", "v"}, {"x", "v"}, {"v", "u1 + u2"}, {"u1", "u2"},
+                                       {{"a", "-a"}, {"b", "-b"}}, {{"a", 2.0}, {"b", 1.0}}));
+  const double q = std::sqrt(1.0 / 3.0), t_acc = (1.0 / 3.0 + q) / (1 - q);
+  const Vec x0 = (Vec(2) << 0.0, 1.0).finished();
+  struct Case {
+    const DiscontinuousSystem* sys;
+    Construction c;
+  };
+  for (const Case& k :
+       {Case{pieces.get(), Construction::Filippov}, Case{inputs.get(), Construction::Filippov},
+        Case{inputs.get(), Construction::Utkin}}) {
+    auto o = options(5.0);
+    o.sample_dt = 0.01;
+    const auto r = integrate_event_driven(*k.sys, k.c, x0, o);
+    INFO(to_string(k.c) << (k.sys->has_inputs() ? " input form" : " pieces"));
+    REQUIRE(r.status == RunStatus::Completed);
+    CHECK(r.zeno_continued);
+    CHECK(std::abs(r.zeno_time - t_acc) < 1e-12);
+    CHECK(r.t_final == 5.0);
+    CHECK(r.final_sliding == 3u);
+    CHECK(r.x_final.cwiseAbs().maxCoeff() < 1e-12);
+    const auto z = of_kind(r, EventKind::Zeno);
+    REQUIRE(z.size() == 1);
+    const auto entries = of_kind(r, EventKind::SlidingEntry);
+    REQUIRE(entries.size() == 1);
+    CHECK(entries[0]->t == r.zeno_time);
+    CHECK(entries[0]->sliding == 3u);
+    // every sample past the accumulation sits at the origin, sliding on both surfaces
+    int after = 0;
+    for (std::size_t i = 0; i < r.t.size(); ++i)
+      if (r.t[i] > t_acc) {
+        ++after;
+        CHECK(r.x[i].cwiseAbs().maxCoeff() < 1e-12);
+        CHECK(r.sliding[i] == 3u);
+      }
+    CHECK(after >= 280);  // (5 - 2.1547) / 0.01 samples
+  }
 }
 
 TEST_CASE("property (2.34)=(2.36): random affine-in-u systems, Filippov run == Utkin run",
@@ -193,6 +248,62 @@ TEST_CASE("property (2.34)=(2.36): random affine-in-u systems, Filippov run == U
       d = std::max(d, (F.x[i] - U.x[i]).cwiseAbs().maxCoeff());
     RC_ASSERT(d < 1e-8);
   });
+}
+
+namespace {
+/// Events of two runs: the same kinds on the same surfaces, times within tol.
+void require_same_events(const EventDrivenResult& F, const EventDrivenResult& U, double tol) {
+  RC_ASSERT(F.events.size() == U.events.size());
+  for (std::size_t i = 0; i < F.events.size(); ++i) {
+    RC_ASSERT(F.events[i].kind == U.events[i].kind);
+    RC_ASSERT(F.events[i].surface == U.events[i].surface);
+    RC_ASSERT(std::abs(F.events[i].t - U.events[i].t) <= tol);
+  }
+}
+}  // namespace
+
+TEST_CASE("touch rule: affine systems give the same event list in both constructions",
+          "[eq2.34][filippov][touch]") {
+  // jointly affine f(t, x, u): Filippov's and Utkin's fields coincide identically, so the two
+  // runs must report the same events (kinds, surfaces; times to 1e-12). The ramp forcing c t
+  // makes sliding end with lambda reaching 0 or 1, where the solution leaves the surface
+  // tangentially (h has a double zero at the exit: the case where a rounding-level dip after
+  // the exit was reported as a `touch` in one construction only).
+  rc::prop("same kinds, surfaces, times", [] {
+    const Vec p = *asmc_test::vector_in(4, -1.0, 1.0);
+    const Vec x0 = *asmc_test::vector_in(2, -1.0, 1.0);
+    std::vector<std::pair<std::string, double>> params;
+    for (int i = 0; i < 4; ++i) params.push_back({"p" + std::to_string(i), p(i)});
+    auto sys = make_formula_system(input_system(
+        {"x1", "x2"}, {"x1"}, {"u + p0*t + p1*x2", "p2 + p3*u"}, {"u"}, {{"1", "-1"}}, params));
+    auto o = options(4.0);
+    o.sample_dt = 0.05;
+    const auto F = integrate_event_driven(*sys, Construction::Filippov, x0, o);
+    const auto U = integrate_event_driven(*sys, Construction::Utkin, x0, o);
+    RC_ASSERT(F.status == U.status);
+    require_same_events(F, U, 1e-12);
+  });
+  SECTION("the ramp relay (test problem 1) and the weight touch (test problem 9)") {
+    auto ramp = make_formula_system(input_system({"x"}, {"x"}, {"u + t/4"}, {"u"}, {{"1", "-1"}}));
+    auto touch = make_formula_system(
+        input_system({"x"}, {"x"}, {"u + 1 - (t - 2)^2/4"}, {"u"}, {{"1", "-1"}}));
+    for (double max_dt : {0.0, 0.7, 5.0}) {
+      auto o = options(6.0);
+      o.max_dt = max_dt;
+      for (const auto& [sys, x] :
+           {std::make_pair(ramp.get(), 1.0), std::make_pair(touch.get(), 0.0)}) {
+        const auto F = integrate_event_driven(*sys, Construction::Filippov, Vec::Constant(1, x), o);
+        const auto U = integrate_event_driven(*sys, Construction::Utkin, Vec::Constant(1, x), o);
+        INFO("max_dt " << max_dt << " x0 " << x);
+        REQUIRE(F.events.size() == U.events.size());
+        CHECK(of_kind(F, EventKind::Touch).empty());
+        for (std::size_t i = 0; i < F.events.size(); ++i) {
+          CHECK(F.events[i].kind == U.events[i].kind);
+          CHECK(std::abs(F.events[i].t - U.events[i].t) <= 1e-12);
+        }
+      }
+    }
+  }
 }
 
 TEST_CASE("regularizations: hysteresis -> Filippov, boundary layer -> Utkin",
@@ -392,4 +503,31 @@ TEST_CASE("narrow graze: a dip under a surface of 1/500 of a step is found, both
     }
     CHECK(r.x_final(0) == Approx(2.0).margin(1e-12));
   }
+}
+
+TEST_CASE("codim 2: the sliding entry on an intersection carries the Filippov set",
+          "[codim2][filippov_set][filippov]") {
+  // Corner fields f_00 = (1, 1, 2), f_01 = (-1, 1, 0), f_10 = (1, -1, 0), f_11 = (-1, -1, 0)
+  // (bit 0: x1 > 0, bit 1: x2 > 0), x(0) = (1, 2, 0): x1 = 0 at t = 1 (x = (0, 1, 0)), sliding
+  // on x1 with weight 1/2 and velocity (0, -1, 0), x2 = 0 at t = 2 at the origin. There
+  // tangency forces w_00 = w_11 = s, w_01 = w_10 = 1/2 - s: x3' = 2 s in [0, 1], a segment;
+  // the bilinear selection is lambda = (1/2, 1/2), x3' = 1/2, so x3(3) = 1/2.
+  auto sys = make_formula_system(
+      piecewise_system({"x1", "x2", "x3"}, {"x1", "x2"},
+                       {{"1", "1", "2"}, {"-1", "1", "0"}, {"1", "-1", "0"}, {"-1", "-1", "0"}}));
+  const Vec x0 = (Vec(3) << 1.0, 2.0, 0.0).finished();
+  auto o = options(3.0);
+  o.filippov_sets = true;
+  const auto r = integrate_event_driven(*sys, Construction::Filippov, x0, o);
+  REQUIRE(r.status == RunStatus::Completed);
+  const auto entries = of_kind(r, EventKind::SlidingEntry);
+  REQUIRE(entries.size() == 2);
+  CHECK_FALSE(entries[0]->filippov_set.has_value());  // one surface: always a point
+  REQUIRE(entries[1]->filippov_set.has_value());
+  CHECK(std::abs(entries[1]->t - 2.0) < 1e-12);
+  const FilippovSet& F = *entries[1]->filippov_set;
+  CHECK(F.dimension == 1);
+  CHECK(std::abs(F.min(2)) < 1e-12);
+  CHECK(std::abs(F.max(2) - 1.0) < 1e-12);
+  CHECK(std::abs(r.x_final(2) - 0.5) < 1e-10);
 }

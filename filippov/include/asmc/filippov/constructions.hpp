@@ -63,6 +63,25 @@ SlidingSolution compute_sliding(const DiscontinuousSystem& sys, Construction c, 
                                 const Vec& x, unsigned pattern, unsigned sliding,
                                 const SlidingOptions& opt = {});
 
+/// Filippov's set of sliding vectors on the intersection of the surfaces of `sliding` (the
+/// others on the side of `pattern`): F(t, x) = { sum_c w_c f_c : w >= 0, sum_c w_c = 1,
+/// grad h_S . v + h_t = 0 } over the 2^m corner fields f_c. With 2^m weights and m + 1
+/// equations the weights form a polytope (for m = 2 a segment or a point); its vertices are
+/// found exactly (every basic solution of the equations, checked for w >= 0), and the set of
+/// vectors is the convex hull of their images. Linear functions attain their extremes at
+/// vertices, so `min` and `max` are the exact component ranges.
+struct FilippovSet {
+  bool empty = true;          ///< no vector of the hull is tangent (no sliding in Filippov's sense)
+  int dimension = -1;         ///< affine dimension of the set of vectors: 0 = a unique vector
+  Vec min, max;               ///< per component: the range of the sliding velocity
+  std::vector<Vec> vertices;  ///< the extreme sliding vectors
+};
+
+/// The Filippov set of the sliding mode (pattern, sliding) at (t, x), for 1 <= m <= 4
+/// surfaces (2^m corner fields). Throws InputError for an empty sliding set or m > 4.
+FilippovSet compute_filippov_set(const DiscontinuousSystem& sys, double t, const Vec& x,
+                                 unsigned pattern, unsigned sliding);
+
 /// The field of the mode (pattern, sliding) at (t, x): f_pattern if sliding = 0, else the
 /// selected sliding field.
 Vec compute_mode_field(const DiscontinuousSystem& sys, Construction c, double t, const Vec& x,

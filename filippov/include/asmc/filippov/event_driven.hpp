@@ -18,9 +18,10 @@
 /// spacing is not missed), and located by TOMS 748 on the rate or Brent's minimizer. While sliding,
 /// lambda_j leaving [0,1] is a sliding exit to the side whose field has become tangent (lambda_j =
 /// 0: h_j < 0 side). A run stops on a Zeno accumulation (events whose spacing shrinks
-/// geometrically, the accumulation time extrapolated) or on the maximum number of events, and says
-/// so.
+/// geometrically, the accumulation time extrapolated; by default it continues on the sliding set
+/// after the accumulation point) or on the maximum number of events, and says so.
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,10 @@ struct Event {
   Vec x;
   unsigned pattern = 0, sliding = 0;  ///< the mode after the event
   std::string detail;
+  /// with EventDrivenOptions::filippov_sets, sliding entries on an intersection (2 to 4
+  /// surfaces): Filippov's set of sliding vectors there (constructions.hpp), whichever
+  /// construction is followed
+  std::optional<FilippovSet> filippov_set;
 };
 
 struct Counters {
@@ -74,6 +79,16 @@ struct EventDrivenOptions {
   /// Zeno: this many consecutive events whose spacing shrinks by the ratio below
   int zeno_window = 24;
   double zeno_ratio = 0.98;
+  /// after a Zeno accumulation, continue on the sliding set of the surfaces the accumulating
+  /// events were on (the state projected onto it at the extrapolated accumulation time), as
+  /// the Filippov solution does; false: stop there with status Zeno
+  bool zeno_continue = true;
+  /// record the sliding weights at every sample (EventDrivenResult::lambda; one weight solve
+  /// per sample while sliding)
+  bool record_weights = false;
+  /// attach Filippov's set (compute_filippov_set: 2^m corner field evaluations) to every
+  /// sliding entry into an intersection of 2 to 4 surfaces (Event::filippov_set)
+  bool filippov_sets = false;
   /// normal velocities below this times |grad h_j| max(|f_1|, |f_2|) count as zero (tangency)
   double tangency_tol = 1e-9;
   /// touch-and-return: an interior minimum of |h_j| within a step counts as a touch (h_j = 0
@@ -90,10 +105,14 @@ struct EventDrivenResult {
   std::vector<double> t;  ///< samples
   std::vector<Vec> x;
   std::vector<unsigned> sliding;  ///< sliding set at each sample
+  /// with record_weights, the weight of each surface at each sample (k entries): lambda_j
+  /// (2.31)/(2.36) of the followed construction on the sliding surfaces, NaN on the others
+  std::vector<Vec> lambda;
   std::vector<Event> events;
   Counters counters;
   double zeno_time = std::numeric_limits<double>::quiet_NaN();  ///< extrapolated accumulation time
-  double max_drift = 0.0;  ///< largest |h_j| on a sliding surface at a step end
+  bool zeno_continued = false;  ///< the run went on past the accumulation on the sliding set
+  double max_drift = 0.0;       ///< largest |h_j| on a sliding surface at a step end
   std::string message;
 };
 

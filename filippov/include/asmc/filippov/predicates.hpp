@@ -38,6 +38,27 @@ constexpr bool is_in_hull(double lambda, double tol = 0.0) {
   return lambda >= -tol && lambda <= 1.0 + tol;
 }
 
+/// What an interior minimum of a witness (a surface's signed h_j, or a sliding weight lambda_j or
+/// 1 - lambda_j) inside one step means, the witness being positive at both step ends.
+enum class WitnessMinimum {
+  Clear,          ///< above the threshold, or a departure: nothing to report
+  Touch,          ///< reached 0 (within the threshold) and returned: touch-and-return
+  HiddenCrossing  ///< went below minus the threshold: a zero inside the step, an event
+};
+
+/// The touch rule, one for both constructions (docs/filippov.md, "Touch-and-return"):
+/// g_start is the witness at the step start, g_min its interior minimum. A minimum within the
+/// threshold of 0 is a touch only if the witness started above the threshold: a witness that
+/// starts on its zero (the step begins at an event on that surface or weight, for instance the
+/// tangential departure after a sliding exit) is departing, and whether rounding puts its first
+/// values at +1e-17 or -1e-17 must not decide the event list.
+constexpr WitnessMinimum classify_witness_minimum(double g_start, double g_min, double threshold) {
+  if (g_min > threshold) return WitnessMinimum::Clear;
+  if (g_min < -threshold) return WitnessMinimum::HiddenCrossing;
+  if (g_start <= threshold) return WitnessMinimum::Clear;
+  return WitnessMinimum::Touch;
+}
+
 std::string to_string(SurfaceRegion r);
 
 }  // namespace asmc::filippov

@@ -44,6 +44,9 @@ class DiscontinuousSystem {
   virtual bool has_inputs() const { return false; }
   /// f(t, x, u(lambda)); `dfdl` (n x k), if not null, receives d f / d lambda.
   virtual void blended_field(double t, const Vec& x, const Vec& lambda, Vec& dx, Mat* dfdl) const;
+  /// The switching inputs u(lambda), u_i = (1 - lambda_j(i)) u_i^- + lambda_j(i) u_i^+ (2.36), in
+  /// input order; empty for a system without input form.
+  virtual void blended_inputs(double t, const Vec& x, const Vec& lambda, Vec& u) const;
   /// True when f is affine in the inputs jointly (Filippov and Utkin then coincide).
   virtual bool affine_in_inputs() const { return false; }
   /// Names of the state components (CSV headers).
