@@ -53,7 +53,7 @@ void check_work(const asmc::app::TomlSection& run, const fl::EventDrivenOptions&
                               estimate(samples * bytes_per_sample / 1e9) +
                               " GB held for the two runs): more than 1e6 samples over [t0, "
                               "t_end]; raise sample_dt or shorten [t0, t_end]");
-  const double steps = span / opt.max_dt;
+  const double steps = opt.max_dt > 0 ? span / opt.max_dt : 0.0;  // no cap: no step count
   if (!(steps <= kMaxSteps))
     run.fail("max_dt", "(t_end - t0) / max_dt = " + estimate(steps) +
                            " steps: more than 1e8 steps of max_dt over [t0, t_end]; raise "
@@ -117,7 +117,8 @@ Loaded load(const Options& o) {
   L.opt.sample_dt = run.positive("sample_dt", (L.opt.t_end - L.opt.t0) / 500.0);
   L.opt.abs_tol = run.positive("abs_tol", 1e-12);
   L.opt.rel_tol = run.positive("rel_tol", 1e-12);
-  L.opt.max_dt = run.positive("max_dt", (L.opt.t_end - L.opt.t0) / 100.0);
+  // default: no cap (0), error control and event location decide the steps
+  L.opt.max_dt = run.has("max_dt") ? run.positive("max_dt", 0.0) : 0.0;
   L.opt.max_events = run.integer_in("max_events", 100000, 1, kMaxEvents);
   // event detection (docs/filippov.md, "Event detection keys"); defaults: EventDrivenOptions
   L.opt.zeno_window = static_cast<int>(run.integer_in("zeno_window", L.opt.zeno_window, 3, 10000));

@@ -109,9 +109,9 @@ struct Minimum {
   double t, g, threshold;
 };
 
-/// The largest step: opt.max_dt, or (t_end - t0)/100 by default.
+/// The largest step: opt.max_dt, 0 (odeint: no limit) by default.
 double step_cap(const EventDrivenOptions& opt) {
-  return opt.max_dt > 0 ? opt.max_dt : (opt.t_end - opt.t0) / 100.0;
+  return opt.max_dt > 0 ? opt.max_dt : 0.0;
 }
 
 class Integrator {
@@ -264,6 +264,8 @@ class Integrator {
   void weight_event(int w);
   bool zeno_detected();
   bool continue_after_zeno(int surface);
+  /// A step size limited by the cap (if any).
+  double capped(double dt) const { return cap_ > 0 ? std::min(dt, cap_) : dt; }
   void emit(double t, EventKind kind, int j, const Vec& x, const Mode& mode,
             std::string detail = {}) {
     r_.events.push_back(Event{t, kind, j, x, mode.pattern, mode.sliding, std::move(detail), {}});
@@ -290,7 +292,7 @@ class Integrator {
   EventDrivenOptions opt_;
   int k_;
   std::vector<bool> fresh_;  // surfaces whose side or sliding state changed at the last event
-  double cap_;               // the largest step
+  double cap_;               // the largest step (0: none)
   Dense dense_;
   EventDrivenResult r_;
   Mode mode_;
@@ -721,7 +723,7 @@ EventDrivenResult Integrator::run(const Vec& x0) {
     ++r_.counters.rhs_calls;
     field(mode_, ts, xs, dx);
   };
-  dense_.initialize(x_, t_, std::min(opt_.dt0, cap_));
+  dense_.initialize(x_, t_, capped(opt_.dt0));
   record(t_, x_);
   if (opt_.sample_dt > 0) next_sample_ = 1;
 
@@ -752,7 +754,7 @@ EventDrivenResult Integrator::run(const Vec& x0) {
     event_surfaces_.push_back(surface);
     if (zeno_detected()) {
       if (opt_.zeno_continue && continue_after_zeno(surface)) {
-        dense_.initialize(x_, t_, std::min(opt_.dt0, cap_));
+        dense_.initialize(x_, t_, capped(opt_.dt0));
         continue;
       }
       r_.status = RunStatus::Zeno;
@@ -765,7 +767,7 @@ EventDrivenResult Integrator::run(const Vec& x0) {
       emit(t_, EventKind::MaxEvents, -1, x_, mode_, "maximum number of events reached");
       break;
     }
-    dense_.initialize(x_, t_, std::min(dense_.current_time_step(), cap_));
+    dense_.initialize(x_, t_, capped(dense_.current_time_step()));
   }
   r_.t_final = t_;
   r_.x_final = x_;

@@ -51,6 +51,9 @@ TEST_CASE("asmc compare: quadratic scenario, (2.33) vs (2.35) values and schema"
   CHECK(std::abs(s["max_difference_at"].get<double>() - 2.1) < 1e-12);
   CHECK(s["filippov"]["counters"]["sliding_entries"] == 1);
   CHECK(s["filippov"]["status"] == "completed");
+  // no default step cap: the piecewise-linear solution takes a few steps (668 RHS calls
+  // with the old cap of span/100)
+  CHECK(s["filippov"]["counters"]["rhs_calls"].get<long>() < 150);
   const auto ev = read_json(out / "events.json");
   REQUIRE(ev["utkin"].size() == 1);
   CHECK(ev["utkin"][0]["kind"] == "sliding_entry");

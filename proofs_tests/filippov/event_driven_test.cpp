@@ -531,3 +531,25 @@ TEST_CASE("codim 2: the sliding entry on an intersection carries the Filippov se
   CHECK(std::abs(F.max(2) - 1.0) < 1e-12);
   CHECK(std::abs(r.x_final(2) - 0.5) < 1e-10);
 }
+
+TEST_CASE("event-driven default: no step cap, error control and event location decide",
+          "[filippov][step_cap]") {
+  // The quadratic example (test problem 3): x1 = -1 + 3t/2 until 2/3, then 0; x2 piecewise
+  // linear, x2(2) = 2 (Filippov). Dormand-Prince is exact on polynomial pieces, so the steps
+  // grow to the span: with the old default cap of span/100 this took 105 steps and 668 RHS
+  // calls; a cap given explicitly is still honoured.
+  auto sys = make_formula_system(
+      input_system({"x1", "x2"}, {"x1"}, {"u + 1/2", "u^2 + u"}, {"u"}, {{"1", "-1"}}));
+  const Vec x0 = (Vec(2) << -1.0, 0.0).finished();
+  const auto r = integrate_event_driven(*sys, Construction::Filippov, x0, options(2.0));
+  REQUIRE(r.status == RunStatus::Completed);
+  CHECK(r.counters.steps <= 20);
+  CHECK(r.counters.rhs_calls <= 150);
+  CHECK(std::abs(r.x_final(1) - 2.0) < 1e-13);
+  CHECK(std::abs(r.events.at(0).t - 2.0 / 3.0) < 1e-13);
+  auto capped = options(2.0);
+  capped.max_dt = 0.02;
+  const auto c = integrate_event_driven(*sys, Construction::Filippov, x0, capped);
+  CHECK(c.counters.steps >= 100);
+  CHECK(std::abs(c.x_final(1) - 2.0) < 1e-12);
+}

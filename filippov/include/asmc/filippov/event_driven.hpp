@@ -70,8 +70,9 @@ struct EventDrivenOptions {
   double t0 = 0.0, t_end = 1.0;
   double abs_tol = 1e-12, rel_tol = 1e-12;
   double dt0 = 1e-4;
-  /// largest step (0: (t_end - t0)/100): witnesses are checked at step ends, so a double
-  /// crossing inside one step would be missed
+  /// largest step; 0 (the default): no cap, error control and event location decide the
+  /// steps (touches and double crossings inside a step are bracketed by samples and exact
+  /// rates, docs/filippov.md, so a long step does not hide them)
   double max_dt = 0.0;
   /// uniform output grid (0: record the state at every step end)
   double sample_dt = 0.0;
