@@ -20,7 +20,7 @@
 #include "asmc/common/errors.hpp"
 #include "asmc/filippov/discrete_relay.hpp"
 #include "asmc/filippov/event_driven.hpp"
-#include "asmc/filippov/format.hpp"
+#include "asmc/common/shortest.hpp"
 #include "asmc/filippov/regularization.hpp"
 
 namespace {
@@ -208,7 +208,7 @@ json run_json(const fl::EventDrivenResult& r, fl::Construction c, double wall_ti
 /// A CSV cell: the shortest round-trip decimal; empty for NaN (a weight or an equivalent
 /// input where the surface is not sliding).
 std::string cell(double v) {
-  return std::isnan(v) ? std::string() : fl::shortest(v);
+  return std::isnan(v) ? std::string() : asmc::shortest_text(v);
 }
 
 /// filippov.csv / utkin.csv: t, the states, the sliding mask, lambda_<j> per surface (the
@@ -251,15 +251,15 @@ std::pair<double, double> write_difference(const std::string& path,
   const std::size_t ns = std::min(F.t.size(), U.t.size());
   double maxd = 0.0, maxd_t = t0;
   std::ofstream f(path);
-  f << std::setprecision(17) << "t";
+  f << "t";
   for (const auto& n : names) f << ",d" << n;
   f << ",norm\n";
   for (std::size_t i = 0; i < ns; ++i) {
     if (F.t[i] != U.t[i]) break;  // a run stopped early (Zeno): grids diverge afterwards
     const Eigen::VectorXd d = F.x[i] - U.x[i];
-    f << F.t[i];
-    for (int j = 0; j < d.size(); ++j) f << "," << d(j);
-    f << "," << d.norm() << "\n";
+    f << cell(F.t[i]);
+    for (int j = 0; j < d.size(); ++j) f << "," << cell(d(j));
+    f << "," << cell(d.norm()) << "\n";
     if (d.norm() > maxd) {
       maxd = d.norm();
       maxd_t = F.t[i];
@@ -275,15 +275,15 @@ json write_regularization(const std::string& path, const fl::DiscontinuousSystem
                           const fl::EventDrivenResult& U) {
   json reg = json::array();
   std::ofstream f(path);
-  f << std::setprecision(17)
-    << "width,hysteresis_to_filippov,hysteresis_to_utkin,boundary_layer_to_filippov,"
+  f << "width,hysteresis_to_filippov,hysteresis_to_utkin,boundary_layer_to_filippov,"
     << "boundary_layer_to_utkin\n";
   for (double w : L.widths) {
     const auto H = fl::integrate_hysteresis(sys, L.x0, w, L.opt.t0, L.opt.t_end);
     const auto B = fl::integrate_boundary_layer(sys, L.x0, w, L.opt.t0, L.opt.t_end);
     const double hf = (H.x_final - F.x_final).norm(), hu = (H.x_final - U.x_final).norm();
     const double bf = (B.x_final - F.x_final).norm(), bu = (B.x_final - U.x_final).norm();
-    f << w << "," << hf << "," << hu << "," << bf << "," << bu << "\n";
+    f << cell(w) << "," << cell(hf) << "," << cell(hu) << "," << cell(bf) << "," << cell(bu)
+      << "\n";
     reg.push_back({{"width", w},
                    {"hysteresis_x_final", vec(H.x_final)},
                    {"hysteresis_switches", H.switches},
@@ -302,14 +302,14 @@ json write_relay(asmc::app::OutputDir& out, const fl::DiscontinuousSystem& sys, 
   const auto r = fl::integrate_discrete_relay(sys, scheme, L.x0, L.opt.t0, L.opt.t_end, L.relay_dt);
   const std::string name = fl::to_string(scheme);
   std::ofstream f(out.file("relay_" + name + ".csv"));
-  f << std::setprecision(17) << "t";
+  f << "t";
   for (const auto& n : sys.state_names()) f << "," << n;
   f << ",lambda,h\n";
   double tail = 0;  // largest |h| over the second half of the run
   for (std::size_t k = 0; k < r.t.size(); ++k) {
-    f << r.t[k];
-    for (int j = 0; j < r.x[k].size(); ++j) f << "," << r.x[k](j);
-    f << "," << r.lambda[k] << "," << r.surface[k] << "\n";
+    f << cell(r.t[k]);
+    for (int j = 0; j < r.x[k].size(); ++j) f << "," << cell(r.x[k](j));
+    f << "," << cell(r.lambda[k]) << "," << cell(r.surface[k]) << "\n";
     if (2 * k >= r.t.size()) tail = std::max(tail, std::abs(r.surface[k]));
   }
   return {{"x_final", vec(r.x_final)},
@@ -391,7 +391,7 @@ int run(const Options& o) {
             << F.counters.crossings << " crossings, " << F.counters.entries << " entries, "
             << F.counters.exits << " exits), Utkin " << fl::to_string(U.status)
             << "; affine in u: " << (aff.jointly_affine ? "yes" : "no")
-            << "; max |x_F - x_U| = " << fl::shortest(maxd) << " -> " << o.out << "\n";
+            << "; max |x_F - x_U| = " << asmc::shortest_text(maxd) << " -> " << o.out << "\n";
   if (F.status != fl::RunStatus::Completed || U.status != fl::RunStatus::Completed) {
     std::cerr << "asmc compare: a run stopped before t_end (" << fl::to_string(F.status) << ", "
               << fl::to_string(U.status) << "): results written, see summary.json\n";

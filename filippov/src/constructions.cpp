@@ -8,7 +8,7 @@
 #include <limits>
 
 #include "asmc/common/errors.hpp"
-#include "asmc/filippov/format.hpp"
+#include "asmc/common/shortest.hpp"
 #include "asmc/filippov/predicates.hpp"
 
 namespace asmc::filippov {
@@ -391,7 +391,7 @@ Vec compute_mode_field(const DiscontinuousSystem& sys, Construction c, double t,
   }
   SlidingSolution s = compute_sliding(sys, c, t, x, pattern, sliding, opt);
   if (s.status == RootStatus::None)
-    throw NumericalFailure("no sliding weight at t = " + shortest(t) + " for construction " +
+    throw NumericalFailure("no sliding weight at t = " + shortest_text(t) + " for construction " +
                            to_string(c));
   return s.field;
 }

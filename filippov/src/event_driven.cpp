@@ -11,7 +11,7 @@
 #include <optional>
 
 #include "asmc/common/errors.hpp"
-#include "asmc/filippov/format.hpp"
+#include "asmc/common/shortest.hpp"
 #include "asmc/filippov/predicates.hpp"
 
 namespace asmc::filippov {
@@ -498,7 +498,7 @@ void Integrator::report_entry(int j, unsigned S, const SlidingSolution& s, std::
   std::string d = std::to_string(s.roots.size()) + " weights in the hull:";
   for (const Vec& l : s.roots) {
     d += " (";
-    for (int a = 0; a < l.size(); ++a) d += (a ? ", " : "") + shortest(l(a));
+    for (int a = 0; a < l.size(); ++a) d += (a ? ", " : "") + shortest_text(l(a));
     d += ")";
   }
   emit(t_, EventKind::NonUnique, j, x_, mode_, d);
@@ -569,7 +569,7 @@ void Integrator::report_touches(const Scan& s, double stop) {
 void Integrator::advance() {
   t_ = te_;
   x_ = state_at(te_);
-  if (!x_.allFinite()) throw NumericalFailure("state not finite at t = " + shortest(t_));
+  if (!x_.allFinite()) throw NumericalFailure("state not finite at t = " + shortest_text(t_));
   if (opt_.sample_dt <= 0 || t_ >= opt_.t_end) record(t_, x_);
   if (mode_.sliding) {
     Vec hh;
@@ -695,7 +695,7 @@ bool Integrator::continue_after_zeno(int surface) {
   for (int j = 0; j < k_; ++j)
     if (bit(S, j)) on += (on.empty() ? "" : ", ") + std::to_string(j);
   emit(t_, EventKind::Zeno, surface, x_, mode_,
-       "accumulating events, extrapolated accumulation time " + shortest(tz) +
+       "accumulating events, extrapolated accumulation time " + shortest_text(tz) +
            ": continued on the sliding set of surfaces {" + on + "}");
   while (opt_.sample_dt > 0 && sample_time(next_sample_) < tz) {  // the gap [t, tz]
     record(sample_time(next_sample_), x_);
@@ -759,7 +759,7 @@ EventDrivenResult Integrator::run(const Vec& x0) {
       }
       r_.status = RunStatus::Zeno;
       emit(t_, EventKind::Zeno, surface, x_, mode_,
-           "accumulating events, extrapolated accumulation time " + shortest(r_.zeno_time));
+           "accumulating events, extrapolated accumulation time " + shortest_text(r_.zeno_time));
       break;
     }
     if (static_cast<long>(r_.events.size()) >= opt_.max_events) {
