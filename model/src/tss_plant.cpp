@@ -16,6 +16,10 @@ class TssPlant final : public Plant {
   MatN<double> input_matrix(const VecN<double>& x1, double t) const override {
     return tss_.input_matrix(x1, t);
   }
+  void affine_terms(const VecN<double>& x1, const VecN<double>& x2, double t, VecN<double>& f,
+                    MatN<double>& g) const override {
+    tss_.affine_terms(x1, x2, t, f, g);
+  }
   std::vector<std::string> coordinate_names() const override { return {"alpha", "beta"}; }
   bool has_invariant() const override { return true; }
   double invariant(const VecN<double>& x1, const VecN<double>& x2) const override {

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Convergence order of every stepper of sim/ (STYLE A.10, as odeint tests its steppers):
 // the error at t_end with step h and h/2 on a smooth oscillator with a closed-form solution
-// gives p = log2(e(h) / e(h/2)); rk4 4, dopri5 5, rosenbrock4 4 (odeint's documented
+// gives p = log2(e(h) / e(h/2)); rk4 4, dopri5 5, rkf78 8, rosenbrock4 4 (odeint's documented
 // orders), ROS2 2 (docs/flexible-tether.md), each within +-0.3. The oscillator is forced
 // (q'' = -q + sin 2t: the right-hand side depends on t, as with every time-dependent
 // disturbance) and free (autonomous). With Boost 1.74's coefficient table rosenbrock4 is
@@ -99,6 +99,16 @@ TEST_CASE("sim steppers: dopri5 converges at order 5", "[sim][order]") {
   const double p =
       order(simulator_error(Stepper::Dopri5, 0.2), simulator_error(Stepper::Dopri5, 0.1));
   CHECK(p == Approx(5.0).margin(0.3));
+}
+
+TEST_CASE("sim steppers: rkf78 converges at order 8 at least", "[sim][order]") {
+  // odeint advances with the 8th-order solution; on this oscillator the error falls at
+  // about 9 (errors 9.0e-9 and 1.7e-11 at h = 0.5 and 0.25; at h = 0.125, 3.5e-14, round-off
+  // takes over)
+  const double p =
+      order(simulator_error(Stepper::Rkf78, 0.5), simulator_error(Stepper::Rkf78, 0.25));
+  CHECK(p >= 7.7);
+  CHECK(p <= 9.5);
 }
 
 TEST_CASE("sim steppers: rosenbrock4 converges at order 4 on an autonomous ODE", "[sim][order]") {

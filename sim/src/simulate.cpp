@@ -1,14 +1,18 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "asmc/sim/simulate.hpp"
 #include "asmc/common/names.hpp"
+#include "asmc/sim/closed_loop.hpp"
 #include "ideal.hpp"
 #include "stepper_engine.hpp"
 
 #include <boost/numeric/odeint/external/eigen/eigen_algebra.hpp>
+#include <boost/numeric/odeint/external/eigen/eigen_resize.hpp>  // dense output resizes its states
 #include <boost/numeric/odeint/stepper/controlled_runge_kutta.hpp>
+#include <boost/numeric/odeint/stepper/dense_output_runge_kutta.hpp>
 #include <boost/numeric/odeint/stepper/generation.hpp>
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
 #include <boost/numeric/odeint/stepper/runge_kutta_dopri5.hpp>
+#include <boost/numeric/odeint/stepper/runge_kutta_fehlberg78.hpp>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -28,6 +32,8 @@ std::string to_string(Stepper s) {
       return "rk4";
     case Stepper::Dopri5:
       return "dopri5";
+    case Stepper::Rkf78:
+      return "rkf78";
     default:
       return "rosenbrock4";
   }
@@ -41,21 +47,29 @@ using detail::State;
 using Rk4 = odeint::runge_kutta4<State, double, State, double, odeint::vector_space_algebra>;
 using Dopri5 =
     odeint::runge_kutta_dopri5<State, double, State, double, odeint::vector_space_algebra>;
+using Rkf78 =
+    odeint::runge_kutta_fehlberg78<State, double, State, double, odeint::vector_space_algebra>;
 
-/// Fixed-step RK4 and controlled Dormand-Prince 5(4).
+/// Fixed-step RK4, controlled Dormand-Prince 5(4) and controlled Runge-Kutta-Fehlberg 7(8).
 class ExplicitEngine final : public detail::StepperEngine {
  public:
   ExplicitEngine(const SimSettings& s, Rhs rhs, SimCounters& c)
       : s_(s),
         rhs_(std::move(rhs)),
         counters_(c),
-        dopri_(odeint::make_controlled(s.abs_tol, s.rel_tol, Dopri5())) {}
+        dopri_(odeint::make_controlled(s.abs_tol, s.rel_tol, Dopri5())),
+        rkf78_(odeint::make_controlled(s.abs_tol, s.rel_tol, Rkf78())) {}
 
   void advance(State& x, double t0, double t1, int fixed_steps) override {
     if (s_.stepper == Stepper::Dopri5) {
       // by reference: odeint takes the system by value, and a copy of rhs_ copies its
       // buffers (allocations per step)
       detail::advance_controlled(dopri_, std::ref(rhs_), x, t0, t1, dt_, s_.h, counters_.steps,
+                                 odeint::success);
+      return;
+    }
+    if (s_.stepper == Stepper::Rkf78) {
+      detail::advance_controlled(rkf78_, std::ref(rhs_), x, t0, t1, dt_, s_.h, counters_.steps,
                                  odeint::success);
       return;
     }
@@ -72,6 +86,7 @@ class ExplicitEngine final : public detail::StepperEngine {
   SimCounters& counters_;
   Rk4 rk4_;
   odeint::controlled_runge_kutta<Dopri5> dopri_;
+  odeint::controlled_runge_kutta<Rkf78> rkf78_;
   double dt_ = 0;
 };
 
@@ -99,16 +114,9 @@ void add_noise(const MeasurementNoise& n, double t, Eigen::Ref<Eigen::VectorXd> 
             BoundedRandomDisturbance::unit_noise(n.seed, static_cast<std::uint64_t>(i), k);
 }
 
-/// x2' of (2.1) for the plant state x = (x1, x2) under input u at time t.
 void plant_derivative(const SimProblem& p, const State& x, const Eigen::VectorXd& u, double t,
                       State& dx) {
-  const int n = p.plant->dof();
-  const VecN<double> x1 = x.head(n), x2 = x.segment(n, n);
-  const VecN<double> xi = evaluate(p.disturbance, x1, x2, t);
-  const VecN<double> un = u;
-  dx.resize(2 * n);
-  dx.head(n) = x2;
-  dx.segment(n, n) = p.plant->drift(x1, x2, t) + p.plant->input_matrix(x1, t) * un + xi;
+  compute_plant_derivative(p, x, u, t, dx);
 }
 
 std::vector<std::string> state_names(const Plant& plant) {
@@ -133,7 +141,6 @@ namespace {
 
 using detail::add_noise;
 using detail::noise_of;
-using detail::plant_derivative;
 
 std::string divergence(Eigen::Ref<const State> x, double bound,
                        const std::vector<std::string>& names) {
@@ -161,6 +168,143 @@ void validate(const SimProblem& p, const SimSettings& s) {
                                 " components, expected " + std::to_string(2 * n));
   if (!(s.t_end > 0) || !(s.h > 0) || s.substeps < 1 || s.record_every < 1)
     throw std::invalid_argument("simulate: t_end, h, substeps and record_every must be > 0");
+  if (s.dense_output && (s.mode != SimMode::Continuous || s.stepper != Stepper::Dopri5))
+    throw std::invalid_argument(
+        "simulate: dense_output needs mode continuous and stepper dopri5 (" + to_string(s.mode) +
+        ", " + to_string(s.stepper) + " given)");
+}
+
+}  // namespace
+
+namespace {
+
+/// What the sampled and continuous loops share: the problem, the recording and the stop.
+class Run {
+ public:
+  Run(const SimProblem& p, const SimSettings& s)
+      : p(p),
+        s(s),
+        n(p.plant->dof()),
+        n_samples(static_cast<long long>(std::llround(s.t_end / s.h))),
+        names_(detail::state_names(*p.plant)),
+        columns_(detail::record_columns(p)) {
+    result.recording = Recording(columns_);
+  }
+
+  /// The measurement at t of the plant state xs (noise added).
+  Measurement measure(double t, const State& xs) const {
+    return Measurement{t, xs + noise_of(p.noise, xs.size(), t)};
+  }
+  /// One row: t, the plant state, the controller state, its signals and u.
+  void record(double t, const State& xs, const Eigen::VectorXd& zs, const Eigen::VectorXd& us) {
+    const Eigen::VectorXd sig = p.controller->signals(measure(t, xs), zs);
+    Eigen::VectorXd row(static_cast<Eigen::Index>(columns_.size()));
+    row << t, xs, zs, sig, us;
+    result.recording.append(row);
+    result.max_abs_u = std::max(result.max_abs_u, us.size() ? us.cwiseAbs().maxCoeff() : 0.0);
+  }
+  /// A row of continuous mode at the closed-loop state sx = (x, z): u of the controller there.
+  void record_closed_loop(double t, const State& sx) {
+    const Eigen::Index nz = sx.size() - 2 * n;
+    Eigen::VectorXd u, dz;
+    p.controller->evaluate(measure(t, sx.head(2 * n)), sx.tail(nz), u, dz);
+    record(t, sx.head(2 * n), sx.tail(nz), u);
+  }
+  /// Whether the plant state x at t_now left the divergence bound (then the run stops there).
+  bool diverged(double t_now, Eigen::Ref<const State> x) {
+    const std::string why = divergence(x, s.divergence_bound, names_);
+    if (why.empty()) return false;
+    result.diverged = true;
+    result.message = "diverged at t = " + std::to_string(t_now) + ": " + why;
+    return true;
+  }
+
+  const SimProblem& p;
+  const SimSettings& s;
+  const int n;
+  const long long n_samples;
+  SimResult result;
+  double t = 0;  // where the run is
+
+ private:
+  std::vector<std::string> names_, columns_;
+};
+
+/// Sampled mode: at t_k the controller samples the measurement, u_k is held over the period.
+void run_sampled(Run& r, State& x, Eigen::VectorXd& z, Eigen::VectorXd& u) {
+  const SimSettings& s = r.s;
+  auto integ = make_engine(s, PlantRhs(r.p, u, &r.result.counters.rhs_calls), r.result.counters);
+  Measurement m{0.0, State(2 * r.n)};
+  Eigen::VectorXd z_before = z;
+  for (long long k = 0; k < r.n_samples; ++k) {
+    r.t = k * s.h;
+    z_before = z;
+    m.t = r.t;
+    m.x = x;
+    add_noise(r.p.noise, r.t, m.x);
+    r.p.controller->sample(m, s.h, z, u);
+    ++r.result.counters.samples;
+    if (k % s.record_every == 0) r.record(r.t, x, z_before, u);
+    integ->advance(x, r.t, (k + 1) * s.h, s.substeps);
+    r.t = (k + 1) * s.h;
+    if (r.diverged(r.t, x)) return;
+  }
+}
+
+/// Continuous mode, steps cut at every t_k = k h (rk4: one step per period).
+void run_continuous(Run& r, State& sx) {
+  const SimSettings& s = r.s;
+  // buffers sized once: the right-hand side allocates nothing per call
+  auto integ = make_engine(s, ClosedLoopRhs(r.p, &r.result.counters.rhs_calls), r.result.counters);
+  for (long long k = 0; k < r.n_samples; ++k) {
+    r.t = k * s.h;
+    if (k % s.record_every == 0) r.record_closed_loop(r.t, sx);
+    integ->advance(sx, r.t, (k + 1) * s.h, 1);
+    r.t = (k + 1) * s.h;
+    if (r.diverged(r.t, sx.head(2 * r.n))) return;
+  }
+}
+
+using DenseDopri5 = odeint::dense_output_runge_kutta<odeint::controlled_runge_kutta<Dopri5>>;
+
+/// Steps the dense stepper until it passes t_target (`land`: until it reaches it, the last
+/// step shortened). False when the state diverged at a step end.
+bool step_until(Run& r, DenseDopri5& dense, ClosedLoopRhs& rhs, double t_target, bool land) {
+  while (t_target - dense.current_time() > 1e-14 * std::max(1.0, std::abs(t_target))) {
+    if (land && dense.current_time() + dense.current_time_step() > t_target) {
+      const State x = dense.current_state();
+      dense.initialize(x, dense.current_time(), t_target - dense.current_time());
+    }
+    dense.do_step(std::ref(rhs));
+    ++r.result.counters.steps;
+    r.t = dense.current_time();
+    if (r.diverged(r.t, dense.current_state().head(2 * r.n))) return false;
+  }
+  return true;
+}
+
+/// Continuous mode with `dense_output`: Dormand-Prince steps as its error control chooses,
+/// the record grid read from its continuous extension, the last step landing on t_end.
+void run_continuous_dense(Run& r, State& sx) {
+  const SimSettings& s = r.s;
+  ClosedLoopRhs rhs(r.p, &r.result.counters.rhs_calls);
+  DenseDopri5 dense = odeint::make_dense_output(s.abs_tol, s.rel_tol, Dopri5());
+  dense.initialize(sx, 0.0, s.h);
+  State at(sx.size());
+  bool going = true;
+  for (long long k = 0; going && k < r.n_samples; k += s.record_every) {
+    const double tk = k * s.h;
+    going = step_until(r, dense, rhs, tk, false);
+    if (!going) break;
+    if (tk == dense.current_time())
+      at = dense.current_state();
+    else
+      dense.calc_state(tk, at);
+    r.record_closed_loop(tk, at);
+  }
+  const double t_end = r.n_samples * s.h;
+  if (going && step_until(r, dense, rhs, t_end, true)) r.t = t_end;
+  sx = dense.current_state();
 }
 
 }  // namespace
@@ -169,118 +313,39 @@ SimResult simulate(const SimProblem& p, const SimSettings& s) {
   validate(p, s);
   if (s.mode == SimMode::Ideal) return detail::simulate_ideal(p, s);
   const auto start = std::chrono::steady_clock::now();
-  const int n = p.plant->dof();
+  Run r(p, s);
   const Controller& ctrl = *p.controller;
-  const std::vector<std::string> names = detail::state_names(*p.plant);
-  const std::vector<std::string> columns = detail::record_columns(p);
-
-  SimResult result;
-  result.recording = Recording(columns);
   Eigen::VectorXd z = ctrl.initial_state();
-  const Eigen::Index nz = z.size();
   State x = p.x0;
-  Eigen::VectorXd u = Eigen::VectorXd::Zero(n);
-
-  auto measure = [&](double t, const State& xs) {
-    return Measurement{t, xs + noise_of(p.noise, xs.size(), t)};
-  };
-  auto record = [&](double t, const State& xs, const Eigen::VectorXd& zs,
-                    const Eigen::VectorXd& us) {
-    const Eigen::VectorXd sig = ctrl.signals(measure(t, xs), zs);
-    Eigen::VectorXd row(static_cast<Eigen::Index>(columns.size()));
-    row << t, xs, zs, sig, us;
-    result.recording.append(row);
-    result.max_abs_u = std::max(result.max_abs_u, us.size() ? us.cwiseAbs().maxCoeff() : 0.0);
-  };
-
-  const long long n_samples = static_cast<long long>(std::llround(s.t_end / s.h));
-  double t = 0;
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(r.n);
   try {
     if (s.mode == SimMode::Sampled) {
-      auto integ = make_engine(
-          s,
-          [&](const State& xs, State& dx, double tt) {
-            ++result.counters.rhs_calls;
-            plant_derivative(p, xs, u, tt, dx);
-          },
-          result.counters);
-      Measurement m{0.0, State(2 * n)};
-      Eigen::VectorXd z_before = z;
-      for (long long k = 0; k < n_samples; ++k) {
-        t = k * s.h;
-        z_before = z;
-        m.t = t;
-        m.x = x;
-        add_noise(p.noise, t, m.x);
-        ctrl.sample(m, s.h, z, u);
-        ++result.counters.samples;
-        if (k % s.record_every == 0) record(t, x, z_before, u);
-        integ->advance(x, t, (k + 1) * s.h, s.substeps);
-        const std::string why = divergence(x, s.divergence_bound, names);
-        if (!why.empty()) {
-          result.diverged = true;
-          result.message = "diverged at t = " + std::to_string((k + 1) * s.h) + ": " + why;
-          t = (k + 1) * s.h;
-          break;
-        }
-        t = (k + 1) * s.h;
-      }
+      run_sampled(r, x, z, u);
     } else {
-      State sx(2 * n + nz);
+      State sx(x.size() + z.size());
       sx << x, z;
-      auto integ = make_engine(
-          s,
-          // buffers sized once: the right-hand side allocates nothing per call
-          [&, m = Measurement{0.0, State(2 * n)}, zz = Eigen::VectorXd(nz), uu = Eigen::VectorXd(n),
-           dz = Eigen::VectorXd(nz), plant_state = State(2 * n),
-           dplant = State(2 * n)](const State& xs, State& dx, double tt) mutable {
-            ++result.counters.rhs_calls;
-            m.t = tt;
-            m.x = xs.head(2 * n);
-            add_noise(p.noise, tt, m.x);
-            zz = xs.tail(nz);
-            ctrl.evaluate(m, zz, uu, dz);
-            plant_state = xs.head(2 * n);
-            plant_derivative(p, plant_state, uu, tt, dplant);
-            dx.resize(xs.size());
-            dx.head(2 * n) = dplant;
-            dx.tail(nz) = dz;
-          },
-          result.counters);
-      for (long long k = 0; k < n_samples; ++k) {
-        t = k * s.h;
-        if (k % s.record_every == 0) {
-          Eigen::VectorXd uu, dz;
-          ctrl.evaluate(measure(t, sx.head(2 * n)), sx.tail(nz), uu, dz);
-          record(t, sx.head(2 * n), sx.tail(nz), uu);
-        }
-        integ->advance(sx, t, (k + 1) * s.h, 1);
-        const std::string why = divergence(sx.head(2 * n), s.divergence_bound, names);
-        t = (k + 1) * s.h;
-        if (!why.empty()) {
-          result.diverged = true;
-          result.message = "diverged at t = " + std::to_string(t) + ": " + why;
-          break;
-        }
-      }
-      x = sx.head(2 * n);
-      z = sx.tail(nz);
+      if (s.dense_output)
+        run_continuous_dense(r, sx);
+      else
+        run_continuous(r, sx);
+      x = sx.head(2 * r.n);
+      z = sx.tail(z.size());
     }
   } catch (const std::runtime_error& e) {
-    result.diverged = true;
-    result.message =
-        std::string("integration failed at t = ") + std::to_string(t) + ": " + e.what();
+    r.result.diverged = true;
+    r.result.message =
+        std::string("integration failed at t = ") + std::to_string(r.t) + ": " + e.what();
   }
-  if (!result.diverged) {
+  if (!r.result.diverged) {
     Eigen::VectorXd uu = u, dz;
-    if (s.mode == SimMode::Continuous) ctrl.evaluate(measure(t, x), z, uu, dz);
-    record(t, x, z, uu);
+    if (s.mode == SimMode::Continuous) ctrl.evaluate(r.measure(r.t, x), z, uu, dz);
+    r.record(r.t, x, z, uu);
   }
-  result.t_final = t;
-  result.x_final = x;
-  result.wall_time_s =
+  r.result.t_final = r.t;
+  r.result.x_final = x;
+  r.result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return result;
+  return std::move(r.result);
 }
 
 }  // namespace asmc

@@ -166,9 +166,14 @@ SimSettings read_sim_settings(const TomlSection& t) {
   const std::string mode = t.choice("mode", {"sampled", "continuous", "ideal"}, "sampled");
   s.mode = mode == "sampled" ? SimMode::Sampled
                              : (mode == "continuous" ? SimMode::Continuous : SimMode::Ideal);
-  const std::string st = t.choice("stepper", {"rk4", "dopri5", "rosenbrock4"}, "dopri5");
-  s.stepper =
-      st == "rk4" ? Stepper::Rk4 : (st == "dopri5" ? Stepper::Dopri5 : Stepper::Rosenbrock4);
+  const std::string st = t.choice("stepper", {"rk4", "dopri5", "rosenbrock4", "rkf78"}, "dopri5");
+  s.stepper = st == "rk4"      ? Stepper::Rk4
+              : st == "dopri5" ? Stepper::Dopri5
+              : st == "rkf78"  ? Stepper::Rkf78
+                               : Stepper::Rosenbrock4;
+  s.dense_output = t.boolean("dense_output", false);
+  if (s.dense_output && (s.mode != SimMode::Continuous || s.stepper != Stepper::Dopri5))
+    t.fail("dense_output", "needs mode = \"continuous\" and stepper = \"dopri5\"");
   s.t_end = t.positive("t_end", s.t_end);
   s.h = t.positive("h", s.h);
   if (s.h > s.t_end) t.fail("h", "step larger than t_end");

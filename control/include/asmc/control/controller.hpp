@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "asmc/model/affine_plant.hpp"
+
 namespace asmc {
 
 /// What the controller sees at time t. `x` is the measured full state (x1, x2) with any
@@ -20,6 +22,16 @@ namespace asmc {
 struct Measurement {
   double t = 0;
   Eigen::VectorXd x;
+};
+
+/// What the closed loop's right-hand side has already evaluated: the plant's f and g at the
+/// true plant state (x1, x2) at time t (Plant::affine_terms).
+struct PlantTerms {
+  const VecN<double>& x1;
+  const VecN<double>& x2;
+  double t;
+  const VecN<double>& f;
+  const MatN<double>& g;
 };
 
 class Controller {
@@ -35,6 +47,17 @@ class Controller {
   /// Continuous-time law: u(t) and dz/dt.
   virtual void evaluate(const Measurement& m, const Eigen::VectorXd& z, Eigen::VectorXd& u,
                         Eigen::VectorXd& dz) const = 0;
+
+  /// `evaluate` inside the closed loop, which has f and g at the true state already: a law
+  /// that reads f or g at that very point takes them from `known` instead of evaluating the
+  /// plant again (issue 17: drift and input matrix once per right-hand-side call). The same
+  /// u and dz as evaluate() (the default calls it).
+  virtual void evaluate_known(const Measurement& m, const Eigen::VectorXd& z,
+                              const PlantTerms& known, Eigen::VectorXd& u,
+                              Eigen::VectorXd& dz) const {
+    (void)known;
+    evaluate(m, z, u, dz);
+  }
 
   /// Digital law at a sampling instant: u_k and z <- z_{k+1} (period h).
   virtual void sample(const Measurement& m, double h, Eigen::VectorXd& z,

@@ -142,7 +142,7 @@ struct ConventionalSmcLawTpl {
   VecN<Scalar> control(const LawPoint<Scalar>& p, const VecN<Scalar>& s) const {
     VecN<Scalar> v = gain(p) * s;
     if (cancels_known()) v += p.f + c.cwiseProduct(p.x2);
-    return -(p.g.partialPivLu().solve(v));
+    return -solve_input_matrix(p.g, v);
   }
   VecZ<Scalar> rate(const LawPoint<Scalar>&, const VecN<Scalar>&, const VecN<Scalar>&) const {
     return {};

@@ -229,7 +229,7 @@ struct EquivalentAdaptiveSmcLawTpl {
   VecN<Scalar> control(const LawPoint<Scalar>& p, const VecN<Scalar>& s) const {
     VecN<Scalar> v = lambda1(p) * applied_gains(p.z).cwiseProduct(s);
     if (cancel_known) v += p.f + c.cwiseProduct(p.x2);
-    return -(p.g.partialPivLu().solve(v));
+    return -solve_input_matrix(p.g, v);
   }
   /// z' = (k' of (2.17), v' = (s - v) / tau).
   VecZ<Scalar> rate(const LawPoint<Scalar>& p, const VecN<Scalar>& s, const VecN<Scalar>&) const {

@@ -16,6 +16,7 @@
 /// re-derived. The verifier (lyapunov/) instantiates the same structs with Interval and
 /// AutoDiff.
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -63,6 +64,19 @@ LawPoint<Scalar> make_law_point(const Law& law, const PlantModel& plant, VecN<Sc
   if (law.needs_drift()) p.f = plant.drift(a.x1, a.x2, t);
   if (law.needs_input_matrix()) p.g = plant.input_matrix(a.x1, t);
   return p;
+}
+
+/// g^{-1} v, the solve of every law that inverts the input matrix. In double a diagonal g
+/// (every off-diagonal entry exactly 0, as the TSS's D^{-1} and a diagonal linear plant) is
+/// divided through, with no LU factorization per call (issue 17); otherwise, and in the
+/// verifier's scalars, PartialPivLU.
+template <class Scalar>
+VecN<Scalar> solve_input_matrix(const MatN<Scalar>& g, const VecN<Scalar>& v) {
+  if constexpr (std::is_same_v<Scalar, double>) {
+    const MatN<double> off = g - MatN<double>(g.diagonal().asDiagonal());
+    if (g.rows() == g.cols() && (off.array() == 0.0).all()) return v.cwiseQuotient(g.diagonal());
+  }
+  return g.partialPivLu().solve(v);
 }
 
 /// d sigma / d x = [C, I] (n x 2n) of the surface sigma = x2 + C (x1 - x1*) of (2.2).

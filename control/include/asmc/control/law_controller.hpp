@@ -24,6 +24,21 @@
 
 namespace asmc {
 
+/// The plant as a law reads it inside the closed loop: f and g at the point the closed loop
+/// evaluated (`known`) are taken from there, anywhere else the plant is asked.
+struct PlantWithKnownTerms {
+  const Plant& plant;
+  const PlantTerms& known;
+  VecN<double> drift(const VecN<double>& x1, const VecN<double>& x2, double t) const {
+    if (t == known.t && x1 == known.x1 && x2 == known.x2) return known.f;
+    return plant.drift(x1, x2, t);
+  }
+  MatN<double> input_matrix(const VecN<double>& x1, double t) const {
+    if (t == known.t && x1 == known.x1) return known.g;
+    return plant.input_matrix(x1, t);
+  }
+};
+
 template <class Law>
 class LawController final : public Controller {
  public:
@@ -47,6 +62,14 @@ class LawController final : public Controller {
   void evaluate(const Measurement& m, const Eigen::VectorXd& z, Eigen::VectorXd& u,
                 Eigen::VectorXd& dz) const override {
     const LawPoint<double> p = point(m, z);
+    evaluate_at(p, law_.switching(p), u, dz);
+  }
+  void evaluate_known(const Measurement& m, const Eigen::VectorXd& z, const PlantTerms& known,
+                      Eigen::VectorXd& u, Eigen::VectorXd& dz) const override {
+    const int n = plant_.dof();
+    const LawPoint<double> p =
+        make_law_point(law_, PlantWithKnownTerms{plant_, known}, VecN<double>(m.x.head(n)),
+                       VecN<double>(m.x.segment(n, n)), VecZ<double>(z), m.t);
     evaluate_at(p, law_.switching(p), u, dz);
   }
 

@@ -58,7 +58,7 @@ template <class Scalar>
 VecN<Scalar> apply(VecN<Scalar> u, const LawPoint<Scalar>& p, bool gravity_compensation,
                    bool invert_g) {
   if (gravity_compensation) u -= p.f;
-  if (invert_g) u = p.g.partialPivLu().solve(u);
+  if (invert_g) u = solve_input_matrix(p.g, u);
   return u;
 }
 }  // namespace pid_output

@@ -297,7 +297,7 @@ struct ObserverSmcLawTpl {
   }
   VecN<Scalar> control_at(const LawPoint<Scalar>& p, const VecN<Scalar>& s,
                           const VecN<Scalar>& e1) const {
-    return -(p.g.partialPivLu().solve(VecN<Scalar>(gain_at(p, e1) * s)));
+    return -solve_input_matrix(p.g, VecN<Scalar>(gain_at(p, e1) * s));
   }
   /// z' = (x1_hat', x2_hat') of the observer (3.11).
   VecZ<Scalar> rate(const LawPoint<Scalar>& p, const VecN<Scalar>&, const VecN<Scalar>& u) const {

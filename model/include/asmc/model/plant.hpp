@@ -21,6 +21,14 @@ class Plant {
   virtual VecN<double> drift(const VecN<double>& x1, const VecN<double>& x2, double t) const = 0;
   /// g(x1, t) of (2.1).
   virtual MatN<double> input_matrix(const VecN<double>& x1, double t) const = 0;
+  /// f and g at one point, what they share (the TSS's sines and cosines, the hexapod's
+  /// geometry) computed once: the closed loop's right-hand side calls this once per call
+  /// (sim/, issue 17). Must equal drift() and input_matrix() bit for bit.
+  virtual void affine_terms(const VecN<double>& x1, const VecN<double>& x2, double t,
+                            VecN<double>& f, MatN<double>& g) const {
+    f = drift(x1, x2, t);
+    g = input_matrix(x1, t);
+  }
   /// Names of x1 components (x2 names are "d" + name), for CSV headers.
   virtual std::vector<std::string> coordinate_names() const = 0;
   /// A conserved quantity of the free, undisturbed motion, if the plant has one.
@@ -40,6 +48,13 @@ class PlantAdapter final : public Plant {
   }
   MatN<double> input_matrix(const VecN<double>& x1, double t) const override {
     return model_.input_matrix(x1, t);
+  }
+  void affine_terms(const VecN<double>& x1, const VecN<double>& x2, double t, VecN<double>& f,
+                    MatN<double>& g) const override {
+    if constexpr (requires { model_.affine_terms(x1, x2, t, f, g); })
+      model_.affine_terms(x1, x2, t, f, g);
+    else
+      Plant::affine_terms(x1, x2, t, f, g);
   }
   std::vector<std::string> coordinate_names() const override { return names_; }
   const Model& model() const { return model_; }

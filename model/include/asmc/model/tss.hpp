@@ -107,6 +107,10 @@ class TssTpl {
   VecN<Scalar> drift(const VecN<Scalar>& x1, const VecN<Scalar>& x2, const Scalar& t) const;
   /// g(x1, t) = D^{-1}(x1) of (4.3).
   MatN<Scalar> input_matrix(const VecN<Scalar>& x1, const Scalar& t) const;
+  /// f and g together, from one evaluation of the four sines and cosines (the same
+  /// formulas as drift and input_matrix, so the same values).
+  void affine_terms(const VecN<Scalar>& x1, const VecN<Scalar>& x2, const Scalar& t,
+                    VecN<Scalar>& f, MatN<Scalar>& g) const;
 
   template <class S>
   TssTpl<S> cast() const {

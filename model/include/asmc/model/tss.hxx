@@ -58,6 +58,31 @@ Inertial<Scalar> inertial_of(const Coefficients& c, const Trig<Scalar>& t) {
           c.wz * t.cb * (c.is + c.d_i * (ca2 - sa2))};
 }
 
+/// f = -D^{-1} (C x2 + G) of (4.3) from the trigonometric and inertial terms.
+template <class Scalar, class Coefficients, class Vec>
+VecN<Scalar> drift_of(const Coefficients& c, const Trig<Scalar>& t, const Inertial<Scalar>& in,
+                      const Vec& x2) {
+  const Scalar h0 = (in.g12 - in.Jp * x2(1) / Scalar(2)) * x2(1) +
+                    t.sa * t.ca * (c.k_alpha + c.wz2_d_i * t.cb * t.cb);
+  const Scalar h1 =
+      (in.Jp * x2(1) - in.g12) * x2(0) - t.sb * t.cb * (c.k_beta + c.wz2_d_i * t.sa * t.sa);
+  VecN<Scalar> f(2);
+  f(0) = -h0 / c.is;
+  f(1) = -h1 / in.J;
+  return f;
+}
+
+/// g = D^{-1} = diag(1 / I_s, 1 / J(alpha)) of (4.3).
+template <class Scalar, class Coefficients>
+MatN<Scalar> input_matrix_of(const Coefficients& c, const Inertial<Scalar>& in) {
+  MatN<Scalar> g(2, 2);
+  g(0, 0) = Scalar(1) / c.is;
+  g(0, 1) = Scalar(0);
+  g(1, 0) = Scalar(0);
+  g(1, 1) = Scalar(1) / in.J;
+  return g;
+}
+
 }  // namespace tss_detail
 
 template <class Scalar>
@@ -197,27 +222,26 @@ VecN<Scalar> TssTpl<Scalar>::drift(const VecN<Scalar>& x1, const VecN<Scalar>& x
   // One evaluation of the four trigonometric values; the same terms as velocity_terms and
   // gravity_terms (the tests check drift against acceleration()).
   const auto t = tss_detail::trig_of<Scalar>(x1);
-  const auto in = tss_detail::inertial_of(c, t);
-  const Scalar h0 = (in.g12 - in.Jp * x2(1) / Scalar(2)) * x2(1) +
-                    t.sa * t.ca * (c.k_alpha + c.wz2_d_i * t.cb * t.cb);
-  const Scalar h1 =
-      (in.Jp * x2(1) - in.g12) * x2(0) - t.sb * t.cb * (c.k_beta + c.wz2_d_i * t.sa * t.sa);
-  VecN<Scalar> f(2);
-  f(0) = -h0 / c.is;
-  f(1) = -h1 / in.J;
-  return f;
+  return tss_detail::drift_of(c, t, tss_detail::inertial_of(c, t), x2);
 }
 
 template <class Scalar>
 MatN<Scalar> TssTpl<Scalar>::input_matrix(const VecN<Scalar>& x1, const Scalar&) const {
   const Coefficients c = c_;
   eigen_assert(x1.size() == 2);
-  MatN<Scalar> g(2, 2);
-  g(0, 0) = Scalar(1) / c.is;
-  g(0, 1) = Scalar(0);
-  g(1, 0) = Scalar(0);
-  g(1, 1) = Scalar(1) / tss_detail::inertial_of(c, tss_detail::trig_of<Scalar>(x1)).J;
-  return g;
+  return tss_detail::input_matrix_of(c,
+                                     tss_detail::inertial_of(c, tss_detail::trig_of<Scalar>(x1)));
+}
+
+template <class Scalar>
+void TssTpl<Scalar>::affine_terms(const VecN<Scalar>& x1, const VecN<Scalar>& x2, const Scalar&,
+                                  VecN<Scalar>& f, MatN<Scalar>& g) const {
+  const Coefficients c = c_;
+  eigen_assert(x1.size() == 2 && x2.size() == 2);
+  const auto t = tss_detail::trig_of<Scalar>(x1);
+  const auto in = tss_detail::inertial_of(c, t);
+  f = tss_detail::drift_of(c, t, in, x2);
+  g = tss_detail::input_matrix_of(c, in);
 }
 
 }  // namespace asmc

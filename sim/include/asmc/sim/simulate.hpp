@@ -32,9 +32,11 @@
 namespace asmc {
 
 enum class SimMode { Sampled, Continuous, Ideal };
-/// rk4: fixed step. dopri5: controlled Dormand-Prince 5(4) with dense output.
-/// rosenbrock4: controlled stiff Rosenbrock (Jacobian by central differences of the RHS).
-enum class Stepper { Rk4, Dopri5, Rosenbrock4 };
+/// rk4: fixed step. dopri5: controlled Dormand-Prince 5(4) (with `dense_output`, its
+/// continuous extension gives the record grid). rosenbrock4: controlled stiff Rosenbrock
+/// (Jacobian by central differences of the RHS). rkf78: controlled Runge-Kutta-Fehlberg
+/// 7(8), for tight tolerances.
+enum class Stepper { Rk4, Dopri5, Rosenbrock4, Rkf78 };
 
 std::string to_string(SimMode m);
 std::string to_string(Stepper s);
@@ -57,6 +59,10 @@ struct SimSettings {
   int record_every = 1;  // record one sample in record_every
   double divergence_bound = 1e8;
   long max_events = 100000;  // ideal mode: the event guard
+  /// Continuous mode with dopri5 only: steps as the error control chooses (not cut at every
+  /// t_k = k h), the recorded rows read from the stepper's dense output, the last step
+  /// landing on t_end.
+  bool dense_output = false;
 };
 
 struct SimCounters {
