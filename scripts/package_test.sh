@@ -31,7 +31,7 @@ if grep -E 'proofs_tests|asmc_test|catch|rapidcheck|bench|fuzz' "$build/install_
   fail "test, benchmark or fuzz files installed (above)"
 fi
 
-# -O1 as the release preset (CMakePresets.json): the one file compiles in half the time.
+# -O1 (the ci preset; users build -O2): the one file compiles in half the time.
 cmake -S examples/own_plant -B "$work/own_plant" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" \
   -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" "${launcher[@]}" >"$work/own_plant.log" || { cat "$work/own_plant.log"; fail "own_plant configure"; }
 cmake --build "$work/own_plant" >>"$work/own_plant.log" || { cat "$work/own_plant.log"; fail "own_plant build"; }

@@ -1,12 +1,16 @@
 #!/usr/bin/env bash
 # The whole test suite: install missing packages, configure, build, run ctest.
 # Usage: scripts/test.sh   (build in build/release; idempotent)
+#        ASMC_PRESET=ci scripts/test.sh   (CI: the same suite built at -O1 in build/ci, so the
+#        whole CI stays under 30 minutes on 2 cores; the release preset users build is -O2)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh
-cmake --preset release >/dev/null
-cmake --build --preset release -j "$(nproc)"
+preset=${ASMC_PRESET:-release}
+case $preset in release | ci) ;; *) echo "scripts/test.sh: ASMC_PRESET is release or ci" >&2; exit 2 ;; esac
+cmake --preset "$preset" >/dev/null
+cmake --build --preset "$preset" -j "$(nproc)"
 # RapidCheck draws its cases from one fixed seed, so a run here predicts CI exactly; explore
 # other seeds with RC_PARAMS="seed=N" scripts/test.sh (docs/contributing.md, "Property seeds")
 export RC_PARAMS="${RC_PARAMS:-seed=20261215}"
-ctest --preset release -j "$(nproc)" "$@"
+ctest --preset "$preset" -j "$(nproc)" "$@"
