@@ -6,7 +6,9 @@ Model: the TSS of docs/tss-derivation.md (Table 1), boundary-layer SMC (2.4) wit
 k = L + rho, f and C x2 cancelled, disturbance xi = sin(10 t) per component, 10 s, the
 continuous closed loop. A DOP853 run at rtol = atol = 1e-13 is the reference.
 
-asmc runs Dormand-Prince 5(4) at each tolerance of ASMC_TOLS. SciPy runs each of its best
+asmc runs each of ASMC_VARIANTS (Dormand-Prince 5(4) with steps cut at the record grid, the
+default; Dormand-Prince with `dense_output = true`; Runge-Kutta-Fehlberg 7(8)) at each
+tolerance of ASMC_TOLS. SciPy runs each of its best
 methods (RK45, DOP853, LSODA), each with two right-hand sides (numpy arrays, as a SciPy user
 writes it, and plain Python floats, the fastest pure-Python form), over a ladder of
 tolerances; for each asmc run the script picks, per method, SciPy's cheapest run whose
@@ -34,11 +36,12 @@ C = np.array([1.0, 1.0])
 BOUND_L, RHO, PHI = math.sqrt(2.0), 1.0, 0.05
 T_END, H = 10.0, 0.01
 ASMC_TOLS = (1e-6, 1e-8, 1e-10)
+ASMC_VARIANTS = (("dopri5", False), ("dopri5", True), ("rkf78", False))  # (stepper, dense_output)
 SCIPY_TOLS = tuple(10.0**-e for e in range(4, 14))
 REPEATS = 3
 X0 = np.array([0.5, 0.3, 0.0, 0.0])
 
-def scenario(tol):
+def scenario(tol, stepper="dopri5", dense=False):
     return f"""
 name = "tss-side-by-side"
 [plant]
@@ -59,7 +62,8 @@ rho = {RHO}
 phi = {PHI}
 [sim]
 mode = "continuous"
-stepper = "dopri5"
+stepper = "{stepper}"
+dense_output = {"true" if dense else "false"}
 t_end = {T_END}
 h = {H}
 abs_tol = {tol}
@@ -113,11 +117,12 @@ def rhs_float(t, x):
     return out
 
 
-def run_asmc(exe, tol, d):
-    scen = os.path.join(d, f"s{tol:g}.toml")
+def run_asmc(exe, tol, d, stepper, dense):
+    tag = f"{stepper}{'-dense' if dense else ''}-{tol:g}"
+    scen = os.path.join(d, f"s{tag}.toml")
     with open(scen, "w") as f:
-        f.write(scenario(tol))
-    out = os.path.join(d, f"out{tol:g}")
+        f.write(scenario(tol, stepper, dense))
+    out = os.path.join(d, f"out{tag}")
     start = time.perf_counter()
     subprocess.run([exe, "simulate", scen, "--out", out, "--no-figure"], check=True,
                    stdout=subprocess.DEVNULL)
@@ -139,6 +144,7 @@ def run_scipy(method, fun, tol):
 
 def main():
     exe = sys.argv[1] if len(sys.argv) > 1 else "build/release/apps/asmc"
+    print("load:", open("/proc/loadavg").read().strip())
     ref = solve_ivp(rhs, (0.0, T_END), X0, method="DOP853", rtol=1e-13, atol=1e-13)
     x_ref = ref.y[:, -1]
     scipy_runs = []  # (method, rhs name, tol, seconds, nfev, final error)
@@ -152,11 +158,12 @@ def main():
     for r in scipy_runs:
         print(f"  {r[0]:6s} {r[1]:5s} {r[2]:7.0e} {r[3] * 1e3:9.2f} {r[4]:8d} {r[5]:.2e}")
     with tempfile.TemporaryDirectory() as d:
-        for tol in ASMC_TOLS:
-            summary, whole, final = run_asmc(exe, tol, d)
+        for (stepper, dense), tol in [(v, t) for v in ASMC_VARIANTS for t in ASMC_TOLS]:
+            summary, whole, final = run_asmc(exe, tol, d, stepper, dense)
             err = np.abs(final - x_ref).max()
             t_asmc = summary["wall_time_s"]
-            print(f"asmc dopri5 tol {tol:g}: {t_asmc * 1e3:.3f} ms in process, {whole * 1e3:.1f} ms "
+            label = stepper + (" dense" if dense else "")
+            print(f"asmc {label} tol {tol:g}: {t_asmc * 1e3:.3f} ms in process, {whole * 1e3:.1f} ms "
                   f"whole command, rhs {summary['rhs_calls']}, final error {err:.2e}")
             best = None
             for method in ("RK45", "DOP853", "LSODA"):
