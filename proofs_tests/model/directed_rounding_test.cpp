@@ -33,12 +33,15 @@ rc::Gen<double> any_double() {
                        std::numeric_limits<double>::infinity()));
 }
 
-/// The hardware's result of f in `mode`.
-template <class F>
-double hardware(int mode, F f) {
+/// The hardware's result of op(x, y) in `mode`; the operands are read through volatile after
+/// the switch (GCC would otherwise reuse a product computed in round-to-nearest before it,
+/// GCC bug 34678: at -O2 both this reference and rd::mul's fallback did).
+template <class Op>
+double hardware(int mode, double x, double y, Op op) {
+  volatile double vx = x, vy = y;
   const int saved = std::fegetround();
   std::fesetround(mode);
-  volatile double r = f();
+  volatile double r = op(vx, vy);
   std::fesetround(saved);
   return r;
 }
@@ -56,11 +59,17 @@ TEST_CASE("directed rounding of + - * / sqrt equals the FPU's upward and downwar
     const double x = *any_double(), y = *any_double();
     for (const bool up : {false, true}) {
       const int mode = up ? FE_UPWARD : FE_DOWNWARD;
-      RC_ASSERT(same(rd::add(x, y, up), hardware(mode, [&] { return x + y; })));
-      RC_ASSERT(same(rd::add(x, -y, up), hardware(mode, [&] { return x - y; })));
-      RC_ASSERT(same(rd::mul(x, y, up), hardware(mode, [&] { return x * y; })));
-      RC_ASSERT(same(rd::div(x, y, up), hardware(mode, [&] { return x / y; })));
-      if (x >= 0.0) RC_ASSERT(same(rd::sqrt(x, up), hardware(mode, [&] { return std::sqrt(x); })));
+      RC_ASSERT(
+          same(rd::add(x, y, up), hardware(mode, x, y, [](double a, double b) { return a + b; })));
+      RC_ASSERT(
+          same(rd::add(x, -y, up), hardware(mode, x, y, [](double a, double b) { return a - b; })));
+      RC_ASSERT(
+          same(rd::mul(x, y, up), hardware(mode, x, y, [](double a, double b) { return a * b; })));
+      RC_ASSERT(
+          same(rd::div(x, y, up), hardware(mode, x, y, [](double a, double b) { return a / b; })));
+      if (x >= 0.0)
+        RC_ASSERT(same(rd::sqrt(x, up),
+                       hardware(mode, x, 0.0, [](double a, double) { return std::sqrt(a); })));
     }
     RC_ASSERT(std::fegetround() == FE_TONEAREST);  // no mode left behind
   });

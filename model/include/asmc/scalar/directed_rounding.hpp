@@ -48,12 +48,16 @@ inline bool safe(double v) {
   return a >= kTiny && a <= kHuge;
 }
 
-/// f() evaluated with the FPU in `mode`, the previous mode restored.
-template <class F>
-double in_mode(int mode, F f) {
+/// op(x, y) evaluated with the FPU in `mode`, the previous mode restored. The operands are
+/// read through volatile after the switch: GCC does not order floating-point operations with
+/// fesetround even under -frounding-math (GCC bug 34678), and reused the round-to-nearest
+/// x * y computed before the switch (an underflowing product came out 0 rounded up).
+template <class Op>
+double in_mode(int mode, double x, double y, Op op) {
+  volatile double vx = x, vy = y;
   const int saved = std::fegetround();
   std::fesetround(mode);
-  volatile double r = f();  // -frounding-math and volatile keep it inside the mode
+  volatile double r = op(vx, vy);
   std::fesetround(saved);
   return r;
 }
@@ -63,7 +67,8 @@ double in_mode(int mode, F f) {
 inline double add(double x, double y, bool up) {
   // TwoSum is exact for all finite operands, subnormal ones included, unless it overflows.
   if (!(std::fabs(x) <= detail::kHuge && std::fabs(y) <= detail::kHuge))
-    return detail::in_mode(up ? FE_UPWARD : FE_DOWNWARD, [&] { return x + y; });
+    return detail::in_mode(up ? FE_UPWARD : FE_DOWNWARD, x, y,
+                           [](double a, double b) { return a + b; });
   const double s = x + y;
   const double bp = s - x;
   const double e = (x - (s - bp)) + (y - bp);  // TwoSum: s + e == x + y exactly
@@ -76,7 +81,8 @@ inline double mul(double x, double y, bool up) {
   const double p = x * y;
   if (!detail::safe(p)) {
     if ((x == 0.0 || y == 0.0) && std::isfinite(x) && std::isfinite(y)) return p;  // exact 0
-    return detail::in_mode(up ? FE_UPWARD : FE_DOWNWARD, [&] { return x * y; });
+    return detail::in_mode(up ? FE_UPWARD : FE_DOWNWARD, x, y,
+                           [](double a, double b) { return a * b; });
   }
   const double e = std::fma(x, y, -p);  // p + e == x y exactly (no underflow here)
   if (up) return e > 0.0 ? next_up(p) : p;
@@ -88,7 +94,8 @@ inline double div(double x, double y, bool up) {
   const double q = x / y;
   if (!detail::safe(q) || !detail::safe(x) || !detail::safe(y)) {
     if (x == 0.0 && y != 0.0 && !std::isnan(y)) return q;  // exact 0
-    return detail::in_mode(up ? FE_UPWARD : FE_DOWNWARD, [&] { return x / y; });
+    return detail::in_mode(up ? FE_UPWARD : FE_DOWNWARD, x, y,
+                           [](double a, double b) { return a / b; });
   }
   // x / y = q + r / y with r = x - q y exact (q is the nearest quotient, no underflow here)
   const double r = std::fma(-q, y, x);
@@ -103,7 +110,8 @@ inline double sqrt(double x, bool up) {
   if (x <= 0.0) return x == 0.0 ? 0.0 : std::numeric_limits<double>::quiet_NaN();
   const double r = std::sqrt(x);
   if (!std::isfinite(r) || !detail::safe(x))
-    return detail::in_mode(up ? FE_UPWARD : FE_DOWNWARD, [&] { return std::sqrt(x); });
+    return detail::in_mode(up ? FE_UPWARD : FE_DOWNWARD, x, 0.0,
+                           [](double a, double) { return std::sqrt(a); });
   const double e = std::fma(r, r, -x);  // r^2 - x exactly: its sign places sqrt(x)
   if (up) return e < 0.0 ? next_up(r) : r;
   return e > 0.0 ? next_down(r) : r;
