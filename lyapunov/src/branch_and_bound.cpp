@@ -135,6 +135,210 @@ Outcome unpack(const std::vector<double>& p) {
   return o;
 }
 
+/// One search: the property, its settings and domain, the queue and the result so far.
+/// verify() below runs its steps: seed, then batches of take, evaluate and merge, then the
+/// verdict.
+class Search {
+ public:
+  Search(const Property& property, const BnbSettings& s, const BnbDistribution& dist, BnbRun& run)
+      : property_(property),
+        s_(s),
+        dist_(dist),
+        domain_(property.domain()),
+        run_(run),
+        r_(run.result),
+        batch_(std::max(1, s.batch)),
+        size_(static_cast<std::size_t>(std::max(1, dist.size))),
+        rank_(static_cast<std::size_t>(std::max(0, dist.rank))),
+        pool_(batch_pool(std::max(1, s.threads))) {}
+
+  /// The whole domain, or the queue and result of a stopped search.
+  void seed(const BnbState* from) {
+    if (from != nullptr) {
+      r_ = from->result;
+      next_id_ = from->next_id;
+      for (const Node& n : from->queue) queue_.push(n);  // (key, id) orders them totally
+      return;
+    }
+    int dummy = 0;
+    queue_.push({domain_, 0, next_id_++, largest_width(domain_, domain_, &dummy)});
+  }
+
+  /// Batches until the queue is empty, the budget is spent or `stop` says so.
+  void run_batches() {
+    while (!queue_.empty()) {
+      if (r_.boxes >= s_.max_boxes || (s_.stop_at_counterexample && r_.counterexample)) {
+        drain_budget();
+        return;
+      }
+      if (dist_.progress) dist_.progress(r_.boxes, s_.max_boxes);
+      if (dist_.stop && dist_.stop()) {
+        run_.interrupted = true;
+        return;
+      }
+      const std::vector<Node> work = take_batch();
+      const std::vector<Outcome> out = evaluate_batch(work);
+      for (std::size_t k = 0; k < work.size(); ++k) merge(work[k], out[k]);
+    }
+  }
+
+  /// The state a resumed search starts from (the queue in order).
+  void keep_state() {
+    run_.state.next_id = next_id_;
+    run_.state.result = r_;
+    for (; !queue_.empty(); queue_.pop()) run_.state.queue.push_back(queue_.top());
+  }
+
+  /// The fractions capped at 1 and the verdict.
+  void conclude() {
+    // each fraction is a sum of volumes rounded one by one: over thousands of boxes it can
+    // end a few ulps above 1, which no share of the domain can be
+    for (double* f : {&r_.certified_fraction, &r_.refuted_fraction, &r_.undecided_fraction})
+      *f = std::min(*f, 1.0);
+    if (r_.counterexample)
+      r_.verdict = Verdict::Refuted;
+    else if (r_.undecided_fraction == 0.0 && r_.refuted_fraction == 0.0)
+      r_.verdict = Verdict::Certified;
+    else
+      r_.verdict = Verdict::Undecided;
+  }
+
+ private:
+  /// The budget is spent: every box still queued ends undecided.
+  void drain_budget() {
+    r_.budget_exhausted = r_.boxes >= s_.max_boxes;
+    for (; !queue_.empty(); queue_.pop()) finish(queue_.top(), BoxVerdict::Undecided);
+  }
+
+  std::vector<Node> take_batch() {
+    std::vector<Node> work;
+    while (!queue_.empty() && static_cast<int>(work.size()) < batch_) {
+      work.push_back(queue_.top());
+      queue_.pop();
+    }
+    return work;
+  }
+
+  /// The outcome of each box: on this process's threads, or shared among the processes and
+  /// gathered (every process then holds every outcome, in batch order).
+  std::vector<Outcome> evaluate_batch(const std::vector<Node>& work) {
+    std::vector<Outcome> out(work.size());
+    if (size_ == 1) {
+      pool_.run(work.size(), [&](std::size_t k) { out[k] = evaluate(work[k]); });
+      return out;
+    }
+    std::vector<std::size_t> mine;
+    if (dist_.share)
+      mine = dist_.share(work.size());
+    else
+      for (std::size_t k = rank_; k < work.size(); k += size_) mine.push_back(k);
+    std::vector<std::vector<double>> packets(mine.size());
+    pool_.run(mine.size(), [&](std::size_t m) { packets[m] = pack(evaluate(work[mine[m]])); });
+    const auto all = dist_.all_gather(work.size(), packets);
+    for (std::size_t k = 0; k < work.size(); ++k) out[k] = unpack(all.at(k));
+    return out;
+  }
+
+  /// The property on one box; an undecided box has its midpoint tried as a counterexample.
+  Outcome evaluate(const Node& n) const {
+    Outcome o;
+    o.check = property_.check(n.box, s_.form);
+    if (o.check.verdict == BoxVerdict::Undecided) {
+      o.tried_point = true;
+      o.point = midpoint(n.box);
+      o.point_violated = property_.violated_at(o.point);
+      if (o.point_violated) o.point_margin = property_.margin_at(o.point);
+    }
+    return o;
+  }
+
+  /// One box's outcome into the result: counters, counterexample, and a decided box
+  /// finished or an undecided one split (or finished at min_width).
+  void merge(const Node& n, const Outcome& o) {
+    ++r_.boxes;
+    r_.max_depth = std::max(r_.max_depth, n.depth);
+    if (o.check.mean_value_helped) ++r_.mean_value_helped;
+    if (o.point_violated && !r_.counterexample) {
+      const bool agrees = property_.strict() ? o.point_margin >= 0.0 : o.point_margin > 0.0;
+      r_.counterexample = Counterexample{o.point, o.point_margin, agrees};
+    }
+    if (o.check.verdict != BoxVerdict::Undecided) {
+      if (o.check.verdict == BoxVerdict::Refuted && !r_.counterexample) {
+        const Eigen::VectorXd c = midpoint(n.box);
+        const double m = property_.margin_at(c);
+        const bool agrees = property_.strict() ? m >= 0.0 : m > 0.0;
+        r_.counterexample = Counterexample{c, m, agrees};
+      }
+      finish(n, o.check.verdict);
+      return;
+    }
+    int index = -1;
+    const double widest = largest_width(n.box, domain_, &index);
+    if (widest < s_.min_width || index < 0) {
+      finish(n, BoxVerdict::Undecided);
+      return;
+    }
+    split(n, o.check, index);
+  }
+
+  /// Splits n in two: at the property's hint, else along the largest smear, else the
+  /// widest side (`widest`), at the midpoint.
+  void split(const Node& n, const BoxCheck& check, int widest) {
+    int index = widest;
+    double at = 0;
+    bool have = false;
+    if (s_.use_hints && check.hint.index >= 0) {
+      const Interval& xi = n.box(check.hint.index);
+      const double W = boost::numeric::width(domain_(check.hint.index));
+      const double lo = xi.lower(), hi = xi.upper(), v = check.hint.value;
+      if (W > 0 && (hi - lo) / W >= s_.min_width && v > lo + 0.1 * (hi - lo) &&
+          v < hi - 0.1 * (hi - lo)) {
+        index = check.hint.index, at = v, have = true;
+      }
+    }
+    if (!have && s_.split == SplitRule::Smear && !check.smear.empty()) {
+      double best = 0;
+      int bi = -1;
+      for (Eigen::Index i = 0; i < n.box.size(); ++i) {
+        const double W = boost::numeric::width(domain_(i));
+        if (W <= 0 || boost::numeric::width(n.box(i)) / W < s_.min_width) continue;
+        if (check.smear[i] > best) best = check.smear[i], bi = static_cast<int>(i);
+      }
+      if (bi >= 0) index = bi;
+    }
+    if (!have) at = value_of(n.box(index));
+    Node a{n.box, n.depth + 1, next_id_++, 0}, b{n.box, n.depth + 1, next_id_++, 0};
+    a.box(index) = Interval(n.box(index).lower(), at);
+    b.box(index) = Interval(at, n.box(index).upper());
+    int d = 0;
+    a.key = largest_width(a.box, domain_, &d);
+    b.key = largest_width(b.box, domain_, &d);
+    queue_.push(std::move(a));
+    queue_.push(std::move(b));
+  }
+
+  /// A final box: its volume to the verdict's fraction, and a leaf if leaves are kept.
+  void finish(const Node& n, BoxVerdict v) {
+    const double vol = normalized_volume(n.box, domain_);
+    if (v == BoxVerdict::Certified) r_.certified_fraction += vol;
+    if (v == BoxVerdict::Refuted) r_.refuted_fraction += vol;
+    if (v == BoxVerdict::Undecided) r_.undecided_fraction += vol;
+    if (s_.keep_leaves) r_.leaves.push_back({n.box, v, n.depth});
+  }
+
+  const Property& property_;
+  const BnbSettings& s_;
+  const BnbDistribution& dist_;
+  const IntervalVector domain_;
+  BnbRun& run_;
+  BnbResult& r_;
+  const int batch_;
+  const std::size_t size_, rank_;
+  exec::WorkerPool pool_;
+  std::priority_queue<Node, std::vector<Node>, NodeOrder> queue_;
+  long next_id_ = 0;
+};
+
 }  // namespace
 
 BnbResult verify(const Property& property, const BnbSettings& s) {
@@ -145,155 +349,18 @@ BnbRun verify(const Property& property, const BnbSettings& s, const BnbDistribut
               const BnbState* from) {
   check_interval_rounding();
   const auto start = std::chrono::steady_clock::now();
-  const IntervalVector domain = property.domain();
   BnbRun run;
-  BnbResult& r = run.result;
-  std::priority_queue<Node, std::vector<Node>, NodeOrder> queue;
-  long next_id = 0;
-  if (from != nullptr) {
-    r = from->result;
-    next_id = from->next_id;
-    for (const Node& n : from->queue) queue.push(n);  // (key, id) orders them totally
-  } else {
-    int dummy = 0;
-    queue.push({domain, 0, next_id++, largest_width(domain, domain, &dummy)});
-  }
-  const double earlier_seconds = r.seconds;
-  const int threads = std::max(1, s.threads);
-  const int batch = std::max(1, s.batch);
-  const auto size = static_cast<std::size_t>(std::max(1, dist.size));
-  const auto rank = static_cast<std::size_t>(std::max(0, dist.rank));
-  exec::WorkerPool pool = batch_pool(threads);
-
-  auto finish = [&](const Node& n, BoxVerdict v) {
-    const double vol = normalized_volume(n.box, domain);
-    if (v == BoxVerdict::Certified) r.certified_fraction += vol;
-    if (v == BoxVerdict::Refuted) r.refuted_fraction += vol;
-    if (v == BoxVerdict::Undecided) r.undecided_fraction += vol;
-    if (s.keep_leaves) r.leaves.push_back({n.box, v, n.depth});
-  };
-  auto evaluate = [&](const Node& n) {
-    Outcome o;
-    o.check = property.check(n.box, s.form);
-    if (o.check.verdict == BoxVerdict::Undecided) {
-      o.tried_point = true;
-      o.point = midpoint(n.box);
-      o.point_violated = property.violated_at(o.point);
-      if (o.point_violated) o.point_margin = property.margin_at(o.point);
-    }
-    return o;
-  };
-
-  while (!queue.empty()) {
-    if (r.boxes >= s.max_boxes || (s.stop_at_counterexample && r.counterexample)) {
-      r.budget_exhausted = r.boxes >= s.max_boxes;
-      while (!queue.empty()) {
-        finish(queue.top(), BoxVerdict::Undecided);
-        queue.pop();
-      }
-      break;
-    }
-    if (dist.progress) dist.progress(r.boxes, s.max_boxes);
-    if (dist.stop && dist.stop()) {
-      run.interrupted = true;
-      break;
-    }
-    std::vector<Node> work;
-    while (!queue.empty() && static_cast<int>(work.size()) < batch) {
-      work.push_back(queue.top());
-      queue.pop();
-    }
-    std::vector<Outcome> out(work.size());
-    if (size == 1) {
-      pool.run(work.size(), [&](std::size_t k) { out[k] = evaluate(work[k]); });
-    } else {  // this process's share, then every process gets every outcome
-      std::vector<std::size_t> mine;
-      if (dist.share)
-        mine = dist.share(work.size());
-      else
-        for (std::size_t k = rank; k < work.size(); k += size) mine.push_back(k);
-      std::vector<std::vector<double>> packets(mine.size());
-      pool.run(mine.size(), [&](std::size_t m) { packets[m] = pack(evaluate(work[mine[m]])); });
-      const auto all = dist.all_gather(work.size(), packets);
-      for (std::size_t k = 0; k < work.size(); ++k) out[k] = unpack(all.at(k));
-    }
-    for (std::size_t k = 0; k < work.size(); ++k) {
-      const Node& n = work[k];
-      const Outcome& o = out[k];
-      ++r.boxes;
-      r.max_depth = std::max(r.max_depth, n.depth);
-      if (o.check.mean_value_helped) ++r.mean_value_helped;
-      if (o.point_violated && !r.counterexample) {
-        const bool agrees = property.strict() ? o.point_margin >= 0.0 : o.point_margin > 0.0;
-        r.counterexample = Counterexample{o.point, o.point_margin, agrees};
-      }
-      if (o.check.verdict != BoxVerdict::Undecided) {
-        if (o.check.verdict == BoxVerdict::Refuted && !r.counterexample) {
-          const Eigen::VectorXd c = midpoint(n.box);
-          const double m = property.margin_at(c);
-          const bool agrees = property.strict() ? m >= 0.0 : m > 0.0;
-          r.counterexample = Counterexample{c, m, agrees};
-        }
-        finish(n, o.check.verdict);
-        continue;
-      }
-      // choose the split
-      int index = -1;
-      double at = 0;
-      const double widest = largest_width(n.box, domain, &index);
-      if (widest < s.min_width || index < 0) {
-        finish(n, BoxVerdict::Undecided);
-        continue;
-      }
-      bool have = false;
-      if (s.use_hints && o.check.hint.index >= 0) {
-        const Interval& xi = n.box(o.check.hint.index);
-        const double W = boost::numeric::width(domain(o.check.hint.index));
-        const double lo = xi.lower(), hi = xi.upper(), v = o.check.hint.value;
-        if (W > 0 && (hi - lo) / W >= s.min_width && v > lo + 0.1 * (hi - lo) &&
-            v < hi - 0.1 * (hi - lo)) {
-          index = o.check.hint.index, at = v, have = true;
-        }
-      }
-      if (!have && s.split == SplitRule::Smear && !o.check.smear.empty()) {
-        double best = 0;
-        int bi = -1;
-        for (Eigen::Index i = 0; i < n.box.size(); ++i) {
-          const double W = boost::numeric::width(domain(i));
-          if (W <= 0 || boost::numeric::width(n.box(i)) / W < s.min_width) continue;
-          if (o.check.smear[i] > best) best = o.check.smear[i], bi = static_cast<int>(i);
-        }
-        if (bi >= 0) index = bi;
-      }
-      if (!have) at = value_of(n.box(index));
-      Node a{n.box, n.depth + 1, next_id++, 0}, b{n.box, n.depth + 1, next_id++, 0};
-      a.box(index) = Interval(n.box(index).lower(), at);
-      b.box(index) = Interval(at, n.box(index).upper());
-      int d = 0;
-      a.key = largest_width(a.box, domain, &d);
-      b.key = largest_width(b.box, domain, &d);
-      queue.push(std::move(a));
-      queue.push(std::move(b));
-    }
-  }
-  r.seconds = earlier_seconds +
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (run.interrupted) {
-    run.state.next_id = next_id;
-    run.state.result = r;
-    for (; !queue.empty(); queue.pop()) run.state.queue.push_back(queue.top());
-    return run;
-  }
-  // each fraction is a sum of volumes rounded one by one: over thousands of boxes it can end
-  // a few ulps above 1, which no share of the domain can be
-  for (double* f : {&r.certified_fraction, &r.refuted_fraction, &r.undecided_fraction})
-    *f = std::min(*f, 1.0);
-  if (r.counterexample)
-    r.verdict = Verdict::Refuted;
-  else if (r.undecided_fraction == 0.0 && r.refuted_fraction == 0.0)
-    r.verdict = Verdict::Certified;
+  Search search(property, s, dist, run);
+  search.seed(from);
+  const double earlier_seconds = run.result.seconds;
+  search.run_batches();
+  run.result.seconds =
+      earlier_seconds +
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (run.interrupted)
+    search.keep_state();
   else
-    r.verdict = Verdict::Undecided;
+    search.conclude();
   return run;
 }
 
