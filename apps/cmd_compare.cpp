@@ -18,9 +18,9 @@
 #include "asmc/app/run_report.hpp"
 #include "asmc/app/toml_reader.hpp"
 #include "asmc/common/errors.hpp"
+#include "asmc/common/shortest.hpp"
 #include "asmc/filippov/discrete_relay.hpp"
 #include "asmc/filippov/event_driven.hpp"
-#include "asmc/common/shortest.hpp"
 #include "asmc/filippov/regularization.hpp"
 
 namespace {
