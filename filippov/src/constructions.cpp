@@ -189,6 +189,74 @@ bool in_box(const Vec& l, double tol) {
   return true;
 }
 
+/// Newton's iteration on the sliding residual from l (in place); true when it converged.
+bool newton_solve(SlidingEquation& eq, Vec& l, double tol) {
+  for (int it = 0; it < 50; ++it) {
+    Mat J;
+    const Vec r = eq.residual(l, &J);
+    if (r.cwiseAbs().maxCoeff() <= tol) return true;
+    // a rank-deficient Jacobian (a curve of weights with the same residual, e.g. where a
+    // surface's normal velocity vanishes for every weight): the minimum-norm step
+    Eigen::FullPivLU<Mat> lu(J);
+    const Vec step =
+        lu.isInvertible() ? Vec(lu.solve(r)) : Vec(J.completeOrthogonalDecomposition().solve(r));
+    l -= step;
+    if (!l.allFinite() || l.cwiseAbs().maxCoeff() > 10.0) return false;
+    if (step.cwiseAbs().maxCoeff() < 1e-15)
+      return eq.residual(l, nullptr).cwiseAbs().maxCoeff() <= 1e3 * tol;
+  }
+  return false;
+}
+
+/// Newton from a grid of starts (and the guess), exact Jacobian: the distinct weights in
+/// [lo, hi] (within hull_tol) whose residual vanishes, for m >= 2 sliding surfaces.
+std::vector<Vec> newton_candidates(SlidingEquation& eq, const SlidingOptions& opt, double lo,
+                                   double hi) {
+  const int m = eq.m();
+  std::vector<Vec> cands;
+  std::vector<Vec> starts;
+  if (opt.guess && opt.guess->size() == m) starts.push_back(*opt.guess);
+  if (opt.find_all || starts.empty()) {
+    const double g[3] = {0.15, 0.5, 0.85};
+    int total = 1;
+    for (int a = 0; a < m; ++a) total *= 3;
+    for (int s = 0; s < total; ++s) {
+      Vec l(m);
+      int r = s;
+      for (int a = 0; a < m; ++a, r /= 3) l(a) = g[r % 3];
+      starts.push_back(l);
+    }
+  }
+  const double tol = 1e-13 * (1.0 + eq.scale());
+  for (const Vec& s : starts) {
+    Vec l = s;
+    if (!newton_solve(eq, l, tol)) continue;
+    bool inside = true;
+    for (int a = 0; a < m; ++a)
+      inside = inside && l(a) >= lo - opt.hull_tol && l(a) <= hi + opt.hull_tol;
+    if (!inside) continue;
+    bool dup = false;
+    for (const Vec& q : cands) dup = dup || (q - l).cwiseAbs().maxCoeff() < 1e-8;
+    if (!dup) cands.push_back(l);
+  }
+  return cands;
+}
+
+/// The candidate nearest the guess, else the first.
+std::size_t nearest_to_guess(const std::vector<Vec>& pool, const SlidingOptions& opt, int m) {
+  std::size_t best = 0;
+  if (!opt.guess || opt.guess->size() != m) return best;
+  double bd = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < pool.size(); ++i) {
+    const double d = (pool[i] - *opt.guess).squaredNorm();
+    if (d < bd) {
+      bd = d;
+      best = i;
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 SlidingSolution compute_sliding(const DiscontinuousSystem& sys, Construction c, double t,
@@ -220,52 +288,7 @@ SlidingSolution compute_sliding(const DiscontinuousSystem& sys, Construction c, 
     for (double r : scalar_roots(phi, lo, hi, opt.find_all ? 32 : 16))
       cands.push_back(Vec::Constant(1, r));
   } else {
-    // Newton from a grid of starts (and the guess), exact Jacobian
-    std::vector<Vec> starts;
-    if (opt.guess && opt.guess->size() == m) starts.push_back(*opt.guess);
-    if (opt.find_all || starts.empty()) {
-      const double g[3] = {0.15, 0.5, 0.85};
-      int total = 1;
-      for (int a = 0; a < m; ++a) total *= 3;
-      for (int s = 0; s < total; ++s) {
-        Vec l(m);
-        int r = s;
-        for (int a = 0; a < m; ++a, r /= 3) l(a) = g[r % 3];
-        starts.push_back(l);
-      }
-    }
-    const double tol = 1e-13 * (1.0 + eq.scale());
-    for (const Vec& s : starts) {
-      Vec l = s;
-      bool ok = false;
-      for (int it = 0; it < 50; ++it) {
-        Mat J;
-        const Vec r = eq.residual(l, &J);
-        if (r.cwiseAbs().maxCoeff() <= tol) {
-          ok = true;
-          break;
-        }
-        // a rank-deficient Jacobian (a curve of weights with the same residual, e.g. where a
-        // surface's normal velocity vanishes for every weight): the minimum-norm step
-        Eigen::FullPivLU<Mat> lu(J);
-        const Vec step = lu.isInvertible() ? Vec(lu.solve(r))
-                                           : Vec(J.completeOrthogonalDecomposition().solve(r));
-        l -= step;
-        if (!l.allFinite() || l.cwiseAbs().maxCoeff() > 10.0) break;
-        if (step.cwiseAbs().maxCoeff() < 1e-15) {
-          ok = eq.residual(l, nullptr).cwiseAbs().maxCoeff() <= 1e3 * tol;
-          break;
-        }
-      }
-      if (!ok) continue;
-      bool inside = true;
-      for (int a = 0; a < m; ++a)
-        inside = inside && l(a) >= lo - opt.hull_tol && l(a) <= hi + opt.hull_tol;
-      if (!inside) continue;
-      bool dup = false;
-      for (const Vec& q : cands) dup = dup || (q - l).cwiseAbs().maxCoeff() < 1e-8;
-      if (!dup) cands.push_back(l);
-    }
+    cands = newton_candidates(eq, opt, lo, hi);
   }
   // report: roots in the hull
   for (const Vec& l : cands)
@@ -278,19 +301,7 @@ SlidingSolution compute_sliding(const DiscontinuousSystem& sys, Construction c, 
     sol.status = cands.empty() ? RootStatus::None : RootStatus::Unique;
   const auto& pool = opt.find_all ? sol.roots : cands;
   if (pool.empty()) return sol;
-  // selection: nearest the guess, else the first
-  std::size_t best = 0;
-  if (opt.guess && opt.guess->size() == m) {
-    double bd = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < pool.size(); ++i) {
-      const double d = (pool[i] - *opt.guess).squaredNorm();
-      if (d < bd) {
-        bd = d;
-        best = i;
-      }
-    }
-  }
-  sol.lambda = pool[best];
+  sol.lambda = pool[nearest_to_guess(pool, opt, m)];
   sol.field = eq.field(sol.lambda, nullptr);
   sol.residual = (eq.GS() * sol.field + eq.htS()).cwiseAbs().maxCoeff();
   return sol;
