@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # The whole test suite: install missing packages, configure, build, run ctest.
-# Usage: scripts/test.sh   (build in build/release; idempotent)
-#        ASMC_PRESET=ci scripts/test.sh   (CI: the same suite built at -O1 in build/ci, so the
-#        whole CI stays under 30 minutes on 2 cores; the release preset users build is -O2)
+# Usage: scripts/test.sh   (builds the preset `ci`, -O1, in build/ci; idempotent; CI runs
+#        exactly this). The suite at -O1 keeps CI under 30 minutes on 2 cores; the release
+#        preset users build and reproduce runs is -O2 (build/release):
+#        ASMC_PRESET=release scripts/test.sh runs the same suite on that build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh
-preset=${ASMC_PRESET:-release}
+preset=${ASMC_PRESET:-ci}
 case $preset in release | ci) ;; *) echo "scripts/test.sh: ASMC_PRESET is release or ci" >&2; exit 2 ;; esac
 cmake --preset "$preset" >/dev/null
 cmake --build --preset "$preset" -j "$(nproc)"
