@@ -286,6 +286,21 @@ struct PlantRead {
   std::string toml;
 };
 
+/// A linear plant and its [plant] table (simulate's keys) for a replay scenario.
+PlantRead linear_plant_read(const Eigen::MatrixXd& K, const Eigen::MatrixXd& B,
+                            const Eigen::MatrixXd& G) {
+  std::ostringstream t;
+  t << "type = \"linear\"\ndof = " << G.rows() << "\nstiffness = " << toml_matrix(K)
+    << "\ndamping = " << toml_matrix(B) << "\ng = " << toml_matrix(G) << "\n";
+  return {ly::LinearPlantConfig{K, B, G}, t.str()};
+}
+
+/// A formula plant ([plant] dof, params, f, g) and its replay table (the formulas as written).
+PlantRead formula_plant_read(const TomlSection& plant) {
+  const expr::FormulaPlantSpec spec = read_formula_plant_spec(plant);
+  return {expr::FormulaPlant(expr::compile_formula_plant(spec)), formula_plant_toml(spec)};
+}
+
 /// [plant] of a linear, TSS or formula problem (`asmc simulate`'s [plant] keys for the TSS and
 /// the formula plant).
 PlantRead read_plant(const TomlSection& root) {
@@ -295,11 +310,7 @@ PlantRead read_plant(const TomlSection& root) {
     plant.fail("model",
                "the hexapod is verified for property = \"sliding_existence\", "
                "\"lyapunov_decrease\" or \"reaching_time\" only");
-  std::ostringstream t;
-  if (model == "formula") {
-    const expr::FormulaPlantSpec spec = read_formula_plant_spec(plant);
-    return {expr::FormulaPlant(expr::compile_formula_plant(spec)), formula_plant_toml(spec)};
-  }
+  if (model == "formula") return formula_plant_read(plant);
   if (model == "tss") return {read_tss_parameters(plant), tss_plant_toml(plant)};
   const Eigen::MatrixXd G = plant.matrix("input");
   const int n = static_cast<int>(G.rows());
@@ -312,9 +323,7 @@ PlantRead read_plant(const TomlSection& root) {
       plant.has("damping") ? plant.matrix("damping", n) : Eigen::MatrixXd::Zero(n, n);
   if (K.rows() != n) plant.fail("stiffness", "needs n x n");
   if (B.rows() != n) plant.fail("damping", "needs n x n");
-  t << "type = \"linear\"\ndof = " << n << "\nstiffness = " << toml_matrix(K)
-    << "\ndamping = " << toml_matrix(B) << "\ng = " << toml_matrix(G) << "\n";
-  return {ly::LinearPlantConfig{K, B, G}, t.str()};
+  return linear_plant_read(K, B, G);
 }
 
 /// [box] x1, x2 and the optional xi of an SMC problem.
@@ -484,16 +493,10 @@ void load_smc(const TomlSection& root, Problem& P) {
 /// The [plant] of a simulate scenario (type = tss, linear, formula or hexapod; simulate's keys).
 PlantRead scenario_plant(const TomlSection& plant, const Scenario& sc, Problem& P) {
   if (sc.hexapod) return hexapod_plant_read(*sc.hexapod, P);
-  std::ostringstream t;
-  if (sc.plant_type == "formula") {
-    const expr::FormulaPlantSpec spec = read_formula_plant_spec(plant);
-    return {expr::FormulaPlant(expr::compile_formula_plant(spec)), formula_plant_toml(spec)};
-  }
+  if (sc.plant_type == "formula") return formula_plant_read(plant);
   if (sc.plant_type == "tss") return {read_tss_parameters(plant), tss_plant_toml(plant)};
   const LinearPlantMatrices m = read_linear_plant(plant);
-  t << "type = \"linear\"\ndof = " << m.input.rows() << "\nstiffness = " << toml_matrix(m.stiffness)
-    << "\ndamping = " << toml_matrix(m.damping) << "\ng = " << toml_matrix(m.input) << "\n";
-  return {ly::LinearPlantConfig{m.stiffness, m.damping, m.input}, t.str()};
+  return linear_plant_read(m.stiffness, m.damping, m.input);
 }
 
 /// [verify.box] x1, x2, xi, or the default box: the initial state +- verify.radius and every
