@@ -82,13 +82,10 @@ std::string run_keys(const TomlSection& root) {
 
 std::optional<std::string> closed_loop_compare_text(const std::filesystem::path& file,
                                                     const std::vector<std::string>& overrides) {
-  {
-    const TomlDocument probe = TomlDocument::load(file, overrides);
-    if (!probe.root().has("controller") || probe.root().has("system")) return std::nullopt;
-  }
-  const Scenario sc = load_scenario(file, overrides);  // validates simulate's keys
   const TomlDocument doc = TomlDocument::load(file, overrides);
   const TomlSection root = doc.root();
+  if (!root.has("controller") || root.has("system")) return std::nullopt;
+  const Scenario sc = load_scenario(file, overrides);  // validates simulate's keys
   const auto ctl = root.section("controller");
   if (sc.controller_type != "smc")
     ctl.fail("type", "asmc compare takes the closed loop of controller type \"smc\" (2.4)/(2.6)");
