@@ -16,11 +16,16 @@ option(ASMC_BUILD_BENCH "Build the Google Benchmark programs in bench/" OFF)
 option(ASMC_SANITIZE "Build with AddressSanitizer and UBSan (preset asan)" OFF)
 option(ASMC_FUZZ "Build the libFuzzer targets of fuzz/ (clang; preset fuzz)" OFF)
 option(ASMC_WERROR "Warnings of project code are errors" ON)
+option(ASMC_STATIC_THIRD_PARTY
+       "Link GiNaC, CLN, GMP, MPFR, FFTW and SuiteSparse from their static archives (start-up)" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(asmc_helpers)
 include(asmc_package)
 include(asmc_dependencies)
+if(ASMC_STATIC_THIRD_PARTY)
+  include(asmc_static_archives)
+endif()
 
 # Modules, in the dependency order of SPEC section 2.
 add_subdirectory(exec)

@@ -34,6 +34,12 @@ endif()
 if(TARGET test_model)
   target_link_libraries(test_model PRIVATE PkgConfig::GINAC)
 endif()
+# Start-up: the archives of ASMC_STATIC_THIRD_PARTY are linked in, not loaded at run time.
+if(ASMC_STATIC_THIRD_PARTY AND TARGET asmc AND CMAKE_READELF)
+  add_test(NAME "apps: asmc loads no shared GiNaC, CLN, GMP, MPFR, FFTW or SuiteSparse"
+           COMMAND ${CMAKE_COMMAND} -DASMC=$<TARGET_FILE:asmc> -DREADELF=${CMAKE_READELF}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/static_archives_check.cmake)
+endif()
 # check, sweep, singularity map and verify on 2 MPI ranks against 1 rank (optional MPI build, docs/check.md).
 if(ASMC_WITH_MPI AND TARGET asmc)
   add_test(NAME mpi_2_ranks
