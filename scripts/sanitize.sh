@@ -9,13 +9,20 @@
 # --set parsers (the TOML reader and printer). Any
 # sanitizer report fails the test that triggered it. CI (.ci/run) calls it after
 # scripts/test.sh.
-# Usage: scripts/sanitize.sh [extra ctest arguments]
+# `--all` builds everything under the sanitizers and runs the whole suite (golden outputs
+# included; about an hour of CPU on 2 cores, so not in CI: docs/trust.md gives its last result).
+# Usage: scripts/sanitize.sh [--all] [extra ctest arguments]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh
 TARGETS=(test_expr test_filippov test_control replay_formula replay_set_override)
 # ctest names "<module>: <case>" (docs/contributing.md); the subset, by value
 SUBSET='^(fuzz: replay (formula|set_override)|filippov: |expr: |control: )'
+if [ "${1:-}" = "--all" ]; then
+  shift
+  TARGETS=(all)
+  SUBSET='.'
+fi
 cmake --preset asan >/dev/null
 nice -n 10 cmake --build --preset asan -j "$(nproc)" --target "${TARGETS[@]}"
 export RC_PARAMS="${RC_PARAMS:-seed=20261215}"

@@ -165,6 +165,10 @@ class HexapodPlant final : public Plant {
   MatN<double> input_matrix(const VecN<double>& x1, double t) const override {
     return model_.input_matrix(x1, t);
   }
+  void affine_terms(const VecN<double>& x1, const VecN<double>& x2, double t, VecN<double>& f,
+                    MatN<double>& g) const override {
+    model_.affine_terms(x1, x2, t, f, g);
+  }
   std::vector<std::string> coordinate_names() const override {
     return {"X", "Y", "Z", "phi1", "phi2", "phi3"};
   }

@@ -11,6 +11,7 @@
 #include <cmath>
 
 #include "asmc/control/controllers.hpp"
+#include "asmc/model/hexapod.hpp"
 #include "asmc/model/tss.hpp"
 #include "asmc/sim/closed_loop.hpp"
 #include "asmc/sim/simulate.hpp"
@@ -76,6 +77,30 @@ TEST_CASE("TSS affine_terms: f and g of (4.3) bit for bit as drift and input_mat
     RC_ASSERT((f.array() == plant->drift(x1, x2, 0.0).array()).all());
     RC_ASSERT((g.array() == plant->input_matrix(x1, 0.0).array()).all());
   });
+}
+
+TEST_CASE("hexapod affine_terms: f and G of (4.9) bit for bit as drift and input_matrix",
+          "[sim][speed][4.9]") {
+  for (const HexapodOrientation o :
+       {HexapodOrientation::TaitBryanXYZ, HexapodOrientation::EulerZXZ}) {
+    HexapodParameters p;
+    p.orientation = o;
+    const auto plant = make_hexapod_plant(p);
+    rc::prop("affine_terms(q, q') == (drift(q, q'), input_matrix(q)), " + to_string(o), [&] {
+      VecN<double> q(6), dq(6);
+      for (int i = 0; i < 6; ++i) {
+        q(i) = *angle() * (i < 3 ? 0.01 : 0.1);
+        dq(i) = *angle();
+      }
+      q(2) += 0.41;                                             // near the working height
+      q(4) += (o == HexapodOrientation::EulerZXZ ? 0.5 : 0.0);  // away from phi2 = 0 (z-x-z)
+      VecN<double> f;
+      MatN<double> g;
+      plant->affine_terms(q, dq, 0.0, f, g);
+      RC_ASSERT((f.array() == plant->drift(q, dq, 0.0).array()).all());
+      RC_ASSERT((g.array() == plant->input_matrix(q, 0.0).array()).all());
+    });
+  }
 }
 
 TEST_CASE("solve_input_matrix: a diagonal g divides, a full g is solved, both g^{-1} v",

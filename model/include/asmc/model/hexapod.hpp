@@ -71,14 +71,23 @@ struct HexapodParameters {
   void validate(const std::string& where) const;
 };
 
+/// cos and sin of the three orientation coordinates phi, evaluated once per model evaluation
+/// (the rotation, the rate map, its drift and its inverse all read them; issue 17).
+template <class Scalar>
+struct HexapodAngles {
+  Scalar c1, s1, c2, s2, c3, s3;
+  explicit HexapodAngles(const Eigen::Matrix<Scalar, 3, 1>& phi) {
+    using std::cos;
+    using std::sin;
+    c1 = cos(phi(0)), s1 = sin(phi(0)), c2 = cos(phi(1)), s2 = sin(phi(1));
+    c3 = cos(phi(2)), s3 = sin(phi(2));
+  }
+};
+
 /// R(phi): platform -> base rotation for the chosen orientation coordinates.
 template <class Scalar>
-Eigen::Matrix<Scalar, 3, 3> hexapod_rotation(HexapodOrientation o,
-                                             const Eigen::Matrix<Scalar, 3, 1>& phi) {
-  using std::cos;
-  using std::sin;
-  const Scalar c1 = cos(phi(0)), s1 = sin(phi(0)), c2 = cos(phi(1)), s2 = sin(phi(1)),
-               c3 = cos(phi(2)), s3 = sin(phi(2));
+Eigen::Matrix<Scalar, 3, 3> hexapod_rotation(HexapodOrientation o, const HexapodAngles<Scalar>& a) {
+  const Scalar &c1 = a.c1, &s1 = a.s1, &c2 = a.c2, &s2 = a.s2, &c3 = a.c3, &s3 = a.s3;
   Eigen::Matrix<Scalar, 3, 3> R;
   if (o == HexapodOrientation::EulerZXZ) {
     R << c1 * c3 - s1 * c2 * s3, -c1 * s3 - s1 * c2 * c3, s1 * s2,  //
@@ -90,6 +99,11 @@ Eigen::Matrix<Scalar, 3, 3> hexapod_rotation(HexapodOrientation o,
         s1 * s3 - c1 * s2 * c3, s1 * c3 + c1 * s2 * s3, c1 * c2;
   }
   return R;
+}
+template <class Scalar>
+Eigen::Matrix<Scalar, 3, 3> hexapod_rotation(HexapodOrientation o,
+                                             const Eigen::Matrix<Scalar, 3, 1>& phi) {
+  return hexapod_rotation<Scalar>(o, HexapodAngles<Scalar>(phi));
 }
 
 /// R of the quaternion q = (w, x, y, z) of any non-zero length n = |q|^2: the unit
@@ -123,11 +137,8 @@ Eigen::Matrix<Scalar, 3, 6> hexapod_joint_positions(const Eigen::Matrix<Scalar, 
 /// E(phi): body angular velocity w = E(phi) phi' (components in the platform frame).
 /// det E = -sin(phi2) (z-x-z) or cos(phi2) (x-y-z): the orientation-coordinate singularity.
 template <class Scalar>
-Eigen::Matrix<Scalar, 3, 3> hexapod_rate_map(HexapodOrientation o,
-                                             const Eigen::Matrix<Scalar, 3, 1>& phi) {
-  using std::cos;
-  using std::sin;
-  const Scalar c2 = cos(phi(1)), s2 = sin(phi(1)), c3 = cos(phi(2)), s3 = sin(phi(2));
+Eigen::Matrix<Scalar, 3, 3> hexapod_rate_map(HexapodOrientation o, const HexapodAngles<Scalar>& a) {
+  const Scalar &c2 = a.c2, &s2 = a.s2, &c3 = a.c3, &s3 = a.s3;
   const Scalar zero(0), one(1);
   Eigen::Matrix<Scalar, 3, 3> E;
   if (o == HexapodOrientation::EulerZXZ) {
@@ -141,6 +152,11 @@ Eigen::Matrix<Scalar, 3, 3> hexapod_rate_map(HexapodOrientation o,
   }
   return E;
 }
+template <class Scalar>
+Eigen::Matrix<Scalar, 3, 3> hexapod_rate_map(HexapodOrientation o,
+                                             const Eigen::Matrix<Scalar, 3, 1>& phi) {
+  return hexapod_rate_map<Scalar>(o, HexapodAngles<Scalar>(phi));
+}
 
 /// det E(phi) of hexapod_rate_map, in closed form.
 template <class Scalar>
@@ -153,11 +169,9 @@ Scalar hexapod_rate_map_determinant(HexapodOrientation o, const Eigen::Matrix<Sc
 /// E'(phi, phi') phi': the part of w' = E phi'' + E' phi' that does not contain phi''.
 template <class Scalar>
 Eigen::Matrix<Scalar, 3, 1> hexapod_rate_map_drift(HexapodOrientation o,
-                                                   const Eigen::Matrix<Scalar, 3, 1>& phi,
+                                                   const HexapodAngles<Scalar>& a,
                                                    const Eigen::Matrix<Scalar, 3, 1>& dphi) {
-  using std::cos;
-  using std::sin;
-  const Scalar c2 = cos(phi(1)), s2 = sin(phi(1)), c3 = cos(phi(2)), s3 = sin(phi(2));
+  const Scalar &c2 = a.c2, &s2 = a.s2, &c3 = a.c3, &s3 = a.s3;
   const Scalar &d1 = dphi(0), &d2 = dphi(1), &d3 = dphi(2);
   Eigen::Matrix<Scalar, 3, 1> r;
   if (o == HexapodOrientation::EulerZXZ) {
@@ -169,15 +183,19 @@ Eigen::Matrix<Scalar, 3, 1> hexapod_rate_map_drift(HexapodOrientation o,
   }
   return r;
 }
+template <class Scalar>
+Eigen::Matrix<Scalar, 3, 1> hexapod_rate_map_drift(HexapodOrientation o,
+                                                   const Eigen::Matrix<Scalar, 3, 1>& phi,
+                                                   const Eigen::Matrix<Scalar, 3, 1>& dphi) {
+  return hexapod_rate_map_drift<Scalar>(o, HexapodAngles<Scalar>(phi), dphi);
+}
 
 /// phi' = E(phi)^-1 w, in closed form (divides by det E).
 template <class Scalar>
 Eigen::Matrix<Scalar, 3, 1> hexapod_inverse_rate_map(HexapodOrientation o,
-                                                     const Eigen::Matrix<Scalar, 3, 1>& phi,
+                                                     const HexapodAngles<Scalar>& a,
                                                      const Eigen::Matrix<Scalar, 3, 1>& w) {
-  using std::cos;
-  using std::sin;
-  const Scalar c2 = cos(phi(1)), s2 = sin(phi(1)), c3 = cos(phi(2)), s3 = sin(phi(2));
+  const Scalar &c2 = a.c2, &s2 = a.s2, &c3 = a.c3, &s3 = a.s3;
   Eigen::Matrix<Scalar, 3, 1> r;
   if (o == HexapodOrientation::EulerZXZ) {
     r(0) = (w(0) * s3 + w(1) * c3) / s2;
@@ -189,6 +207,12 @@ Eigen::Matrix<Scalar, 3, 1> hexapod_inverse_rate_map(HexapodOrientation o,
     r(2) = w(2) - s2 * r(0);
   }
   return r;
+}
+template <class Scalar>
+Eigen::Matrix<Scalar, 3, 1> hexapod_inverse_rate_map(HexapodOrientation o,
+                                                     const Eigen::Matrix<Scalar, 3, 1>& phi,
+                                                     const Eigen::Matrix<Scalar, 3, 1>& w) {
+  return hexapod_inverse_rate_map<Scalar>(o, HexapodAngles<Scalar>(phi), w);
 }
 
 /// The hexapod model, generic in Scalar (STYLE A.1: immutable coefficients).
@@ -247,18 +271,14 @@ class HexapodTpl {
     return l;
   }
   /// Direction cosines cos(gamma_ij) of appendix B: unit vectors n_i = (B_i - A_i) / l_i.
-  Mat36 direction_cosines(const VecN<Scalar>& q) const {
-    using std::sqrt;
-    Mat36 d = leg_vectors(q);
-    for (int i = 0; i < 6; ++i) d.col(i) /= sqrt(d.col(i).squaredNorm());
-    return d;
-  }
+  Mat36 direction_cosines(const VecN<Scalar>& q) const { return direction_cosines(q, rotation(q)); }
 
   /// Leg Jacobian L = dl/dq (row i = leg i): l_i' = n_i.p' + (b_i x R^T n_i).E phi'.
   Mat6 leg_jacobian(const VecN<Scalar>& q) const {
-    const Mat3 R = rotation(q);
-    const Mat3 E = hexapod_rate_map<Scalar>(orientation_, q.template tail<3>());
-    const Mat36 n = direction_cosines(q);
+    const HexapodAngles<Scalar> a(q.template tail<3>());
+    const Mat3 R = hexapod_rotation<Scalar>(orientation_, a);
+    const Mat3 E = hexapod_rate_map<Scalar>(orientation_, a);
+    const Mat36 n = direction_cosines(q, R);
     Mat6 L;
     for (int i = 0; i < 6; ++i) {
       const Vec3 nb = R.transpose() * n.col(i);
@@ -280,32 +300,21 @@ class HexapodTpl {
 
   /// f(q, q') of (4.9): gravity and the velocity terms.
   VecN<Scalar> drift(const VecN<Scalar>& q, const VecN<Scalar>& dq, const Scalar&) const {
-    const Vec3 phi = q.template tail<3>();
-    const Vec3 dphi = dq.template tail<3>();
-    const Mat3 E = hexapod_rate_map<Scalar>(orientation_, phi);
-    const Vec3 w = E * dphi;
-    const Vec3 Jw = inertia_.cwiseProduct(w);
-    const Vec3 rhs = -(hexapod_rate_map_drift<Scalar>(orientation_, phi, dphi) +
-                       w.cross(Jw).cwiseQuotient(inertia_));
-    VecN<Scalar> f(6);
-    f.template head<3>() = gravity_;
-    f.template tail<3>() = hexapod_inverse_rate_map<Scalar>(orientation_, phi, rhs);
-    return f;
+    return drift(HexapodAngles<Scalar>(q.template tail<3>()), dq);
   }
 
   /// G(q) = M^-1 L^T of (4.9) / appendix B (corrected): q'' gains G u from leg forces u.
   MatN<Scalar> input_matrix(const VecN<Scalar>& q, const Scalar&) const {
-    const Mat3 R = rotation(q);
-    const Vec3 phi = q.template tail<3>();
-    const Mat36 n = direction_cosines(q);
-    MatN<Scalar> G(6, 6);
-    for (int i = 0; i < 6; ++i) {
-      const Vec3 torque = platform_.col(i).cross(R.transpose() * n.col(i));
-      G.template block<3, 1>(0, i) = n.col(i) / mass_;
-      G.template block<3, 1>(3, i) =
-          hexapod_inverse_rate_map<Scalar>(orientation_, phi, Vec3(torque.cwiseQuotient(inertia_)));
-    }
-    return G;
+    return input_matrix(q, HexapodAngles<Scalar>(q.template tail<3>()));
+  }
+
+  /// f and G together, the cosines and sines of phi evaluated once (the closed loop's
+  /// evaluation; the same arithmetic as drift and input_matrix, so the same values).
+  void affine_terms(const VecN<Scalar>& q, const VecN<Scalar>& dq, const Scalar&, VecN<Scalar>& f,
+                    MatN<Scalar>& g) const {
+    const HexapodAngles<Scalar> a(q.template tail<3>());
+    f = drift(a, dq);
+    g = input_matrix(q, a);
   }
 
   /// T = 1/2 m |p'|^2 + 1/2 w^T J w.
@@ -331,6 +340,40 @@ class HexapodTpl {
   }
 
  private:
+  /// n_i = (B_i - A_i) / l_i with the rotation R(phi) already evaluated.
+  Mat36 direction_cosines(const VecN<Scalar>& q, const Mat3& R) const {
+    using std::sqrt;
+    Mat36 d = hexapod_joint_positions<Scalar>(R, Vec3(q.template head<3>()), platform_) - base_;
+    for (int i = 0; i < 6; ++i) d.col(i) /= sqrt(d.col(i).squaredNorm());
+    return d;
+  }
+
+  VecN<Scalar> drift(const HexapodAngles<Scalar>& a, const VecN<Scalar>& dq) const {
+    const Vec3 dphi = dq.template tail<3>();
+    const Mat3 E = hexapod_rate_map<Scalar>(orientation_, a);
+    const Vec3 w = E * dphi;
+    const Vec3 Jw = inertia_.cwiseProduct(w);
+    const Vec3 rhs = -(hexapod_rate_map_drift<Scalar>(orientation_, a, dphi) +
+                       w.cross(Jw).cwiseQuotient(inertia_));
+    VecN<Scalar> f(6);
+    f.template head<3>() = gravity_;
+    f.template tail<3>() = hexapod_inverse_rate_map<Scalar>(orientation_, a, rhs);
+    return f;
+  }
+
+  MatN<Scalar> input_matrix(const VecN<Scalar>& q, const HexapodAngles<Scalar>& a) const {
+    const Mat3 R = hexapod_rotation<Scalar>(orientation_, a);
+    const Mat36 n = direction_cosines(q, R);
+    MatN<Scalar> G(6, 6);
+    for (int i = 0; i < 6; ++i) {
+      const Vec3 torque = platform_.col(i).cross(R.transpose() * n.col(i));
+      G.template block<3, 1>(0, i) = n.col(i) / mass_;
+      G.template block<3, 1>(3, i) =
+          hexapod_inverse_rate_map<Scalar>(orientation_, a, Vec3(torque.cwiseQuotient(inertia_)));
+    }
+    return G;
+  }
+
   Mat36 base_, platform_;
   Scalar mass_;
   Vec3 inertia_, gravity_;
