@@ -3,11 +3,11 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
-#include <limits>
+#include <map>
 #include <optional>
 #include <sstream>
 
-#include "asmc/analysis/shrink.hpp"
+#include "asmc/analysis/check_suite.hpp"
 #include "asmc/app/check.hpp"
 #include "asmc/app/command.hpp"
 #include "asmc/app/progress.hpp"
@@ -23,59 +23,29 @@ using nlohmann::json;
 namespace asmc::app {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using analysis::Property;
+using analysis::chattering_metrics;
+using analysis::property_types;
+
 const double kNaN = std::nan("");
 
-const std::vector<std::string>& property_types() {
-  static const std::vector<std::string> t{"reaching_time", "sigma_zone", "max_abs_u",
-                                          "max_du_dt",     "gain_range", "observer_error",
-                                          "final_error",   "chattering"};
-  return t;
-}
-
-const std::vector<std::string>& chattering_metrics() {
-  static const std::vector<std::string> m{"total_variation_per_second", "high_frequency_rms",
-                                          "switches_per_second", "sigma_rms"};
-  return m;
-}
-
-struct Property {
-  std::string name, type, where;
-  double max = kNaN;  // upper limit (reaching_time, max_abs_u, ...) or zone
-  double lower = kNaN, upper = kNaN;
-  double factor = 1, tolerance = 1e-2, by = kNaN, t_from = 0;
-  bool bound_2_5 = false;  // reaching time bound ||sigma(0)|| / rho of (2.5)
-  std::string column, metric;
-  fs::path verify;                      // an `asmc verify` problem with the interval form
-  std::vector<std::string> verify_set;  // its --set overrides
-  /// Whether a shorter horizon keeps the property's meaning (not for t_end-bound ones).
-  bool horizon_shrinkable() const {
-    if (type == "final_error" || type == "chattering") return false;
-    if (type == "observer_error") return std::isfinite(by);
-    return true;
-  }
+/// A property's interval form: an `asmc verify` problem and its --set overrides.
+struct IntervalForm {
+  fs::path problem;
+  std::vector<std::string> set;
 };
 
-struct Verdict {
-  double value = kNaN, limit = kNaN, margin = kNaN, witness = kNaN;
-  bool holds = true;
-  std::string detail;
-};
-
-struct Suite {
+/// The suite file read: the analysis' plan and what apps/ needs to run and report it.
+struct Suite : analysis::CheckPlan {
   fs::path file, scenario;
   std::string name, text;
-  std::vector<ParameterSpec> parameters;
-  std::vector<Property> properties;
-  std::vector<std::string> set;  // fixed overrides of every case
-  std::size_t cases = 0;
-  std::uint64_t seed = 1;
+  std::map<std::string, IntervalForm> interval;  // by property name
+  std::vector<std::string> set;                  // fixed overrides of every case
   int threads = 0;
-  int shrink_budget = 64;
-  double t_end = 0, h = 0;
 };
 
-Property read_property(const TomlSection& t, const fs::path& suite_file) {
+Property read_property(const TomlSection& t, const fs::path& suite_file,
+                       std::map<std::string, IntervalForm>& interval) {
   Property p;
   p.where = t.where("");
   p.type = t.choice("type", property_types(), "");
@@ -84,8 +54,9 @@ Property read_property(const TomlSection& t, const fs::path& suite_file) {
     if (p.name.empty() || p.name == "." || p.name == ".." ||
         p.name.find_first_of("/\\") != std::string::npos)
       t.fail("name", "names the folder verify/<name>/: no '/', '\\', '.' or '..'");
-    p.verify = resolve_scenario(t, "verify", suite_file);
-    if (t.has("verify_set")) p.verify_set = t.strings("verify_set");
+    IntervalForm& f = interval[p.name];
+    f.problem = resolve_scenario(t, "verify", suite_file);
+    if (t.has("verify_set")) f.set = t.strings("verify_set");
   }
   if (p.type == "reaching_time") {
     if (t.has("bound")) {
@@ -118,225 +89,10 @@ Property read_property(const TomlSection& t, const fs::path& suite_file) {
   return p;
 }
 
-/// Columns named `stem` or stem + digits (k, k1, k2; x1_hat1, ...).
-std::vector<std::size_t> numbered_columns(const Recording& rec, const std::string& stem) {
-  std::vector<std::size_t> out;
-  for (std::size_t j : recorded_columns(rec, stem)) {
-    const std::string rest = rec.columns()[j].substr(stem.size());
-    if (rest.find_first_not_of("0123456789") == std::string::npos) out.push_back(j);
-  }
-  return out;
-}
-
-Eigen::MatrixXd columns_matrix(const Recording& rec, const std::vector<std::size_t>& cols) {
-  Eigen::MatrixXd m(static_cast<Eigen::Index>(rec.rows()), static_cast<Eigen::Index>(cols.size()));
-  for (std::size_t i = 0; i < rec.rows(); ++i)
-    for (std::size_t k = 0; k < cols.size(); ++k)
-      m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = rec.at(i, cols[k]);
-  return m;
-}
-
-/// The observer's x1_hat1..x1_hat<dof> columns (first of each name); empty if absent.
-std::vector<std::size_t> observer_columns(const Recording& rec, int dof) {
-  std::vector<std::size_t> out;
-  for (int k = 1; k <= dof; ++k) {
-    const std::string name = "x1_hat" + std::to_string(k);
-    if (!rec.has(name)) return {};
-    out.push_back(rec.index(name));
-  }
-  return out;
-}
-
-/// Max of f(row) over rows with t >= t0, and the first such t with f > limit (NaN if none).
-std::pair<double, double> max_after(const Recording& rec, double t0, double limit,
-                                    const std::function<double(std::size_t)>& f) {
-  double m = -kInf, first = kNaN;
-  for (std::size_t i = 0; i < rec.rows(); ++i) {
-    if (rec.at(i, 0) < t0) continue;
-    const double v = f(i);
-    m = std::max(m, v);
-    if (v > limit && std::isnan(first)) first = rec.at(i, 0);
-  }
-  return {m, first};
-}
-
-/// Which recorded columns a property needs; InputError naming the property otherwise.
-void validate(const Property& p, const Recording& rec, int dof, double rho) {
-  auto need = [&](const std::vector<std::size_t>& cols, const std::string& what) {
-    if (cols.empty())
-      throw InputError(p.where + ".type", "the scenario's run records no " + what + " columns");
-  };
-  if (p.type == "reaching_time" || p.type == "sigma_zone" || p.type == "chattering")
-    need(recorded_columns(rec, "sigma"), "sigma");
-  if (p.type == "gain_range") need(numbered_columns(rec, p.column), "'" + p.column + "'");
-  if (p.type == "observer_error") {
-    if (observer_columns(rec, dof).empty())
-      throw InputError(p.where + ".type", "the scenario's controller records no observer (x1_hat)");
-  }
-  if (p.bound_2_5 && !(rho > 0))
-    throw InputError(p.where + ".bound", "(2.5) needs the scenario's controller.rho > 0");
-}
-
-Verdict upper_limit(double value, double limit, double witness, const std::string& detail) {
-  Verdict v;
-  v.value = value;
-  v.limit = limit;
-  v.margin = limit - value;
-  v.holds = std::isnan(value) || value <= limit;  // an undefined measure is untested
-  v.witness = v.holds ? kNaN : witness;
-  v.detail = std::isnan(value) ? detail + " (undefined for this run: untested)" : detail;
-  return v;
-}
-
-/// What evaluate's kinds share: the run's recording and its sigma and u columns.
-struct RunColumns {
-  const RunData& run;
-  const Recording& rec;
-  std::vector<std::size_t> sigma, u;
-  explicit RunColumns(const RunData& r)
-      : run(r),
-        rec(r.result.recording),
-        sigma(recorded_columns(rec, "sigma")),
-        u(recorded_columns(rec, "u")) {}
-
-  /// The run's metrics; with sigma_tolerance > 0, at the property's own reaching tolerance.
-  std::optional<RunMetrics> metrics(double sigma_tolerance, double window_start) const {
-    if (sigma_tolerance <= 0) return compute_run_metrics(run.scenario, run.result, window_start);
-    MetricsOptions o;  // control/metrics.hpp with the property's reaching tolerance
-    o.sampling_period = run.scenario.settings.h;
-    o.sigma_tolerance = sigma_tolerance;
-    RunMetrics out;
-    out.has_sigma = true;
-    out.metrics =
-        compute_metrics(rec.column("t"), columns_matrix(rec, u), columns_matrix(rec, sigma), o);
-    return out;
-  }
-};
-
-Verdict reaching_time_verdict(const Property& p, const RunColumns& c, double rho) {
-  double s0 = 0;
-  for (auto j : c.sigma) s0 += c.rec.at(0, j) * c.rec.at(0, j);
-  s0 = std::sqrt(s0);
-  const double limit = p.bound_2_5 ? p.factor * s0 / rho : p.max;
-  const PerformanceMetrics m = c.metrics(std::max(1e-12, p.tolerance * s0), -1)->metrics;
-  if (m.reached)
-    return upper_limit(m.reaching_time, limit, limit * 1.02,
-                       "first t with ||sigma|| <= " + number_text(p.tolerance) + " ||sigma(0)||");
-  const double t_final = c.run.result.t_final;
-  Verdict v;
-  v.limit = limit;
-  v.value = t_final;
-  v.margin = limit - t_final;
-  v.holds = t_final <= limit;  // not reached within a horizon shorter than the bound: untested
-  v.witness = v.holds ? kNaN : limit * 1.02;
-  v.detail = v.holds ? "not reached by t_end < bound (untested)" : "not reached by t_end";
-  return v;
-}
-
-/// sigma_zone, observer_error, max_du_dt: the largest of a per-row quantity after t0.
-Verdict window_max_verdict(const Property& p, const RunColumns& c) {
-  const Recording& rec = c.rec;
-  const int n = c.run.scenario.plant->dof();
-  const double t_final = c.run.result.t_final;
-  std::function<double(std::size_t)> f;
-  double t0 = p.t_from;
-  std::string detail;
-  std::vector<std::size_t> hat;
-  if (p.type == "sigma_zone") {
-    t0 = p.by;
-    f = [&](std::size_t i) {
-      double m = 0;
-      for (auto j : c.sigma) m = std::max(m, std::abs(rec.at(i, j)));
-      return m;
-    };
-    detail = "max |sigma_i| for t >= " + number_text(p.by);
-  } else if (p.type == "observer_error") {
-    hat = observer_columns(rec, n);
-    t0 = std::isfinite(p.by) ? p.by : t_final;
-    f = [&](std::size_t i) {
-      double m = 0;
-      for (int k = 0; k < n; ++k)
-        m = std::max(m, std::abs(rec.at(i, hat[static_cast<std::size_t>(k)]) - rec.at(i, 1 + k)));
-      return m;
-    };
-    detail = "max |x1_hat_i - x1_i| for t >= " + number_text(t0);
-  } else {
-    f = [&](std::size_t i) {
-      if (i == 0) return 0.0;
-      const double dt = rec.at(i, 0) - rec.at(i - 1, 0);
-      double m = 0;
-      for (auto j : c.u) m = std::max(m, std::abs(rec.at(i, j) - rec.at(i - 1, j)) / dt);
-      return m;
-    };
-    detail = "max |u_i(t_j) - u_i(t_j-1)| / (t_j - t_j-1) for t >= " + number_text(t0);
-  }
-  if (t_final < t0) {
-    Verdict v;
-    v.limit = p.max;
-    v.detail = "horizon ends before t = " + number_text(t0) + " (untested)";
-    return v;
-  }
-  const auto [m, first] = max_after(rec, t0, p.max, f);
-  return upper_limit(m, p.max, first, detail);
-}
-
-Verdict max_abs_u_verdict(const Property& p, const RunColumns& c) {
-  const double peak = peak_abs_u(c.run, p.t_from, kInf);
-  const auto [m, first] = max_after(c.rec, p.t_from, p.max, [&](std::size_t i) {
-    double a = 0;
-    for (auto j : c.u) a = std::max(a, std::abs(c.rec.at(i, j)));
-    return a;
-  });
-  (void)m;
-  return upper_limit(peak, p.max, first, "max |u_i| for t >= " + number_text(p.t_from));
-}
-
-Verdict gain_range_verdict(const Property& p, const RunColumns& c) {
-  const auto cols = numbered_columns(c.rec, p.column);
-  double lo = kInf, hi = -kInf, first = kNaN;
-  for (std::size_t i = 0; i < c.rec.rows(); ++i)
-    for (auto j : cols) {
-      const double k = c.rec.at(i, j);
-      lo = std::min(lo, k);
-      hi = std::max(hi, k);
-      if ((k < p.lower || k > p.upper) && std::isnan(first)) first = c.rec.at(i, 0);
-    }
-  Verdict v;
-  v.limit = p.upper;
-  v.margin = std::min(lo - p.lower, p.upper - hi);
-  v.value = lo - p.lower < p.upper - hi ? lo : hi;
-  v.holds = v.margin >= 0;
-  v.witness = first;
-  v.detail = p.column + " in [" + number_text(lo) + ", " + number_text(hi) + "], required [" +
-             number_text(p.lower) + ", " + number_text(p.upper) + "]";
-  return v;
-}
-
-Verdict evaluate(const Property& p, const RunData& run, double rho) {
-  const RunColumns c(run);
-  if (p.type == "reaching_time") return reaching_time_verdict(p, c, rho);
-  if (p.type == "sigma_zone" || p.type == "max_du_dt" || p.type == "observer_error")
-    return window_max_verdict(p, c);
-  if (p.type == "max_abs_u") return max_abs_u_verdict(p, c);
-  if (p.type == "gain_range") return gain_range_verdict(p, c);
-  if (p.type == "final_error")
-    return upper_limit(final_tracking_error(run), p.max, kNaN, "||x1(t_end) - x1*||");
-  const auto m = c.metrics(-1, p.t_from);  // chattering
-  if (!m) return upper_limit(kNaN, p.max, kNaN, "fewer than 3 recorded rows");
-  return upper_limit(metric_value(*m, p.metric), p.max, kNaN,
-                     p.metric + " over [" + number_text(m->metrics.window_start) + ", t_end]");
-}
-
 double controller_rho(const fs::path& scenario, const std::vector<std::string>& overrides) {
   const TomlDocument doc = TomlDocument::load(scenario, overrides);
   const auto c = doc.root().optional_section("controller");
   return c && c->has("rho") ? c->number("rho") : kNaN;
-}
-
-json verdict_json(const Verdict& v) {
-  return {{"value", finite_or_null(v.value)},     {"limit", finite_or_null(v.limit)},
-          {"margin", finite_or_null(v.margin)},   {"holds", v.holds},
-          {"witness", finite_or_null(v.witness)}, {"detail", v.detail}};
 }
 
 /// Simulates one case (values + optional horizon) and checks every property.
@@ -345,29 +101,7 @@ json evaluate_case(const Suite& s, const CaseValues& values, double t_end) {
   if (t_end > 0) extra.push_back("sim.t_end=" + number_text(t_end));
   const auto overrides = case_overrides(s.parameters, values, extra);
   const RunData run = run_case(s.scenario, overrides);
-  const double rho = controller_rho(s.scenario, overrides);
-  json j;
-  j["values"] = values;
-  j["status"] = run.result.diverged ? "diverged" : "ok";
-  j["properties"] = json::array();
-  for (const auto& p : s.properties) {
-    Verdict v;
-    if (run.result.diverged) {
-      v.holds = false;
-      v.detail = "run diverged: " + run.result.message;
-    } else {
-      v = evaluate(p, run, rho);
-    }
-    j["properties"].push_back(verdict_json(v));
-  }
-  return j;
-}
-
-/// Index of the first property that fails in a case result (-1: all hold).
-int first_failure(const json& result) {
-  for (std::size_t k = 0; k < result["properties"].size(); ++k)
-    if (!result["properties"][k]["holds"].get<bool>()) return static_cast<int>(k);
-  return -1;
+  return analysis::evaluate_case(s.properties, values, run, controller_rho(s.scenario, overrides));
 }
 
 /// The keys shared by a suite file's top level and a scenario's [check] table.
@@ -385,7 +119,7 @@ void read_suite_keys(const TomlSection& t, const fs::path& file, std::size_t def
   }
   s.parameters = read_parameters(t, false);
   for (const TomlSection& p : t.sections("property"))
-    s.properties.push_back(read_property(p, file));
+    s.properties.push_back(read_property(p, file, s.interval));
 }
 
 /// A scenario checked as it is (docs/check.md, "A simulate scenario"): by default its
@@ -477,7 +211,7 @@ void preflight(Suite& s, const SuiteRunOptions& o) {
     const RunData run = run_case(s.scenario, overrides);
     const double rho = controller_rho(s.scenario, overrides);
     for (const auto& p : s.properties)
-      validate(p, run.result.recording, run.scenario.plant->dof(), rho);
+      analysis::validate(p, run.result.recording, run.setup.dof, rho);
   } catch (const InputError& e) {
     if (std::string(e.what()).rfind(o.suite.string(), 0) == 0) throw;
     throw InputError(o.suite.string() + ": scenario/parameter",
@@ -521,15 +255,14 @@ std::string cell(const json& v) {
   return t.empty() ? "-" : t;
 }
 
-}  // namespace
-
 /// Runs the property's interval form with the code of `asmc verify` (in this process, as
 /// `asmc reproduce` does): its outputs are staged under verify/<name>/ of `out`; returns the
 /// verdict (certified / refuted / undecided).
-std::string interval_verdict(const Property& p, OutputDir& out, const fs::path& out_dir) {
+std::string interval_verdict(const Property& p, const IntervalForm& f, OutputDir& out,
+                             const fs::path& out_dir) {
   VerifyOptions o;
-  o.problem = p.verify;
-  o.overrides = p.verify_set;
+  o.problem = f.problem;
+  o.overrides = f.set;
   o.no_figure = true;
   o.local = true;   // rank 0 alone: the other ranks have returned
   o.out = out_dir;  // run_verify adds verify/<name>/
@@ -553,34 +286,7 @@ std::string joined(const std::vector<std::string>& v) {
   return s;
 }
 
-namespace {
-
-/// The first failing case (lowest index) and its shrunk form.
-struct Failure {
-  int case_index = -1, property = -1;
-  analysis::Shrunk shrunk;
-  bool found() const { return case_index >= 0; }
-};
-
-Failure shrink_first_failure(const Suite& s, const std::vector<json>& results, int threads,
-                             bool& complete) {
-  Failure f;
-  for (std::size_t i = 0; complete && i < results.size() && f.case_index < 0; ++i)
-    if (const int k = first_failure(results[i]); k >= 0) {
-      f.case_index = static_cast<int>(i);
-      f.property = k;
-    }
-  if (!f.found()) return f;
-  const json& r = results[static_cast<std::size_t>(f.case_index)];
-  const analysis::ShrinkSettings settings{
-      s.shrink_budget, s.t_end, s.h,
-      s.properties[static_cast<std::size_t>(f.property)].horizon_shrinkable(), threads};
-  f.shrunk = analysis::shrink(
-      s.parameters, r["values"].get<CaseValues>(), r, f.property, settings,
-      [&s](const CaseValues& v, double t_end) { return evaluate_case(s, v, t_end); });
-  complete = !f.shrunk.interrupted;
-  return f;
-}
+using analysis::Failure;
 
 json parameters_json(const Suite& s) {
   json all = json::array();
@@ -599,36 +305,26 @@ json parameters_json(const Suite& s) {
 
 /// One property's summary over the cases, with its interval verdict (asmc verify) when the
 /// suite names a problem and the run is complete.
-json property_summary(const Property& p, std::size_t k, const std::vector<json>& results,
+json property_summary(const Suite& s, std::size_t k, const std::vector<json>& results,
                       bool complete, OutputDir& out, const fs::path& out_dir) {
-  std::size_t failures = 0;
-  double worst = kInf;
-  json worst_case, worst_value;
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    if (results[i].is_null()) continue;
-    const json& v = results[i]["properties"][k];
-    if (!v["holds"].get<bool>()) ++failures;
-    const double m = number_or_nan(v["margin"]);
-    if (std::isfinite(m) && m < worst) {
-      worst = m;
-      worst_case = i;
-      worst_value = v["value"];
-    }
-  }
+  const Property& p = s.properties[k];
+  const analysis::PropertySummary sum = analysis::summarize_property(k, results);
   json interval;
-  std::string verdict = failures > 0 ? "falsified" : "only tested";
-  if (!p.verify.empty() && complete) {
-    const std::string v = interval_verdict(p, out, out_dir);
-    interval = {{"problem", p.verify.filename().string()},
+  std::string v;
+  if (const auto it = s.interval.find(p.name); it != s.interval.end() && complete) {
+    v = interval_verdict(p, it->second, out, out_dir);
+    interval = {{"problem", it->second.problem.filename().string()},
                 {"verdict", v},
                 {"report", "verify/" + p.name + "/report.json"}};
-    if (failures == 0 && v == "certified") verdict = "certified";
-    if (failures == 0 && v == "refuted") verdict = "refuted by intervals, not seen in simulation";
   }
-  return {{"name", p.name},           {"type", p.type},
-          {"failures", failures},     {"worst_margin", finite_or_null(worst)},
-          {"worst_case", worst_case}, {"worst_value", worst_value},
-          {"interval", interval},     {"verdict", verdict}};
+  return {{"name", p.name},
+          {"type", p.type},
+          {"failures", sum.failures},
+          {"worst_margin", finite_or_null(sum.worst_margin)},
+          {"worst_case", sum.worst_case},
+          {"worst_value", sum.worst_value},
+          {"interval", interval},
+          {"verdict", analysis::property_verdict(sum.failures, v)}};
 }
 
 /// counterexample.toml (the scenario with the shrunk values) and its report entry.
@@ -705,20 +401,14 @@ int run_check(const SuiteRunOptions& o) {
   if (ranks.root()) staged.emplace(o.out);  // only rank 0 writes
   install_interrupt_handlers();
   Progress progress("asmc check: cases", s.cases, ranks.root());
-  bool complete = run_distributed(
-      s.cases,
-      [&](std::size_t i) {
-        try {
-          return evaluate_case(s, sample_case(s.parameters, s.seed, i), 0);
-        } catch (const InputError& e) {
-          throw InputError(o.suite.string() + ": parameter",
-                           "case " + std::to_string(i) + ": " + e.what());
-        }
-      },
-      threads, results, progress.callback());
+  const analysis::CaseEvaluator evaluate = [&s](const CaseValues& v, double t_end) {
+    return evaluate_case(s, v, t_end);
+  };
+  bool complete = analysis::run_cases(s, evaluate, threads, results, progress.callback(),
+                                      o.suite.string() + ": parameter");
   if (!ranks.root()) return 0;  // rank 0 gathered the results and writes the outputs
   OutputDir& out = *staged;
-  const Failure failure = shrink_first_failure(s, results, threads, complete);
+  const Failure failure = analysis::shrink_first_failure(s, results, threads, evaluate, complete);
 
   json report;
   report["suite"] = s.name;
@@ -732,8 +422,7 @@ int run_check(const SuiteRunOptions& o) {
   report["parameters"] = parameters_json(s);
   report["properties"] = json::array();
   for (std::size_t k = 0; k < s.properties.size(); ++k)
-    report["properties"].push_back(
-        property_summary(s.properties[k], k, results, complete, out, o.out));
+    report["properties"].push_back(property_summary(s, k, results, complete, out, o.out));
   const bool found = failure.found() && complete;
   report["status"] = !complete ? "partial" : (found ? "failed" : "passed");
   report["counterexample"] = nullptr;
@@ -741,8 +430,8 @@ int run_check(const SuiteRunOptions& o) {
   std::ofstream(out.file("report.json")) << report.dump(2) << "\n";
   write_cases_csv(out.file("cases.csv"), s, results);
   write_report_md(out.file("report.md"), s, report, failure, complete, done);
-  for (const auto& p : s.properties)  // a folder replaces a folder: drop the older one first
-    if (!p.verify.empty() && complete) fs::remove_all(o.out / "verify" / p.name);
+  for (const auto& form : s.interval)  // a folder replaces a folder: drop the older one first
+    if (complete) fs::remove_all(o.out / "verify" / form.first);
   const int rc = commit_resumable(out, complete, fp, results, "check");
   std::cout << "asmc check: " << s.name << ": " << done << "/" << s.cases << " cases, "
             << report["status"].get<std::string>() << " -> " << o.out.string() << "\n";

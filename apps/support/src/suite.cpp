@@ -144,13 +144,6 @@ std::vector<std::string> case_overrides(const std::vector<ParameterSpec>& specs,
   return out;
 }
 
-nlohmann::json finite_or_null(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
-}
-double number_or_nan(const nlohmann::json& v) {
-  return v.is_number() ? v.get<double>() : std::nan("");
-}
-
 fs::path resolve_scenario(const TomlSection& suite, const std::string& key,
                           const fs::path& suite_file) {
   const fs::path p = suite.string(key);

@@ -6,6 +6,8 @@
 #include <optional>
 #include <sstream>
 
+#include "asmc/analysis/run_units.hpp"
+#include "asmc/analysis/sweep.hpp"
 #include "asmc/app/check.hpp"
 #include "asmc/app/command.hpp"
 #include "asmc/app/progress.hpp"
@@ -20,18 +22,8 @@ using nlohmann::json;
 namespace asmc::app {
 namespace {
 
-/// Most runs of one sweep (grid points or samples, times series): documented in docs/sweep.md.
-constexpr std::size_t kMaxRuns = 1000000;
-
-/// The metrics of a sweep: run_metrics.hpp's, plus the final tracking error.
-const std::vector<std::string>& sweep_metric_names() {
-  static const std::vector<std::string> m = [] {
-    auto v = metric_names();
-    v.push_back("final_error");
-    return v;
-  }();
-  return m;
-}
+using analysis::kMaxSweepRuns;
+using analysis::sweep_metric_names;
 
 struct Series {
   std::string label;
@@ -67,7 +59,7 @@ Sweep read_sweep(const SuiteRunOptions& o) {
   for (const auto& p : s.parameters)
     if (p.vector) throw InputError(p.where + ".low", "a sweep parameter must be a number key");
   if (s.method == "lhs") {
-    s.samples = static_cast<std::size_t>(root.integer_in("samples", 16, 1, kMaxRuns));
+    s.samples = static_cast<std::size_t>(root.integer_in("samples", 16, 1, kMaxSweepRuns));
     for (const auto& p : s.parameters)
       if (!p.values.empty())
         throw InputError(p.where + ".values", "a Latin hypercube needs low/high, not values");
@@ -95,24 +87,10 @@ Sweep read_sweep(const SuiteRunOptions& o) {
   doc.finish();
 
   // the points: a grid (cartesian product, first parameter slowest) or a Latin hypercube
-  if (s.method == "grid") {
-    std::vector<std::vector<json>> axes;
-    std::size_t total = 1;
-    for (const auto& p : s.parameters) {
-      std::vector<json> axis = analysis::grid_axis(p);
-      if (axis.empty() || total > kMaxRuns / axis.size())  // checked: no wrap-around
-        root.fail("parameter", "more than " + std::to_string(kMaxRuns) + " grid points");
-      total *= axis.size();
-      axes.push_back(axis);
-    }
-    if (total > kMaxRuns / s.series.size())
-      root.fail("series", "more than " + std::to_string(kMaxRuns) + " runs (grid points x series)");
-    s.points = analysis::grid_points(axes);
-  } else {
-    if (s.samples > kMaxRuns / s.series.size())
-      root.fail("series", "more than " + std::to_string(kMaxRuns) + " runs (samples x series)");
-    s.points = analysis::latin_hypercube(s.parameters, s.samples, s.seed);
-  }
+  analysis::SweepPoints points =
+      analysis::sweep_points(s.method, s.parameters, s.samples, s.seed, s.series.size());
+  if (!points.error.empty()) root.fail(points.error_key, points.error);
+  s.points = std::move(points.points);
   std::ostringstream text;
   text << std::ifstream(o.suite).rdbuf();
   s.text = text.str();
@@ -127,16 +105,7 @@ std::vector<std::string> run_overrides(const Sweep& s, std::size_t run) {
 }
 
 json measure(const Sweep& s, std::size_t run) {
-  const RunData r = run_case(s.scenario, run_overrides(s, run));
-  const auto m = r.result.diverged ? std::nullopt : compute_run_metrics(r.scenario, r.result);
-  json j;
-  j["status"] = r.result.diverged ? "diverged" : "ok";
-  j["metrics"] = json::array();
-  for (const auto& name : s.metrics)
-    j["metrics"].push_back(name == "final_error" ? finite_or_null(final_tracking_error(r))
-                           : m                   ? finite_or_null(metric_value(*m, name))
-                                                 : json());
-  return j;
+  return analysis::sweep_row(run_case(s.scenario, run_overrides(s, run)), s.metrics);
 }
 
 /// gnuplot test that a metrics.csv row belongs to series i: by its run number (column 2),
@@ -254,17 +223,9 @@ int run_sweep(const SuiteRunOptions& o) {
   if (ranks.root()) staged.emplace(o.out);  // only rank 0 writes
   install_interrupt_handlers();
   Progress progress("asmc sweep: runs", runs, ranks.root());
-  const bool complete = run_distributed(
-      runs,
-      [&](std::size_t i) {
-        try {
-          return measure(s, i);
-        } catch (const InputError& e) {
-          throw InputError(o.suite.string() + ": parameter",
-                           "run " + std::to_string(i) + ": " + e.what());
-        }
-      },
-      threads, results, progress.callback());
+  const bool complete = analysis::run_units(
+      runs, [&s](std::size_t i) { return measure(s, i); }, threads, results, progress.callback(),
+      o.suite.string() + ": parameter", "run");
   if (!ranks.root()) return 0;  // rank 0 gathered the results and writes the outputs
   OutputDir& out = *staged;
   const std::size_t done = write_metrics_csv(out.file("metrics.csv"), s, results);

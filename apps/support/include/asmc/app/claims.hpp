@@ -1,54 +1,40 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file
-/// Measures of recorded runs used by the claims table of `asmc reproduce`
-/// (docs/reproduce.md lists them). Each takes the named runs and the claim's parameters.
+/// The claim measures of analysis/measures.hpp (docs/reproduce.md lists them) on the runs of
+/// scenario files, their parameters read from a claim's TOML table: messages name the file
+/// and the key.
 #include <map>
 #include <string>
 
+#include "asmc/analysis/measures.hpp"
+#include "asmc/app/run_metrics.hpp"
 #include "asmc/app/scenario.hpp"
 #include "asmc/app/toml_reader.hpp"
 
 namespace asmc::app {
 
-struct RunData {
+using analysis::check_run_tracks;
+using analysis::default_track_tolerance;
+using analysis::final_tracking_error;
+using analysis::measure_names;
+using analysis::MeasureValue;
+using analysis::peak_abs_u;
+using analysis::recorded_columns;
+using analysis::RunCheck;
+
+/// A scenario's run: the analysis' Run (its setup read off the scenario) and the scenario.
+struct RunData : analysis::Run {
+  RunData(Scenario sc, SimResult r = {})
+      : analysis::Run{run_setup(sc), std::move(r)}, scenario(std::move(sc)) {}
   Scenario scenario;
-  SimResult result;
 };
 
-struct MeasureValue {
-  double value = 0;
-  std::string detail;  // how it was computed, for the report
-};
-
-/// Evaluates measure `name` (reading its parameters from `claim`) on `runs`.
-/// Throws InputError naming the claim key for an unknown measure or run.
+/// analysis::evaluate_measure with the parameters of the TOML table `claim`.
 MeasureValue evaluate_measure(const std::string& name, const TomlSection& claim,
                               const std::map<std::string, RunData>& runs);
-
-/// Measures shared with `asmc check` and `asmc sweep` (docs/check.md):
-/// max |u_i| over t in [t0, t1]; ||x1(t_end) - x1*||; the recording's columns named prefix*.
-double peak_abs_u(const RunData& run, double t0, double t1);
-double final_tracking_error(const RunData& run);
-std::vector<std::size_t> recorded_columns(const Recording& rec, const std::string& prefix);
-
-/// Whether a run can carry a claim: it did not diverge and it tracks its target,
-/// ||x1(t_end) - x1*|| <= `tolerance` (docs/reproduce.md, "Preconditions").
-struct RunCheck {
-  bool ok = true;
-  std::string reason;  // why not, naming the run ("" when ok)
-};
-RunCheck check_run_tracks(const std::string& name, const RunData& run, double tolerance);
-/// The default tracking tolerance of a run: min(0.05, 0.1 ||x1(0) - x1*||) (a run that does
-/// not move towards its target cannot pass by starting close to it).
-double default_track_tolerance(const RunData& run);
-/// The claim's precondition, key `precondition`: "tracks" (default: `run` and, if given,
-/// `other` track their targets), "run_tracks" (only `run` must), "finishes" (no run of the
-/// claim diverged), "none". Key `track_tolerance` overrides the default tolerance.
+/// analysis::check_claim_precondition with the parameters of the TOML table `claim`.
 RunCheck check_claim_precondition(const TomlSection& claim,
                                   const std::map<std::string, RunData>& runs);
-
-/// The names of every measure (for docs and errors).
-std::vector<std::string> measure_names();
 
 }  // namespace asmc::app

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "asmc/analysis/run_metrics.hpp"
 #include "asmc/analysis/sampling.hpp"
 #include "asmc/app/claims.hpp"
 #include "asmc/app/distributed.hpp"
@@ -22,6 +23,8 @@
 namespace asmc::app {
 
 using analysis::CaseValues;
+using analysis::finite_or_null;
+using analysis::number_or_nan;
 using analysis::number_text;
 using analysis::ParameterSpec;
 using analysis::sample_case;
@@ -44,9 +47,6 @@ std::vector<std::string> value_columns(const ParameterSpec& p);
 /// ",cell" per column of `p` for the value v (empty cells for null, the scenario's own
 /// value); strings are CSV-quoted.
 std::string value_cells(const ParameterSpec& p, const nlohmann::json& v);
-/// Finite doubles as JSON numbers, NaN and infinities as null (and back).
-nlohmann::json finite_or_null(double v);
-double number_or_nan(const nlohmann::json& v);
 
 /// A scenario path given in a suite: relative paths are relative to the suite's folder.
 std::filesystem::path resolve_scenario(const TomlSection& suite, const std::string& key,
