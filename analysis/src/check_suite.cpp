@@ -8,6 +8,44 @@ using nlohmann::json;
 
 namespace asmc::analysis {
 
+std::vector<ParameterSpec> initial_state_box(const Eigen::VectorXd& x0, double radius,
+                                             const std::string& where) {
+  const Eigen::Index n = x0.size() / 2;
+  std::vector<ParameterSpec> out;
+  for (const char* key : {"initial.x1", "initial.x2"}) {
+    ParameterSpec p;
+    p.key = key;
+    p.distribution = "uniform";
+    p.vector = true;
+    const Eigen::VectorXd x = std::string(key) == "initial.x1" ? x0.head(n) : x0.tail(n);
+    p.low = x.array() - radius;
+    p.high = x.array() + radius;
+    p.where = where;
+    out.push_back(p);
+  }
+  return out;
+}
+
+std::vector<Property> default_smc_properties(bool bound_gain, double zone, double t_end,
+                                             const std::string& where_reach,
+                                             const std::string& where_zone) {
+  std::vector<Property> out;
+  if (bound_gain) {
+    Property reach;
+    reach.name = reach.type = "reaching_time";
+    reach.where = where_reach;
+    reach.bound_2_5 = true;
+    out.push_back(reach);
+  }
+  Property z;
+  z.name = z.type = "sigma_zone";
+  z.where = where_zone;
+  z.max = zone;
+  z.by = 0.75 * t_end;
+  out.push_back(z);
+  return out;
+}
+
 json evaluate_case(const std::vector<Property>& properties, const CaseValues& values,
                    const Run& run, double rho) {
   json j;

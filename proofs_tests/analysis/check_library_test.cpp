@@ -194,3 +194,24 @@ TEST_CASE("check library: claim measures on hand-built runs", "[analysis]") {
   CHECK_FALSE(ck.ok);
   CHECK(ck.reason.rfind("a does not track its target", 0) == 0);
 }
+
+TEST_CASE("check library: a scenario's default suite varies x(0) and checks (2.5) and the zone",
+          "[analysis][eq2.5]") {
+  const auto box = initial_state_box(Eigen::Vector4d(1, 2, 3, 4), 0.5, "s.toml: check.radius");
+  REQUIRE(box.size() == 2);
+  CHECK(box[0].key == "initial.x1");
+  CHECK(box[0].low == Eigen::Vector2d(0.5, 1.5));
+  CHECK(box[1].key == "initial.x2");
+  CHECK(box[1].high == Eigen::Vector2d(3.5, 4.5));
+  CHECK(box[1].vector);
+
+  const auto with_bound = default_smc_properties(true, 0.05, 8, "r", "z");
+  REQUIRE(with_bound.size() == 2);
+  CHECK(with_bound[0].type == "reaching_time");
+  CHECK(with_bound[0].bound_2_5);
+  const auto zone_only = default_smc_properties(false, 0.05, 8, "r", "z");
+  REQUIRE(zone_only.size() == 1);
+  CHECK(zone_only[0].type == "sigma_zone");
+  CHECK(zone_only[0].by == 6);  // 3/4 of the horizon
+  CHECK(zone_only[0].max == 0.05);
+}

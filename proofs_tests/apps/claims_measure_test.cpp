@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The claim measures of `asmc reproduce` (apps/support/claims.hpp, docs/reproduce.md) on
-// recordings built by hand, whose values are known in closed form: a run that does what the
-// claim says lands in the claim's `expect` range, a run that fails (sigma or the error coming
-// back, a larger peak) lands outside it, so the claim fails with it.
+// The claim measures of `asmc reproduce` (analysis/measures.hpp, read from TOML by
+// apps/support's claims.hpp; docs/reproduce.md) on recordings built by hand, whose values are known
+// in closed form: a run that does what the claim says lands in the claim's `expect` range, a run
+// that fails (sigma or the error coming back, a larger peak) lands outside it, so the claim fails
+// with it.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <map>

@@ -1,6 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -23,8 +22,8 @@ using nlohmann::json;
 namespace asmc::app {
 namespace {
 
-using analysis::Property;
 using analysis::chattering_metrics;
+using analysis::Property;
 using analysis::property_types;
 
 const double kNaN = std::nan("");
@@ -129,39 +128,18 @@ void scenario_defaults(const TomlSection& root, const std::optional<TomlSection>
                        const SuiteRunOptions& o, Suite& s) {
   const Scenario sc = load_scenario(o.suite, o.overrides);
   const double radius = t ? t->positive("radius", 0.1) : 0.1;
-  const int n = sc.plant->dof();
   const std::string where = o.suite.string() + ": check.radius";
-  if (s.parameters.empty())
-    for (const char* key : {"initial.x1", "initial.x2"}) {
-      ParameterSpec p;
-      p.key = key;
-      p.distribution = "uniform";
-      p.vector = true;
-      const Eigen::VectorXd x = std::string(key) == "initial.x1" ? sc.x0.head(n) : sc.x0.tail(n);
-      p.low = x.array() - radius;
-      p.high = x.array() + radius;
-      p.where = where;
-      s.parameters.push_back(p);
-    }
+  if (s.parameters.empty()) s.parameters = analysis::initial_state_box(sc.x0, radius, where);
   if (!s.properties.empty()) return;
   const auto ctl = root.section("controller");
   const bool smc = sc.controller_type == "smc" || sc.controller_type == "smc_equivalent_adaptive";
   if (!smc)
     root.fail("check", "no default property for controller type \"" + sc.controller_type +
                            "\": add [[check.property]] tables (docs/check.md)");
-  if (sc.controller_type == "smc" && ctl.string("gain", "bound") == "bound") {
-    Property reach;
-    reach.name = reach.type = "reaching_time";
-    reach.where = where;
-    reach.bound_2_5 = true;
-    s.properties.push_back(reach);
-  }
-  Property zone;
-  zone.name = zone.type = "sigma_zone";
-  zone.where = o.suite.string() + ": check.zone";
-  zone.max = t ? t->positive("zone", 0.05) : 0.05;
-  zone.by = 0.75 * sc.settings.t_end;
-  s.properties.push_back(zone);
+  const bool bound = sc.controller_type == "smc" && ctl.string("gain", "bound") == "bound";
+  const double zone = t ? t->positive("zone", 0.05) : 0.05;
+  s.properties = analysis::default_smc_properties(bound, zone, sc.settings.t_end, where,
+                                                  o.suite.string() + ": check.zone");
 }
 
 Suite read_suite(const SuiteRunOptions& o) {

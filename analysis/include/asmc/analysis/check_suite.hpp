@@ -28,6 +28,16 @@ struct CheckPlan {
   double t_end = 0, h = 0;  // the scenario's horizon and sampling period (for the shrinker)
 };
 
+/// The default cases of a scenario checked as it is (docs/check.md, "A simulate scenario"):
+/// x1(0) and x2(0) (keys initial.x1, initial.x2) uniform in the box x(0) +- radius.
+std::vector<ParameterSpec> initial_state_box(const Eigen::VectorXd& x0, double radius,
+                                             const std::string& where);
+/// Its default properties for a sliding-mode controller: the (2.5) reaching time when the
+/// gain is the bound of (2.5) (`bound_gain`), and |sigma_i| <= zone from 3/4 of the horizon.
+std::vector<Property> default_smc_properties(bool bound_gain, double zone, double t_end,
+                                             const std::string& where_reach,
+                                             const std::string& where_zone);
+
 /// A case's result: {"values", "status": "ok" | "diverged", "properties": [verdict_json of
 /// each property]}; a diverged run fails every property. `rho` as in evaluate().
 nlohmann::json evaluate_case(const std::vector<Property>& properties, const CaseValues& values,
