@@ -14,6 +14,7 @@
 #include "asmc/app/run_report.hpp"
 #include "asmc/app/toml_reader.hpp"
 #include "asmc/common/errors.hpp"
+#include "asmc/common/shortest.hpp"
 #include "asmc/sim/tether_run.hpp"
 
 namespace {
@@ -132,31 +133,22 @@ nlohmann::json summarize(const Study& s, const asmc::FlexibleTether& m,
 void convergence(const Study& s, asmc::app::OutputDir& out, bool figure, nlohmann::json& summary) {
   const auto csv = out.file("convergence.csv");
   std::ofstream f(csv);
-  f.precision(17);
   f << "segments,elastic_modulus,max_alpha_error,max_beta_error,jacobi_drift,steps,"
        "factorizations,wall_time_s\n";
   nlohmann::json rows = nlohmann::json::array();
-  auto settings = s.run;
-  settings.rigid_reference = true;
-  for (double e : s.convergence_moduli)
-    for (int n : s.convergence_segments) {
-      auto p = s.parameters;
-      p.segments = n;
-      p.elastic_modulus = e;
-      const asmc::FlexibleTether m(p);
-      const auto r = asmc::run_tether(m, s.angles, settings);
-      if (r.failed)
-        throw asmc::NumericalFailure("convergence run N = " + std::to_string(n) + ": " + r.message);
-      f << n << "," << e << "," << r.max_alpha_error << "," << r.max_beta_error << ","
-        << r.jacobi_drift << "," << r.counters.steps << "," << r.counters.factorizations << ","
-        << r.wall_time_s << "\n";
-      rows.push_back({{"segments", n},
-                      {"elastic_modulus", e},
-                      {"max_alpha_error", r.max_alpha_error},
-                      {"max_beta_error", r.max_beta_error},
-                      {"jacobi_drift", r.jacobi_drift},
-                      {"steps", r.counters.steps}});
-    }
+  for (const auto& [n, e, r] : asmc::run_tether_convergence(
+           s.parameters, s.angles, s.run, s.convergence_moduli, s.convergence_segments)) {
+    using asmc::shortest;
+    f << n << "," << shortest(e) << "," << shortest(r.max_alpha_error) << ","
+      << shortest(r.max_beta_error) << "," << shortest(r.jacobi_drift) << "," << r.counters.steps
+      << "," << r.counters.factorizations << "," << shortest(r.wall_time_s) << "\n";
+    rows.push_back({{"segments", n},
+                    {"elastic_modulus", e},
+                    {"max_alpha_error", r.max_alpha_error},
+                    {"max_beta_error", r.max_beta_error},
+                    {"jacobi_drift", r.jacobi_drift},
+                    {"steps", r.counters.steps}});
+  }
   f.close();
   summary["convergence"] = rows;
   if (!figure) return;

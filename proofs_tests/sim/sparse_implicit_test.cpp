@@ -185,21 +185,25 @@ TEST_CASE("flexible tether: end-body angles converge to the rigid rod as E grows
   s.integrator.t_end = 0.5;
   s.integrator.record_every = 0.01;
   s.integrator.rel_tol = 1e-8;
-  std::vector<double> alpha, beta;
-  for (double e : {1e9, 1e11}) {
-    asmc::FlexibleTetherParameters p;
-    p.segments = 3;
-    p.elastic_modulus = e;
-    const auto r = asmc::run_tether(asmc::FlexibleTether(p), angles, s);
-    REQUIRE_FALSE(r.failed);
-    CHECK(r.recording.rows() == 51);
-    alpha.push_back(r.max_alpha_error);
-    beta.push_back(r.max_beta_error);
+  s.rigid_reference = false;  // the study turns it on
+  const auto runs = asmc::run_tether_convergence(asmc::FlexibleTetherParameters{}, angles, s,
+                                                 {1e9, 1e11}, {2, 3});
+  REQUIRE(runs.size() == 4);
+  for (std::size_t k = 0; k < runs.size(); ++k) {  // E the slower index
+    CHECK(runs[k].elastic_modulus == (k < 2 ? 1e9 : 1e11));
+    CHECK(runs[k].segments == (k % 2 == 0 ? 2 : 3));
+    CHECK(runs[k].result.recording.rows() == 0);  // dropped: a study keeps the numbers
   }
-  INFO("alpha " << alpha[0] << " -> " << alpha[1] << ", beta " << beta[0] << " -> " << beta[1]);
-  // The elastic deviation scales like the static strain, 1/E: two decades of E, at least 30x.
-  CHECK(alpha[1] < alpha[0] / 30);
-  CHECK(beta[1] < beta[0] / 30);
-  CHECK(alpha[1] < 1e-4);
-  CHECK(beta[1] < 1e-4);
+  for (std::size_t n = 0; n < 2; ++n) {
+    const auto &soft = runs[n].result, &stiff = runs[n + 2].result;
+    INFO("N = " << runs[n].segments << ": alpha " << soft.max_alpha_error << " -> "
+                << stiff.max_alpha_error << ", beta " << soft.max_beta_error << " -> "
+                << stiff.max_beta_error);
+    REQUIRE(soft.max_beta_error > 0);  // the rigid reference ran
+    // The elastic deviation scales like the static strain, 1/E: two decades of E, at least 30x.
+    CHECK(stiff.max_alpha_error < soft.max_alpha_error / 30);
+    CHECK(stiff.max_beta_error < soft.max_beta_error / 30);
+    CHECK(stiff.max_alpha_error < 1e-4);
+    CHECK(stiff.max_beta_error < 1e-4);
+  }
 }

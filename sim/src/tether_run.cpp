@@ -11,6 +11,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "asmc/common/errors.hpp"
+
 namespace asmc {
 
 namespace odeint = boost::numeric::odeint;
@@ -102,6 +104,28 @@ TetherRunResult run_tether(const FlexibleTether& model, const Eigen::Vector4d& a
   r.t_final = res.t;
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
+}
+
+std::vector<TetherConvergenceRun> run_tether_convergence(const FlexibleTetherParameters& parameters,
+                                                         const Eigen::Vector4d& angles0,
+                                                         TetherRunSettings settings,
+                                                         const std::vector<double>& moduli,
+                                                         const std::vector<int>& segments) {
+  settings.rigid_reference = true;
+  std::vector<TetherConvergenceRun> runs;
+  for (const double e : moduli)
+    for (const int n : segments) {
+      FlexibleTetherParameters p = parameters;
+      p.segments = n;
+      p.elastic_modulus = e;
+      TetherConvergenceRun run{n, e, run_tether(FlexibleTether(p), angles0, settings)};
+      if (run.result.failed)
+        throw NumericalFailure("convergence run N = " + std::to_string(n) + ": " +
+                               run.result.message);
+      run.result.recording = Recording();
+      runs.push_back(std::move(run));
+    }
+  return runs;
 }
 
 }  // namespace asmc

@@ -6,6 +6,7 @@
 /// dense Dormand-Prince, recorded on the same instants (docs/flexible-tether.md).
 #include <Eigen/Dense>
 #include <string>
+#include <vector>
 
 #include "asmc/model/flexible_tether.hpp"
 #include "asmc/sim/recorder.hpp"
@@ -47,5 +48,23 @@ struct TetherRunResult {
 /// \throws std::invalid_argument on bad settings (t_end <= 0, non-positive tolerances).
 TetherRunResult run_tether(const FlexibleTether& model, const Eigen::Vector4d& angles0,
                            const TetherRunSettings& settings);
+
+/// One run of a convergence study (docs/flexible-tether.md "[convergence]"): the tether
+/// with `segments` segments and modulus `elastic_modulus` against the rigid rod (its
+/// recording dropped: a study keeps only the errors and counters).
+struct TetherConvergenceRun {
+  int segments = 0;
+  double elastic_modulus = 0;
+  TetherRunResult result;
+};
+
+/// Every (E, N) of `moduli` x `segments`, E the slower index, each from `parameters` with N and
+/// E replaced and run with the rigid reference on. 	hrows NumericalFailure naming N when a
+/// run fails (a study of a failed run would compare nothing).
+std::vector<TetherConvergenceRun> run_tether_convergence(const FlexibleTetherParameters& parameters,
+                                                         const Eigen::Vector4d& angles0,
+                                                         TetherRunSettings settings,
+                                                         const std::vector<double>& moduli,
+                                                         const std::vector<int>& segments);
 
 }  // namespace asmc
