@@ -2,5 +2,5 @@
 file(GLOB ASMC_LYAPUNOV_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 asmc_add_module(lyapunov
   SOURCES ${ASMC_LYAPUNOV_SOURCES}
-  DEPENDS asmc::model asmc::expr asmc::control asmc::singularity Threads::Threads
-  PRIVATE_DEPENDS asmc::exec)
+  DEPENDS asmc::model asmc::expr asmc::control asmc::singularity asmc::exec Threads::Threads
+  PRIVATE_DEPENDS )

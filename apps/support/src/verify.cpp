@@ -23,14 +23,16 @@
 #include "asmc/app/controller_factory.hpp"
 #include "asmc/app/distributed.hpp"
 #include "asmc/app/output_dir.hpp"
+#include "asmc/app/progress.hpp"
 #include "asmc/app/quote.hpp"
 #include "asmc/app/scenario.hpp"
 #include "asmc/app/toml_reader.hpp"
-#include "asmc/app/verify_search.hpp"
 #include "asmc/common/errors.hpp"
+#include "asmc/lyapunov/bnb_state_json.hpp"
 #include "asmc/lyapunov/branch_and_bound.hpp"
 #include "asmc/lyapunov/formula_property.hpp"
 #include "asmc/lyapunov/problems.hpp"
+#include "asmc/lyapunov/verification.hpp"
 #include "asmc/model/hexapod.hpp"
 
 namespace asmc::app {
@@ -144,15 +146,8 @@ std::string regularized_controller(const Eigen::VectorXd& c, const Eigen::Vector
 
 struct VerifyProblem {
   Options options;
-  std::string name, property, equations;
-  std::unique_ptr<ly::Property> prop;
-  ly::BnbSettings settings;
-  // reaching time
-  bool reaching = false;
-  IntervalVector x1_0, x2_0;
-  Eigen::VectorXd c, x1_target;
-  Interval rho;
-  double t_max = -1;
+  std::string name, property;
+  ly::VerificationProblem problem;
   // counterexample replay (SMC problems) or why there is none
   std::optional<ReplaySpec> replay;
   std::string no_replay;
@@ -423,7 +418,8 @@ ly::SmcProblemConfig read_smc(const TomlSection& root, int n, ly::SmcClaim claim
 }
 
 /// The replay of an SMC counterexample and the sigma_min report section.
-void smc_report_parts(const ly::SmcProblemConfig& c, ly::SmcProblem& built, int n,
+/// The replay of an SMC counterexample and the sigma_min report section.
+void smc_report_parts(const ly::SmcProblemConfig& c, const ly::SmcProblem& built, int n,
                       const std::optional<asmc::HexapodParameters>& hexapod, Problem& P) {
   const ly::SmcLawData law = built.law;
   if (c.regularized)
@@ -460,24 +456,46 @@ PlantRead hexapod_plant_read(const asmc::HexapodParameters& hexapod, Problem& P)
   return {hexapod, hexapod_plant_toml(hexapod)};
 }
 
-/// Builds an SMC problem from its config and plant; sets the reaching-time data and replay.
-void build_smc(ly::SmcProblemConfig config, const PlantRead& plant,
+/// Builds an SMC problem from its config and plant (lyapunov/verification.hpp); sets the
+/// replay and the report's sections.
+void build_smc(ly::VerificationConfig config, const PlantRead& plant,
                const std::optional<asmc::HexapodParameters>& hexapod, Problem& P) {
   P.replay->plant_toml = plant.toml;
   const int n = ly::plant_dof(plant.plant);
-  config.name = P.name;
-  ly::SmcProblem built = ly::build_smc_problem(config, plant.plant);
-  P.equations = built.equations;
-  P.c = built.law.c;
-  P.x1_target = built.law.x1_target;
-  P.rho = built.rate;
-  smc_report_parts(config, built, n, hexapod, P);
-  P.prop = std::move(built.property);
+  auto& smc = std::get<ly::SmcProblemConfig>(config.problem);
+  smc.name = P.name;
+  config.plant = plant.plant;
+  P.problem = ly::build_verification(config);
+  smc_report_parts(smc, std::get<ly::SmcProblem>(P.problem.built), n, hexapod, P);
 }
 
 ly::SmcClaim smc_claim(const std::string& property) {
   return property == "sliding_existence" ? ly::SmcClaim::SlidingExistence
                                          : ly::SmcClaim::LyapunovDecrease;
+}
+
+void read_search_table(const TomlSection& parent, const std::string& key,
+                       ly::BnbSettings& settings);
+
+/// Fails on `key` unless every side of `inner` lies in `outer`'s.
+void check_inside(const TomlSection& s, const std::string& key, const IntervalVector& inner,
+                  const IntervalVector& outer, const std::string& message) {
+  for (Eigen::Index i = 0; i < inner.size(); ++i)
+    if (!boost::numeric::subset(inner(i), outer(i))) s.fail(key, message);
+}
+
+/// [reaching] of a reaching-time problem (2.5): the initial box inside the verified one.
+ly::ReachingConfig read_reaching(const TomlSection& root, const ly::SmcProblemConfig& c) {
+  const auto r = root.section("reaching");
+  const int n = static_cast<int>(c.c.size());
+  ly::ReachingConfig q;
+  q.x1_0 = rows(r, "x1", n);
+  q.x2_0 = rows(r, "x2", n);
+  q.t_max = r.nonnegative("t_max", -1);
+  const std::string inside = "the initial box must lie inside the verified box";
+  check_inside(r, "x1", q.x1_0, c.x1, inside);
+  check_inside(r, "x2", q.x2_0, c.x2, inside);
+  return q;
 }
 
 /// sliding_existence, lyapunov_decrease, reaching_time: the SMC problems.
@@ -487,7 +505,12 @@ void load_smc(const TomlSection& root, Problem& P) {
   if (plant_model(root) == "hexapod") hexapod = read_hexapod_parameters(root.section("plant"));
   const PlantRead plant = hexapod ? hexapod_plant_read(*hexapod, P) : read_plant(root);
   const int n = ly::plant_dof(plant.plant);
-  build_smc(read_smc(root, n, smc_claim(P.property), hexapod.has_value()), plant, hexapod, P);
+  ly::VerificationConfig config;
+  const ly::SmcProblemConfig c = read_smc(root, n, smc_claim(P.property), hexapod.has_value());
+  if (P.property == "reaching_time") config.reaching = read_reaching(root, c);
+  config.problem = c;
+  read_search_table(root, "search", config.settings);
+  build_smc(std::move(config), plant, hexapod, P);
 }
 
 /// The [plant] of a simulate scenario (type = tss, linear, formula or hexapod; simulate's keys).
@@ -521,7 +544,6 @@ void scenario_box(const std::optional<TomlSection>& v, const Scenario& sc, int n
   source["radius"] = radius;
   source["disturbance_bound"] = sc.disturbance_bound;
 }
-
 /// The scenario's controller (type "smc", simulate's keys and defaults) as the verified law.
 ly::SmcProblemConfig scenario_law(const TomlSection& ctl, const std::optional<TomlSection>& v,
                                   const Scenario& sc, int n, ly::SmcClaim claim) {
@@ -554,9 +576,6 @@ ly::SmcProblemConfig scenario_law(const TomlSection& ctl, const std::optional<To
   return c;
 }
 
-void read_search_table(const TomlSection& parent, const std::string& key,
-                       ly::BnbSettings& settings);
-
 /// A simulate scenario given to verify (docs/verification.md, "A simulate scenario"): the
 /// scenario's plant and controller; property, box and search from its [verify] table.
 void load_scenario_problem(const TomlSection& root, const Options& o, Problem& P) {
@@ -574,46 +593,30 @@ void load_scenario_problem(const TomlSection& root, const Options& o, Problem& P
   ly::SmcProblemConfig c =
       scenario_law(root.section("controller"), v, sc, n, smc_claim(P.property));
   scenario_box(v, sc, n, c, source);
-  build_smc(std::move(c), plant, sc.hexapod, P);
+  ly::VerificationConfig config;
   if (P.property == "reaching_time") {  // from the initial state, within the run's t_end
-    P.equations = "(2.5)";
-    P.reaching = true;
-    P.x1_0 = IntervalVector(sc.x0.head(n).cast<Interval>());
-    P.x2_0 = IntervalVector(sc.x0.tail(n).cast<Interval>());
-    P.t_max = v ? v->nonnegative("t_max", sc.settings.t_end) : sc.settings.t_end;
-    source["t_max"] = P.t_max;
+    ly::ReachingConfig& q = config.reaching.emplace();
+    q.x1_0 = IntervalVector(sc.x0.head(n).cast<Interval>());
+    q.x2_0 = IntervalVector(sc.x0.tail(n).cast<Interval>());
+    q.t_max = v ? v->nonnegative("t_max", sc.settings.t_end) : sc.settings.t_end;
+    source["t_max"] = q.t_max;
+    if (v && v->has("box")) {  // the default box is around the initial state
+      const std::string inside = "the initial state must lie inside the verified box (2.5)";
+      check_inside(*v, "box", q.x1_0, c.x1, inside);
+      check_inside(*v, "box", q.x2_0, c.x2, inside);
+    }
   }
+  config.problem = std::move(c);
+  if (v) read_search_table(*v, "search", config.settings);
+  build_smc(std::move(config), plant, sc.hexapod, P);
   P.source = source;
-  if (v) read_search_table(*v, "search", P.settings);
-}
-
-/// [reaching] of a reaching-time problem (2.5): the initial box inside the verified one.
-void load_reaching(const TomlSection& root, Problem& P) {
-  P.equations = "(2.5)";
-  P.reaching = true;
-  const auto r = root.section("reaching");
-  const int n = static_cast<int>(P.c.size());
-  P.x1_0 = rows(r, "x1", n);
-  P.x2_0 = rows(r, "x2", n);
-  P.t_max = r.nonnegative("t_max", -1);
-  const IntervalVector d = P.prop->domain();
-  for (int i = 0; i < n; ++i) {
-    if (!boost::numeric::subset(P.x1_0(i), d(i)))
-      r.fail("x1", "the initial box must lie inside the verified box");
-    if (!boost::numeric::subset(P.x2_0(i), d(n + i)))
-      r.fail("x2", "the initial box must lie inside the verified box");
-  }
 }
 
 /// The adaptive law's condition (section 2.3.2, the (2.13)):
 /// lyapunov/adaptive_condition.hpp.
-void load_adaptive(const TomlSection& root, Problem& P) {
-  P.equations = "(2.17)-(2.20), section 2.3.2";
-  const PlantRead plant = read_plant(root);
-  const int n = ly::plant_dof(plant.plant);
+ly::AdaptiveProblemConfig read_adaptive(const TomlSection& root, int n) {
   const auto law = root.section("law");
   ly::AdaptiveProblemConfig c;
-  c.name = P.name;
   c.c = positive_slopes(law, n);
   c.cancel_known = law.boolean("cancel_known", true);
   c.per_component = law.boolean("per_component", true);
@@ -634,7 +637,12 @@ void load_adaptive(const TomlSection& root, Problem& P) {
   c.x2 = rows(box, "x2", n);
   if (box.has("xi")) c.xi = rows(box, "xi", n);
   if (box.has("xi_rate")) c.xi_rate = rows(box, "xi_rate", n);
-  ly::AdaptiveProblem built = ly::build_adaptive_problem(c, plant.plant);
+  return c;
+}
+
+/// The report section of the adaptive condition.
+void adaptive_report_parts(const ly::AdaptiveProblemConfig& c, const ly::AdaptiveProblem& built,
+                           Problem& P) {
   P.no_replay =
       "a condition on the adaptation parameters, not a trajectory: see "
       "adaptive_condition.required_gamma0";
@@ -650,9 +658,7 @@ void load_adaptive(const TomlSection& root, Problem& P) {
                  {{"upper", s.required_upper}, {"attained_lower", s.required_attained_lower}}},
                 {"holds_for_all_gamma0_in_box", s.holds_for_all_gamma0}};
   };
-  P.prop = std::move(built.property);
 }
-
 /// [law] and [box] of property 5 (the observer-controller's storage function).
 ly::ObserverProblemConfig read_observer(const TomlSection& root, int n) {
   const auto law = root.section("law");
@@ -672,16 +678,9 @@ ly::ObserverProblemConfig read_observer(const TomlSection& root, int n) {
   return c;
 }
 
-/// Property 5: the storage function (3.14) outside the mu-zone, lyapunov/observer_storage.hpp.
-void load_observer(const TomlSection& root, Problem& P) {
-  P.equations = "(3.11)-(3.14), (3.19)-(3.27)";
-  const PlantRead plant = read_plant(root);
-  P.replay = ReplaySpec{};
-  P.replay->plant_toml = plant.toml;
-  const int n = ly::plant_dof(plant.plant);
-  ly::ObserverProblemConfig c = read_observer(root, n);
-  c.name = P.name;
-  ly::ObserverProblem built = ly::build_observer_problem(c, plant.plant);
+/// Property 5's replay (the observer-controller from the counterexample) and report section.
+void observer_report_parts(const ly::ObserverProblemConfig& c, const ly::ObserverProblem& built,
+                           int n, Problem& P) {
   ReplaySpec replay;
   replay.tables = [n, q = c.law](const Eigen::VectorXd& x) {
     const Eigen::VectorXd x1h = x.segment(0, n), x2h = x.segment(n, n);
@@ -707,23 +706,50 @@ void load_observer(const TomlSection& root, Problem& P) {
                                    "applies nowhere on it"
                                  : "the claim applies on part of the box"}};
   };
-  P.prop = std::move(built.property);
+}
+
+/// adaptive_condition and observer_storage: a law's condition on a linear, TSS or formula plant.
+void load_plant_problem(const TomlSection& root, Problem& P) {
+  const PlantRead plant = read_plant(root);
+  const int n = ly::plant_dof(plant.plant);
+  ly::VerificationConfig config;
+  config.plant = plant.plant;
+  const bool adaptive = P.property == "adaptive_condition";
+  if (adaptive)
+    config.problem = read_adaptive(root, n);
+  else
+    config.problem = read_observer(root, n);
+  std::visit([&](auto& c) { c.name = P.name; }, config.problem);
+  read_search_table(root, "search", config.settings);
+  P.problem = ly::build_verification(config);
+  if (adaptive) {
+    adaptive_report_parts(std::get<ly::AdaptiveProblemConfig>(config.problem),
+                          std::get<ly::AdaptiveProblem>(P.problem.built), P);
+    return;
+  }
+  P.replay = ReplaySpec{};
+  P.replay->plant_toml = plant.toml;
+  observer_report_parts(std::get<ly::ObserverProblemConfig>(config.problem),
+                        std::get<ly::ObserverProblem>(P.problem.built), n, P);
 }
 
 /// property = "formula": the user's margins on a box (lyapunov/formula_property.hpp).
 void load_formula(const TomlSection& root, Problem& P) {
-  P.equations = "user formulas";
   P.no_replay = "a formula problem has no plant to simulate";
   const auto fs = root.section("formula");
-  const auto vars = fs.distinct_strings("variables");
-  const IntervalVector box = rows(fs, "box", static_cast<int>(vars.size()));
-  std::vector<ly::FormulaClaim> claims;
-  for (const auto& c : fs.sections("claim"))
-    claims.push_back({c.string("margin"), c.string("where", "")});
-  if (claims.empty()) fs.fail("claim", "at least one [[formula.claim]] is needed");
-  const bool strict = fs.boolean("strict", true);
-  P.prop = std::make_unique<ly::MarginProperty<ly::FormulaMargins>>(
-      ly::make_formula_property(P.name, vars, box, claims, strict, fs.where("claim")));
+  ly::FormulaProblemConfig c;
+  c.name = P.name;
+  c.variables = fs.distinct_strings("variables");
+  c.box = rows(fs, "box", static_cast<int>(c.variables.size()));
+  for (const auto& claim : fs.sections("claim"))
+    c.claims.push_back({claim.string("margin"), claim.string("where", "")});
+  if (c.claims.empty()) fs.fail("claim", "at least one [[formula.claim]] is needed");
+  c.strict = fs.boolean("strict", true);
+  c.where = fs.where("claim");
+  ly::VerificationConfig config;
+  config.problem = std::move(c);
+  read_search_table(root, "search", config.settings);
+  P.problem = ly::build_verification(config);
 }
 
 /// [search]: the branch and bound's settings.
@@ -769,17 +795,12 @@ std::shared_ptr<VerifyProblem> load_verify_problem(const Options& o) {
                             {"sliding_existence", "lyapunov_decrease", "reaching_time",
                              "adaptive_condition", "observer_storage", "formula"},
                             "sliding_existence");
-  if (P->property == "formula") {
+  if (P->property == "formula")
     load_formula(root, *P);
-  } else if (P->property == "observer_storage") {
-    load_observer(root, *P);
-  } else if (P->property == "adaptive_condition") {
-    load_adaptive(root, *P);
-  } else {
+  else if (P->property == "observer_storage" || P->property == "adaptive_condition")
+    load_plant_problem(root, *P);
+  else
     load_smc(root, *P);
-    if (P->property == "reaching_time") load_reaching(root, *P);
-  }
-  read_search_table(root, "search", P->settings);
   doc.finish();
   return P;
 }
@@ -799,11 +820,11 @@ std::string replay_scenario(const Problem& P, const ly::Counterexample& cx) {
   const ReplaySpec& R = *P.replay;
   std::ostringstream t;
   t << "# Written by asmc verify: the counterexample of " << toml_quoted(P.options.problem.string())
-    << " (" << toml_quoted(P.prop->name())
+    << " (" << toml_quoted(P.problem.property().name())
     << ") as a simulation (docs/verification.md, \"Replay\").\n"
     << "name = " << toml_quoted(P.name + "-replay") << "\n"
     << "description = "
-    << toml_quoted("counterexample of " + P.equations + " " + P.property + ", margin " +
+    << toml_quoted("counterexample of " + P.problem.equations + " " + P.property + ", margin " +
                    toml_number(cx.margin_double) + " at t = 0")
     << "\n\n[plant]\n"
     << (R.plant_at ? R.plant_at(cx.point) : R.plant_toml) << "\n"
@@ -812,48 +833,18 @@ std::string replay_scenario(const Problem& P, const ly::Counterexample& cx) {
   return t.str();
 }
 
-}  // namespace
-
-namespace {
-
-/// The verdict of the report: the search's, undecided where a reaching-time bound exceeds
-/// t_max or a refutation has no re-checked point; `reason` says why it is undecided.
-struct Decision {
-  ly::Verdict verdict;
-  std::string reason;
-  json reaching = nullptr;
-};
-
-Decision decide(const Problem& P, const ly::BnbResult& r) {
-  Decision d{r.verdict, "", nullptr};
-  if (P.reaching) {
-    const auto b = ly::compute_reaching_time_bound(P.x1_0, P.x2_0, P.c, P.x1_target, P.rho);
-    bool within = P.t_max < 0 || b.upper <= P.t_max;
-    d.reaching = {{"bound_upper", b.upper},
-                  {"bound_attained_lower", b.lower},
-                  {"cells", b.cells},
-                  {"t_max", P.t_max < 0 ? json(nullptr) : json(P.t_max)},
-                  {"within_t_max", within},
-                  {"premise",
-                   "V' <= -rho sqrt(2V) certified on the whole box and trajectories stay in it "
-                   "until sigma = 0"}};
-    // (2.5) bounds the reaching time from above: a bound beyond t_max proves nothing either
-    // way, so it is undecided, never refuted (refuted means a counterexample exists).
-    if (d.verdict == ly::Verdict::Certified && !within) {
-      d.verdict = ly::Verdict::Undecided;
-      d.reason = "the certified bound " + shortest_text(b.upper) +
-                 " s exceeds t_max = " + shortest_text(P.t_max) +
-                 " s; (2.5) is an upper bound, so this is not a counterexample";
-    }
-  }
-  if (d.verdict == ly::Verdict::Refuted && !r.counterexample) {
-    d.verdict = ly::Verdict::Undecided;
-    d.reason = "a box failed everywhere but no point counterexample was re-checked";
-  }
-  if (d.verdict == ly::Verdict::Undecided && d.reason.empty())
-    d.reason = r.budget_exhausted ? "the box budget (search.max_boxes) ran out"
-                                  : "boxes reached search.min_width undecided";
-  return d;
+/// report.json's reaching_time section: the bound (2.5) from the initial box.
+json reaching_json(const Problem& P, const ly::VerificationOutcome& d) {
+  if (!d.reaching) return nullptr;
+  const double t_max = P.problem.reaching->t_max;
+  return {{"bound_upper", d.reaching->upper},
+          {"bound_attained_lower", d.reaching->lower},
+          {"cells", d.reaching->cells},
+          {"t_max", t_max < 0 ? json(nullptr) : json(t_max)},
+          {"within_t_max", d.within_t_max},
+          {"premise",
+           "V' <= -rho sqrt(2V) certified on the whole box and trajectories stay in it "
+           "until sigma = 0"}};
 }
 
 json settings_json(const ly::BnbSettings& settings) {
@@ -868,19 +859,20 @@ json settings_json(const ly::BnbSettings& settings) {
 }
 
 /// report.json before the counterexample, the checkpoint and the property's own section.
-json report_json(const Problem& P, const ly::BnbSettings& settings, const ly::BnbResult& r,
-                 const Decision& d) {
-  const auto names = P.prop->variables();
-  const IntervalVector domain = P.prop->domain();
+json report_json(const Problem& P, const ly::VerificationOutcome& d) {
+  const ly::Property& prop = P.problem.property();
+  const ly::BnbResult& r = d.run.result;
+  const auto names = prop.variables();
+  const IntervalVector domain = prop.domain();
   json vars = json::array();
   for (std::size_t i = 0; i < names.size(); ++i)
     vars.push_back({{"name", names[i]}, {"lo", domain(i).lower()}, {"hi", domain(i).upper()}});
   return {{"problem", P.name},
           {"file", P.options.problem.string()},
           {"property", P.property},
-          {"equations", P.equations},
-          {"claim", P.prop->name()},
-          {"strict", P.prop->strict()},
+          {"equations", P.problem.equations},
+          {"claim", prop.name()},
+          {"strict", prop.strict()},
           {"verdict", ly::to_string(d.verdict)},
           {"reason", d.reason.empty() ? json(nullptr) : json(d.reason)},
           {"fractions",
@@ -896,16 +888,16 @@ json report_json(const Problem& P, const ly::BnbSettings& settings, const ly::Bn
             {"mean_value_helped", r.mean_value_helped},
             {"budget_exhausted", r.budget_exhausted},
             {"seconds", r.seconds}}},
-          {"settings", settings_json(settings)},
+          {"settings", settings_json(d.settings)},
           {"variables", vars},
-          {"reaching_time", d.reaching}};
+          {"reaching_time", reaching_json(P, d)}};
 }
 
 /// The counterexample's section and, for a plant problem, its replay scenario.
 void write_counterexample(const Problem& P, const ly::Counterexample& cx, OutputDir& out,
                           const std::string& prefix, json& report) {
   const std::filesystem::path where = P.options.out / prefix;
-  report["counterexample"] = {{"point", point_json(P.prop->variables(), cx.point)},
+  report["counterexample"] = {{"point", point_json(P.problem.property().variables(), cx.point)},
                               {"margin_double", cx.margin_double},
                               {"rechecked_in_double", cx.rechecked}};
   if (!P.replay) {
@@ -924,8 +916,9 @@ void write_counterexample(const Problem& P, const ly::Counterexample& cx, Output
 /// paving.dat and paving.png of a problem with two free variables.
 void write_paving(const Problem& P, const ly::BnbResult& r, ly::Verdict verdict, OutputDir& out,
                   const std::string& prefix) {
-  const auto names = P.prop->variables();
-  const IntervalVector domain = P.prop->domain();
+  const auto names = P.problem.property().variables();
+  const IntervalVector domain = P.problem.property().domain();
+
   std::vector<int> free;
   for (Eigen::Index i = 0; i < domain.size(); ++i)
     if (boost::numeric::width(domain(i)) > 0) free.push_back(static_cast<int>(i));
@@ -968,25 +961,30 @@ void write_paving(const Problem& P, const ly::BnbResult& r, ly::Verdict verdict,
 
 nlohmann::json run_verify(const VerifyProblem& problem, OutputDir& out, const std::string& prefix) {
   const Problem& P = problem;
-  ly::BnbSettings settings = P.settings;
-  if (P.options.threads != 0) settings.threads = worker_threads(P.options.threads);
-  asmc::check_interval_rounding();
-  settings.keep_leaves = true;
   const std::string fp =
       fingerprint({TomlDocument::load(P.options.problem, P.options.overrides).text(), P.property});
-  std::optional<json> resume;
-  if (P.options.resume) resume = load_checkpoint(P.options.out / prefix, fp);
-  const ly::BnbRun run =
-      search(*P.prop, settings, P.options.interruptible, resume, P.options.local);
+  ly::CertifyOptions options;
+  options.threads = P.options.threads;
+  options.mpi = !P.options.local;
+  options.interruptible = P.options.interruptible;
+  if (P.options.resume)
+    options.resume = ly::bnb_state_from_json(load_checkpoint(P.options.out / prefix, fp));
+  Progress progress("asmc verify: boxes", static_cast<std::size_t>(P.problem.settings.max_boxes),
+                    P.options.local || mpi_ranks().root());
+  if (progress.shown())
+    options.progress = [&progress](long boxes, long) {
+      progress.update(static_cast<std::size_t>(boxes));
+    };
+  const ly::VerificationOutcome d = ly::certify(P.problem, options);
+  const ly::BnbRun& run = d.run;
   const ly::BnbResult& r = run.result;
-  const Decision d = decide(P, r);
-  json report = report_json(P, settings, r, d);
+  json report = report_json(P, d);
   if (!P.extra_key.empty()) report[P.extra_key] = P.extra(r);
   if (!P.source.is_null()) report["scenario"] = P.source;
   report["partial"] = run.interrupted;
   if (run.interrupted) {  // the finished part only; the checkpoint holds the rest
     report["verdict"] = "partial";
-    write_checkpoint(out, fp, bnb_state_json(run.state), prefix);
+    write_checkpoint(out, fp, ly::bnb_state_json(run.state), prefix);
   }
   if (r.counterexample) write_counterexample(P, *r.counterexample, out, prefix, report);
   {

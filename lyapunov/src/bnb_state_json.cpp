@@ -1,15 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "asmc/app/verify_search.hpp"
+// A branch and bound's state as JSON (asmc/lyapunov/bnb_state_json.hpp).
+#include "asmc/lyapunov/bnb_state_json.hpp"
 
-#include <memory>
+#include "asmc/exec/executor.hpp"
 
-#include "asmc/app/distributed.hpp"
-#include "asmc/app/progress.hpp"
-
-namespace ly = asmc::lyapunov;
+using asmc::exec::exact_number;
 using nlohmann::json;
 
-namespace asmc::app {
+namespace asmc::lyapunov {
 namespace {
 
 json box_json(const IntervalVector& b) {
@@ -37,8 +35,8 @@ Eigen::VectorXd vector_from(const json& j) {
 
 }  // namespace
 
-json bnb_state_json(const ly::BnbState& s) {
-  const ly::BnbResult& r = s.result;
+json bnb_state_json(const BnbState& s) {
+  const BnbResult& r = s.result;
   json queue = json::array(), leaves = json::array();
   for (const auto& n : s.queue)
     queue.push_back({box_json(n.box), n.depth, n.id, exact_number(n.key)});
@@ -61,12 +59,12 @@ json bnb_state_json(const ly::BnbState& s) {
           {"leaves", leaves}};
 }
 
-ly::BnbState bnb_state_from_json(const json& j) {
-  ly::BnbState s;
+BnbState bnb_state_from_json(const json& j) {
+  BnbState s;
   for (const auto& n : j.at("queue"))
     s.queue.push_back({box_from(n[0]), n[1].get<int>(), n[2].get<long>(), exact_number(n[3])});
   s.next_id = j.at("next_id").get<long>();
-  ly::BnbResult& r = s.result;
+  BnbResult& r = s.result;
   r.certified_fraction = exact_number(j.at("fractions")[0]);
   r.refuted_fraction = exact_number(j.at("fractions")[1]);
   r.undecided_fraction = exact_number(j.at("fractions")[2]);
@@ -75,40 +73,10 @@ ly::BnbState bnb_state_from_json(const json& j) {
   r.seconds = exact_number(j.at("seconds"));
   r.mean_value_helped = j.at("mean_value_helped").get<long>();
   if (const json& c = j.at("counterexample"); !c.is_null())
-    r.counterexample = ly::Counterexample{vector_from(c[0]), exact_number(c[1]), c[2].get<bool>()};
+    r.counterexample = Counterexample{vector_from(c[0]), exact_number(c[1]), c[2].get<bool>()};
   for (const auto& l : j.at("leaves"))
-    r.leaves.push_back(
-        {box_from(l[0]), static_cast<ly::BoxVerdict>(l[1].get<int>()), l[2].get<int>()});
+    r.leaves.push_back({box_from(l[0]), static_cast<BoxVerdict>(l[1].get<int>()), l[2].get<int>()});
   return s;
 }
 
-ly::BnbRun search(const ly::Property& property, const ly::BnbSettings& settings, bool interruptible,
-                  const std::optional<json>& resume, bool local) {
-  const Ranks ranks = local ? Ranks{} : mpi_ranks();
-  ly::BnbDistribution d;
-  d.rank = ranks.rank;
-  d.size = ranks.size;
-  if (!local) {
-    auto shares = std::make_shared<RankShares>();
-    d.share = [shares](std::size_t count) { return shares->share(count); };
-    d.all_gather = [shares](std::size_t count, const std::vector<std::vector<double>>& mine) {
-      return shares->all_gather(count, mine);
-    };
-  }
-  if (interruptible)
-    d.stop = [] {
-      test_interrupt_tick();  // a tick per batch on every rank: the same batch everywhere
-      return interrupt_requested_anywhere();
-    };
-  Progress progress("asmc verify: boxes", static_cast<std::size_t>(settings.max_boxes),
-                    ranks.root());
-  if (progress.shown())
-    d.progress = [&progress](long boxes, long) {
-      progress.update(static_cast<std::size_t>(boxes));
-    };
-  std::optional<ly::BnbState> from;
-  if (resume) from = bnb_state_from_json(*resume);
-  return ly::verify(property, settings, d, from ? &*from : nullptr);
-}
-
-}  // namespace asmc::app
+}  // namespace asmc::lyapunov
