@@ -19,6 +19,7 @@
 #include "asmc/app/toml_reader.hpp"
 #include "asmc/common/errors.hpp"
 #include "asmc/common/shortest.hpp"
+#include "asmc/filippov/comparison.hpp"
 #include "asmc/filippov/discrete_relay.hpp"
 #include "asmc/filippov/event_driven.hpp"
 #include "asmc/filippov/regularization.hpp"
@@ -182,13 +183,8 @@ json events_with_sets(const fl::EventDrivenResult& r) {
 
 /// Sliding entries into an intersection, and those where Filippov's set is more than a point.
 json intersections_json(const fl::EventDrivenResult& r) {
-  long entries = 0, nonunique = 0;
-  for (const auto& e : r.events)
-    if (e.filippov_set) {
-      ++entries;
-      if (e.filippov_set->dimension > 0) ++nonunique;
-    }
-  return {{"entries", entries}, {"filippov_set_not_a_point", nonunique}};
+  const fl::IntersectionEntries n = fl::intersection_entries(r);
+  return {{"entries", n.entries}, {"filippov_set_not_a_point", n.not_a_point}};
 }
 
 json run_json(const fl::EventDrivenResult& r, fl::Construction c, double wall_time_s) {
@@ -242,30 +238,20 @@ void write_csv(const std::filesystem::path& p, const std::vector<std::string>& n
   }
 }
 
-/// difference.csv on the common sample grid (both runs sample the same times); returns the
-/// largest pointwise difference and its time.
-std::pair<double, double> write_difference(const std::string& path,
-                                           const std::vector<std::string>& names,
-                                           const fl::EventDrivenResult& F,
-                                           const fl::EventDrivenResult& U, double t0) {
-  const std::size_t ns = std::min(F.t.size(), U.t.size());
-  double maxd = 0.0, maxd_t = t0;
+/// difference.csv on the common sample grid (fl::common_samples).
+void write_difference(const std::string& path, const std::vector<std::string>& names,
+                      const fl::EventDrivenResult& F, const fl::EventDrivenResult& U) {
   std::ofstream f(path);
   f << "t";
   for (const auto& n : names) f << ",d" << n;
   f << ",norm\n";
+  const std::size_t ns = fl::common_samples(F, U);
   for (std::size_t i = 0; i < ns; ++i) {
-    if (F.t[i] != U.t[i]) break;  // a run stopped early (Zeno): grids diverge afterwards
     const Eigen::VectorXd d = F.x[i] - U.x[i];
     f << cell(F.t[i]);
     for (int j = 0; j < d.size(); ++j) f << "," << cell(d(j));
     f << "," << cell(d.norm()) << "\n";
-    if (d.norm() > maxd) {
-      maxd = d.norm();
-      maxd_t = F.t[i];
-    }
   }
-  return {maxd, maxd_t};
 }
 
 /// regularization.csv and its summary entries: hysteresis and boundary-layer runs of each
@@ -277,21 +263,19 @@ json write_regularization(const std::string& path, const fl::DiscontinuousSystem
   std::ofstream f(path);
   f << "width,hysteresis_to_filippov,hysteresis_to_utkin,boundary_layer_to_filippov,"
     << "boundary_layer_to_utkin\n";
-  for (double w : L.widths) {
-    const auto H = fl::integrate_hysteresis(sys, L.x0, w, L.opt.t0, L.opt.t_end);
-    const auto B = fl::integrate_boundary_layer(sys, L.x0, w, L.opt.t0, L.opt.t_end);
-    const double hf = (H.x_final - F.x_final).norm(), hu = (H.x_final - U.x_final).norm();
-    const double bf = (B.x_final - F.x_final).norm(), bu = (B.x_final - U.x_final).norm();
-    f << cell(w) << "," << cell(hf) << "," << cell(hu) << "," << cell(bf) << "," << cell(bu)
-      << "\n";
-    reg.push_back({{"width", w},
-                   {"hysteresis_x_final", vec(H.x_final)},
-                   {"hysteresis_switches", H.switches},
-                   {"boundary_layer_x_final", vec(B.x_final)},
-                   {"hysteresis_to_filippov", hf},
-                   {"hysteresis_to_utkin", hu},
-                   {"boundary_layer_to_filippov", bf},
-                   {"boundary_layer_to_utkin", bu}});
+  for (const auto& r :
+       fl::regularization_study(sys, L.x0, L.widths, L.opt.t0, L.opt.t_end, F.x_final, U.x_final)) {
+    f << cell(r.width) << "," << cell(r.hysteresis_to_filippov) << ","
+      << cell(r.hysteresis_to_utkin) << "," << cell(r.boundary_layer_to_filippov) << ","
+      << cell(r.boundary_layer_to_utkin) << "\n";
+    reg.push_back({{"width", r.width},
+                   {"hysteresis_x_final", vec(r.hysteresis.x_final)},
+                   {"hysteresis_switches", r.hysteresis.switches},
+                   {"boundary_layer_x_final", vec(r.boundary_layer.x_final)},
+                   {"hysteresis_to_filippov", r.hysteresis_to_filippov},
+                   {"hysteresis_to_utkin", r.hysteresis_to_utkin},
+                   {"boundary_layer_to_filippov", r.boundary_layer_to_filippov},
+                   {"boundary_layer_to_utkin", r.boundary_layer_to_utkin}});
   }
   return reg;
 }
@@ -305,17 +289,15 @@ json write_relay(asmc::app::OutputDir& out, const fl::DiscontinuousSystem& sys, 
   f << "t";
   for (const auto& n : sys.state_names()) f << "," << n;
   f << ",lambda,h\n";
-  double tail = 0;  // largest |h| over the second half of the run
   for (std::size_t k = 0; k < r.t.size(); ++k) {
     f << cell(r.t[k]);
     for (int j = 0; j < r.x[k].size(); ++j) f << "," << cell(r.x[k](j));
     f << "," << cell(r.lambda[k]) << "," << cell(r.surface[k]) << "\n";
-    if (2 * k >= r.t.size()) tail = std::max(tail, std::abs(r.surface[k]));
   }
   return {{"x_final", vec(r.x_final)},
           {"switches", r.switches},
           {"steps", r.t.size() - 1},
-          {"max_abs_h_second_half", tail}};
+          {"max_abs_h_second_half", fl::max_abs_surface_second_half(r)}};
 }
 
 void write_figure(asmc::app::OutputDir& out, const std::vector<std::string>& names,
@@ -359,7 +341,8 @@ int run(const Options& o) {
   asmc::app::OutputDir out(o.out);
   write_csv(out.file("filippov.csv"), names, *sys, L.spec, F);
   write_csv(out.file("utkin.csv"), names, *sys, L.spec, U);
-  const auto [maxd, maxd_t] = write_difference(out.file("difference.csv"), names, F, U, L.opt.t0);
+  write_difference(out.file("difference.csv"), names, F, U);
+  const auto [maxd, maxd_t] = fl::max_difference(F, U, L.opt.t0);
   {
     std::ofstream f(out.file("events.json"));
     f << json{{"filippov", events_with_sets(F)}, {"utkin", events_with_sets(U)}}.dump(2) << "\n";

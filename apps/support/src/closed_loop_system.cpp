@@ -10,6 +10,7 @@
 #include "asmc/app/quote.hpp"
 #include "asmc/app/scenario.hpp"
 #include "asmc/app/toml_reader.hpp"
+#include "asmc/filippov/smc_closed_loop.hpp"
 
 namespace asmc::app {
 namespace {
@@ -28,11 +29,11 @@ std::string array(const std::vector<std::string>& items) {
 /// The drift f of the plant, one formula per velocity, over q1..qn, v1..vn, t, parameters.
 std::vector<std::string> drift_formulas(const TomlSection& plant, const Scenario& sc,
                                         std::vector<std::pair<std::string, double>>& params) {
-  std::vector<std::string> f;
   if (sc.plant_type == "formula") {
     const expr::FormulaPlantSpec spec = read_formula_plant_spec(plant);
     params = spec.parameters;
-    for (const auto& text : spec.f) f.push_back("(" + text.text + ")");
+    std::vector<std::string> f;
+    for (const auto& text : spec.f) f.push_back(text.text);
     return f;
   }
   if (sc.plant_type != "linear")
@@ -41,16 +42,13 @@ std::vector<std::string> drift_formulas(const TomlSection& plant, const Scenario
                "formulas); \"" +
                    sc.plant_type + "\" is a C++ model");
   const LinearPlantMatrices m = read_linear_plant(plant);
-  for (Eigen::Index i = 0; i < m.input.rows(); ++i) {
-    std::string row = "0";
-    for (Eigen::Index j = 0; j < m.input.rows(); ++j) {
-      const std::string q = "q" + std::to_string(j + 1), v = "v" + std::to_string(j + 1);
-      row += " - (" + number(m.stiffness(i, j)) + ")*" + q + " - (" + number(m.damping(i, j)) +
-             ")*" + v;
-    }
-    f.push_back("(" + row + ")");
-  }
-  return f;
+  return filippov::linear_drift(m.stiffness, m.damping);
+}
+
+std::string texts(const std::vector<filippov::FormulaText>& items) {
+  std::vector<std::string> t;
+  for (const auto& item : items) t.push_back(item.text);
+  return array(t);
 }
 
 /// The constant disturbance xi (none: 0); other disturbances have no formula here.
@@ -93,32 +91,24 @@ std::optional<std::string> closed_loop_compare_text(const std::filesystem::path&
   const SmcConfig law = read_smc_law(ctl, n, sc.disturbance_bound);
   if (law.gain_mode == SmcGainMode::StateNorm)
     ctl.fail("gain", "asmc compare takes gain = \"bound\" or \"fixed\" (a constant k)");
-  std::vector<std::pair<std::string, double>> params;
-  const std::vector<std::string> f = drift_formulas(root.section("plant"), sc, params);
-  const Eigen::VectorXd xi = constant_disturbance(root, n);
-  const double k = law.gain_mode == SmcGainMode::Bound ? law.bound_L + law.rho : law.k;
-  std::vector<std::string> states, surfaces, field;
-  for (int i = 0; i < n; ++i) states.push_back("q" + std::to_string(i + 1));
-  for (int i = 0; i < n; ++i) states.push_back("v" + std::to_string(i + 1));
-  for (int i = 0; i < n; ++i) {
-    const std::string q = states[i], v = states[n + i], w = "w" + std::to_string(i + 1);
-    surfaces.push_back(v + " + " + number(law.c(i)) + "*(" + q + " - (" + number(law.x1_target(i)) +
-                       "))");
-    field.push_back(v);
-  }
-  for (int i = 0; i < n; ++i) {
-    const std::string known =
-        law.cancel_known ? "-" + number(law.c(i)) + "*v" + std::to_string(i + 1) : f[i];
-    field.push_back(known + " + w" + std::to_string(i + 1) + " + (" + number(xi(i)) + ")");
-  }
+  filippov::SmcClosedLoopConfig loop;
+  loop.drift = drift_formulas(root.section("plant"), sc, loop.parameters);
+  loop.xi = constant_disturbance(root, n);
+  loop.k = law.gain_mode == SmcGainMode::Bound ? law.bound_L + law.rho : law.k;
+  loop.c = law.c;
+  loop.x1_target = law.x1_target;
+  loop.cancel_known = law.cancel_known;
+  const filippov::FormulaSystemSpec spec = filippov::smc_closed_loop(loop);
   std::ostringstream t;
   t << "# the closed loop of " << toml_quoted(file.string()) << " (asmc compare)\n"
-    << "name = " << toml_quoted(sc.name) << "\n\n[system]\nstates = " << array(states)
-    << "\nsurfaces = " << array(surfaces) << "\nfield = " << array(field) << "\n\n[parameters]\n";
-  for (const auto& [name, value] : params) t << toml_quoted(name) << " = " << number(value) << "\n";
-  for (int i = 0; i < n; ++i)
-    t << "\n[[inputs]]\nname = \"w" << i + 1 << "\"\nsurface = " << i << "\nminus = \"" << number(k)
-      << "\"\nplus = \"" << number(-k) << "\"\n";
+    << "name = " << toml_quoted(sc.name) << "\n\n[system]\nstates = " << array(spec.states)
+    << "\nsurfaces = " << texts(spec.surfaces) << "\nfield = " << texts(spec.field)
+    << "\n\n[parameters]\n";
+  for (const auto& [name, value] : spec.parameters)
+    t << toml_quoted(name) << " = " << number(value) << "\n";
+  for (const auto& in : spec.inputs)
+    t << "\n[[inputs]]\nname = \"" << in.name << "\"\nsurface = " << in.surface << "\nminus = \""
+      << in.minus.text << "\"\nplus = \"" << in.plus.text << "\"\n";
   Eigen::VectorXd x0 = sc.x0;
   std::vector<std::string> x0_text;
   for (Eigen::Index i = 0; i < x0.size(); ++i) x0_text.push_back(number(x0(i)));
