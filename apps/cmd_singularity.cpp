@@ -176,12 +176,7 @@ nlohmann::json classify_json(const Job& j, const asmc::Hexapod& h, const asmc::V
 
 /// The classify answer for six raw lines (rows [n, m / L] of their unit-consistent matrix).
 nlohmann::json classify_lines_json(const Job& j) {
-  sg::Mat6<double> W;
-  for (int i = 0; i < 6; ++i) {
-    const sg::Vec6<double>& l = j.raw_lines[static_cast<std::size_t>(i)];
-    const double n = l.head<3>().norm();
-    W.row(i) << (l.head<3>() / n).transpose(), (l.tail<3>() / (n * j.length)).transpose();
-  }
+  const sg::Mat6<double> W = sg::unit_consistent_lines(j.raw_lines, j.length);
   const auto a = sg::analyse_lines(W, j.length, analyser_options(j));
   nlohmann::json r;
   r["mode"] = "lines";
@@ -443,19 +438,6 @@ int run_certify(const CommonOptions& o) {
   return r.outcome == "certified" ? 0 : 1;
 }
 
-/// The det scale of the mesh box: the largest |det W_raw| on a 9^3 grid of its positions.
-double determinant_scale(const asmc::Hexapod& h, const sg::MeshSpec& box) {
-  double scale = 0;
-  for (int a = 0; a < 9; ++a)
-    for (int b = 0; b < 9; ++b)
-      for (int c = 0; c < 9; ++c) {
-        const Eigen::Vector3d t(a / 8.0, b / 8.0, c / 8.0);
-        const Eigen::Vector3d p = box.lower + t.cwiseProduct(box.upper - box.lower);
-        scale = std::max(scale, std::abs(sg::raw_line_determinant(h, p, box.orientation)));
-      }
-  return scale;
-}
-
 /// gnuplot data: one closed triangle per block.
 void write_triangles(const sg::TriangleMesh& m, const std::filesystem::path& path) {
   std::ofstream f(path);
@@ -502,12 +484,8 @@ int run_mesh(const CommonOptions& o) {
   const std::string where = o.scenario + ": singularity.mesh";
   asmc::app::OutputDir out(o.out);
   const auto m = sg::mesh_singular_locus(h, j.mesh, where);
-  const double relative_det = sg::max_relative_raw_determinant(h, j.mesh);
-  const bool identically_singular = relative_det < sg::identically_singular_tolerance;
-  const double scale = determinant_scale(h, j.mesh);
-  double residual = 0;
-  for (const auto& v : m.vertices)
-    residual = std::max(residual, std::abs(sg::raw_line_determinant(h, v, j.mesh.orientation)));
+  const sg::LocusCheck check = sg::check_singular_locus(h, j.mesh, m);
+  const bool identically_singular = check.identically_singular;
   sg::write_off(m, out.file("locus.off"));
   write_triangles(m, out.file("locus_triangles.dat"));
   out.file("locus.png");
@@ -523,21 +501,21 @@ int run_mesh(const CommonOptions& o) {
   summary["triangles"] = m.triangles.size();
   summary["area_m2"] = m.area();
   summary["identically_singular"] = identically_singular;
-  summary["max_relative_det"] = relative_det;
-  summary["det_scale"] = scale;
-  summary["max_abs_det_at_vertices"] = residual;
-  summary["relative_residual"] = scale > 0 ? residual / scale : 0.0;
+  summary["max_relative_det"] = check.max_relative_det;
+  summary["det_scale"] = check.det_scale;
+  summary["max_abs_det_at_vertices"] = check.max_abs_det_at_vertices;
+  summary["relative_residual"] = check.relative_residual;
   std::ofstream(out.file("summary.json")) << summary.dump(2) << "\n";
   out.commit();
   if (identically_singular)
     std::cout << "asmc singularity mesh: det W = 0 on the whole box (max |det W| / Hadamard "
                  "bound "
-              << relative_det << " < " << sg::identically_singular_tolerance
+              << check.max_relative_det << " < " << sg::identically_singular_tolerance
               << "): every pose is singular, no locus surface -> " << o.out << "\n";
   else
     std::cout << "asmc singularity mesh: " << m.triangles.size() << " triangles, area " << m.area()
-              << " m^2, max |det| at vertices / det scale = "
-              << (scale > 0 ? residual / scale : 0.0) << " -> " << o.out << "\n";
+              << " m^2, max |det| at vertices / det scale = " << check.relative_residual << " -> "
+              << o.out << "\n";
   return 0;
 }
 

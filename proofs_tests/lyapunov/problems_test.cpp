@@ -4,21 +4,14 @@
 #include "asmc/lyapunov/problems.hpp"
 
 #include "asmc_test/rc.hpp"
+#include "double_integrator.hpp"
 
 using namespace asmc;
 using namespace asmc::lyapunov;
+using asmc_test::box1;
+using asmc_test::double_integrator;
 
 namespace {
-
-IntervalVector box1(double lo, double hi) {
-  return IntervalVector::Constant(1, Interval(lo, hi));
-}
-
-/// The double integrator x1'' = u (K = B = 0, G = 1).
-ProblemPlant double_integrator() {
-  return LinearPlantConfig{Eigen::MatrixXd::Zero(1, 1), Eigen::MatrixXd::Zero(1, 1),
-                           Eigen::MatrixXd::Identity(1, 1)};
-}
 
 /// The conventional law u = -k sign(sigma), sigma = x2 + c x1, on |x1| <= 1, |x2| <= a.
 SmcProblemConfig fixed_gain(double c, double a, double L, double k) {

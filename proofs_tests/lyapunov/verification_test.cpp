@@ -6,21 +6,14 @@
 #include <stdexcept>
 
 #include "asmc_test/rc.hpp"
+#include "double_integrator.hpp"
 
 using namespace asmc;
 using namespace asmc::lyapunov;
+using asmc_test::box1;
+using asmc_test::double_integrator;
 
 namespace {
-
-IntervalVector box1(double lo, double hi) {
-  return IntervalVector::Constant(1, Interval(lo, hi));
-}
-
-/// The double integrator x1'' = u + xi (K = B = 0, G = 1).
-ProblemPlant double_integrator() {
-  return LinearPlantConfig{Eigen::MatrixXd::Zero(1, 1), Eigen::MatrixXd::Zero(1, 1),
-                           Eigen::MatrixXd::Identity(1, 1)};
-}
 
 /// The pure SMC with the known part cancelled, u = -(k sign(sigma) + c x2), sigma = x2 + c x1:
 /// sigma' = -k sign(sigma) + xi, so sigma sigma' < 0 off sigma = 0 for every |xi| <= L iff k > L.

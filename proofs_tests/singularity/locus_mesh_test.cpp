@@ -88,3 +88,25 @@ TEST_CASE("locus mesh: bad specs name their key", "[singularity][mesh]") {
   s.facet_size = 2;
   CHECK_THROWS_WITH(sg::mesh_singular_locus(h, s, "w"), Catch::Contains("w.facet_size"));
 }
+
+TEST_CASE("locus check: det W_raw = c Z^3, the det scale is |c| max|Z|^3 over the grid",
+          "[singularity][mesh]") {
+  const asmc::Hexapod h(asmc::HexapodParameters{});
+  const double c = sg::raw_line_determinant(h, {0.1, -0.05, 0.2}, Eigen::Vector3d::Zero()) / 0.008;
+  sg::MeshSpec s;
+  s.lower = {-0.3, -0.2, -0.1};
+  s.upper = {0.3, 0.2, 0.15};
+  s.facet_size = 0.05;
+  const auto m = sg::mesh_singular_locus(h, s, "test");
+  const sg::LocusCheck k = sg::check_singular_locus(h, s, m);
+  CHECK_FALSE(k.identically_singular);
+  CHECK(k.max_relative_det >= sg::identically_singular_tolerance);
+  CHECK(k.det_scale == Approx(std::abs(c) * 0.15 * 0.15 * 0.15).epsilon(1e-9));  // Z = 0.15
+  // vertices within 1e-6 diag of Z = 0: |det| <= |c| (1e-6 diag)^3
+  const double diag = (s.upper - s.lower).norm();
+  CHECK(k.max_abs_det_at_vertices <= std::abs(c) * std::pow(1e-6 * diag, 3));
+  CHECK(k.relative_residual == Approx(k.max_abs_det_at_vertices / k.det_scale));
+  const sg::LocusCheck empty = sg::check_singular_locus(h, s, sg::TriangleMesh{});
+  CHECK(empty.max_abs_det_at_vertices == 0.0);
+  CHECK(empty.relative_residual == 0.0);
+}

@@ -91,4 +91,14 @@ double distance_to_singularity(const Hexapod& h, const VecN<double>& q, const Ve
   return -1;
 }
 
+Mat6<double> unit_consistent_lines(const std::vector<Vec6<double>>& plucker, double length) {
+  Mat6<double> W;
+  for (int i = 0; i < 6; ++i) {
+    const Vec6<double>& l = plucker[static_cast<std::size_t>(i)];
+    const double n = l.head<3>().norm();
+    W.row(i) << (l.head<3>() / n).transpose(), (l.tail<3>() / (n * length)).transpose();
+  }
+  return W;
+}
+
 }  // namespace asmc::singularity

@@ -165,18 +165,30 @@ double raw_line_determinant(const Hexapod& h, const Eigen::Vector3d& p,
   return leg_line_matrix<double>(h, q, LineForm::Raw, 1.0).partialPivLu().determinant();
 }
 
-double max_relative_raw_determinant(const Hexapod& h, const MeshSpec& s) {
-  double r = 0;
+namespace {
+
+/// visit(p) at the positions of a 9 x 9 x 9 grid of the box.
+template <class Visit>
+void for_each_grid_position(const MeshSpec& s, Visit&& visit) {
   for (int a = 0; a < 9; ++a)
     for (int b = 0; b < 9; ++b)
       for (int c = 0; c < 9; ++c) {
         const Eigen::Vector3d t(a / 8.0, b / 8.0, c / 8.0);
-        VecN<double> q(6);
-        q << s.lower + t.cwiseProduct(s.upper - s.lower), s.orientation;
-        const Mat6<double> W = leg_line_matrix<double>(h, q, LineForm::Raw, 1.0);
-        const double hadamard = W.rowwise().norm().prod();
-        if (hadamard > 0) r = std::max(r, std::abs(W.partialPivLu().determinant()) / hadamard);
+        visit(Eigen::Vector3d(s.lower + t.cwiseProduct(s.upper - s.lower)));
       }
+}
+
+}  // namespace
+
+double max_relative_raw_determinant(const Hexapod& h, const MeshSpec& s) {
+  double r = 0;
+  for_each_grid_position(s, [&](const Eigen::Vector3d& p) {
+    VecN<double> q(6);
+    q << p, s.orientation;
+    const Mat6<double> W = leg_line_matrix<double>(h, q, LineForm::Raw, 1.0);
+    const double hadamard = W.rowwise().norm().prod();
+    if (hadamard > 0) r = std::max(r, std::abs(W.partialPivLu().determinant()) / hadamard);
+  });
   return r;
 }
 
@@ -186,6 +198,20 @@ TriangleMesh mesh_singular_locus(const Hexapod& h, const MeshSpec& s, const std:
   return mesh_sign_interface(
       [&](const Eigen::Vector3d& p) { return raw_line_determinant(h, p, s.orientation); }, s,
       where);
+}
+
+LocusCheck check_singular_locus(const Hexapod& h, const MeshSpec& s, const TriangleMesh& mesh) {
+  LocusCheck c;
+  c.max_relative_det = max_relative_raw_determinant(h, s);
+  c.identically_singular = c.max_relative_det < identically_singular_tolerance;
+  for_each_grid_position(s, [&](const Eigen::Vector3d& p) {
+    c.det_scale = std::max(c.det_scale, std::abs(raw_line_determinant(h, p, s.orientation)));
+  });
+  for (const auto& v : mesh.vertices)
+    c.max_abs_det_at_vertices =
+        std::max(c.max_abs_det_at_vertices, std::abs(raw_line_determinant(h, v, s.orientation)));
+  c.relative_residual = c.det_scale > 0 ? c.max_abs_det_at_vertices / c.det_scale : 0.0;
+  return c;
 }
 
 void write_off(const TriangleMesh& m, const std::filesystem::path& file) {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "asmc/singularity/map.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -10,6 +11,27 @@
 #include "asmc/exec/worker_pool.hpp"
 
 namespace asmc::singularity {
+
+const std::vector<std::string>& hexapod_coordinates() {
+  static const std::vector<std::string> names{"X", "Y", "Z", "phi1", "phi2", "phi3"};
+  return names;
+}
+
+int map_block_rows(const MapSpec& s) {
+  const int by_count = (s.points[1] + 63) / 64;
+  return std::max(1, std::min(by_count, 4096 / s.points[0]));
+}
+
+std::size_t map_blocks(const MapSpec& s) {
+  const int rows = map_block_rows(s);
+  return static_cast<std::size_t>((s.points[1] + rows - 1) / rows);
+}
+
+std::pair<int, int> map_block_range(const MapSpec& s, std::size_t b) {
+  const int rows = map_block_rows(s);
+  const int begin = static_cast<int>(b) * rows;
+  return {begin, std::min(begin + rows, s.points[1])};
+}
 
 namespace {
 /// Most poses of one map (docs/singularity.md): their results are held in memory.

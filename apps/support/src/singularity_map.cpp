@@ -42,12 +42,6 @@ char sign_char(double v) {
   return v < 0 ? 'n' : (v == 0 ? 'z' : 'p');
 }
 
-std::pair<int, int> block_rows(const sg::MapSpec& s, std::size_t b) {
-  const int rows = map_block_rows(s);
-  const int begin = static_cast<int>(b) * rows;
-  return {begin, std::min(begin + rows, s.points[1])};
-}
-
 /// The figure's pixels (float32 log10 sigma_min, u fastest: gnuplot `binary array`), pooled
 /// over stride x stride grid points by their least value, so a thin near-singular band shows
 /// at any grid size; the stride keeps the image within kFigurePixels per axis (the PNG has
@@ -129,18 +123,8 @@ void write_loci_and_figure(OutputDir& out, const std::string& prefix, const sg::
 
 }  // namespace
 
-int map_block_rows(const sg::MapSpec& s) {
-  const int by_count = (s.points[1] + 63) / 64;
-  return std::max(1, std::min(by_count, 4096 / s.points[0]));
-}
-
-std::size_t map_blocks(const sg::MapSpec& s) {
-  const int rows = map_block_rows(s);
-  return static_cast<std::size_t>((s.points[1] + rows - 1) / rows);
-}
-
 json map_block(const Hexapod& h, double length, const sg::MapSpec& s, std::size_t b) {
-  const auto [begin, end] = block_rows(s, b);
+  const auto [begin, end] = sg::map_block_range(s, b);
   sg::FastWorkspace kernel;
   const auto points = sg::compute_map_rows(h, length, s, begin, end, &kernel);
   std::string csv, det, rate, image;
@@ -178,7 +162,7 @@ MapTables write_map_tables(OutputDir& out, const sg::MapSpec& s,
   t.sigma_min_lo = INFINITY;
   for (std::size_t b = 0; b < blocks.size(); ++b) {
     if (blocks[b].is_null()) continue;
-    const auto [begin, end] = block_rows(s, b);
+    const auto [begin, end] = sg::map_block_range(s, b);
     t.rows_done += static_cast<std::size_t>(end - begin);
     t.sigma_min_lo = std::min(t.sigma_min_lo, blocks[b]["sigma_min"][0].get<double>());
     t.sigma_min_hi = std::max(t.sigma_min_hi, blocks[b]["sigma_min"][1].get<double>());

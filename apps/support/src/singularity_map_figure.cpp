@@ -13,11 +13,6 @@ namespace sg = asmc::singularity;
 
 namespace asmc::app {
 
-const std::vector<std::string>& hexapod_coordinates() {
-  static const std::vector<std::string> names{"X", "Y", "Z", "phi1", "phi2", "phi3"};
-  return names;
-}
-
 namespace {
 int axis_index(const TomlSection& t, const std::string& name) {
   const auto& names = hexapod_coordinates();

@@ -74,6 +74,10 @@ PoseAnalysis analyse_pose(const Hexapod& h, const VecN<double>& q, double geomet
 PoseAnalysis analyse_lines(const Mat6<double>& W, double length,
                            const AnalyserOptions& options = {});
 
+/// The unit-consistent line matrix of six raw Plücker lines [p, q] (q the moment about O,
+/// p != 0): rows [p / |p|, q / (|p| L)], as analyse_lines takes them.
+Mat6<double> unit_consistent_lines(const std::vector<Vec6<double>>& plucker, double length);
+
 /// "mechanism", "orientation coordinates", "both" or "regular".
 std::string singularity_kind(const PoseAnalysis& a);
 

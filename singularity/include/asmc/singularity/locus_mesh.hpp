@@ -59,6 +59,17 @@ inline constexpr double identically_singular_tolerance = 1e-10;
 /// callers report that case, `asmc singularity mesh` as "identically_singular").
 TriangleMesh mesh_singular_locus(const Hexapod& h, const MeshSpec& spec, const std::string& where);
 
+/// How well a meshed locus fits det W_raw = 0: whether det W_raw vanishes on the whole box
+/// (max_relative_raw_determinant below identically_singular_tolerance), the det scale of the
+/// box (the largest |det W_raw| on a 9^3 grid of its positions), the largest |det W_raw| at
+/// the mesh's vertices and its ratio to the scale (0 for a zero scale).
+struct LocusCheck {
+  double max_relative_det = 0;
+  bool identically_singular = false;
+  double det_scale = 0, max_abs_det_at_vertices = 0, relative_residual = 0;
+};
+LocusCheck check_singular_locus(const Hexapod& h, const MeshSpec& spec, const TriangleMesh& mesh);
+
 /// Writes the mesh as OFF (Object File Format: vertices then triangles).
 void write_off(const TriangleMesh& m, const std::filesystem::path& file);
 

@@ -9,8 +9,10 @@
 /// Threaded over grid rows; every point is written to its own slot, so the result is the
 /// same whatever the thread count.
 #include <array>
+#include <cstddef>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "asmc/singularity/analyser.hpp"
@@ -51,6 +53,18 @@ double map_coordinate(const MapSpec& spec, int axis, int index);
 /// `kernel` (optional) accumulates the kernel's fallback counters over the rows.
 std::vector<MapPoint> compute_map_rows(const Hexapod& h, double length, const MapSpec& spec,
                                        int row_begin, int row_end, FastWorkspace* kernel = nullptr);
+
+/// The names of the hexapod coordinates q = (X, Y, Z, phi1, phi2, phi3), MapSpec::axes'
+/// indices.
+const std::vector<std::string>& hexapod_coordinates();
+
+/// The map cut into blocks of whole grid rows, a layout that depends on the grid only (so a
+/// result gathered block by block is the same for any thread or process count): about 64
+/// blocks of map_block_rows rows, at most ~4096 poses each; block b holds the rows
+/// [first, second) of map_block_range.
+int map_block_rows(const MapSpec& spec);
+std::size_t map_blocks(const MapSpec& spec);
+std::pair<int, int> map_block_range(const MapSpec& spec, std::size_t block);
 
 /// The locus rule on a row-major nu x nv grid: visit(i, j) for every cell (i, j) whose four
 /// corners do not all share `negative(k)` (k = j nu + i, the grid index), or whose lower-left

@@ -3,11 +3,9 @@
 /// \file
 /// `asmc compare` on a simulate scenario (docs/filippov.md, "A simulate scenario"): the
 /// closed loop of a formula or linear plant (2.1) under its conventional SMC (2.4)/(2.6) as a
-/// discontinuous system with one switching input per surface,
-///   q' = v,   v' = f + g u + xi,   u = -g^{-1} [k w + (f + C v if cancel_known)],
-///   sigma_i = v_i + c_i (q_i - q*_i),   w_i in -Sign(sigma_i),
-/// i.e. v' = -C v + k w + xi (f cancelled) or v' = f + k w + xi: g cancels exactly, so the
-/// field is the plant's own formulas and no symbolic inverse is needed.
+/// discontinuous system with one switching input per surface (filippov::smc_closed_loop,
+/// asmc/filippov/smc_closed_loop.hpp); this file reads the scenario into its config and
+/// writes the system as a compare document.
 #include <filesystem>
 #include <optional>
 #include <string>

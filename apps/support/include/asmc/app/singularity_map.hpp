@@ -19,9 +19,9 @@
 
 namespace asmc::app {
 
-/// Rows per block of a map with `spec.points` (about 64 blocks, at most ~4096 poses each).
-int map_block_rows(const singularity::MapSpec& spec);
-std::size_t map_blocks(const singularity::MapSpec& spec);
+/// The block layout (rows per block, blocks) of singularity/map.hpp.
+using singularity::map_block_rows;
+using singularity::map_blocks;
 
 /// Block `b`: its map.csv lines, the signs of det W and det E per pose ("n" < 0, "z" = 0,
 /// "p" > 0), the figure's pixels (hex float32) and the range of sigma_min, as JSON (the unit
@@ -59,7 +59,7 @@ MapTables write_map_tables(OutputDir& out, const singularity::MapSpec& spec,
                            const std::string& prefix = "");
 
 /// The hexapod coordinates q = (X, Y, Z, phi1, phi2, phi3), as map axes are named.
-const std::vector<std::string>& hexapod_coordinates();
+using singularity::hexapod_coordinates;
 
 /// A [singularity.map] table (docs/singularity.md: axes, pose, u_range, v_range, points,
 /// threads) for a hexapod whose home pose is `home`; `length`: L [m]. InputError naming the
