@@ -359,6 +359,39 @@ ObserverProblem build_observer_problem(const ObserverProblemConfig& cfg,
   });
 }
 
+SmcLayout smc_layout(const SmcProblem& p) {
+  return {static_cast<int>(p.law.c.size()), p.law, p.eps_param, p.mass_param, p.inertia_param};
+}
+
+SmcPoint SmcLayout::point(const Eigen::VectorXd& x) const {
+  SmcPoint p;
+  p.x1 = x.segment(0, n);
+  p.x2 = x.segment(n, n);
+  p.xi = x.segment(2 * n, n);
+  const auto param = [&](int i) { return x(3 * n + i); };
+  if (law.gain_from_bound) {
+    p.rho = param(law.gain_param);
+    p.L = param(law.bound_param);
+  } else {
+    p.k = param(law.gain_param);
+  }
+  if (eps_param >= 0) p.eps = param(eps_param);
+  if (mass_param >= 0) p.mass = param(mass_param);
+  if (inertia_param >= 0) p.inertia = Eigen::Vector3d(x.segment<3>(3 * n + inertia_param));
+  return p;
+}
+
+ObserverPoint observer_point(const Eigen::VectorXd& x) {
+  const Eigen::Index n = x.size() / 5;
+  ObserverPoint p;
+  p.x1_hat = x.segment(0, n);
+  p.x2_hat = x.segment(n, n);
+  p.x1 = p.x1_hat + x.segment(2 * n, n);
+  p.x2 = p.x2_hat + x.segment(3 * n, n);
+  p.xi = x.segment(4 * n, n);
+  return p;
+}
+
 double sup_norm(const IntervalVector& b) {
   double s = 0;
   for (Eigen::Index i = 0; i < b.size(); ++i)

@@ -131,3 +131,31 @@ TEST_CASE("a formula problem built from its config: x^2 < 2 on [-1, 1] holds, x^
   const double x = fails.run.result.counterexample->point(0);
   CHECK(x * x >= 0.5);  // the counterexample violates the claim
 }
+
+TEST_CASE("a domain point read as the closed loop it stands for: state, disturbance, gains",
+          "[lyapunov]") {
+  // pure_smc: x1, x2, xi, then k (gain = "fixed")
+  const VerificationProblem fixed = build_verification(pure_smc(1.0, 0.5));
+  const SmcLayout a = smc_layout(std::get<SmcProblem>(fixed.built));
+  const SmcPoint p = a.point((Eigen::VectorXd(4) << 0.1, 0.2, 0.3, 1.5).finished());
+  CHECK(p.x1(0) == 0.1);
+  CHECK(p.x2(0) == 0.2);
+  CHECK(p.xi(0) == 0.3);
+  CHECK(p.k == 1.5);
+  CHECK_FALSE(p.mass.has_value());
+  // reaching: k = L + rho, the parameters rho then L
+  const VerificationProblem bound = build_verification(reaching(2.0));
+  REQUIRE(bound.property().variables().size() == 5);
+  const SmcPoint q = smc_layout(std::get<SmcProblem>(bound.built))
+                         .point((Eigen::VectorXd(5) << 0, 0, 0, 0.5, 0.3).finished());
+  CHECK(q.rho == 0.5);
+  CHECK(q.L == 0.3);
+  // observer: x_hat, e and xi; the true state is x_hat + e
+  const ObserverPoint o =
+      observer_point((Eigen::VectorXd(5) << 1.0, 2.0, 0.25, -0.5, 0.125).finished());
+  CHECK(o.x1(0) == 1.25);
+  CHECK(o.x2(0) == 1.5);
+  CHECK(o.x1_hat(0) == 1.0);
+  CHECK(o.x2_hat(0) == 2.0);
+  CHECK(o.xi(0) == 0.125);
+}

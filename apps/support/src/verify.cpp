@@ -103,12 +103,14 @@ std::string initial_tables(const Eigen::VectorXd& x1, const Eigen::VectorXd& x2,
          "\n\n[disturbance]\ntype = \"constant\"\nvalue = " + toml_vector(xi) + "\n\n";
 }
 
-/// Replay of an SMC counterexample (x1, x2, xi, parameters...): the state as the initial
+/// Replay of an SMC counterexample (lyapunov::SmcPoint): the state as the initial
 /// condition, xi held constant, the law's controller table from `controller(point)`.
-ReplaySpec smc_replay(int n, std::function<std::string(const Eigen::VectorXd&)> controller) {
+ReplaySpec smc_replay(const ly::SmcLayout& layout,
+                      std::function<std::string(const ly::SmcPoint&)> controller) {
   ReplaySpec r;
-  r.tables = [n, controller](const Eigen::VectorXd& x) {
-    return initial_tables(x.segment(0, n), x.segment(n, n), x.segment(2 * n, n)) + controller(x);
+  r.tables = [layout, controller](const Eigen::VectorXd& x) {
+    const ly::SmcPoint p = layout.point(x);
+    return initial_tables(p.x1, p.x2, p.xi) + controller(p);
   };
   r.what =
       "the counterexample's state as the initial condition, its disturbance held constant, the "
@@ -116,17 +118,15 @@ ReplaySpec smc_replay(int n, std::function<std::string(const Eigen::VectorXd&)> 
   return r;
 }
 
-/// [controller] of the conventional SMC with the counterexample's gains (parameters after
-/// the 3n state and disturbance variables).
-std::string smc_controller(int n, const ly::SmcLawData& law, const Eigen::VectorXd& x) {
+/// [controller] of the conventional SMC with the counterexample's gains.
+std::string smc_controller(const ly::SmcLawData& law, const ly::SmcPoint& p) {
   std::ostringstream t;
   t << "[controller]\ntype = \"smc\"\nc = " << toml_vector(law.c)
     << "\nx1_target = " << toml_vector(law.x1_target) << "\n";
   if (law.gain_from_bound)
-    t << "gain = \"bound\"\nrho = " << toml_number(x(3 * n + law.gain_param))
-      << "\nL = " << toml_number(x(3 * n + law.bound_param)) << "\n";
+    t << "gain = \"bound\"\nrho = " << toml_number(p.rho) << "\nL = " << toml_number(p.L) << "\n";
   else
-    t << "gain = \"fixed\"\nk = " << toml_number(x(3 * n + law.gain_param)) << "\n";
+    t << "gain = \"fixed\"\nk = " << toml_number(p.k) << "\n";
   t << "cancel_known = " << (law.cancel_known ? "true" : "false") << "\n";
   return t.str();
 }
@@ -205,22 +205,18 @@ void set_replay(Problem& P, ReplaySpec r) {
   P.replay = std::move(r);
 }
 
-/// A mismatch counterexample (x1, x2, xi, parameters...) replays with the point's mass and
-/// inertia in [plant] and the law's nominal ones in [controller.model] (docs/scenarios.md).
-void replay_mismatch(ReplaySpec& R, const asmc::Hexapod& nominal, int base, int mass_param,
-                     int inertia_param) {
+/// A mismatch counterexample replays with the point's mass and inertia in [plant] and the
+/// law's nominal ones in [controller.model] (docs/scenarios.md).
+void replay_mismatch(ReplaySpec& R, const asmc::Hexapod& nominal, const ly::SmcLayout& layout) {
   const double m0 = nominal.mass();
   const Eigen::Vector3d J0 = nominal.inertia();
   R.tables = [tables = R.tables, m0, J0](const Eigen::VectorXd& x) {
     return tables(x) + "\n[controller.model]\nmass = " + toml_number(m0) +
            "\ninertia = " + toml_vector(J0) + "\n";
   };
-  R.plant_at = [plant = R.hexapod_plant, m0, J0, base, mass_param,
-                inertia_param](const Eigen::VectorXd& x) {
-    const double m = mass_param >= 0 ? x(base + mass_param) : m0;
-    const Eigen::Vector3d J =
-        inertia_param >= 0 ? Eigen::Vector3d(x.segment<3>(base + inertia_param)) : J0;
-    return plant(m, J);
+  R.plant_at = [plant = R.hexapod_plant, m0, J0, layout](const Eigen::VectorXd& x) {
+    const ly::SmcPoint p = layout.point(x);
+    return plant(p.mass.value_or(m0), p.inertia.value_or(J0));
   };
   R.what += "; the true mass and inertia in [plant], the law's in [controller.model]";
 }
@@ -418,20 +414,19 @@ ly::SmcProblemConfig read_smc(const TomlSection& root, int n, ly::SmcClaim claim
 }
 
 /// The replay of an SMC counterexample and the sigma_min report section.
-/// The replay of an SMC counterexample and the sigma_min report section.
-void smc_report_parts(const ly::SmcProblemConfig& c, const ly::SmcProblem& built, int n,
+void smc_report_parts(const ly::SmcProblemConfig& c, const ly::SmcProblem& built,
                       const std::optional<asmc::HexapodParameters>& hexapod, Problem& P) {
+  const ly::SmcLayout layout = ly::smc_layout(built);
   const ly::SmcLawData law = built.law;
   if (c.regularized)
-    set_replay(P, smc_replay(n, [law, n](const Eigen::VectorXd& x) {
-                 return regularized_controller(law.c, law.x1_target, x(3 * n), x(3 * n + 1));
+    set_replay(P, smc_replay(layout, [law](const ly::SmcPoint& p) {
+                 return regularized_controller(law.c, law.x1_target, p.k, p.eps);
                }));
   else
-    set_replay(
-        P, smc_replay(n, [law, n](const Eigen::VectorXd& x) { return smc_controller(n, law, x); }));
+    set_replay(P,
+               smc_replay(layout, [law](const ly::SmcPoint& p) { return smc_controller(law, p); }));
   if (hexapod && (built.mass_param >= 0 || built.inertia_param >= 0))
-    replay_mismatch(*P.replay, asmc::Hexapod(*hexapod), 3 * n, built.mass_param,
-                    built.inertia_param);
+    replay_mismatch(*P.replay, asmc::Hexapod(*hexapod), layout);
   if (!built.sigma_min) return;
   P.extra_key = "sigma_min";
   P.extra = [summary = built.sigma_min](const ly::BnbResult& r) {
@@ -461,12 +456,11 @@ PlantRead hexapod_plant_read(const asmc::HexapodParameters& hexapod, Problem& P)
 void build_smc(ly::VerificationConfig config, const PlantRead& plant,
                const std::optional<asmc::HexapodParameters>& hexapod, Problem& P) {
   P.replay->plant_toml = plant.toml;
-  const int n = ly::plant_dof(plant.plant);
   auto& smc = std::get<ly::SmcProblemConfig>(config.problem);
   smc.name = P.name;
   config.plant = plant.plant;
   P.problem = ly::build_verification(config);
-  smc_report_parts(smc, std::get<ly::SmcProblem>(P.problem.built), n, hexapod, P);
+  smc_report_parts(smc, std::get<ly::SmcProblem>(P.problem.built), hexapod, P);
 }
 
 ly::SmcClaim smc_claim(const std::string& property) {
@@ -680,13 +674,11 @@ ly::ObserverProblemConfig read_observer(const TomlSection& root, int n) {
 
 /// Property 5's replay (the observer-controller from the counterexample) and report section.
 void observer_report_parts(const ly::ObserverProblemConfig& c, const ly::ObserverProblem& built,
-                           int n, Problem& P) {
+                           Problem& P) {
   ReplaySpec replay;
-  replay.tables = [n, q = c.law](const Eigen::VectorXd& x) {
-    const Eigen::VectorXd x1h = x.segment(0, n), x2h = x.segment(n, n);
-    return initial_tables(x1h + x.segment(2 * n, n), x2h + x.segment(3 * n, n),
-                          x.segment(4 * n, n)) +
-           observer_controller(q, x1h, x2h);
+  replay.tables = [q = c.law](const Eigen::VectorXd& x) {
+    const ly::ObserverPoint p = ly::observer_point(x);
+    return initial_tables(p.x1, p.x2, p.xi) + observer_controller(q, p.x1_hat, p.x2_hat);
   };
   replay.what =
       "the true state x_hat + e as the initial condition, the observer started at x_hat "
@@ -730,7 +722,7 @@ void load_plant_problem(const TomlSection& root, Problem& P) {
   P.replay = ReplaySpec{};
   P.replay->plant_toml = plant.toml;
   observer_report_parts(std::get<ly::ObserverProblemConfig>(config.problem),
-                        std::get<ly::ObserverProblem>(P.problem.built), n, P);
+                        std::get<ly::ObserverProblem>(P.problem.built), P);
 }
 
 /// property = "formula": the user's margins on a box (lyapunov/formula_property.hpp).

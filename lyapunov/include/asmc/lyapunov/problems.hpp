@@ -84,6 +84,27 @@ struct SmcProblem {
 };
 SmcProblem build_smc_problem(const SmcProblemConfig& config, const ProblemPlant& plant);
 
+/// A point of an SMC problem's domain read as the closed loop it stands for (a counterexample
+/// replayed as a simulation): the state, the disturbance (held constant), the law's gains at
+/// the point and, for a hexapod mismatch, the plant's true mass and inertia.
+struct SmcPoint {
+  Eigen::VectorXd x1, x2, xi;
+  double k = 0;           ///< a fixed gain (conventional gain = "fixed", regularized)
+  double rho = 0, L = 0;  ///< k = L + rho (conventional, gain_from_bound)
+  double eps = 0;         ///< regularized
+  std::optional<double> mass;
+  std::optional<Eigen::Vector3d> inertia;
+};
+/// Where the variables sit (x1, x2, xi: n each, then the parameters): copyable, without the
+/// property.
+struct SmcLayout {
+  int n = 0;
+  SmcLawData law;
+  int eps_param = -1, mass_param = -1, inertia_param = -1;
+  SmcPoint point(const Eigen::VectorXd& x) const;
+};
+SmcLayout smc_layout(const SmcProblem& problem);
+
 /// The adaptive law's condition (section 2.3.2) on the box x1 x x2 x xi x xi' x gamma0 x
 /// k_min x varrho (linear or TSS plant).
 struct AdaptiveProblemConfig {
@@ -128,6 +149,12 @@ struct ObserverProblem {
 };
 ObserverProblem build_observer_problem(const ObserverProblemConfig& config,
                                        const ProblemPlant& plant);
+/// A point (x1_hat, x2_hat, e1, e2, xi; n = size / 5) read as the observer-controller's run:
+/// the true state x = x_hat + e, the observer's state x_hat, the disturbance.
+struct ObserverPoint {
+  Eigen::VectorXd x1, x2, x1_hat, x2_hat, xi;
+};
+ObserverPoint observer_point(const Eigen::VectorXd& x);
 
 /// sup of ||v|| over a box (its farthest corner).
 double sup_norm(const IntervalVector& box);
