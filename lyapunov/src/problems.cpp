@@ -359,6 +359,21 @@ ObserverProblem build_observer_problem(const ObserverProblemConfig& cfg,
   });
 }
 
+SmcProblemConfig smc_problem_config(const ConventionalSmcLaw& law, SmcClaim claim) {
+  if (law.gain_mode == SmcGainMode::StateNorm)
+    throw std::invalid_argument("the state-norm gain k = ||f + C x2|| + L + rho is not verified");
+  SmcProblemConfig c;
+  c.claim = claim;
+  c.c = law.c;
+  c.x1_target = law.x1_target;
+  c.cancel_known = law.cancel_known;
+  c.gain_from_bound = law.gain_mode == SmcGainMode::Bound;
+  c.k = Interval(law.k);
+  c.rho = Interval(law.rho);
+  c.L = Interval(law.bound_L);
+  return c;
+}
+
 SmcLayout smc_layout(const SmcProblem& p) {
   return {static_cast<int>(p.law.c.size()), p.law, p.eps_param, p.mass_param, p.inertia_param};
 }

@@ -159,3 +159,30 @@ TEST_CASE("a domain point read as the closed loop it stands for: state, disturba
   CHECK(o.x2_hat(0) == 2.0);
   CHECK(o.xi(0) == 0.125);
 }
+
+TEST_CASE("(2.4) the problem of the law that runs: a ConventionalSmcLaw's gains as points",
+          "[eq2.4][lyapunov]") {
+  ConventionalSmcLaw law;
+  law.c = Eigen::VectorXd::Constant(1, 2.0);
+  law.x1_target = Eigen::VectorXd::Zero(1);
+  law.gain_mode = SmcGainMode::Fixed;
+  law.k = 0.75;
+  law.cancel_known = true;
+  SmcProblemConfig c = smc_problem_config(law, SmcClaim::SlidingExistence);
+  CHECK_FALSE(c.gain_from_bound);
+  CHECK(c.k.lower() == 0.75);
+  CHECK(c.k.upper() == 0.75);
+  // the pure SMC's answer: sliding exists iff k > L, here against |xi| <= 0.5 and <= 1
+  c.x1 = box1(-1, 1);
+  c.x2 = box1(-3, 3);
+  c.xi = box1(-0.5, 0.5);
+  VerificationConfig config;
+  config.problem = c;
+  config.plant = double_integrator();
+  CHECK(certify(build_verification(config)).verdict == Verdict::Certified);
+  std::get<SmcProblemConfig>(config.problem).xi = box1(-1, 1);
+  config.settings.stop_at_counterexample = true;
+  CHECK(certify(build_verification(config)).verdict == Verdict::Refuted);
+  law.gain_mode = SmcGainMode::StateNorm;
+  CHECK_THROWS_AS(smc_problem_config(law, SmcClaim::SlidingExistence), std::invalid_argument);
+}

@@ -553,16 +553,8 @@ ly::SmcProblemConfig scenario_law(const TomlSection& ctl, const std::optional<To
   const SmcConfig law = read_smc_law(ctl, n, sc.disturbance_bound);
   if (law.gain_mode == SmcGainMode::StateNorm)
     ctl.fail("gain", "asmc verify takes gain = \"bound\" or \"fixed\" (k = L + rho or k)");
-  ly::SmcProblemConfig c;
-  c.claim = claim;
+  ly::SmcProblemConfig c = ly::smc_problem_config(law, claim);
   c.sigma_min = sc.hexapod.has_value();
-  c.c = law.c;
-  c.x1_target = law.x1_target;
-  c.cancel_known = law.cancel_known;
-  c.gain_from_bound = law.gain_mode == SmcGainMode::Bound;
-  c.k = Interval(law.k);
-  c.rho = Interval(law.rho);
-  c.L = Interval(law.bound_L);
   if (claim == ly::SmcClaim::LyapunovDecrease && v && v->has("rate"))
     c.rate = positive_range(*v, "rate");
   else if (claim == ly::SmcClaim::LyapunovDecrease && !c.gain_from_bound)

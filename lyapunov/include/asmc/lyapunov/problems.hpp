@@ -15,6 +15,7 @@
 #include <variant>
 #include <vector>
 
+#include "asmc/control/conventional_smc.hpp"
 #include "asmc/control/super_twisting.hpp"
 #include "asmc/expr/formula_plant.hpp"
 #include "asmc/lyapunov/branch_and_bound.hpp"
@@ -62,6 +63,13 @@ struct SmcProblemConfig {
   std::optional<Interval> mass;
   std::optional<IntervalVector> inertia;
 };
+
+/// The problem of the law the simulator runs (what is certified is what runs): c, x1*,
+/// cancel_known and the gains of a ConventionalSmcLaw with gain Bound (k = L + rho) or Fixed,
+/// as point intervals (std::invalid_argument for StateNorm). The Sign law is verified: the
+/// boundary layer and the discretization are not part of the problem. The box, the claimed
+/// rate and the certificate are the caller's.
+SmcProblemConfig smc_problem_config(const ConventionalSmcLaw& law, SmcClaim claim);
 
 /// The sigma_min certificate's report: the least lower bound on sigma_min(g) over the final
 /// boxes (they cover the domain) and, regularized, the largest m(eps) of (2.25) it allows.
