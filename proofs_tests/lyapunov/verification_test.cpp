@@ -15,6 +15,15 @@ using asmc_test::double_integrator;
 
 namespace {
 
+/// An SMC problem on the double integrator, at most 20000 boxes.
+VerificationConfig on_double_integrator(const SmcProblemConfig& smc) {
+  VerificationConfig config;
+  config.problem = smc;
+  config.plant = double_integrator();
+  config.settings.max_boxes = 20000;
+  return config;
+}
+
 /// The pure SMC with the known part cancelled, u = -(k sign(sigma) + c x2), sigma = x2 + c x1:
 /// sigma' = -k sign(sigma) + xi, so sigma sigma' < 0 off sigma = 0 for every |xi| <= L iff k > L.
 VerificationConfig pure_smc(double k, double L) {
@@ -28,10 +37,7 @@ VerificationConfig pure_smc(double k, double L) {
   smc.x1 = box1(-1, 1);
   smc.x2 = box1(-3, 3);
   smc.xi = box1(-L, L);
-  VerificationConfig config;
-  config.problem = smc;
-  config.plant = double_integrator();
-  config.settings.max_boxes = 20000;
+  VerificationConfig config = on_double_integrator(smc);
   config.settings.stop_at_counterexample = true;
   return config;
 }
@@ -52,11 +58,8 @@ VerificationConfig reaching(double t_max) {
   smc.x1 = box1(-1, 1);
   smc.x2 = box1(-1, 1);
   smc.xi = box1(-0.1, 0.1);
-  VerificationConfig config;
-  config.problem = smc;
-  config.plant = double_integrator();
+  VerificationConfig config = on_double_integrator(smc);
   config.reaching = ReachingConfig{box1(0.5, 0.5), box1(0, 0), t_max};
-  config.settings.max_boxes = 20000;
   return config;
 }
 
@@ -168,21 +171,22 @@ TEST_CASE("(2.4) the problem of the law that runs: a ConventionalSmcLaw's gains 
   law.gain_mode = SmcGainMode::Fixed;
   law.k = 0.75;
   law.cancel_known = true;
-  SmcProblemConfig c = smc_problem_config(law, SmcClaim::SlidingExistence);
-  CHECK_FALSE(c.gain_from_bound);
-  CHECK(c.k.lower() == 0.75);
-  CHECK(c.k.upper() == 0.75);
-  // the pure SMC's answer: sliding exists iff k > L, here against |xi| <= 0.5 and <= 1
-  c.x1 = box1(-1, 1);
-  c.x2 = box1(-3, 3);
-  c.xi = box1(-0.5, 0.5);
-  VerificationConfig config;
-  config.problem = c;
-  config.plant = double_integrator();
-  CHECK(certify(build_verification(config)).verdict == Verdict::Certified);
-  std::get<SmcProblemConfig>(config.problem).xi = box1(-1, 1);
-  config.settings.stop_at_counterexample = true;
-  CHECK(certify(build_verification(config)).verdict == Verdict::Refuted);
+  const SmcProblemConfig from_law = smc_problem_config(law, SmcClaim::SlidingExistence);
+  CHECK_FALSE(from_law.gain_from_bound);
+  CHECK(from_law.k.lower() == 0.75);
+  CHECK(from_law.k.upper() == 0.75);
+  // the pure SMC's answer, sliding exists iff k > L, on pure_smc's box with the law's gains
+  for (const double L : {0.5, 1.0}) {
+    VerificationConfig config = pure_smc(0.0, L);
+    auto& smc = std::get<SmcProblemConfig>(config.problem);
+    const SmcProblemConfig box = smc;
+    smc = from_law;
+    smc.x1 = box.x1;
+    smc.x2 = box.x2;
+    smc.xi = box.xi;
+    CHECK(certify(build_verification(config)).verdict ==
+          (L < 0.75 ? Verdict::Certified : Verdict::Refuted));
+  }
   law.gain_mode = SmcGainMode::StateNorm;
   CHECK_THROWS_AS(smc_problem_config(law, SmcClaim::SlidingExistence), std::invalid_argument);
 }
