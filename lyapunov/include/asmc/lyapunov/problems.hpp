@@ -15,6 +15,7 @@
 #include <variant>
 #include <vector>
 
+#include "asmc/control/conventional_smc.hpp"
 #include "asmc/control/super_twisting.hpp"
 #include "asmc/expr/formula_plant.hpp"
 #include "asmc/lyapunov/branch_and_bound.hpp"
@@ -63,6 +64,13 @@ struct SmcProblemConfig {
   std::optional<IntervalVector> inertia;
 };
 
+/// The problem of the law the simulator runs (what is certified is what runs): c, x1*,
+/// cancel_known and the gains of a ConventionalSmcLaw with gain Bound (k = L + rho) or Fixed,
+/// as point intervals (std::invalid_argument for StateNorm). The Sign law is verified: the
+/// boundary layer and the discretization are not part of the problem. The box, the claimed
+/// rate and the certificate are the caller's.
+SmcProblemConfig smc_problem_config(const ConventionalSmcLaw& law, SmcClaim claim);
+
 /// The sigma_min certificate's report: the least lower bound on sigma_min(g) over the final
 /// boxes (they cover the domain) and, regularized, the largest m(eps) of (2.25) it allows.
 struct SigmaMinSummary {
@@ -83,6 +91,27 @@ struct SmcProblem {
   std::function<SigmaMinSummary(const BnbResult&)> sigma_min;  ///< empty without the certificate
 };
 SmcProblem build_smc_problem(const SmcProblemConfig& config, const ProblemPlant& plant);
+
+/// A point of an SMC problem's domain read as the closed loop it stands for (a counterexample
+/// replayed as a simulation): the state, the disturbance (held constant), the law's gains at
+/// the point and, for a hexapod mismatch, the plant's true mass and inertia.
+struct SmcPoint {
+  Eigen::VectorXd x1, x2, xi;
+  double k = 0;           ///< a fixed gain (conventional gain = "fixed", regularized)
+  double rho = 0, L = 0;  ///< k = L + rho (conventional, gain_from_bound)
+  double eps = 0;         ///< regularized
+  std::optional<double> mass;
+  std::optional<Eigen::Vector3d> inertia;
+};
+/// Where the variables sit (x1, x2, xi: n each, then the parameters): copyable, without the
+/// property.
+struct SmcLayout {
+  int n = 0;
+  SmcLawData law;
+  int eps_param = -1, mass_param = -1, inertia_param = -1;
+  SmcPoint point(const Eigen::VectorXd& x) const;
+};
+SmcLayout smc_layout(const SmcProblem& problem);
 
 /// The adaptive law's condition (section 2.3.2) on the box x1 x x2 x xi x xi' x gamma0 x
 /// k_min x varrho (linear or TSS plant).
@@ -128,6 +157,12 @@ struct ObserverProblem {
 };
 ObserverProblem build_observer_problem(const ObserverProblemConfig& config,
                                        const ProblemPlant& plant);
+/// A point (x1_hat, x2_hat, e1, e2, xi; n = size / 5) read as the observer-controller's run:
+/// the true state x = x_hat + e, the observer's state x_hat, the disturbance.
+struct ObserverPoint {
+  Eigen::VectorXd x1, x2, x1_hat, x2_hat, xi;
+};
+ObserverPoint observer_point(const Eigen::VectorXd& x);
 
 /// sup of ||v|| over a box (its farthest corner).
 double sup_norm(const IntervalVector& box);
