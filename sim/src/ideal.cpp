@@ -108,6 +108,75 @@ void check_ideal(const SimProblem& p) {
         "simulate: ideal mode is noise-free (the measured state is the state); noise must be 0");
 }
 
+/// The switching inputs at a sample: +-1 off the surfaces, 2 lambda - 1 (the Filippov weights
+/// (2.31)) on the sliding ones, so u is the applied control.
+fl::Vec applied_switching(const ClosedLoop& sys, double t, const fl::Vec& x, unsigned S, int n) {
+  fl::Vec h;
+  sys.surfaces(t, x, h);
+  unsigned pattern = 0;
+  for (int j = 0; j < n; ++j)
+    if (h(j) > 0) pattern |= 1u << j;
+  fl::Vec sw(n);
+  for (int j = 0; j < n; ++j) sw(j) = ((pattern >> j) & 1u) ? 1.0 : -1.0;
+  if (S == 0) return sw;
+  fl::SlidingOptions so;
+  so.find_all = false;
+  const fl::SlidingSolution sol =
+      fl::compute_sliding(sys, fl::Construction::Filippov, t, x, pattern, S, so);
+  int a = 0;
+  for (int j = 0; j < n; ++j)
+    if ((S >> j) & 1u) sw(j) = sol.lambda.size() > a ? 2.0 * sol.lambda(a++) - 1.0 : 0.0;
+  return sw;
+}
+
+/// One recording row per sample: t, the state, the law's signals, u, the sliding pattern.
+void record_samples(const SimProblem& p, const ClosedLoop& sys, const fl::EventDrivenResult& r,
+                    int nz, SimResult& result) {
+  const int n = p.plant->dof();
+  const Controller& ctrl = *p.controller;
+  const auto columns = static_cast<Eigen::Index>(result.recording.columns().size());
+  for (std::size_t i = 0; i < r.t.size(); ++i) {
+    const double t = r.t[i];
+    const fl::Vec& x = r.x[i];
+    const unsigned S = r.sliding[i];
+    const Eigen::VectorXd u = sys.control(t, x, applied_switching(sys, t, x, S, n));
+    const Eigen::VectorXd sig = ctrl.signals(Measurement{t, x.head(2 * n)}, x.tail(nz));
+    Eigen::VectorXd row(columns);
+    row << t, x, sig, u, static_cast<double>(S);
+    result.recording.append(row);
+    result.max_abs_u = std::max(result.max_abs_u, u.cwiseAbs().maxCoeff());
+  }
+}
+
+/// The event-driven run's report, counters, final state and verdict.
+void report_run(const fl::EventDrivenResult& r, const ClosedLoop& sys, int n, const SimSettings& s,
+                SimResult& result) {
+  auto& rep = result.ideal;
+  rep.status = fl::to_string(r.status);
+  rep.counters = r.counters;
+  rep.events = r.events;
+  rep.max_surface_drift = r.max_drift;
+  if (std::isfinite(r.zeno_time)) rep.zeno_time = r.zeno_time;
+  const unsigned all = (1u << n) - 1u;
+  for (const auto& e : r.events)
+    if (e.sliding == all && (e.kind == fl::EventKind::SlidingEntry)) {
+      rep.reaching_time = e.t;
+      break;
+    }
+  result.counters.steps = r.counters.steps;
+  result.counters.rhs_calls = sys.plant_calls();
+  result.t_final = r.t_final;
+  result.x_final = r.x_final.head(2 * n);
+  if (r.status != fl::RunStatus::Completed) {
+    result.diverged = true;
+    result.message = "event-driven run stopped at t = " + std::to_string(r.t_final) + ": " +
+                     rep.status + (r.events.empty() ? "" : " (" + r.events.back().detail + ")");
+  } else if (!r.x_final.allFinite() || r.x_final.cwiseAbs().maxCoeff() > s.divergence_bound) {
+    result.diverged = true;
+    result.message = "diverged: the final state exceeds the divergence bound";
+  }
+}
+
 }  // namespace
 
 SimResult simulate_ideal(const SimProblem& p, const SimSettings& s) {
@@ -145,60 +214,8 @@ SimResult simulate_ideal(const SimProblem& p, const SimSettings& s) {
     return result;
   }
 
-  // one row per sample; u is the applied control: +-k off the surfaces, the equivalent
-  // control (weights (2.31)) on the sliding ones
-  for (std::size_t i = 0; i < r.t.size(); ++i) {
-    const double t = r.t[i];
-    const fl::Vec& x = r.x[i];
-    const unsigned S = r.sliding[i];
-    fl::Vec h;
-    sys.surfaces(t, x, h);
-    unsigned pattern = 0;
-    for (int j = 0; j < n; ++j)
-      if (h(j) > 0) pattern |= 1u << j;
-    fl::Vec sw(n);
-    for (int j = 0; j < n; ++j) sw(j) = ((pattern >> j) & 1u) ? 1.0 : -1.0;
-    if (S != 0) {
-      fl::SlidingOptions so;
-      so.find_all = false;
-      const fl::SlidingSolution sol =
-          fl::compute_sliding(sys, fl::Construction::Filippov, t, x, pattern, S, so);
-      int a = 0;
-      for (int j = 0; j < n; ++j)
-        if ((S >> j) & 1u) sw(j) = sol.lambda.size() > a ? 2.0 * sol.lambda(a++) - 1.0 : 0.0;
-    }
-    const Eigen::VectorXd u = sys.control(t, x, sw);
-    const Eigen::VectorXd sig = ctrl.signals(Measurement{t, x.head(2 * n)}, x.tail(z0.size()));
-    Eigen::VectorXd row(static_cast<Eigen::Index>(columns.size()));
-    row << t, x, sig, u, static_cast<double>(S);
-    result.recording.append(row);
-    result.max_abs_u = std::max(result.max_abs_u, u.cwiseAbs().maxCoeff());
-  }
-
-  auto& rep = result.ideal;
-  rep.status = fl::to_string(r.status);
-  rep.counters = r.counters;
-  rep.events = r.events;
-  rep.max_surface_drift = r.max_drift;
-  if (std::isfinite(r.zeno_time)) rep.zeno_time = r.zeno_time;
-  const unsigned all = (1u << n) - 1u;
-  for (const auto& e : r.events)
-    if (e.sliding == all && (e.kind == fl::EventKind::SlidingEntry)) {
-      rep.reaching_time = e.t;
-      break;
-    }
-  result.counters.steps = r.counters.steps;
-  result.counters.rhs_calls = sys.plant_calls();
-  result.t_final = r.t_final;
-  result.x_final = r.x_final.head(2 * n);
-  if (r.status != fl::RunStatus::Completed) {
-    result.diverged = true;
-    result.message = "event-driven run stopped at t = " + std::to_string(r.t_final) + ": " +
-                     rep.status + (r.events.empty() ? "" : " (" + r.events.back().detail + ")");
-  } else if (!r.x_final.allFinite() || r.x_final.cwiseAbs().maxCoeff() > s.divergence_bound) {
-    result.diverged = true;
-    result.message = "diverged: the final state exceeds the divergence bound";
-  }
+  record_samples(p, sys, r, static_cast<int>(z0.size()), result);
+  report_run(r, sys, n, s, result);
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

@@ -61,6 +61,28 @@ std::string divergence(const Eigen::Vector4d& a, double bound) {
   return {};
 }
 
+/// The tether under the torques u + disturbance, u held between samples (the closures read
+/// `u`, `angle_state` and the counter by reference).
+template <class AngleState>
+SparseOdeSystem held_input_system(const SimProblem& p, const FlexibleTether& model,
+                                  const Eigen::VectorXd& u, const AngleState& angle_state,
+                                  long long& rhs_calls) {
+  SparseOdeSystem system;
+  system.pattern = model.jacobian_pattern();
+  system.rhs = [&p, &model, &u, &angle_state, &rhs_calls, inertia = model.rod_inertia()](
+                   double t, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
+    ++rhs_calls;
+    const Eigen::Vector2d tau = u + disturbance_torque(p, inertia, angle_state(x, t), t);
+    const Eigen::Vector3d f = model.end_force_pair(x, tau);
+    model.derivative(x, dx, -f, f);
+  };
+  // The force pair's dependence on x is left out of J: ROS2 keeps order 2 with any J.
+  system.jacobian = [&model](double, const Eigen::VectorXd& x, SparseOdeSystem::Sparse& J) {
+    model.jacobian(x, J);
+  };
+  return system;
+}
+
 }  // namespace
 
 SimResult simulate_flexible(const SimProblem& p, const SimSettings& s,
@@ -68,7 +90,6 @@ SimResult simulate_flexible(const SimProblem& p, const SimSettings& s,
   validate(p, s);
   const auto start = std::chrono::steady_clock::now();
   const FlexibleTether model(loop.tether);
-  const double inertia = model.rod_inertia();
   const Controller& ctrl = *p.controller;
   std::vector<std::string> columns = detail::record_columns(p);
   for (const char* c : {"tension_min", "tension_max", "slack_segments", "bend"})
@@ -84,19 +105,7 @@ SimResult simulate_flexible(const SimProblem& p, const SimSettings& s,
     a(0) = angles(0) + std::remainder(a(0) - angles(0), 2 * std::numbers::pi);
     return a;
   };
-  SparseOdeSystem system;
-  system.pattern = model.jacobian_pattern();
-  system.rhs = [&](double t, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
-    ++result.counters.rhs_calls;
-    const Eigen::Vector2d tau = u + disturbance_torque(p, inertia, angle_state(x, t), t);
-    const Eigen::Vector3d f = model.end_force_pair(x, tau);
-    model.derivative(x, dx, -f, f);
-  };
-  // The force pair's dependence on x is left out of J: ROS2 keeps order 2 with any J.
-  system.jacobian = [&model](double, const Eigen::VectorXd& x, SparseOdeSystem::Sparse& J) {
-    model.jacobian(x, J);
-  };
-  SparseRosenbrock stepper(std::move(system));
+  SparseRosenbrock stepper(held_input_system(p, model, u, angle_state, result.counters.rhs_calls));
   SparseImplicitSettings interval;
   interval.abs_tol = loop.abs_tol;
   interval.rel_tol = loop.rel_tol;
