@@ -25,6 +25,9 @@ if(NOT ASMC_SANITIZE)
   asmc_add_test(test_allocation
     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/allocation/closed_loop_allocation_test.cpp
     DEPENDS asmc::sim MODULE sim)
+  asmc_add_test(test_allocation_filippov
+    SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/allocation/event_driven_allocation_test.cpp
+    DEPENDS asmc::filippov MODULE filippov)
 endif()
 if(TARGET test_apps)
   add_dependencies(test_apps asmc)

@@ -53,42 +53,42 @@ double compute_filippov_weight(const Vec& grad, const Vec& f1, const Vec& f2) {
 
 namespace {
 
-/// The residual r(lambda) = G_S F(lambda) and its Jacobian for one construction.
+/// The residual r(lambda) = G_S F(lambda) and its Jacobian for one construction. reset()
+/// sets it up for another point or mode in the buffers it already has.
 class SlidingEquation {
  public:
+  SlidingEquation() = default;
   SlidingEquation(const DiscontinuousSystem& sys, Construction c, double t, const Vec& x,
-                  unsigned pattern, unsigned sliding)
-      : sys_(sys), c_(c), t_(t), x_(x), pattern_(pattern) {
+                  unsigned pattern, unsigned sliding) {
+    reset(sys, c, t, x, pattern, sliding);
+  }
+  void reset(const DiscontinuousSystem& sys, Construction c, double t, const Vec& x,
+             unsigned pattern, unsigned sliding) {
+    sys_ = &sys, c_ = c, t_ = t, x_ = &x, pattern_ = pattern;
     k_ = sys.surface_count();
+    idx_.clear();
     for (int j = 0; j < k_; ++j)
       if ((sliding >> j) & 1u) idx_.push_back(j);
     m_ = static_cast<int>(idx_.size());
-    Mat G;
-    Vec ht;
-    sys.surface_gradients(t, x, G);
-    sys.surface_rates(t, x, ht);
+    sys.surface_gradients(t, x, G_);
+    sys.surface_rates(t, x, ht_);
     GS_.resize(m_, sys.dimension());
     htS_.resize(m_);
     for (int a = 0; a < m_; ++a) {
-      GS_.row(a) = G.row(idx_[a]);
-      htS_(a) = ht(idx_[a]);
+      GS_.row(a) = G_.row(idx_[a]);
+      htS_(a) = ht_(idx_[a]);
     }
-    if (c == Construction::Filippov) {
-      corners_.resize(std::size_t{1} << m_);
-      for (unsigned cidx = 0; cidx < corners_.size(); ++cidx)
-        sys.field(t, x, corner_pattern(cidx), corners_[cidx]);
-      scale_ = 0.0;
-      for (const auto& f : corners_)
-        scale_ = std::max(scale_, (GS_ * f + htS_).cwiseAbs().maxCoeff());
-    } else {
-      if (!sys.has_inputs())
-        throw InputError("", "Utkin's construction (2.35) needs a system with inputs f(x, u)");
-      scale_ = 0.0;
-      for (unsigned cidx = 0; cidx < (1u << m_); ++cidx) {
-        Vec f;
-        sys.field(t, x, corner_pattern(cidx), f);
-        scale_ = std::max(scale_, (GS_ * f + htS_).cwiseAbs().maxCoeff());
-      }
+    if (c == Construction::Utkin && !sys.has_inputs())
+      throw InputError("", "Utkin's construction (2.35) needs a system with inputs f(x, u)");
+    // Filippov keeps the corner fields; Utkin needs them for the scale only
+    corners_.resize(c == Construction::Filippov ? std::size_t{1} << m_ : 1);
+    scale_ = 0.0;
+    for (unsigned cidx = 0; cidx < (1u << m_); ++cidx) {
+      Vec& f = corners_[c == Construction::Filippov ? cidx : 0];
+      sys.field(t, x, corner_pattern(cidx), f);
+      normal_.noalias() = GS_ * f;
+      normal_ += htS_;
+      scale_ = std::max(scale_, normal_.cwiseAbs().maxCoeff());
     }
   }
   int m() const { return m_; }
@@ -108,11 +108,11 @@ class SlidingEquation {
     }
     return p;
   }
-  /// F(lambda) and, if J, dF/dlambda (n x m).
-  Vec field(const Vec& lambda, Mat* J) const {
-    const int n = sys_.dimension();
+  /// F = F(lambda) and, if J, dF/dlambda (n x m).
+  void field(const Vec& lambda, Vec& F, Mat* J) {
+    const int n = sys_->dimension();
     if (c_ == Construction::Filippov) {
-      Vec F = Vec::Zero(n);
+      F.setZero(n);
       if (J) J->setZero(n, m_);
       for (unsigned cidx = 0; cidx < corners_.size(); ++cidx) {
         double w = 1.0;
@@ -126,45 +126,44 @@ class SlidingEquation {
             J->col(b) += (((cidx >> b) & 1u) ? wb : -wb) * corners_[cidx];
           }
       }
-      return F;
+      return;
     }
-    Vec full(k_);
-    for (int j = 0; j < k_; ++j) full(j) = ((pattern_ >> j) & 1u) ? 1.0 : 0.0;
-    for (int a = 0; a < m_; ++a) full(idx_[a]) = lambda(a);
-    Vec F;
-    Mat dfdl;
-    sys_.blended_field(t_, x_, full, F, J ? &dfdl : nullptr);
+    full_.resize(k_);
+    for (int j = 0; j < k_; ++j) full_(j) = ((pattern_ >> j) & 1u) ? 1.0 : 0.0;
+    for (int a = 0; a < m_; ++a) full_(idx_[a]) = lambda(a);
+    sys_->blended_field(t_, *x_, full_, F, J ? &dfdl_ : nullptr);
     if (J) {
       J->resize(n, m_);
-      for (int a = 0; a < m_; ++a) J->col(a) = dfdl.col(idx_[a]);
+      for (int a = 0; a < m_; ++a) J->col(a) = dfdl_.col(idx_[a]);
     }
-    return F;
   }
-  Vec residual(const Vec& lambda, Mat* Jr) const {
-    Mat J;
-    Vec F = field(lambda, Jr ? &J : nullptr);
-    if (Jr) *Jr = GS_ * J;
-    return GS_ * F + htS_;
+  /// r = G_S F(lambda) + h_t and, if Jr, its Jacobian.
+  void residual(const Vec& lambda, Vec& r, Mat* Jr) {
+    field(lambda, F_, Jr ? &J_ : nullptr);
+    if (Jr) Jr->noalias() = GS_ * J_;
+    r.noalias() = GS_ * F_;
+    r += htS_;
   }
 
  private:
-  const DiscontinuousSystem& sys_;
-  Construction c_;
-  double t_;
-  const Vec& x_;
-  unsigned pattern_;
+  const DiscontinuousSystem* sys_ = nullptr;
+  Construction c_ = Construction::Filippov;
+  double t_ = 0.0;
+  const Vec* x_ = nullptr;
+  unsigned pattern_ = 0;
   int k_ = 0, m_ = 0;
   std::vector<int> idx_;
-  Mat GS_;
-  Vec htS_;
+  Mat G_, GS_, J_, dfdl_;
+  Vec ht_, htS_, normal_, full_, F_;
   std::vector<Vec> corners_;
   double scale_ = 0.0;
 };
 
-/// Every root of a scalar function on [a, b]: scan, then TOMS 748 on each sign change.
+/// Every root of a scalar function on [a, b] (into `roots`): scan, then TOMS 748 on each
+/// sign change.
 template <class F>
-std::vector<double> scalar_roots(F&& phi, double a, double b, int pieces) {
-  std::vector<double> roots;
+void scalar_roots(F&& phi, double a, double b, int pieces, std::vector<double>& roots) {
+  roots.clear();
   double x0 = a, f0 = phi(a);
   if (f0 == 0.0) roots.push_back(a);
   for (int i = 1; i <= pieces; ++i) {
@@ -180,7 +179,6 @@ std::vector<double> scalar_roots(F&& phi, double a, double b, int pieces) {
     x0 = x1;
     f0 = f1;
   }
-  return roots;
 }
 
 bool in_box(const Vec& l, double tol) {
@@ -191,9 +189,10 @@ bool in_box(const Vec& l, double tol) {
 
 /// Newton's iteration on the sliding residual from l (in place); true when it converged.
 bool newton_solve(SlidingEquation& eq, Vec& l, double tol) {
+  Vec r;
+  Mat J;
   for (int it = 0; it < 50; ++it) {
-    Mat J;
-    const Vec r = eq.residual(l, &J);
+    eq.residual(l, r, &J);
     if (r.cwiseAbs().maxCoeff() <= tol) return true;
     // a rank-deficient Jacobian (a curve of weights with the same residual, e.g. where a
     // surface's normal velocity vanishes for every weight): the minimum-norm step
@@ -202,8 +201,10 @@ bool newton_solve(SlidingEquation& eq, Vec& l, double tol) {
         lu.isInvertible() ? Vec(lu.solve(r)) : Vec(J.completeOrthogonalDecomposition().solve(r));
     l -= step;
     if (!l.allFinite() || l.cwiseAbs().maxCoeff() > 10.0) return false;
-    if (step.cwiseAbs().maxCoeff() < 1e-15)
-      return eq.residual(l, nullptr).cwiseAbs().maxCoeff() <= 1e3 * tol;
+    if (step.cwiseAbs().maxCoeff() < 1e-15) {
+      eq.residual(l, r, nullptr);
+      return r.cwiseAbs().maxCoeff() <= 1e3 * tol;
+    }
   }
   return false;
 }
@@ -242,12 +243,12 @@ std::vector<Vec> newton_candidates(SlidingEquation& eq, const SlidingOptions& op
   return cands;
 }
 
-/// The candidate nearest the guess, else the first.
-std::size_t nearest_to_guess(const std::vector<Vec>& pool, const SlidingOptions& opt, int m) {
+/// The candidate nearest the guess among pool[0, n), else the first.
+std::size_t nearest_to_guess(const Vec* pool, std::size_t n, const SlidingOptions& opt, int m) {
   std::size_t best = 0;
   if (!opt.guess || opt.guess->size() != m) return best;
   double bd = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < pool.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     const double d = (pool[i] - *opt.guess).squaredNorm();
     if (d < bd) {
       bd = d;
@@ -259,52 +260,105 @@ std::size_t nearest_to_guess(const std::vector<Vec>& pool, const SlidingOptions&
 
 }  // namespace
 
-SlidingSolution compute_sliding(const DiscontinuousSystem& sys, Construction c, double t,
-                                const Vec& x, unsigned pattern, unsigned sliding,
-                                const SlidingOptions& opt) {
-  SlidingEquation eq(sys, c, t, x, pattern, sliding);
-  const int m = eq.m();
+/// The buffers of a SlidingWorkspace: the equation, the solution and the candidates (the
+/// first `ncands` of `cands`; the vector only grows, so its Vecs keep their storage).
+struct SlidingWorkspace::Buffers {
+  SlidingEquation eq;
   SlidingSolution sol;
-  if (m == 0) {
-    sys.field(t, x, pattern, sol.field);
-    sol.status = RootStatus::Unique;
-    sol.lambda = Vec(0);
-    return sol;
-  }
-  const double lo = opt.find_all ? 0.0 : -opt.extension,
-               hi = opt.find_all ? 1.0 : 1.0 + opt.extension;
   std::vector<Vec> cands;
-  if (c == Construction::Filippov && m == 1) {
+  std::size_t ncands = 0;
+  std::vector<double> scalar;
+  Vec g, f1, f2, l, r;
+  Vec& add_candidate() {
+    if (ncands == cands.size()) cands.emplace_back();
+    return cands[ncands++];
+  }
+  void candidates(Construction c, const SlidingOptions& opt, double lo, double hi);
+  void select(const SlidingOptions& opt);
+};
+
+/// The candidate weights of the mode eq was reset to, in [lo, hi] (within hull_tol).
+void SlidingWorkspace::Buffers::candidates(Construction c, const SlidingOptions& opt, double lo,
+                                           double hi) {
+  ncands = 0;
+  if (c == Construction::Filippov && eq.m() == 1) {
     // (2.31) in closed form: the residual is affine in lambda; a moving surface adds h_t to
     // both normal velocities
-    const Vec g = eq.GS().row(0).transpose();
-    Vec f1 = eq.field(Vec::Zero(1), nullptr), f2 = eq.field(Vec::Ones(1), nullptr);
+    g = eq.GS().row(0).transpose();
+    l.setZero(1);
+    eq.field(l, f1, nullptr);
+    l.setOnes(1);
+    eq.field(l, f2, nullptr);
     const double ht = eq.htS()(0), den = g.dot(f1 - f2);
     const double w = den == 0.0 ? std::numeric_limits<double>::quiet_NaN() : (g.dot(f1) + ht) / den;
     if (std::isfinite(w) && w >= lo - opt.hull_tol && w <= hi + opt.hull_tol)
-      cands.push_back(Vec::Constant(1, w));
-  } else if (m == 1) {
-    auto phi = [&](double l) { return eq.residual(Vec::Constant(1, l), nullptr)(0); };
-    for (double r : scalar_roots(phi, lo, hi, opt.find_all ? 32 : 16))
-      cands.push_back(Vec::Constant(1, r));
+      add_candidate().setConstant(1, w);
+  } else if (eq.m() == 1) {
+    auto phi = [&](double x) {
+      l.setConstant(1, x);
+      eq.residual(l, r, nullptr);
+      return r(0);
+    };
+    scalar_roots(phi, lo, hi, opt.find_all ? 32 : 16, scalar);
+    for (double x : scalar) add_candidate().setConstant(1, x);
   } else {
-    cands = newton_candidates(eq, opt, lo, hi);
+    for (const Vec& q : newton_candidates(eq, opt, lo, hi)) add_candidate() = q;
   }
-  // report: roots in the hull
-  for (const Vec& l : cands)
-    if (in_box(l, opt.hull_tol)) sol.roots.push_back(l);
+}
+
+/// The roots in the hull, the status and the selected weight with its field.
+void SlidingWorkspace::Buffers::select(const SlidingOptions& opt) {
+  std::size_t inside = 0;
+  for (std::size_t i = 0; i < ncands; ++i) inside += in_box(cands[i], opt.hull_tol);
+  sol.roots.resize(inside);
+  for (std::size_t i = 0, a = 0; i < ncands; ++i)
+    if (in_box(cands[i], opt.hull_tol)) sol.roots[a++] = cands[i];
   if (opt.find_all)
     sol.status = sol.roots.empty()       ? RootStatus::None
                  : sol.roots.size() == 1 ? RootStatus::Unique
                                          : RootStatus::Multiple;
   else
-    sol.status = cands.empty() ? RootStatus::None : RootStatus::Unique;
-  const auto& pool = opt.find_all ? sol.roots : cands;
-  if (pool.empty()) return sol;
-  sol.lambda = pool[nearest_to_guess(pool, opt, m)];
-  sol.field = eq.field(sol.lambda, nullptr);
-  sol.residual = (eq.GS() * sol.field + eq.htS()).cwiseAbs().maxCoeff();
+    sol.status = ncands == 0 ? RootStatus::None : RootStatus::Unique;
+  const Vec* pool = opt.find_all ? sol.roots.data() : cands.data();
+  const std::size_t n = opt.find_all ? sol.roots.size() : ncands;
+  sol.residual = 0.0;
+  if (n == 0) return;
+  sol.lambda = pool[nearest_to_guess(pool, n, opt, eq.m())];
+  eq.field(sol.lambda, sol.field, nullptr);
+  r.noalias() = eq.GS() * sol.field;
+  r += eq.htS();
+  sol.residual = r.cwiseAbs().maxCoeff();
+}
+
+SlidingWorkspace::SlidingWorkspace() : b_(std::make_unique<Buffers>()) {}
+SlidingWorkspace::~SlidingWorkspace() = default;
+
+const SlidingSolution& SlidingWorkspace::solve(const DiscontinuousSystem& sys, Construction c,
+                                               double t, const Vec& x, unsigned pattern,
+                                               unsigned sliding, const SlidingOptions& opt) {
+  Buffers& b = *b_;
+  b.eq.reset(sys, c, t, x, pattern, sliding);
+  SlidingSolution& sol = b.sol;
+  if (b.eq.m() == 0) {
+    sys.field(t, x, pattern, sol.field);
+    sol.status = RootStatus::Unique;
+    sol.lambda.resize(0);
+    sol.roots.clear();
+    sol.residual = 0.0;
+    return sol;
+  }
+  const double lo = opt.find_all ? 0.0 : -opt.extension,
+               hi = opt.find_all ? 1.0 : 1.0 + opt.extension;
+  b.candidates(c, opt, lo, hi);
+  b.select(opt);
   return sol;
+}
+
+SlidingSolution compute_sliding(const DiscontinuousSystem& sys, Construction c, double t,
+                                const Vec& x, unsigned pattern, unsigned sliding,
+                                const SlidingOptions& opt) {
+  SlidingWorkspace ws;
+  return ws.solve(sys, c, t, x, pattern, sliding, opt);
 }
 
 namespace {

@@ -59,7 +59,27 @@ std::string to_string(RunStatus s) {
 namespace {
 
 namespace odeint = boost::numeric::odeint;
-using Stepper = odeint::runge_kutta_dopri5<Vec, double, Vec, double, odeint::vector_space_algebra>;
+
+/// odeint's default operations, but a step's relative error is computed on the error vector in
+/// place: the default rel_error goes through get_unit_value, which copies its three Eigen
+/// vectors (three allocations per step). The same expression, element by element.
+struct Operations : odeint::default_operations {
+  template <class Fac1 = double>
+  struct rel_error {
+    const Fac1 m_eps_abs, m_eps_rel, m_a_x, m_a_dxdt;
+    rel_error(Fac1 eps_abs, Fac1 eps_rel, Fac1 a_x, Fac1 a_dxdt)
+        : m_eps_abs(eps_abs), m_eps_rel(eps_rel), m_a_x(a_x), m_a_dxdt(a_dxdt) {}
+    template <class T1, class T2, class T3>
+    void operator()(T3& t3, const T1& t1, const T2& t2) const {
+      using std::abs;
+      t3 = abs(t3) / (m_eps_abs + m_eps_rel * (m_a_x * abs(t1) + m_a_dxdt * abs(t2)));
+    }
+    typedef void result_type;
+  };
+};
+
+using Stepper =
+    odeint::runge_kutta_dopri5<Vec, double, Vec, double, odeint::vector_space_algebra, Operations>;
 
 struct Mode {
   unsigned pattern = 0, sliding = 0;
@@ -71,21 +91,29 @@ bool bit(unsigned m, int j) {
 }
 
 /// The mode's field at the two most recent step ends (a step's end is the next one's start),
-/// cleared when the mode changes.
+/// cleared when the mode changes. Two fixed slots: a new end replaces the older one in place
+/// (eval(t, f) writes the field into f), so the cache allocates only when it first fills.
 class FieldCache {
  public:
   template <class Eval>
-  Vec at(double t, const Eval& eval) {
-    for (const auto& [te, f] : entries_)
-      if (te == t) return f;
-    if (entries_.size() == 2) entries_.erase(entries_.begin());
-    entries_.emplace_back(t, eval(t));
-    return entries_.back().second;
+  const Vec& at(double t, const Eval& eval) {
+    for (int i = 0; i < n_; ++i)
+      if (t_[i] == t) return f_[i];
+    if (n_ == 2) {
+      std::swap(t_[0], t_[1]);
+      f_[0].swap(f_[1]);
+      n_ = 1;
+    }
+    t_[n_] = t;
+    eval(t, f_[n_]);
+    return f_[n_++];
   }
-  void clear() { entries_.clear(); }
+  void clear() { n_ = 0; }
 
  private:
-  std::vector<std::pair<double, Vec>> entries_;
+  double t_[2] = {0.0, 0.0};
+  Vec f_[2];
+  int n_ = 0;
 };
 
 using Dense = odeint::result_of::make_dense_output<Stepper>::type;
@@ -138,7 +166,7 @@ class Integrator {
     SlidingOptions so;
     so.find_all = false;
     so.guess = &mode.lambda;
-    SlidingSolution s = compute_sliding(sys_, c_, t, x, mode.pattern, mode.sliding, so);
+    const SlidingSolution& s = ws_.solve(sys_, c_, t, x, mode.pattern, mode.sliding, so);
     if (s.status == RootStatus::None) {
       // beyond the continuation range (trial stages past an exit): the one-sided field
       sys_.field(t, x, mode.pattern, dx);
@@ -146,24 +174,25 @@ class Integrator {
     }
     dx = s.field;
   }
-  /// Sliding weights of the mode at x (NaN where none), for the exit witnesses.
-  Vec weights(const Mode& mode, double t, const Vec& x) const {
+  /// Sliding weights of the mode at x (NaN where none), for the exit witnesses: into l.
+  void weights(const Mode& mode, double t, const Vec& x, Vec& l) const {
     const int m = std::popcount(mode.sliding);
     SlidingOptions so;
     so.find_all = false;
     so.guess = &mode.lambda;
-    SlidingSolution s = compute_sliding(sys_, c_, t, x, mode.pattern, mode.sliding, so);
+    const SlidingSolution& s = ws_.solve(sys_, c_, t, x, mode.pattern, mode.sliding, so);
     if (s.status == RootStatus::None)
-      return Vec::Constant(m, std::numeric_limits<double>::quiet_NaN());
-    return s.lambda;
+      l.setConstant(m, std::numeric_limits<double>::quiet_NaN());
+    else
+      l = s.lambda;
   }
   /// The weight of every surface at a sample: lambda_j on the sliding ones, NaN elsewhere.
-  Vec sample_weights(double t, const Vec& x) const {
+  Vec sample_weights(double t, const Vec& x) {
     Vec full = Vec::Constant(k_, std::numeric_limits<double>::quiet_NaN());
     if (mode_.sliding == 0) return full;
-    const Vec l = weights(mode_, t, x);
+    weights(mode_, t, x, l_);
     for (int j = 0, a = 0; j < k_; ++j)
-      if (bit(mode_.sliding, j)) full(j) = l(a++);
+      if (bit(mode_.sliding, j)) full(j) = l_(a++);
     return full;
   }
   /// Normal velocities grad h_j . F on both sides of surface j, the rest of the mode fixed,
@@ -189,47 +218,44 @@ class Integrator {
   }
   /// d/dt of the witness of surface w (signed to be >= 0 inside the mode) given the mode's
   /// field f at (t, x): grad h_w . f + h_t.
-  double surface_rate(int w, double t, const Vec& x, const Vec& f) const {
-    Mat G;
-    Vec ht;
-    sys_.surface_gradients(t, x, G);
-    sys_.surface_rates(t, x, ht);
-    const double v = G.row(w).dot(f) + ht(w);
+  double surface_rate(int w, double t, const Vec& x, const Vec& f) {
+    sys_.surface_gradients(t, x, G_);
+    sys_.surface_rates(t, x, ht_);
+    const double v = G_.row(w).dot(f) + ht_(w);
     return bit(mode_.pattern, w) ? v : -v;
   }
 
   // --- witnesses on the current step [t0_, te_] (dense output) --------------------------
-  Vec state_at(double ts) {
+  /// The dense interpolant at ts (in xt_: valid until the next call).
+  const Vec& state_at(double ts) {
     dense_.calc_state(ts, xt_);
     return xt_;
   }
   /// Witness w at ts: g >= 0 inside the mode (surfaces 0..k-1 signed by their side; then
   /// lambda_a and 1 - lambda_a of each sliding surface).
   double witness(int w, double ts) {
-    const Vec xs = state_at(ts);
+    const Vec& xs = state_at(ts);
     if (w < k_) {
-      Vec hh;
-      sys_.surfaces(ts, xs, hh);
-      return bit(mode_.pattern, w) ? hh(w) : -hh(w);
+      sys_.surfaces(ts, xs, hh_);
+      return bit(mode_.pattern, w) ? hh_(w) : -hh_(w);
     }
     const int a = (w - k_) / 2;
-    const Vec l = weights(mode_, ts, xs);
-    if (!std::isfinite(l(a))) return -1.0;
-    return (w - k_) % 2 == 0 ? l(a) : 1.0 - l(a);
+    weights(mode_, ts, xs, l_);
+    if (!std::isfinite(l_(a))) return -1.0;
+    return (w - k_) % 2 == 0 ? l_(a) : 1.0 - l_(a);
   }
   /// The surface a witness belongs to.
   int surface_of(int w) const { return w < k_ ? w : sl_[(w - k_) / 2]; }
   /// The rate of surface witness w: exact, from the mode's field (cached at the step ends).
   double rate(int w, double ts) {
-    const Vec xs = state_at(ts);
-    auto eval = [&](double tt) {
-      Vec f;
+    const Vec& xs = state_at(ts);
+    auto eval = [&](double tt, Vec& f) {
       ++r_.counters.rhs_calls;
       field(mode_, tt, xs, f);
-      return f;
     };
-    const bool end = ts == t0_ || ts == te_;
-    return surface_rate(w, ts, xs, end ? ends_.at(ts, eval) : eval(ts));
+    if (ts == t0_ || ts == te_) return surface_rate(w, ts, xs, ends_.at(ts, eval));
+    eval(ts, f_);
+    return surface_rate(w, ts, xs, f_);
   }
   /// The slope at a step end, looking into the step (dir +1 at t0, -1 at the far end): exact
   /// for surfaces, the difference over 1/1024 of the step for weights.
@@ -306,6 +332,10 @@ class Integrator {
   double t0_ = 0.0, te_ = 0.0;
   Vec xt_;
   std::vector<int> sl_;  // the sliding surfaces at the step start
+  // buffers reused across steps (no allocation per step once they have the mode's sizes)
+  mutable SlidingWorkspace ws_;  // the weights of the mode (right-hand side, witnesses)
+  Vec hh_, ht_, l_, f_;          // surfaces, surface rates, weights, a field inside the step
+  Mat G_;                        // surface gradients
 };
 
 /// A bracket [a, b] of an interior minimum of witness w on [t0, te] where it is positive at
@@ -357,10 +387,9 @@ std::optional<Minimum> Integrator::interior_minimum(int w, double ga, double gb)
   const double tm = locate_minimum(w, b->first, b->second);
   const double gm = witness(w, tm);
   if (w >= k_) return Minimum{tm, gm, opt_.touch_tol};
-  Mat G;
-  const Vec xm = state_at(tm);
-  sys_.surface_gradients(tm, xm, G);
-  return Minimum{tm, gm, opt_.touch_tol * (1.0 + G.row(w).norm() * xm.norm())};
+  const Vec& xm = state_at(tm);
+  sys_.surface_gradients(tm, xm, G_);
+  return Minimum{tm, gm, opt_.touch_tol * (1.0 + G_.row(w).norm() * xm.norm())};
 }
 
 /// For a witness not positive at the step start (it just switched on): the first time it is
@@ -572,11 +601,10 @@ void Integrator::advance() {
   if (!x_.allFinite()) throw NumericalFailure("state not finite at t = " + shortest_text(t_));
   if (opt_.sample_dt <= 0 || t_ >= opt_.t_end) record(t_, x_);
   if (mode_.sliding) {
-    Vec hh;
-    sys_.surfaces(t_, x_, hh);
-    for (int j : sl_) r_.max_drift = std::max(r_.max_drift, std::abs(hh(j)));
-    const Vec l = weights(mode_, t_, x_);
-    if (l.allFinite()) mode_.lambda = l;
+    sys_.surfaces(t_, x_, hh_);
+    for (int j : sl_) r_.max_drift = std::max(r_.max_drift, std::abs(hh_(j)));
+    weights(mode_, t_, x_, l_);
+    if (l_.allFinite()) mode_.lambda = l_;
   }
   std::fill(fresh_.begin(), fresh_.end(), false);
 }

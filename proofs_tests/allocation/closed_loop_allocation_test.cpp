@@ -5,26 +5,18 @@
 // Two runs that differ only in t_end must allocate the same number of times (fixed-step
 // RK4), although the longer one makes thousands more right-hand-side calls and samples.
 #include <catch2/catch.hpp>
-#include <cstdlib>
 
 #include "asmc/control/controllers.hpp"
 #include "asmc/expr/formula_plant.hpp"
 #include "asmc/model/tss.hpp"
 #include "asmc/sim/simulate.hpp"
 
-extern "C" void* __libc_malloc(std::size_t);  // glibc's own allocator
+#include "malloc_counter.hpp"
 
 namespace {
-thread_local bool counting = false;
-long long allocations = 0;
-}  // namespace
 
-extern "C" void* malloc(std::size_t n) {
-  if (counting) ++allocations;
-  return __libc_malloc(n);
-}
-
-namespace {
+using malloc_counter::allocations;
+using malloc_counter::counting;
 
 struct Count {
   long long allocations = 0, rhs_calls = 0, samples = 0;

@@ -20,6 +20,7 @@
 ///    scan of [0,1] (all roots counted); m > 1 by Newton from a grid of starts (exact
 ///    Jacobian from the system's d f / d lambda), solutions de-duplicated.
 /// When f is affine in u the multilinear Filippov field and Utkin's coincide (tests).
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -75,6 +76,27 @@ struct FilippovSet {
   int dimension = -1;         ///< affine dimension of the set of vectors: 0 = a unique vector
   Vec min, max;               ///< per component: the range of the sliding velocity
   std::vector<Vec> vertices;  ///< the extreme sliding vectors
+};
+
+/// compute_sliding with buffers kept across calls (the event-driven integrator solves the
+/// weights of its mode at every right-hand-side call and witness sample): once the buffers
+/// have the sizes of a mode, solving it again allocates nothing on one surface (Filippov's
+/// closed form, Utkin's scalar roots) as long as the number of roots found stays the same;
+/// the Newton path (m > 1) still allocates. The same arithmetic as compute_sliding.
+class SlidingWorkspace {
+ public:
+  SlidingWorkspace();
+  ~SlidingWorkspace();
+  SlidingWorkspace(const SlidingWorkspace&) = delete;
+  SlidingWorkspace& operator=(const SlidingWorkspace&) = delete;
+  /// The solution, valid until the next call.
+  const SlidingSolution& solve(const DiscontinuousSystem& sys, Construction c, double t,
+                               const Vec& x, unsigned pattern, unsigned sliding,
+                               const SlidingOptions& opt = {});
+
+ private:
+  struct Buffers;
+  std::unique_ptr<Buffers> b_;
 };
 
 /// The Filippov set of the sliding mode (pattern, sliding) at (t, x), for 1 <= m <= 4
