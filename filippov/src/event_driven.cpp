@@ -97,20 +97,32 @@ class FieldCache {
  public:
   template <class Eval>
   const Vec& at(double t, const Eval& eval) {
+    if (const Vec* f = find(t)) return *f;
+    Vec& f = slot(t);
+    eval(t, f);
+    return f;
+  }
+  /// Stores the field the stepper evaluated at a step end (no extra evaluation).
+  void put(double t, const Vec& f) {
+    if (!find(t)) slot(t) = f;
+  }
+  void clear() { n_ = 0; }
+
+ private:
+  const Vec* find(double t) const {
     for (int i = 0; i < n_; ++i)
-      if (t_[i] == t) return f_[i];
+      if (t_[i] == t) return &f_[i];
+    return nullptr;
+  }
+  Vec& slot(double t) {
     if (n_ == 2) {
       std::swap(t_[0], t_[1]);
       f_[0].swap(f_[1]);
       n_ = 1;
     }
     t_[n_] = t;
-    eval(t, f_[n_]);
     return f_[n_++];
   }
-  void clear() { n_ = 0; }
-
- private:
   double t_[2] = {0.0, 0.0};
   Vec f_[2];
   int n_ = 0;
@@ -246,7 +258,8 @@ class Integrator {
   }
   /// The surface a witness belongs to.
   int surface_of(int w) const { return w < k_ ? w : sl_[(w - k_) / 2]; }
-  /// The rate of surface witness w: exact, from the mode's field (cached at the step ends).
+  /// The rate of surface witness w: exact, from the mode's field (at the step ends the
+  /// stepper's own evaluations, FieldCache; inside the step one evaluation).
   double rate(int w, double ts) {
     const Vec& xs = state_at(ts);
     auto eval = [&](double tt, Vec& f) {
@@ -327,7 +340,10 @@ class Integrator {
   long next_sample_ = 0;
   std::vector<double> event_times_;
   std::vector<int> event_surfaces_;
-  FieldCache ends_;  // the mode's field at the step ends
+  FieldCache ends_;       // the mode's field at the step ends
+  bool at_start_ = true;  // the next right-hand-side call is at the step start (after initialize)
+  double last_t_ = 0.0;   // the last right-hand-side call: time and field
+  Vec last_f_;
   // the current step
   double t0_ = 0.0, te_ = 0.0;
   Vec xt_;
@@ -747,9 +763,16 @@ EventDrivenResult Integrator::run(const Vec& x0) {
   x_ = x0;
   xt_.resize(sys_.dimension());
   initial_mode();
+  // the stepper's own evaluations at the step ends serve the exact rates there: the first
+  // call after initialize is at the step's start (x_), the last of an accepted step is the
+  // FSAL stage at its end
   auto rhs = [this](const Vec& xs, Vec& dx, double ts) {
     ++r_.counters.rhs_calls;
     field(mode_, ts, xs, dx);
+    if (at_start_) ends_.put(ts, dx);
+    at_start_ = false;
+    last_t_ = ts;
+    last_f_ = dx;
   };
   dense_.initialize(x_, t_, capped(opt_.dt0));
   record(t_, x_);
@@ -759,6 +782,7 @@ EventDrivenResult Integrator::run(const Vec& x0) {
     const auto step = dense_.do_step(rhs);
     t0_ = step.first;
     te_ = std::min(step.second, opt_.t_end);
+    if (last_t_ == te_) ends_.put(te_, last_f_);
     ++r_.counters.steps;
     const Scan s = scan_step();
     const double stop = s.best_w >= 0 ? s.best_t : te_;
@@ -783,6 +807,7 @@ EventDrivenResult Integrator::run(const Vec& x0) {
     if (zeno_detected()) {
       if (opt_.zeno_continue && continue_after_zeno(surface)) {
         dense_.initialize(x_, t_, capped(opt_.dt0));
+        at_start_ = true;
         continue;
       }
       r_.status = RunStatus::Zeno;
@@ -796,6 +821,7 @@ EventDrivenResult Integrator::run(const Vec& x0) {
       break;
     }
     dense_.initialize(x_, t_, capped(dense_.current_time_step()));
+    at_start_ = true;
   }
   r_.t_final = t_;
   r_.x_final = x_;
