@@ -187,60 +187,40 @@ bool in_box(const Vec& l, double tol) {
   return true;
 }
 
-/// Newton's iteration on the sliding residual from l (in place); true when it converged.
-bool newton_solve(SlidingEquation& eq, Vec& l, double tol) {
-  Vec r;
+/// Newton's buffers, kept across calls by a SlidingWorkspace. The LU solve's right-hand side
+/// has a compile-time maximum size (k <= 16 surfaces), so the solve's temporary stays on the
+/// stack.
+struct NewtonBuffers {
+  Vec r, step, l;
   Mat J;
+  Eigen::FullPivLU<Mat> lu;
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 16, 1> rhs;
+};
+
+/// Newton's iteration on the sliding residual from l (in place); true when it converged.
+bool newton_solve(SlidingEquation& eq, NewtonBuffers& nb, Vec& l, double tol) {
   for (int it = 0; it < 50; ++it) {
-    eq.residual(l, r, &J);
-    if (r.cwiseAbs().maxCoeff() <= tol) return true;
+    eq.residual(l, nb.r, &nb.J);
+    if (nb.r.cwiseAbs().maxCoeff() <= tol) return true;
     // a rank-deficient Jacobian (a curve of weights with the same residual, e.g. where a
     // surface's normal velocity vanishes for every weight): the minimum-norm step
-    Eigen::FullPivLU<Mat> lu(J);
-    const Vec step =
-        lu.isInvertible() ? Vec(lu.solve(r)) : Vec(J.completeOrthogonalDecomposition().solve(r));
-    l -= step;
+    nb.lu.compute(nb.J);
+    if (!nb.lu.isInvertible()) {
+      nb.step = nb.J.completeOrthogonalDecomposition().solve(nb.r);
+    } else if (nb.r.size() <= nb.rhs.MaxRowsAtCompileTime) {
+      nb.rhs = nb.r;
+      nb.step = nb.lu.solve(nb.rhs);
+    } else {
+      nb.step = nb.lu.solve(nb.r);
+    }
+    l -= nb.step;
     if (!l.allFinite() || l.cwiseAbs().maxCoeff() > 10.0) return false;
-    if (step.cwiseAbs().maxCoeff() < 1e-15) {
-      eq.residual(l, r, nullptr);
-      return r.cwiseAbs().maxCoeff() <= 1e3 * tol;
+    if (nb.step.cwiseAbs().maxCoeff() < 1e-15) {
+      eq.residual(l, nb.r, nullptr);
+      return nb.r.cwiseAbs().maxCoeff() <= 1e3 * tol;
     }
   }
   return false;
-}
-
-/// Newton from a grid of starts (and the guess), exact Jacobian: the distinct weights in
-/// [lo, hi] (within hull_tol) whose residual vanishes, for m >= 2 sliding surfaces.
-std::vector<Vec> newton_candidates(SlidingEquation& eq, const SlidingOptions& opt, double lo,
-                                   double hi) {
-  const int m = eq.m();
-  std::vector<Vec> cands;
-  std::vector<Vec> starts;
-  if (opt.guess && opt.guess->size() == m) starts.push_back(*opt.guess);
-  if (opt.find_all || starts.empty()) {
-    const double g[3] = {0.15, 0.5, 0.85};
-    int total = 1;
-    for (int a = 0; a < m; ++a) total *= 3;
-    for (int s = 0; s < total; ++s) {
-      Vec l(m);
-      int r = s;
-      for (int a = 0; a < m; ++a, r /= 3) l(a) = g[r % 3];
-      starts.push_back(l);
-    }
-  }
-  const double tol = 1e-13 * (1.0 + eq.scale());
-  for (const Vec& s : starts) {
-    Vec l = s;
-    if (!newton_solve(eq, l, tol)) continue;
-    bool inside = true;
-    for (int a = 0; a < m; ++a)
-      inside = inside && l(a) >= lo - opt.hull_tol && l(a) <= hi + opt.hull_tol;
-    if (!inside) continue;
-    bool dup = false;
-    for (const Vec& q : cands) dup = dup || (q - l).cwiseAbs().maxCoeff() < 1e-8;
-    if (!dup) cands.push_back(l);
-  }
-  return cands;
 }
 
 /// The candidate nearest the guess among pool[0, n), else the first.
@@ -269,11 +249,13 @@ struct SlidingWorkspace::Buffers {
   std::size_t ncands = 0;
   std::vector<double> scalar;
   Vec g, f1, f2, l, r;
+  NewtonBuffers nb;
   Vec& add_candidate() {
     if (ncands == cands.size()) cands.emplace_back();
     return cands[ncands++];
   }
   void candidates(Construction c, const SlidingOptions& opt, double lo, double hi);
+  void newton_candidates(const SlidingOptions& opt, double lo, double hi);
   void select(const SlidingOptions& opt);
 };
 
@@ -302,7 +284,37 @@ void SlidingWorkspace::Buffers::candidates(Construction c, const SlidingOptions&
     scalar_roots(phi, lo, hi, opt.find_all ? 32 : 16, scalar);
     for (double x : scalar) add_candidate().setConstant(1, x);
   } else {
-    for (const Vec& q : newton_candidates(eq, opt, lo, hi)) add_candidate() = q;
+    newton_candidates(opt, lo, hi);
+  }
+}
+
+/// Newton from the guess and, with find_all or without a guess, from a grid of starts, exact
+/// Jacobian: the distinct weights in [lo, hi] (within hull_tol) whose residual vanishes, for
+/// m >= 2 sliding surfaces.
+void SlidingWorkspace::Buffers::newton_candidates(const SlidingOptions& opt, double lo, double hi) {
+  const int m = eq.m();
+  const bool guess = opt.guess && opt.guess->size() == m;
+  int total = 1;
+  for (int a = 0; a < m; ++a) total *= 3;
+  const int grid = opt.find_all || !guess ? total : 0;
+  const double g[3] = {0.15, 0.5, 0.85};
+  const double tol = 1e-13 * (1.0 + eq.scale());
+  for (int s = guess ? -1 : 0; s < grid; ++s) {
+    if (s < 0) {
+      nb.l = *opt.guess;
+    } else {
+      nb.l.resize(m);
+      for (int a = 0, q = s; a < m; ++a, q /= 3) nb.l(a) = g[q % 3];
+    }
+    if (!newton_solve(eq, nb, nb.l, tol)) continue;
+    bool inside = true;
+    for (int a = 0; a < m; ++a)
+      inside = inside && nb.l(a) >= lo - opt.hull_tol && nb.l(a) <= hi + opt.hull_tol;
+    if (!inside) continue;
+    bool dup = false;
+    for (std::size_t i = 0; i < ncands; ++i)
+      dup = dup || (cands[i] - nb.l).cwiseAbs().maxCoeff() < 1e-8;
+    if (!dup) add_candidate() = nb.l;
   }
 }
 

@@ -80,9 +80,10 @@ struct FilippovSet {
 
 /// compute_sliding with buffers kept across calls (the event-driven integrator solves the
 /// weights of its mode at every right-hand-side call and witness sample): once the buffers
-/// have the sizes of a mode, solving it again allocates nothing on one surface (Filippov's
-/// closed form, Utkin's scalar roots) as long as the number of roots found stays the same;
-/// the Newton path (m > 1) still allocates. The same arithmetic as compute_sliding.
+/// have the sizes of a mode, solving it again allocates nothing (Filippov's closed form and
+/// Utkin's scalar roots on one surface, Newton on several) as long as the number of roots
+/// found stays the same; a rank-deficient Newton step (complete orthogonal decomposition)
+/// still allocates. The same arithmetic as compute_sliding.
 class SlidingWorkspace {
  public:
   SlidingWorkspace();
