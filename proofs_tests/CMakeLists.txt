@@ -24,7 +24,9 @@ endforeach()
 if(NOT ASMC_SANITIZE)
   asmc_add_test(test_allocation
     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/allocation/closed_loop_allocation_test.cpp
-    DEPENDS asmc::sim MODULE sim)
+            ${CMAKE_CURRENT_SOURCE_DIR}/allocation/bnb_allocation_test.cpp
+            ${CMAKE_CURRENT_SOURCE_DIR}/allocation/counting_malloc.cpp
+    DEPENDS asmc::sim asmc::lyapunov MODULE sim)
 endif()
 if(TARGET test_apps)
   add_dependencies(test_apps asmc)

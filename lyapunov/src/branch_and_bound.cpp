@@ -8,7 +8,6 @@
 #include <exception>
 #include <functional>
 #include <mutex>
-#include <queue>
 #include <string>
 #include <system_error>
 #include <thread>
@@ -116,7 +115,7 @@ std::vector<double> pack(const Outcome& o) {
                         o.point_margin,
                         static_cast<double>(o.check.smear.size())};
   p.insert(p.end(), o.check.smear.begin(), o.check.smear.end());
-  p.insert(p.end(), o.point.data(), o.point.data() + o.point.size());
+  if (o.tried_point) p.insert(p.end(), o.point.data(), o.point.data() + o.point.size());
   return p;
 }
 Outcome unpack(const std::vector<double>& p) {
@@ -157,11 +156,11 @@ class Search {
     if (from != nullptr) {
       r_ = from->result;
       next_id_ = from->next_id;
-      for (const Node& n : from->queue) queue_.push(n);  // (key, id) orders them totally
+      for (const Node& n : from->queue) push(Node(n));  // (key, id) orders them totally
       return;
     }
     int dummy = 0;
-    queue_.push({domain_, 0, next_id_++, largest_width(domain_, domain_, &dummy)});
+    push({domain_, 0, next_id_++, largest_width(domain_, domain_, &dummy)});
   }
 
   /// Batches until the queue is empty, the budget is spent or `stop` says so.
@@ -176,9 +175,9 @@ class Search {
         run_.interrupted = true;
         return;
       }
-      const std::vector<Node> work = take_batch();
-      const std::vector<Outcome> out = evaluate_batch(work);
-      for (std::size_t k = 0; k < work.size(); ++k) merge(work[k], out[k]);
+      take_batch();
+      evaluate_batch();
+      for (std::size_t k = 0; k < work_.size(); ++k) merge(work_[k], out_[k]);
     }
   }
 
@@ -186,7 +185,7 @@ class Search {
   void keep_state() {
     run_.state.next_id = next_id_;
     run_.state.result = r_;
-    for (; !queue_.empty(); queue_.pop()) run_.state.queue.push_back(queue_.top());
+    while (!queue_.empty()) run_.state.queue.push_back(pop());
   }
 
   /// The fractions capped at 1 and the verdict.
@@ -207,25 +206,41 @@ class Search {
   /// The budget is spent: every box still queued ends undecided.
   void drain_budget() {
     r_.budget_exhausted = r_.boxes >= s_.max_boxes;
-    for (; !queue_.empty(); queue_.pop()) finish(queue_.top(), BoxVerdict::Undecided);
-  }
-
-  std::vector<Node> take_batch() {
-    std::vector<Node> work;
-    while (!queue_.empty() && static_cast<int>(work.size()) < batch_) {
-      work.push_back(queue_.top());
-      queue_.pop();
+    while (!queue_.empty()) {
+      Node n = pop();
+      finish(n, BoxVerdict::Undecided);
     }
-    return work;
   }
 
-  /// The outcome of each box: on this process's threads, or shared among the processes and
-  /// gathered (every process then holds every outcome, in batch order).
-  std::vector<Outcome> evaluate_batch(const std::vector<Node>& work) {
-    std::vector<Outcome> out(work.size());
+  /// The queue is a binary heap in a vector (the order of std::priority_queue with
+  /// NodeOrder), so that boxes can be moved out of it.
+  void push(Node&& n) {
+    queue_.push_back(std::move(n));
+    std::push_heap(queue_.begin(), queue_.end(), NodeOrder{});
+  }
+  Node pop() {
+    std::pop_heap(queue_.begin(), queue_.end(), NodeOrder{});
+    Node n = std::move(queue_.back());
+    queue_.pop_back();
+    return n;
+  }
+
+  /// The next batch into work_ (its storage reused batch after batch).
+  void take_batch() {
+    work_.clear();
+    while (!queue_.empty() && static_cast<int>(work_.size()) < batch_) work_.push_back(pop());
+  }
+
+  /// The outcome of each box of work_ into out_: on this process's threads, or shared among
+  /// the processes and gathered (every process then holds every outcome, in batch order).
+  /// out_'s slots keep their storage, so a batch allocates nothing on one process.
+  void evaluate_batch() {
+    const std::vector<Node>& work = work_;
+    std::vector<Outcome>& out = out_;
+    out.resize(work.size());
     if (size_ == 1) {
-      pool_.run(work.size(), [&](std::size_t k) { out[k] = evaluate(work[k]); });
-      return out;
+      pool_.run(work.size(), job_);
+      return;
     }
     std::vector<std::size_t> mine;
     if (dist_.share)
@@ -233,28 +248,31 @@ class Search {
     else
       for (std::size_t k = rank_; k < work.size(); k += size_) mine.push_back(k);
     std::vector<std::vector<double>> packets(mine.size());
-    pool_.run(mine.size(), [&](std::size_t m) { packets[m] = pack(evaluate(work[mine[m]])); });
+    pool_.run(mine.size(), [&](std::size_t m) {
+      evaluate(work[mine[m]], out[mine[m]]);
+      packets[m] = pack(out[mine[m]]);
+    });
     const auto all = dist_.all_gather(work.size(), packets);
     for (std::size_t k = 0; k < work.size(); ++k) out[k] = unpack(all.at(k));
-    return out;
   }
 
-  /// The property on one box; an undecided box has its midpoint tried as a counterexample.
-  Outcome evaluate(const Node& n) const {
-    Outcome o;
-    o.check = property_.check(n.box, s_.form);
+  /// The property on one box into o (overwritten, its storage reused); an undecided box has
+  /// its midpoint tried as a counterexample.
+  void evaluate(const Node& n, Outcome& o) const {
+    property_.check_into(n.box, s_.form, o.check);
+    o.tried_point = o.point_violated = false;
+    o.point_margin = 0;
     if (o.check.verdict == BoxVerdict::Undecided) {
       o.tried_point = true;
-      o.point = midpoint(n.box);
+      midpoint_into(n.box, o.point);
       o.point_violated = property_.violated_at(o.point);
       if (o.point_violated) o.point_margin = property_.margin_at(o.point);
     }
-    return o;
   }
 
   /// One box's outcome into the result: counters, counterexample, and a decided box
   /// finished or an undecided one split (or finished at min_width).
-  void merge(const Node& n, const Outcome& o) {
+  void merge(Node& n, const Outcome& o) {
     ++r_.boxes;
     r_.max_depth = std::max(r_.max_depth, n.depth);
     if (o.check.mean_value_helped) ++r_.mean_value_helped;
@@ -283,7 +301,7 @@ class Search {
 
   /// Splits n in two: at the property's hint, else along the largest smear, else the
   /// widest side (`widest`), at the midpoint.
-  void split(const Node& n, const BoxCheck& check, int widest) {
+  void split(Node& n, const BoxCheck& check, int widest) {
     int index = widest;
     double at = 0;
     bool have = false;
@@ -307,23 +325,38 @@ class Search {
       if (bi >= 0) index = bi;
     }
     if (!have) at = value_of(n.box(index));
-    Node a{n.box, n.depth + 1, next_id_++, 0}, b{n.box, n.depth + 1, next_id_++, 0};
-    a.box(index) = Interval(n.box(index).lower(), at);
+    // b in a recycled box (no allocation once boxes are finished), a in n's own
+    Node b{spare_box(), n.depth + 1, 0, 0};
+    b.box = n.box;
     b.box(index) = Interval(at, n.box(index).upper());
+    Node a{std::move(n.box), n.depth + 1, next_id_++, 0};
+    b.id = next_id_++;
+    a.box(index) = Interval(a.box(index).lower(), at);
     int d = 0;
     a.key = largest_width(a.box, domain_, &d);
     b.key = largest_width(b.box, domain_, &d);
-    queue_.push(std::move(a));
-    queue_.push(std::move(b));
+    push(std::move(a));
+    push(std::move(b));
+  }
+
+  IntervalVector spare_box() {
+    if (spare_.empty()) return IntervalVector(domain_.size());
+    IntervalVector box = std::move(spare_.back());
+    spare_.pop_back();
+    return box;
   }
 
   /// A final box: its volume to the verdict's fraction, and a leaf if leaves are kept.
-  void finish(const Node& n, BoxVerdict v) {
+  /// n's box goes to the leaf, or back to the spare boxes.
+  void finish(Node& n, BoxVerdict v) {
     const double vol = normalized_volume(n.box, domain_);
     if (v == BoxVerdict::Certified) r_.certified_fraction += vol;
     if (v == BoxVerdict::Refuted) r_.refuted_fraction += vol;
     if (v == BoxVerdict::Undecided) r_.undecided_fraction += vol;
-    if (s_.keep_leaves) r_.leaves.push_back({n.box, v, n.depth});
+    if (s_.keep_leaves)
+      r_.leaves.push_back({std::move(n.box), v, n.depth});
+    else
+      spare_.push_back(std::move(n.box));
   }
 
   const Property& property_;
@@ -335,8 +368,14 @@ class Search {
   const int batch_;
   const std::size_t size_, rank_;
   exec::WorkerPool pool_;
-  std::priority_queue<Node, std::vector<Node>, NodeOrder> queue_;
+  std::vector<Node> queue_;  // a heap (push, pop)
   long next_id_ = 0;
+  std::vector<Node> work_;             // the batch being checked
+  std::vector<Outcome> out_;           // its outcomes
+  std::vector<IntervalVector> spare_;  // boxes of finished nodes, for new ones
+  const std::function<void(std::size_t)> job_ = [this](std::size_t k) {
+    evaluate(work_[k], out_[k]);
+  };
 };
 
 }  // namespace

@@ -55,6 +55,11 @@ struct MarginSet {
   void add(const Scalar& m, Tri applies, Role role = Role::Both) {
     entries.push_back({m, applies, role});
   }
+  /// Empty again, keeping the entries' storage (a set reused box after box).
+  void reset(bool all) {
+    entries.clear();
+    evaluate_all = all;
+  }
 };
 
 /// Where a property asks to split a box: variable `index` at `value` (e.g. sigma_i = 0).
@@ -82,6 +87,11 @@ class Property {
   /// The box to verify.
   virtual IntervalVector domain() const = 0;
   virtual BoxCheck check(const IntervalVector& box, EnclosureForm form) const = 0;
+  /// check() into `out` (overwritten): a property may reuse out's storage (the search keeps
+  /// one BoxCheck per batch slot, so checking a box allocates nothing in steady state).
+  virtual void check_into(const IntervalVector& box, EnclosureForm form, BoxCheck& out) const {
+    out = check(box, form);
+  }
   /// Rigorous: true when the property certainly fails at x (intervals on [x, x]).
   virtual bool violated_at(const Eigen::VectorXd& x) const = 0;
   /// Double re-check: the largest applicable refuting margin at x (> 0, or >= 0 for a strict
@@ -91,15 +101,24 @@ class Property {
   virtual bool strict() const = 0;
 };
 
-/// Degenerate box [x, x].
-inline IntervalVector point_box(const Eigen::VectorXd& x) {
-  IntervalVector b(x.size());
+/// Degenerate box [x, x], into b (no allocation when b has x's size already).
+inline void point_box_into(const Eigen::VectorXd& x, IntervalVector& b) {
+  b.resize(x.size());
   for (Eigen::Index i = 0; i < x.size(); ++i) b(i) = Interval(x(i));
+}
+inline IntervalVector point_box(const Eigen::VectorXd& x) {
+  IntervalVector b;
+  point_box_into(x, b);
   return b;
 }
-inline Eigen::VectorXd midpoint(const IntervalVector& box) {
-  Eigen::VectorXd c(box.size());
+/// The box's midpoint, into c (no allocation when c has the box's size already).
+inline void midpoint_into(const IntervalVector& box, Eigen::VectorXd& c) {
+  c.resize(box.size());
   for (Eigen::Index i = 0; i < box.size(); ++i) c(i) = value_of(box(i));
+}
+inline Eigen::VectorXd midpoint(const IntervalVector& box) {
+  Eigen::VectorXd c;
+  midpoint_into(box, c);
   return c;
 }
 
@@ -125,55 +144,46 @@ class MarginProperty : public Property {
 
   BoxCheck check(const IntervalVector& box, EnclosureForm form) const override {
     BoxCheck out;
+    check_into(box, form, out);
+    return out;
+  }
+
+  void check_into(const IntervalVector& box, EnclosureForm form, BoxCheck& out) const override {
+    out.verdict = BoxVerdict::Undecided;
+    out.smear.clear();
+    out.hint = {};
+    out.mean_value_helped = false;
     if constexpr (requires { f_.hint(box); }) out.hint = f_.hint(box);
-    MarginSet<Interval> nat;
+    Scratch& sc = scratch();
+    MarginSet<Interval>& nat = sc.natural;
+    nat.reset(false);
     try {
       f_(box, nat);
     } catch (const std::exception&) {
-      return out;  // an empty interval somewhere (division by [0, 0]...): undecided
+      return;  // an empty interval somewhere (division by [0, 0]...): undecided
     }
-    std::vector<Interval> m(nat.entries.size());
+    std::vector<Interval>& m = sc.margins;
+    m.resize(nat.entries.size());
     for (std::size_t j = 0; j < m.size(); ++j) m[j] = nat.entries[j].margin;
-    std::vector<IntervalVector> grads;
+    bool have_grads = false;
     if (form != EnclosureForm::Natural && has_mean_value_form) {
       try {
-        grads = mean_value(box, m, form == EnclosureForm::MeanValue, out.mean_value_helped);
+        mean_value(box, m, form == EnclosureForm::MeanValue, out.mean_value_helped);
+        have_grads = true;
       } catch (const std::exception&) {
-        grads.clear();
-        if (form == EnclosureForm::MeanValue) return out;
+        if (form == EnclosureForm::MeanValue) return;
       }
     }
-    bool all_hold = true, one_fails = false;
     int worst = -1;
-    double worst_upper = -std::numeric_limits<double>::infinity();
-    for (std::size_t j = 0; j < m.size(); ++j) {
-      const auto& e = nat.entries[j];
-      if (!possibly(e.applies)) continue;
-      if (e.role != Role::Refute) {
-        const bool holds = strict_ ? m[j].upper() < 0.0 : m[j].upper() <= 0.0;
-        if (!holds) {
-          all_hold = false;
-          if (m[j].upper() > worst_upper) worst_upper = m[j].upper(), worst = static_cast<int>(j);
-        }
-      }
-      if (e.role != Role::Certify && certainly(e.applies)) {
-        const bool fails = strict_ ? m[j].lower() >= 0.0 : m[j].lower() > 0.0;
-        if (fails) one_fails = true;
-      }
-    }
-    if (one_fails)
-      out.verdict = BoxVerdict::Refuted;
-    else if (all_hold)
-      out.verdict = BoxVerdict::Certified;
-    if (out.verdict == BoxVerdict::Undecided && worst >= 0 && !grads.empty()) {
+    out.verdict = judge(nat, m, worst);
+    if (out.verdict == BoxVerdict::Undecided && worst >= 0 && have_grads) {
       out.smear.resize(box.size());
       for (Eigen::Index i = 0; i < box.size(); ++i) {
-        const Interval& g = grads[worst](i);
+        const Interval& g = sc.grads[worst](i);
         const double mag = std::max(std::abs(g.lower()), std::abs(g.upper()));
         out.smear[i] = std::isfinite(mag) ? mag * boost::numeric::width(box(i)) : -1.0;
       }
     }
-    return out;
   }
 
   /// The enclosures of the margins over `box` in `form`: natural (one interval evaluation),
@@ -201,9 +211,12 @@ class MarginProperty : public Property {
   }();
 
   bool violated_at(const Eigen::VectorXd& x) const override {
-    MarginSet<Interval> at;
+    Scratch& sc = scratch();
+    MarginSet<Interval>& at = sc.natural;
+    at.reset(false);
+    point_box_into(x, sc.point);
     try {
-      f_(point_box(x), at);
+      f_(sc.point, at);
     } catch (const std::exception&) {
       return false;
     }
@@ -215,8 +228,9 @@ class MarginProperty : public Property {
   }
 
   double margin_at(const Eigen::VectorXd& x) const override {
-    MarginSet<double> at;
-    f_(Eigen::VectorXd(x), at);
+    MarginSet<double>& at = scratch().at_double;
+    at.reset(false);
+    f_(x, at);
     double worst = -std::numeric_limits<double>::infinity();
     for (const auto& e : at.entries)
       if (e.role != Role::Certify && certainly(e.applies)) worst = std::max(worst, e.margin);
@@ -224,48 +238,113 @@ class MarginProperty : public Property {
   }
 
  private:
-  // Mean-value enclosures of every margin, intersected into m; returns the gradients.
-  std::vector<IntervalVector> mean_value(const IntervalVector& box, std::vector<Interval>& m,
-                                         bool replace, bool& helped) const {
-    if constexpr (!has_mean_value_form) {
-      (void)box, (void)m, (void)replace, (void)helped;
-      return {};
-    } else {
-      const Eigen::VectorXd c = midpoint(box);
-      MarginSet<Interval> at_center;
-      at_center.evaluate_all = true;
-      f_(point_box(c), at_center);
-      MarginSet<IntervalAutoDiff> ad;
-      f_(make_independent(box), ad);
-      std::vector<IntervalVector> grads(m.size());
-      for (std::size_t j = 0; j < m.size(); ++j) {
-        IntervalVector g = ad.entries[j].margin.derivatives();
-        if (g.size() == 0) g = IntervalVector::Zero(box.size());
-        grads[j] = g;
-        bool finite = true;
-        Interval mv = at_center.entries[j].margin;
-        for (Eigen::Index i = 0; i < box.size(); ++i) {
-          if (!isfinite(g(i))) {
-            finite = false;
-            break;
-          }
-          mv += g(i) * (box(i) - Interval(c(i)));
-        }
-        if (!finite) {
-          if (replace) m[j] = Interval::whole();
-          continue;
-        }
-        if (replace) {
-          m[j] = mv;
-        } else {
-          const double lo = std::max(m[j].lower(), mv.lower()),
-                       hi = std::min(m[j].upper(), mv.upper());
-          if (lo > m[j].lower() || hi < m[j].upper()) helped = true;
-          if (lo <= hi) m[j] = Interval(lo, hi);
+  /// The verdict from the margins m of the entries of `set`; `worst`: the certifying entry
+  /// with the largest upper bound among those that do not hold (-1: none).
+  BoxVerdict judge(const MarginSet<Interval>& set, const std::vector<Interval>& m,
+                   int& worst) const {
+    bool all_hold = true, one_fails = false;
+    double worst_upper = -std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < m.size(); ++j) {
+      const auto& e = set.entries[j];
+      if (!possibly(e.applies)) continue;
+      if (e.role != Role::Refute) {
+        const bool holds = strict_ ? m[j].upper() < 0.0 : m[j].upper() <= 0.0;
+        if (!holds) {
+          all_hold = false;
+          if (m[j].upper() > worst_upper) worst_upper = m[j].upper(), worst = static_cast<int>(j);
         }
       }
-      return grads;
+      if (e.role != Role::Certify && certainly(e.applies)) {
+        const bool fails = strict_ ? m[j].lower() >= 0.0 : m[j].lower() > 0.0;
+        if (fails) one_fails = true;
+      }
     }
+    if (one_fails) return BoxVerdict::Refuted;
+    return all_hold ? BoxVerdict::Certified : BoxVerdict::Undecided;
+  }
+
+  /// Per-thread buffers of check(), violated_at() and margin_at(): sized by the first box,
+  /// reused after (no allocation per box). AutoDiff with in-place gradients for boxes of up
+  /// to kSmallGradient variables, heap-stored ones beyond.
+  struct Scratch {
+    MarginSet<Interval> natural, center;
+    MarginSet<double> at_double;
+    MarginSet<IntervalAutoDiffN<kSmallGradient>> ad_small;
+    MarginSet<IntervalAutoDiff> ad_any;
+    Eigen::Matrix<IntervalAutoDiffN<kSmallGradient>, Eigen::Dynamic, 1> vars_small;
+    Eigen::Matrix<IntervalAutoDiff, Eigen::Dynamic, 1> vars_any;
+    std::vector<Interval> margins;
+    std::vector<IntervalVector> grads;  // of every margin, as mean_value() leaves them
+    Eigen::VectorXd centre;
+    IntervalVector point;
+  };
+  static Scratch& scratch() {
+    thread_local Scratch s;
+    return s;
+  }
+
+  // Mean-value enclosures of every margin, intersected into m (replacing it when `replace`);
+  // the gradients in scratch().grads.
+  void mean_value(const IntervalVector& box, std::vector<Interval>& m, bool replace,
+                  bool& helped) const {
+    if constexpr (!has_mean_value_form) {
+      (void)box, (void)m, (void)replace, (void)helped;
+    } else {
+      Scratch& sc = scratch();
+      if (box.size() <= kSmallGradient)
+        gradients(box, sc.vars_small, sc.ad_small, sc.grads);
+      else
+        gradients(box, sc.vars_any, sc.ad_any, sc.grads);
+      midpoint_into(box, sc.centre);
+      point_box_into(sc.centre, sc.point);
+      MarginSet<Interval>& at_center = sc.center;
+      at_center.reset(true);
+      f_(sc.point, at_center);
+      for (std::size_t j = 0; j < m.size(); ++j)
+        intersect_mean_value(box, sc.centre, at_center.entries[j].margin, sc.grads[j], replace,
+                             m[j], helped);
+    }
+  }
+
+  /// The gradient enclosure of every margin over `box` into grads (zero where a margin does
+  /// not depend on the variables).
+  template <int Max>
+  void gradients(const IntervalVector& box, Eigen::Matrix<IntervalAutoDiffN<Max>, -1, 1>& vars,
+                 MarginSet<IntervalAutoDiffN<Max>>& ad, std::vector<IntervalVector>& grads) const {
+    make_independent_into(box, vars);
+    ad.reset(false);
+    f_(vars, ad);
+    grads.resize(ad.entries.size());
+    for (std::size_t j = 0; j < grads.size(); ++j) {
+      const auto& d = ad.entries[j].margin.derivatives();
+      if (d.size() == 0)
+        grads[j].setZero(box.size());
+      else
+        grads[j] = d;
+    }
+  }
+
+  /// m(c) + g (box - c) intersected into (or, `replace`, put in) margin; the whole line when
+  /// the gradient is unbounded and `replace`.
+  static void intersect_mean_value(const IntervalVector& box, const Eigen::VectorXd& c,
+                                   const Interval& at_centre, const IntervalVector& g, bool replace,
+                                   Interval& margin, bool& helped) {
+    Interval mv = at_centre;
+    for (Eigen::Index i = 0; i < box.size(); ++i) {
+      if (!isfinite(g(i))) {
+        if (replace) margin = Interval::whole();
+        return;
+      }
+      mv += g(i) * (box(i) - Interval(c(i)));
+    }
+    if (replace) {
+      margin = mv;
+      return;
+    }
+    const double lo = std::max(margin.lower(), mv.lower()),
+                 hi = std::min(margin.upper(), mv.upper());
+    if (lo > margin.lower() || hi < margin.upper()) helped = true;
+    if (lo <= hi) margin = Interval(lo, hi);
   }
 
   F f_;

@@ -44,7 +44,8 @@ inline Interval restrict_sign(const Interval& x, int s) {
   if (s > 0) return x.lower() >= 0.0 ? x : Interval(0.0, std::max(0.0, x.upper()));
   return x.upper() <= 0.0 ? x : Interval(std::min(0.0, x.lower()), 0.0);
 }
-inline IntervalAutoDiff restrict_sign(const IntervalAutoDiff& x, int) {
+template <int Max>
+IntervalAutoDiffN<Max> restrict_sign(const IntervalAutoDiffN<Max>& x, int) {
   return x;
 }
 
@@ -62,22 +63,24 @@ inline SplitHint sigma_sign_hint(const IntervalVector& box, int n, const Eigen::
 
 /// A point of an SMC box v = (x1, x2, xi, P) (n coordinates each, then the parameters) with
 /// the plant's drift f and input matrix g there (t = 0: the verified plants are autonomous).
+/// P refers to a per-thread buffer of unpack_smc_point (valid until its next call on the
+/// thread): the parameters are copied without allocating once it has their size.
 template <class S>
 struct SmcBoxPoint {
   VecN<S> x1, x2, xi;
-  Eigen::Matrix<S, Eigen::Dynamic, 1> P;
+  const Eigen::Matrix<S, Eigen::Dynamic, 1>& P;
   VecN<S> f;
   MatN<S> g;
 };
 template <class S, class PlantFactory>
 SmcBoxPoint<S> unpack_smc_point(const Eigen::Matrix<S, Eigen::Dynamic, 1>& v, int n,
                                 const PlantFactory& plant) {
-  SmcBoxPoint<S> q{
-      v.segment(0, n), v.segment(n, n), v.segment(2 * n, n), v.tail(v.size() - 3 * n), {}, {}};
-  const auto pl = plant(q.P);
-  q.f = pl.drift(q.x1, q.x2, S(0));
-  q.g = pl.input_matrix(q.x1, S(0));
-  return q;
+  thread_local Eigen::Matrix<S, Eigen::Dynamic, 1> params;
+  params = v.tail(v.size() - 3 * n);
+  const auto pl = plant(params);
+  const VecN<S> x1 = v.segment(0, n), x2 = v.segment(n, n);
+  // f and g built in place (a MatN of AutoDiff scalars is 36 of them to construct)
+  return {x1, x2, v.segment(2 * n, n), params, pl.drift(x1, x2, S(0)), pl.input_matrix(x1, S(0))};
 }
 
 enum class SmcClaim { SlidingExistence, LyapunovDecrease };

@@ -37,6 +37,7 @@
 #include <cfenv>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <unsupported/Eigen/AutoDiff>
@@ -183,9 +184,10 @@ template <class T>
 struct asmc_interval_ad_promote<T, true> {
   using type = asmc::Interval;
 };
-template <class T>
-struct promote_scalar_arg<Eigen::AutoDiffScalar<Eigen::Matrix<asmc::Interval, Eigen::Dynamic, 1>>,
-                          T, false> : asmc_interval_ad_promote<T> {};
+template <class T, int Max>
+struct promote_scalar_arg<
+    Eigen::AutoDiffScalar<Eigen::Matrix<asmc::Interval, Eigen::Dynamic, 1, 0, Max, 1>>, T, false>
+    : asmc_interval_ad_promote<T> {};
 }  // namespace internal
 }  // namespace Eigen
 
@@ -194,6 +196,17 @@ namespace asmc {
 /// Eigen vectors of intervals (boxes) and AutoDiff over intervals (gradient enclosures).
 using IntervalVector = Eigen::Matrix<Interval, Eigen::Dynamic, 1>;
 using IntervalAutoDiff = Eigen::AutoDiffScalar<IntervalVector>;
+/// Gradient vectors of at most Max components stored in place (Max = Eigen::Dynamic: on the
+/// heap, any number), and the AutoDiff over intervals with them: `IntervalAutoDiffN<Max>`
+/// allocates nothing, so the mean-value form of a box of at most Max variables runs without
+/// the heap (MarginProperty picks it by the box's size).
+template <int Max>
+using IntervalGradient = Eigen::Matrix<Interval, Eigen::Dynamic, 1, 0, Max, 1>;
+template <int Max>
+using IntervalAutoDiffN = Eigen::AutoDiffScalar<IntervalGradient<Max>>;
+/// The in-place capacity MarginProperty uses (boxes of up to 8 variables: the SMC properties
+/// of one or two degrees of freedom with their parameters).
+inline constexpr int kSmallGradient = 8;
 
 // ---- construction ---------------------------------------------------------------------
 
@@ -350,56 +363,88 @@ inline bool operator!=(double a, const Interval& b) {
 }
 
 // ---- AutoDiff over intervals ------------------------------------------------------------
+// For every AutoDiffScalar whose derivatives are intervals: IntervalAutoDiff,
+// IntervalAutoDiffN<Max> and the expressions of either (x * y). The constraint makes these
+// more specialized than autodiff.hpp's rules for double (and Eigen's own abs), which would
+// give a jump of sign a zero derivative: unsound for an interval that meets 0.
 
-/// sign over an AutoDiff interval: zero derivative where the sign is certain; where the
-/// interval meets 0 the function jumps, so the derivative enclosure is the whole line
-/// (a mean-value form over such a box is then useless and the verifier drops it).
-inline IntervalAutoDiff sign(const IntervalAutoDiff& x) {
+/// Derivative types (vectors or expressions) of interval scalars.
+template <class D>
+concept IntervalDerivatives =
+    std::is_same_v<typename Eigen::internal::remove_all<D>::type::Scalar, Interval>;
+/// The AutoDiff scalar an expression of derivatives D evaluates to.
+template <class D>
+using IntervalAutoDiffOf =
+    Eigen::AutoDiffScalar<typename Eigen::internal::remove_all<D>::type::PlainObject>;
+
+/// sign: zero derivative where the sign is certain; where the interval meets 0 the function
+/// jumps, so the derivative enclosure is the whole line (a mean-value form over such a box
+/// is then useless and the verifier drops it).
+template <IntervalDerivatives D>
+IntervalAutoDiffOf<D> sign(const Eigen::AutoDiffScalar<D>& x) {
+  using Der = typename IntervalAutoDiffOf<D>::DerType;
   const Eigen::Index n = x.derivatives().size();
   const Interval s = sign(x.value());
-  if (s.lower() == s.upper()) return IntervalAutoDiff(s, IntervalVector::Zero(n));
-  return IntervalAutoDiff(s, IntervalVector::Constant(n, Interval::whole()));
+  if (s.lower() == s.upper()) return IntervalAutoDiffOf<D>(s, Der::Zero(n));
+  return IntervalAutoDiffOf<D>(s, Der::Constant(n, Interval::whole()));
 }
-/// sat over an AutoDiff interval: derivative 1 inside (-1, 1), 0 outside, [0, 1] across.
-inline IntervalAutoDiff sat(const IntervalAutoDiff& x) {
+/// sat: derivative 1 inside (-1, 1), 0 outside, [0, 1] across.
+template <IntervalDerivatives D>
+IntervalAutoDiffOf<D> sat(const Eigen::AutoDiffScalar<D>& x) {
   const Interval v = x.value();
   Interval slope(0.0);
   if (v.lower() >= -1.0 && v.upper() <= 1.0)
     slope = Interval(1.0);
   else if (v.upper() > -1.0 && v.lower() < 1.0)
     slope = Interval(0.0, 1.0);
-  return IntervalAutoDiff(sat(v), x.derivatives() * slope);
+  return IntervalAutoDiffOf<D>(sat(v), x.derivatives() * slope);
 }
-inline IntervalAutoDiff pos(const IntervalAutoDiff& x) {
+template <IntervalDerivatives D>
+IntervalAutoDiffOf<D> pos(const Eigen::AutoDiffScalar<D>& x) {
   const Interval v = x.value();
   const Interval slope =
       v.lower() >= 0.0 ? Interval(1.0) : (v.upper() <= 0.0 ? Interval(0.0) : Interval(0.0, 1.0));
-  return IntervalAutoDiff(pos(v), x.derivatives() * slope);
+  return IntervalAutoDiffOf<D>(pos(v), x.derivatives() * slope);
 }
 /// |x| with derivative sign(x) as a set (Eigen's own abs would pick one side).
-inline IntervalAutoDiff abs(const IntervalAutoDiff& x) {
-  return IntervalAutoDiff(boost::numeric::abs(x.value()), x.derivatives() * sign(x.value()));
+template <IntervalDerivatives D>
+IntervalAutoDiffOf<D> abs(const Eigen::AutoDiffScalar<D>& x) {
+  return IntervalAutoDiffOf<D>(boost::numeric::abs(x.value()), x.derivatives() * sign(x.value()));
 }
-inline Tri is_positive(const IntervalAutoDiff& x) {
+template <IntervalDerivatives D>
+Tri is_positive(const Eigen::AutoDiffScalar<D>& x) {
   return is_positive(x.value());
 }
-inline Tri is_negative(const IntervalAutoDiff& x) {
+template <IntervalDerivatives D>
+Tri is_negative(const Eigen::AutoDiffScalar<D>& x) {
   return is_negative(x.value());
 }
-inline double value_of(const IntervalAutoDiff& x) {
+template <IntervalDerivatives D>
+double value_of(const Eigen::AutoDiffScalar<D>& x) {
   return value_of(x.value());
 }
 
-/// Seeds the box as independent variables: component i gets derivative e_i.
+/// Seeds the box as independent variables in `ad` (resized to the box): component i gets
+/// derivative e_i. With Max fixed and `ad` of the box's size already, nothing is allocated;
+/// a box of more than Max variables throws std::length_error.
+template <int Max>
+void make_independent_into(const IntervalVector& box,
+                           Eigen::Matrix<IntervalAutoDiffN<Max>, Eigen::Dynamic, 1>& ad) {
+  const Eigen::Index n = box.size();
+  if (Max != Eigen::Dynamic && n > Max)
+    throw std::length_error("make_independent_into: more variables than the gradient holds");
+  ad.resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    ad(i).value() = box(i);
+    ad(i).derivatives() = IntervalGradient<Max>::Zero(n);
+    ad(i).derivatives()(i) = Interval(1.0);
+  }
+}
+/// The same, returned (heap-stored gradients).
 inline Eigen::Matrix<IntervalAutoDiff, Eigen::Dynamic, 1> make_independent(
     const IntervalVector& box) {
-  const Eigen::Index n = box.size();
-  Eigen::Matrix<IntervalAutoDiff, Eigen::Dynamic, 1> ad(n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    IntervalVector d = IntervalVector::Zero(n);
-    d(i) = Interval(1.0);
-    ad(i) = IntervalAutoDiff(box(i), d);
-  }
+  Eigen::Matrix<IntervalAutoDiff, Eigen::Dynamic, 1> ad;
+  make_independent_into(box, ad);
   return ad;
 }
 
