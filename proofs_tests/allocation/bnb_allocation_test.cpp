@@ -83,6 +83,12 @@ Tally evaluate_all(const Property& p, const std::vector<IntervalVector>& boxes, 
 
 TEST_CASE("branch and bound: evaluating a box allocates nothing in steady state",
           "[lyapunov][speed]") {
+  {
+    asmc_test::AllocationCount count;  // the counter sees what the old evaluation made
+    const IntervalVector heap_box(4);
+    const BoxCheck fresh = di_gain(SmcClaim::SlidingExistence).check(heap_box, EnclosureForm::Best);
+    REQUIRE(count.stop() > 0);
+  }
   for (auto claim : {SmcClaim::SlidingExistence, SmcClaim::LyapunovDecrease}) {
     const auto prop = di_gain(claim);
     const std::vector<IntervalVector> boxes = sub_boxes(prop.domain(), 16);
