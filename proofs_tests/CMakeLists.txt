@@ -24,9 +24,7 @@ endforeach()
 if(NOT ASMC_SANITIZE)
   asmc_add_test(test_allocation
     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/allocation/closed_loop_allocation_test.cpp
-            ${CMAKE_CURRENT_SOURCE_DIR}/allocation/bnb_allocation_test.cpp
-            ${CMAKE_CURRENT_SOURCE_DIR}/allocation/counting_malloc.cpp
-    DEPENDS asmc::sim asmc::lyapunov MODULE sim)
+    DEPENDS asmc::sim MODULE sim)
 endif()
 if(TARGET test_apps)
   add_dependencies(test_apps asmc)
@@ -35,6 +33,12 @@ endif()
 # The TSS Euler-Lagrange test differentiates the Lagrangian symbolically (GiNaC).
 if(TARGET test_model)
   target_link_libraries(test_model PRIVATE PkgConfig::GINAC)
+endif()
+# The branch and bound's per-box evaluation, counted the same way (malloc_counter.hpp).
+if(NOT ASMC_SANITIZE)
+  asmc_add_test(test_allocation_lyapunov
+    SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/allocation/bnb_allocation_test.cpp
+    DEPENDS asmc::lyapunov MODULE lyapunov)
 endif()
 # Start-up: the archives of ASMC_STATIC_THIRD_PARTY are linked in, not loaded at run time.
 if(ASMC_STATIC_THIRD_PARTY AND TARGET asmc AND CMAKE_READELF)

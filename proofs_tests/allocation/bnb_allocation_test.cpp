@@ -2,13 +2,14 @@
 // Issue 17: the property evaluation the branch and bound runs per box (check_into, and for an
 // undecided box violated_at and margin_at at its midpoint) allocates nothing in steady state:
 // the AutoDiff over intervals keeps its gradients in place (IntervalAutoDiffN) and
-// MarginProperty reuses per-thread buffers. Counted by counting_malloc.cpp.
+// MarginProperty reuses per-thread buffers. Counted by malloc_counter.hpp (this executable's
+// own interposer).
 #include <catch2/catch.hpp>
 #include <vector>
 
 #include "asmc/lyapunov/branch_and_bound.hpp"
 #include "asmc/lyapunov/smc_properties.hpp"
-#include "counting_malloc.hpp"
+#include "malloc_counter.hpp"
 
 using namespace asmc;
 using namespace asmc::lyapunov;
@@ -57,6 +58,20 @@ std::vector<IntervalVector> sub_boxes(const IntervalVector& domain, int parts) {
   return boxes;
 }
 
+/// This thread's allocations while it lives (or until stop()).
+class AllocationCount {
+ public:
+  AllocationCount() : start_(malloc_counter::allocations) { malloc_counter::counting = true; }
+  ~AllocationCount() { malloc_counter::counting = false; }
+  long long stop() {
+    malloc_counter::counting = false;
+    return malloc_counter::allocations - start_;
+  }
+
+ private:
+  long long start_;
+};
+
 struct Tally {
   long long allocations = 0;
   int verdicts[3] = {0, 0, 0};
@@ -66,7 +81,7 @@ struct Tally {
 Tally evaluate_all(const Property& p, const std::vector<IntervalVector>& boxes, EnclosureForm form,
                    BoxCheck& check, Eigen::VectorXd& mid) {
   Tally t;
-  asmc_test::AllocationCount count;
+  AllocationCount count;
   for (const IntervalVector& b : boxes) {
     p.check_into(b, form, check);
     ++t.verdicts[static_cast<int>(check.verdict)];
@@ -84,7 +99,7 @@ Tally evaluate_all(const Property& p, const std::vector<IntervalVector>& boxes, 
 TEST_CASE("branch and bound: evaluating a box allocates nothing in steady state",
           "[lyapunov][speed]") {
   {
-    asmc_test::AllocationCount count;  // the counter sees what the old evaluation made
+    AllocationCount count;  // the counter sees what the old evaluation made
     const IntervalVector heap_box(4);
     const BoxCheck fresh = di_gain(SmcClaim::SlidingExistence).check(heap_box, EnclosureForm::Best);
     REQUIRE(count.stop() > 0);

@@ -1,16 +1,28 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Issue "speed": the closed loop allocates nothing per right-hand-side call in steady state.
-// malloc is interposed in this executable (its own, so no other test pays for it:
-// counting_malloc.cpp) and counts only inside an AllocationCount.
+// malloc is interposed in this executable (its own, so no other test pays for it) and counts
+// only while `counting` is set; Eigen's dynamic storage and operator new both end in malloc.
 // Two runs that differ only in t_end must allocate the same number of times (fixed-step
 // RK4), although the longer one makes thousands more right-hand-side calls and samples.
 #include <catch2/catch.hpp>
+#include <cstdlib>
 
 #include "asmc/control/controllers.hpp"
 #include "asmc/expr/formula_plant.hpp"
 #include "asmc/model/tss.hpp"
 #include "asmc/sim/simulate.hpp"
-#include "counting_malloc.hpp"
+
+extern "C" void* __libc_malloc(std::size_t);  // glibc's own allocator
+
+namespace {
+thread_local bool counting = false;
+long long allocations = 0;
+}  // namespace
+
+extern "C" void* malloc(std::size_t n) {
+  if (counting) ++allocations;
+  return __libc_malloc(n);
+}
 
 namespace {
 
@@ -21,9 +33,10 @@ struct Count {
 Count run(const asmc::SimProblem& p, asmc::SimSettings s, double t_end) {
   s.t_end = t_end;
   s.record_every = 1 << 30;  // the first and the last sample only: no recording in between
-  asmc_test::AllocationCount count;
+  allocations = 0;
+  counting = true;
   const asmc::SimResult r = asmc::simulate(p, s);
-  const long long allocations = count.stop();
+  counting = false;
   REQUIRE_FALSE(r.diverged);
   return {allocations, r.counters.rhs_calls, r.counters.samples};
 }
