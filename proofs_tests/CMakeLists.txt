@@ -37,6 +37,12 @@ endif()
 if(TARGET test_model)
   target_link_libraries(test_model PRIVATE PkgConfig::GINAC)
 endif()
+# The branch and bound's per-box evaluation, counted the same way (malloc_counter.hpp).
+if(NOT ASMC_SANITIZE)
+  asmc_add_test(test_allocation_lyapunov
+    SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/allocation/bnb_allocation_test.cpp
+    DEPENDS asmc::lyapunov MODULE lyapunov)
+endif()
 # Start-up: the archives of ASMC_STATIC_THIRD_PARTY are linked in, not loaded at run time.
 if(ASMC_STATIC_THIRD_PARTY AND TARGET asmc AND CMAKE_READELF)
   add_test(NAME "apps: asmc loads no shared GiNaC, CLN, GMP, MPFR, FFTW or SuiteSparse"
