@@ -3,16 +3,18 @@
 // binary: its blocks joined by write_map_tables give map.csv, locus.csv and
 // coordinate_locus.csv equal to what the library computes for the whole grid
 // (singularity::compute_map_rows, sign_change_cells): every number reads back bit for bit,
-// rows in grid order, the loci the same cells. A partial map holds exactly its finished
-// blocks and no loci.
+// rows in grid order, the loci the same cells; map.npy holds the same doubles as map.csv. A
+// partial map holds exactly its finished blocks and no loci.
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <charconv>
+#include <cstring>
 #include <fstream>
 #include <set>
 #include <sstream>
 
 #include "asmc/app/singularity_map.hpp"
+#include "asmc/common/npy.hpp"
 #include "asmc_test/cli.hpp"
 
 namespace sg = asmc::singularity;
@@ -57,6 +59,19 @@ std::vector<std::vector<double>> csv_numbers(const fs::path& file, std::string& 
     }
   }
   return rows;
+}
+
+/// The rows of a (rows, 7) float64 .npy file, its header checked byte for byte.
+std::vector<std::vector<double>> npy_rows(const fs::path& file, std::size_t rows) {
+  const std::string bytes = asmc_test::read_file(file);
+  const std::string header = asmc::npy_header(rows, 7);
+  REQUIRE(bytes.size() == header.size() + rows * 7 * sizeof(double));
+  CHECK(bytes.substr(0, header.size()) == header);
+  std::vector<std::vector<double>> out(rows, std::vector<double>(7));
+  for (std::size_t k = 0; k < rows; ++k)
+    std::memcpy(out[k].data(), bytes.data() + header.size() + k * 7 * sizeof(double),
+                7 * sizeof(double));
+  return out;
 }
 
 std::vector<json> all_blocks(const Fixture& f) {
@@ -104,6 +119,7 @@ TEST_CASE("map driver: map.csv and the loci equal the library's map of the whole
     CHECK(rows[k] == std::vector<double>{p.u, p.v, p.det, p.sigma_min, p.condition,
                                          static_cast<double>(p.rank), p.rate_map_det});
   }
+  CHECK(npy_rows(dir / "map.npy", rows.size()) == rows);
   const auto locus = csv_numbers(dir / "locus.csv", header);
   CHECK(header == "Z,phi3");
   CHECK(cells(locus) == cells(sg::sign_change_cells(lib, nu, nv, &sg::MapPoint::det)));
@@ -149,4 +165,5 @@ TEST_CASE("map driver: a partial map holds exactly its finished blocks, in grid 
     CHECK(rows[k][1] == expected[k].v);
     CHECK(rows[k][3] == expected[k].sigma_min);
   }
+  CHECK(npy_rows(dir / "map.npy", rows.size()) == rows);  // the finished rows only, like map.csv
 }

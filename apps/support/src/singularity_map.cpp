@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "asmc/app/singularity_map.hpp"
+#include "asmc/common/npy.hpp"
 #include "asmc/common/shortest.hpp"
 
 #include <algorithm>
@@ -121,6 +122,71 @@ void write_loci_and_figure(OutputDir& out, const std::string& prefix, const sg::
   if (figure) figure(t);
 }
 
+/// A job on its own thread from construction; finish() joins it and rethrows what it threw.
+/// The destructor joins too (an exception elsewhere), dropping the job's error.
+class Background {
+ public:
+  explicit Background(std::function<void()> job)
+      : thread_([this, job = std::move(job)] {
+          try {
+            job();
+          } catch (...) {
+            error_ = std::current_exception();
+          }
+        }) {}
+  Background(const Background&) = delete;
+  Background& operator=(const Background&) = delete;
+  ~Background() {
+    if (thread_.joinable()) thread_.join();
+  }
+  void finish() {
+    thread_.join();
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  std::exception_ptr error_;  // before thread_: set by the job
+  std::thread thread_;
+};
+
+/// The numbers of a block's map.csv lines (shortest round-trip text: the same doubles).
+void parse_map_csv(const std::string& csv, std::vector<double>& values) {
+  values.clear();
+  const char* p = csv.data();
+  const char* const end = p + csv.size();
+  while (p != end) {
+    double v = 0;
+    const auto r = std::from_chars(p, end, v);
+    if (r.ec != std::errc() || r.ptr == end || (*r.ptr != ',' && *r.ptr != '\n'))
+      throw NumericalFailure("map block: unreadable CSV number at byte " +
+                             std::to_string(p - csv.data()));
+    values.push_back(v);
+    p = r.ptr + 1;
+  }
+}
+
+/// map.npy: the finished blocks' rows (u, v, det, sigma_min, condition, rank, rate_map_det) as
+/// a (poses, 7) float64 array, the same doubles as map.csv (read back from its text).
+void write_map_npy(const std::filesystem::path& file, const std::vector<json>& blocks,
+                   std::size_t poses) {
+  constexpr std::size_t kColumns = 7;
+  std::ofstream f(file, std::ios::binary);
+  f << npy_header(poses, kColumns);
+  std::vector<double> values;
+  std::size_t written = 0;
+  for (const auto& b : blocks) {
+    if (b.is_null()) continue;
+    parse_map_csv(b["csv"].get_ref<const std::string&>(), values);
+    write_npy_values(f, values);
+    written += values.size();
+  }
+  f.close();
+  if (written != poses * kColumns)
+    throw NumericalFailure("map.npy: " + std::to_string(written) + " numbers for " +
+                           std::to_string(poses) + " poses");
+  if (!f) throw NumericalFailure("cannot write " + file.string());
+}
+
 }  // namespace
 
 json map_block(const Hexapod& h, double length, const sg::MapSpec& s, std::size_t b) {
@@ -172,29 +238,21 @@ MapTables write_map_tables(OutputDir& out, const sg::MapSpec& s,
     t.svd_fallbacks += kernel[1].get<std::size_t>();
   }
   const std::string header = names[0] + "," + names[1];
-  // map.csv on its own thread (only this thread touches `out`): the loci, the pixels and
-  // the figure meanwhile; joined before returning, also on an exception
-  std::exception_ptr csv_error;
-  std::thread csv([&, file = out.file(prefix + "map.csv")] {
-    try {
-      std::ofstream f(file);
-      f << header << ",det,sigma_min,condition,rank,rate_map_det\n";
-      for (const auto& b : blocks)
-        if (!b.is_null()) f << b["csv"].get_ref<const std::string&>();
-      f.close();
-      if (!f) throw NumericalFailure("cannot write " + file.string());
-    } catch (...) {
-      csv_error = std::current_exception();
-    }
+  // map.csv and map.npy on their own threads (only this thread touches `out`): the loci, the
+  // pixels and the figure meanwhile; joined before returning, also on an exception
+  const std::size_t poses = t.rows_done * static_cast<std::size_t>(s.points[0]);
+  Background csv([&, file = out.file(prefix + "map.csv")] {
+    std::ofstream f(file);
+    f << header << ",det,sigma_min,condition,rank,rate_map_det\n";
+    for (const auto& b : blocks)
+      if (!b.is_null()) f << b["csv"].get_ref<const std::string&>();
+    f.close();
+    if (!f) throw NumericalFailure("cannot write " + file.string());
   });
-  try {
-    if (complete) write_loci_and_figure(out, prefix, s, header, blocks, t, figure);
-  } catch (...) {
-    csv.join();
-    throw;
-  }
-  csv.join();
-  if (csv_error) std::rethrow_exception(csv_error);
+  Background npy([&, file = out.file(prefix + "map.npy")] { write_map_npy(file, blocks, poses); });
+  if (complete) write_loci_and_figure(out, prefix, s, header, blocks, t, figure);
+  csv.finish();
+  npy.finish();
   return t;
 }
 

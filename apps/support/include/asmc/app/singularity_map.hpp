@@ -47,11 +47,13 @@ struct MapTables {
   std::array<int, 2> image_points{0, 0};
 };
 
-/// Writes <prefix>map.csv (the finished blocks, in grid order) and, for a complete map, locus.csv
-/// (det W changes sign) and coordinate_locus.csv (det E changes sign). `names`: the axes.
-/// `figure` (complete maps; may be empty) is called with the tables once the loci and the
-/// pixel file are written, while map.csv (the bulk: ~100 bytes a pose) is still being
-/// written by another thread: the figure (gnuplot) and the CSV overlap.
+/// Writes <prefix>map.csv (the finished blocks, in grid order), <prefix>map.npy (the same rows
+/// and columns as a (poses, 7) float64 array in NumPy's .npy format, the doubles read back from
+/// the CSV text) and, for a complete map, locus.csv (det W changes sign) and
+/// coordinate_locus.csv (det E changes sign). `names`: the axes. `figure` (complete maps; may
+/// be empty) is called with the tables once the loci and the pixel file are written, while
+/// map.csv (the bulk: ~100 bytes a pose) and map.npy are still being written by two other
+/// threads: the figure (gnuplot) and the two tables overlap.
 MapTables write_map_tables(OutputDir& out, const singularity::MapSpec& spec,
                            const std::array<std::string, 2>& names,
                            const std::vector<nlohmann::json>& blocks, bool complete,
