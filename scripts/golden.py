@@ -8,6 +8,7 @@ within the relative tolerance of their file kind (TOLERANCE below, documented in
 No case argument reaches a shell: each case line is split with shlex and run as an argv list.
 """
 import argparse
+import array
 import csv
 import hashlib
 import json
@@ -152,6 +153,21 @@ def png_facts(name, path):
     return [(name, "png", "valid" if data.startswith(PNG) and len(data) > 64 else "INVALID")]
 
 
+def npy_facts(name, path):
+    """A NumPy .npy file of little-endian float64 (map.npy): its shape and its numbers."""
+    data = Path(path).read_bytes()
+    if not data.startswith(b"\x93NUMPY") or len(data) < 10:
+        return [(name, "npy", "INVALID")]
+    header_len = int.from_bytes(data[8:10], "little")
+    header = data[10:10 + header_len].decode("latin1").strip()
+    shape = re.search(r"'shape': \(([^)]*)\)", header)
+    values = array.array("d")
+    values.frombytes(data[10 + header_len:])
+    facts = [(name, "npy_header", re.sub(r"\s+", " ", header)),
+             (name, "npy_shape", shape.group(1) if shape else "?")]
+    return facts + number_summary(name, list(values))
+
+
 def digest(out, exit_code):
     facts = [("-", "exit", exit_code)]
     for path in sorted(p for p in Path(out).rglob("*") if p.is_file()):
@@ -164,6 +180,8 @@ def digest(out, exit_code):
             facts += json_facts(name, path, out)
         elif path.suffix == ".png":
             facts += png_facts(name, path)
+        elif path.suffix == ".npy":
+            facts += npy_facts(name, path)
         elif path.suffix == ".bin":
             facts.append((name, "bytes", path.stat().st_size))
         else:
