@@ -3,7 +3,6 @@
 // the executor itself is exec/ (asmc/exec/executor.hpp).
 #include "asmc/app/distributed.hpp"
 
-#include <fstream>
 #include <iostream>
 #include <system_error>
 
@@ -28,42 +27,17 @@ namespace {
 
 }  // namespace
 
-void write_checkpoint(OutputDir& out, const std::string& fp, const json& state,
-                      const std::string& prefix) {
-  json j;
-  j["fingerprint"] = fp;
-  j["state"] = state;
-  std::ofstream(out.file(prefix + "checkpoint.json")) << j.dump() << "\n";
-}
-
-json load_checkpoint(const fs::path& dir, const std::string& fp) {
-  const fs::path file = dir / "checkpoint.json";
-  if (!fs::is_regular_file(file))
-    throw InputError(file.string(), "--resume: no checkpoint here (nothing to resume)");
-  json j;
+exec::Units load_checkpoint(const fs::path& dir, const std::string& fp, std::size_t n) {
   try {
-    std::ifstream in(file);
-    j = json::parse(in);
-  } catch (const std::exception& e) {
-    throw InputError(file.string(), std::string("--resume: unreadable checkpoint: ") + e.what());
+    return exec::read_checkpoint_units(dir / "checkpoint.json", fp, n);
+  } catch (const exec::CheckpointError& e) {
+    throw InputError(e.where(), e.what());
   }
-  if (!j.contains("fingerprint") || j["fingerprint"] != fp || !j.contains("state"))
-    throw InputError(file.string() + ": fingerprint",
-                     "--resume: the checkpoint belongs to other inputs (file, scenario or --set)");
-  return j["state"];
-}
-
-std::vector<json> load_checkpoint(const fs::path& dir, const std::string& fp, std::size_t n) {
-  const json r = load_checkpoint(dir, fp);
-  if (!r.is_array() || r.size() != n)
-    throw InputError((dir / "checkpoint.json").string() + ": state",
-                     "--resume: expected " + std::to_string(n) + " entries");
-  return r.get<std::vector<json>>();
 }
 
 int commit_resumable(OutputDir& out, bool complete, const std::string& fp,
                      const std::vector<json>& units, const std::string& command) {
-  if (!complete) write_checkpoint(out, fp, units);
+  if (!complete) write_checkpoint_as(out, fp, units);
   return commit_resumable(out, complete, command);
 }
 

@@ -952,7 +952,7 @@ nlohmann::json run_verify(const VerifyProblem& problem, OutputDir& out, const st
   options.mpi = !P.options.local;
   options.interruptible = P.options.interruptible;
   if (P.options.resume)
-    options.resume = ly::bnb_state_from_json(load_checkpoint(P.options.out / prefix, fp));
+    options.resume = load_checkpoint_as<ly::BnbState>(P.options.out / prefix, fp);
   Progress progress("asmc verify: boxes", static_cast<std::size_t>(P.problem.settings.max_boxes),
                     P.options.local || mpi_ranks().root());
   if (progress.shown())
@@ -968,7 +968,7 @@ nlohmann::json run_verify(const VerifyProblem& problem, OutputDir& out, const st
   report["partial"] = run.interrupted;
   if (run.interrupted) {  // the finished part only; the checkpoint holds the rest
     report["verdict"] = "partial";
-    write_checkpoint(out, fp, ly::bnb_state_json(run.state), prefix);
+    write_checkpoint_as(out, fp, run.state, prefix);
   }
   if (r.counterexample) write_counterexample(P, *r.counterexample, out, prefix, report);
   {

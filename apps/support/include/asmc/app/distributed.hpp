@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "asmc/app/output_dir.hpp"
+#include "asmc/common/errors.hpp"
+#include "asmc/exec/checkpoint.hpp"
 #include "asmc/exec/executor.hpp"
 
 namespace asmc::app {
@@ -28,15 +30,30 @@ using exec::run_parallel;
 using exec::test_interrupt_tick;
 using exec::worker_threads;
 
-/// Checkpoint of a run in its --out folder: the inputs' fingerprint and the state so far.
-/// load_checkpoint returns the state or throws InputError when the checkpoint is missing or
-/// belongs to other inputs; the second form expects an array of n entries (null: not done).
-/// `prefix`: a subfolder of the --out folder ("verify/<id>/"), "" for the folder itself.
-void write_checkpoint(OutputDir& out, const std::string& fingerprint, const nlohmann::json& state,
-                      const std::string& prefix = "");
-nlohmann::json load_checkpoint(const std::filesystem::path& dir, const std::string& fingerprint);
-std::vector<nlohmann::json> load_checkpoint(const std::filesystem::path& dir,
-                                            const std::string& fingerprint, std::size_t n);
+/// Checkpoint of a run in its --out folder (exec/checkpoint.hpp): the inputs' fingerprint and
+/// the state so far, typed (exec::CheckpointCodec<T>; JSON, exec::Units, lyapunov's
+/// BnbState). Errors (missing, unreadable, other inputs, wrong size) are InputError naming the
+/// file and key. `prefix`: a subfolder of the --out folder ("verify/<id>/"), "" for the folder.
+template <class T>
+void write_checkpoint_as(OutputDir& out, const std::string& fingerprint, const T& state,
+                         const std::string& prefix = "") {
+  try {
+    exec::write_checkpoint(out.file(prefix + "checkpoint.json"), fingerprint, state);
+  } catch (const exec::CheckpointError& e) {
+    throw InputError(e.where(), e.what());
+  }
+}
+template <class T>
+T load_checkpoint_as(const std::filesystem::path& dir, const std::string& fingerprint) {
+  try {
+    return exec::read_checkpoint<T>(dir / "checkpoint.json", fingerprint);
+  } catch (const exec::CheckpointError& e) {
+    throw InputError(e.where(), e.what());
+  }
+}
+/// The units of run_distributed, exactly n of them (null: not done).
+exec::Units load_checkpoint(const std::filesystem::path& dir, const std::string& fingerprint,
+                            std::size_t n);
 
 /// The end of an interruptible run: a partial one (complete = false) also stages its
 /// checkpoint; then the outputs are committed, and a complete run removes a checkpoint left
