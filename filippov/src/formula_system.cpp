@@ -145,9 +145,9 @@ class FormulaSystem final : public DiscontinuousSystem {
       for (int i = 0; i < n_; ++i) dx(i) = pieces_[pattern][i].eval<double>(span(), stack_);
       return;
     }
-    Vec lambda(k_);
-    for (int j = 0; j < k_; ++j) lambda(j) = (pattern >> j) & 1u ? 1.0 : 0.0;
-    blended_field(t, x, lambda, dx, nullptr);
+    corner_.resize(k_);  // the pattern's corner of the weights, no allocation per call
+    for (int j = 0; j < k_; ++j) corner_(j) = (pattern >> j) & 1u ? 1.0 : 0.0;
+    blended_field(t, x, corner_, dx, nullptr);
   }
   void blended_field(double t, const Vec& x, const Vec& lambda, Vec& dx, Mat* dfdl) const override {
     if (f_.empty()) DiscontinuousSystem::blended_field(t, x, lambda, dx, dfdl);
@@ -202,7 +202,7 @@ class FormulaSystem final : public DiscontinuousSystem {
   bool affine_ = false, moving_ = false;
   // evaluation workspace (the system is used by one integrator at a time)
   mutable std::vector<double> vars_, stack_;
-  mutable Vec du_;
+  mutable Vec du_, corner_;
 };
 
 }  // namespace
