@@ -64,3 +64,28 @@ TEST_CASE("trust: --set text that is not UTF-8 is refused (exit 2, nothing writt
   INFO(r.output);
   CHECK(r.exit_code == 0);
 }
+
+TEST_CASE("trust: every scenario fuzz regression input is refused cleanly (exit 2, the key named)",
+          "[apps][trust]") {
+  // proofs_tests/fuzz/scenario/<name>.toml: its comment says "now exit 2 naming <key>."
+  const auto base = asmc_test::scratch_dir("trust-fuzz-scenario");
+  int n = 0;
+  for (const auto& f : fs::directory_iterator(asmc_test::source("proofs_tests/fuzz/scenario"))) {
+    if (f.path().filename().string()[0] == '.') continue;
+    const auto out = base / f.path().stem();
+    const auto r = asmc_test::run_argv(
+        {"simulate", f.path().string(), "--out", out.string(), "--no-figure"}, {}, base);
+    INFO(f.path().string() << "\n" << r.output);
+    CHECK(r.exit_code == 2);
+    const std::string text = asmc_test::read_file(f.path()), tag = "now exit 2 naming ";
+    const auto at = text.find(tag);
+    REQUIRE(at != std::string::npos);
+    std::string key = text.substr(at + tag.size(),
+                                  text.find_first_of(" \n", at + tag.size()) - (at + tag.size()));
+    if (!key.empty() && key.back() == '.') key.pop_back();
+    CHECK(r.output.find(f.path().string() + ": " + key + ":") != std::string::npos);
+    CHECK_FALSE(fs::exists(out));
+    ++n;
+  }
+  CHECK(n >= 1);
+}

@@ -213,8 +213,11 @@ Scenario load_scenario(const std::filesystem::path& file,
   const int n = sc.plant->dof();
 
   const TomlSection init = root.section("initial");
+  // both read before the comma initializer: a refusal thrown inside it would unwind through
+  // its destructor, which asserts on the missing coefficients (fuzz finding, docs/trust.md)
+  const Eigen::VectorXd x1 = init.vector("x1", n), x2 = init.vector("x2", Eigen::VectorXd::Zero(n));
   sc.x0.resize(2 * n);
-  sc.x0 << init.vector("x1", n), init.vector("x2", Eigen::VectorXd::Zero(n));
+  sc.x0 << x1, x2;
 
   if (auto d = root.optional_section("disturbance"))
     sc.disturbance = read_disturbance(*d, n, &sc.disturbance_bound);
