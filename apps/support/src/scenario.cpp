@@ -141,10 +141,16 @@ HexapodParameters read_hexapod_parameters(const TomlSection& t, bool singular_ho
     const bool singular_ok = p.geometry.allow_singular_home;
     p.geometry = make_semi_regular_hexapod(g, t.where("geometry"), singular_ok);
   } else if (geometry == "custom") {
-    p.geometry.base = t.matrix("base_joints", 3).transpose();
-    p.geometry.platform = t.matrix("platform_joints", 3).transpose();
-    if (p.geometry.base.cols() != 6) t.fail("base_joints", "expected 6 joints");
-    if (p.geometry.platform.cols() != 6) t.fail("platform_joints", "expected 6 joints");
+    // checked before the fixed 3 x 6 matrices take them: assigning 8 joints wrote past their
+    // 18 entries where asserts are off (fuzz finding, docs/trust.md)
+    const Eigen::MatrixXd base = t.matrix("base_joints", 3),
+                          platform = t.matrix("platform_joints", 3);
+    if (base.rows() != 6)
+      t.fail("base_joints", "expected 6 joints, got " + std::to_string(base.rows()));
+    if (platform.rows() != 6)
+      t.fail("platform_joints", "expected 6 joints, got " + std::to_string(platform.rows()));
+    p.geometry.base = base.transpose();
+    p.geometry.platform = platform.transpose();
     p.geometry.home_position = t.vector("home_position", Eigen::VectorXd(Eigen::Vector3d::Zero()));
     p.geometry.validate(t.where("geometry"));
   }
