@@ -14,22 +14,11 @@
 #include <vector>
 
 #include "asmc/common/npy.hpp"
-#include "asmc_test/cli.hpp"
+#include "asmc_test/spawn.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
-
-asmc_test::CliResult run_command(const std::string& cmd) {
-  asmc_test::CliResult r;
-  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  char buf[4096];
-  while (fgets(buf, sizeof buf, pipe) != nullptr) r.output += buf;
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
 
 /// A python3 that imports numpy: $ASMC_PYTHON, else python3 on PATH, else the system's (a
 /// pyenv python3 first on PATH may lack numpy).
@@ -37,17 +26,18 @@ std::string numpy_python() {
   std::vector<std::string> candidates{"python3", "/usr/bin/python3"};
   if (const char* env = std::getenv("ASMC_PYTHON")) candidates.insert(candidates.begin(), env);
   for (const auto& py : candidates)
-    if (run_command(py + " -c 'import numpy'").exit_code == 0) return py;
+    if (asmc_test::run_program({py, "-c", "import numpy"}).exit_code == 0) return py;
   FAIL("no python3 with numpy (set ASMC_PYTHON)");
   return "";
 }
 
-/// `python3 script args` with the script's text in a file of `dir`; stdout and stderr.
+/// `python3 script arg` (an argument vector, no shell) with the script's text in a file of `dir`;
+/// stdout and stderr.
 asmc_test::CliResult run_python(const fs::path& dir, const std::string& script,
-                                const std::string& args) {
+                                const std::string& arg) {
   const fs::path file = dir / "check.py";
   std::ofstream(file) << script;
-  return run_command(numpy_python() + " " + file.string() + " " + args);
+  return asmc_test::run_program({numpy_python(), file.string(), arg});
 }
 
 void write_array(const fs::path& file, const std::vector<double>& values, std::size_t cols) {

@@ -17,16 +17,14 @@
 
 namespace asmc_test {
 
-/// Runs ASMC_EXE with `args`, environment `env` ("NAME=value"; empty: this process's), in
-/// `cwd` (empty: this process's); stdout and stderr together in the result.
-inline CliResult run_argv(const std::vector<std::string>& args,
-                          const std::vector<std::string>& env = {},
-                          const std::filesystem::path& cwd = {}) {
+/// Runs the program all[0] (searched on PATH when it has no '/') with the arguments all[1..],
+/// environment `env` ("NAME=value"; empty: this process's), in `cwd` (empty: this
+/// process's); stdout and stderr together in the result; exit code -1 if it did not start.
+inline CliResult run_program(std::vector<std::string> all, const std::vector<std::string>& env = {},
+                             const std::filesystem::path& cwd = {}) {
   const auto log = std::filesystem::path(ASMC_BINARY_DIR) / "test-scratch" /
                    (".spawn-" + std::to_string(::getpid()) + ".log");
   std::filesystem::create_directories(log.parent_path());
-  std::vector<std::string> all{ASMC_EXE};
-  all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv, envp;
   for (auto& a : all) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -43,8 +41,9 @@ inline CliResult run_argv(const std::vector<std::string>& args,
   CliResult r;
   pid_t pid = 0;
   const int err =
-      posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), env.empty() ? environ : envp.data());
+      posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), env.empty() ? environ : envp.data());
   posix_spawn_file_actions_destroy(&fa);
+  r.exit_code = -1;
   if (err != 0) return r;
   int status = 0;
   waitpid(pid, &status, 0);
@@ -52,6 +51,15 @@ inline CliResult run_argv(const std::vector<std::string>& args,
   r.output = read_file(log);
   std::filesystem::remove(log);
   return r;
+}
+
+/// Runs ASMC_EXE with `args` (run_program).
+inline CliResult run_argv(const std::vector<std::string>& args,
+                          const std::vector<std::string>& env = {},
+                          const std::filesystem::path& cwd = {}) {
+  std::vector<std::string> all{ASMC_EXE};
+  all.insert(all.end(), args.begin(), args.end());
+  return run_program(std::move(all), env, cwd);
 }
 
 /// Runs ASMC_EXE with `args` in `cwd` on a pseudo-terminal (stdin, stdout and stderr are
