@@ -65,7 +65,8 @@ std::string run_singularity_maps(const std::vector<SingularityMapSpec>& specs, O
   md << "\n## Singularity maps (`asmc singularity map`)\n\n"
      << "Each map computed by the singularity library (asmc::singularity::compute_map_rows, "
         "docs/singularity.md) over a 2-D slice of the pose space; data under "
-        "`singularity/<id>/` (map.csv, map.npy, locus.csv, coordinate_locus.csv, summary.json).\n\n";
+        "`singularity/<id>/` (map.csv, map.npy, locus.csv, coordinate_locus.csv, "
+        "summary.json).\n\n";
   for (const auto& s : specs) {
     const std::string prefix = "singularity/" + s.id + "/";
     const Hexapod h(s.params);
