@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // `asmc compare` on the example scenario: the outputs of docs/filippov.md with the values
 // derived by hand (quadratic example), and bad input -> exit 2, nothing written.
-#include <sys/wait.h>
-
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -11,15 +9,14 @@
 #include <sstream>
 #include <string>
 
+#include "asmc_test/cli.hpp"
 #include "asmc_test/rc.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 int run(const std::string& args) {
-  const std::string cmd = std::string(ASMC_EXE) + " " + args + " > /dev/null 2>&1";
-  const int st = std::system(cmd.c_str());
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return asmc_test::run_asmc(args).exit_code;
 }
 nlohmann::json read_json(const fs::path& p) {
   std::ifstream in(p);
@@ -93,15 +90,9 @@ TEST_CASE("asmc compare: bad formula -> exit 2, file, key and column, no output"
     f << "[system]\nstates = [\"x\"]\nsurfaces = [\"x\"]\nfield = [\"u + y\"]\n"
       << "[[inputs]]\nname = \"u\"\nminus = \"1\"\nplus = \"-1\"\n[run]\nx0 = [1.0]\nt_end = 1.0\n";
   }
-  const std::string cmd =
-      std::string(ASMC_EXE) + " compare " + scen.string() + " --out " + out.string() + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p != nullptr);
-  std::string msg;
-  char buf[512];
-  while (fgets(buf, sizeof buf, p)) msg += buf;
-  const int st = pclose(p);
-  CHECK(WEXITSTATUS(st) == 2);
+  const auto r = asmc_test::run_argv({"compare", scen.string(), "--out", out.string()});
+  const std::string& msg = r.output;
+  CHECK(r.exit_code == 2);
   CHECK(msg.find("bad.toml: system.field[0]: column 5: unknown symbol 'y'") != std::string::npos);
   CHECK(!fs::exists(out / "summary.json"));
   // an unknown key is refused too

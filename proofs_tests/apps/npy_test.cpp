@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "asmc/common/npy.hpp"
-#include "asmc_test/spawn.hpp"
+#include "asmc_test/cli.hpp"
 
 namespace fs = std::filesystem;
 

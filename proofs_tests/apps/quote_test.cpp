@@ -136,6 +136,27 @@ TEST_CASE("trust: csv_field reads back as one field", "[apps][trust][quote]") {
   CHECK(asmc::app::csv_field("a\nb") == "\"a\nb\"");
 }
 
+TEST_CASE("trust: shell_quoted is read back by sh as one word and expands nothing",
+          "[apps][trust][quote]") {
+  const auto dir = asmc_test::scratch_dir("quote-shell");
+  const std::string marker = (dir / "MARKER").string();
+  // sh prints its one argument word between brackets: two words or an expansion show
+  const auto sh_word = [](const std::string& word) {
+    return asmc_test::run_program({"sh", "-c", "printf '[%s]' " + word}).output;
+  };
+  for (const std::string& text : {"$(touch " + marker + ")", "`touch " + marker + "`",
+                                  "a b; touch " + marker, std::string("it's"), std::string("")})
+    CHECK(sh_word(asmc::app::shell_quoted(text)) == "[" + text + "]");
+  CHECK_FALSE(fs::exists(marker));
+  CHECK(asmc::app::shell_quoted("/tmp/o-1/replay.toml") == "/tmp/o-1/replay.toml");
+  rc::prop("any text", [&] {
+    const std::string text = *hostile_text();
+    RC_ASSERT(sh_word(asmc::app::shell_quoted(text)) == "[" + text + "]");
+    RC_ASSERT(asmc_test::split_words(asmc::app::shell_quoted(text)) ==
+              std::vector<std::string>{text});
+  });
+}
+
 TEST_CASE("trust: integers are refused outside their range, --set keys without empty segments",
           "[apps][trust][toml]") {
   const auto doc = asmc::app::TomlDocument::parse("n = 4294967297\nm = -1\nk = 7\n", "i.toml");

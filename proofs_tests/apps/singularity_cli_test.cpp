@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The examples of docs/singularity.md, run through the built `asmc` binary (test_apps:
 // module tests do not depend on the binary).
-#include <sys/wait.h>
-
 #include <catch2/catch.hpp>
 #include <charconv>
 #include <cstdlib>
@@ -15,15 +13,14 @@
 
 #include "asmc/singularity/analyser.hpp"
 #include "asmc/singularity/map.hpp"
+#include "asmc_test/cli.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
 int run(const std::string& args) {
-  const std::string cmd = std::string(ASMC_EXE) + " " + args + " > /dev/null 2>&1";
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  return asmc_test::run_asmc(args).exit_code;
 }
 std::string scenario(const std::string& name) {
   return (fs::path(ASMC_SOURCE_DIR) / "scenarios" / "singularity" / name).string();

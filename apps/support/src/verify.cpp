@@ -891,10 +891,10 @@ void write_counterexample(const Problem& P, const ly::Counterexample& cx, Output
   std::ofstream f(out.file(prefix + "replay.toml"));
   f << replay_scenario(P, cx);
   const std::string scenario = (where / "replay.toml").string();
-  report["replay"] = {
-      {"scenario", scenario},
-      {"command", "asmc simulate " + scenario + " --out " + (where / "replay").string()},
-      {"what", P.replay->what}};
+  report["replay"] = {{"scenario", scenario},
+                      {"command", "asmc simulate " + shell_quoted(scenario) + " --out " +
+                                      shell_quoted((where / "replay").string())},
+                      {"what", P.replay->what}};
 }
 
 /// paving.dat and paving.png of a problem with two free variables.

@@ -1,49 +1,58 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-/// Running the built `asmc` binary from tests: exit code and captured stderr/stdout.
-#include <sys/wait.h>
-#include <array>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
+/// Running the built `asmc` binary from a command line written as one string, as in the docs:
+/// the string is split into words here (no shell sees it) and run with an argument vector.
+#include <stdexcept>
 #include <string>
+#include <vector>
+
+#include "asmc_test/spawn.hpp"
 
 namespace asmc_test {
 
-struct CliResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
+/// The words of `line` as a POSIX shell splits them, without expansions: blanks separate,
+/// '...' is literal, "..." keeps \" and \\ escapes, a backslash outside quotes escapes the next
+/// character. Redirections, pipes and $ are ordinary characters: nothing is interpreted.
+inline std::vector<std::string> split_words(const std::string& line) {
+  std::vector<std::string> words;
+  std::string word;
+  bool in_word = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (c == ' ' || c == '\t' || c == '\n') {
+      if (in_word) words.push_back(std::move(word));
+      word.clear();
+      in_word = false;
+      continue;
+    }
+    in_word = true;
+    if (c == '\'') {
+      const auto end = line.find('\'', i + 1);
+      if (end == std::string::npos) throw std::invalid_argument("unterminated ' in: " + line);
+      word.append(line, i + 1, end - i - 1);
+      i = end;
+    } else if (c == '"') {
+      for (++i; i < line.size() && line[i] != '"'; ++i) {
+        if (line[i] == '\\' && i + 1 < line.size() && (line[i + 1] == '"' || line[i + 1] == '\\'))
+          ++i;
+        word += line[i];
+      }
+      if (i >= line.size()) throw std::invalid_argument("unterminated \" in: " + line);
+    } else if (c == '\\' && i + 1 < line.size()) {
+      word += line[++i];
+    } else {
+      word += c;
+    }
+  }
+  if (in_word) words.push_back(std::move(word));
+  return words;
+}
 
-/// `env` ("NAME=value ...") is prepended to the command line (empty: none).
+/// Runs ASMC_EXE with the words of `args`; `env`: "NAME=value ..." added to this process's
+/// environment (empty: none).
 inline CliResult run_asmc(const std::string& args, const std::string& env = "") {
-  std::string cmd = env.empty() ? std::string(ASMC_EXE) : env + " " + ASMC_EXE;
-  cmd.append(" ").append(args).append(" 2>&1");
-  CliResult r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), static_cast<int>(buf.size()), pipe) != nullptr) r.output += buf.data();
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-/// A fresh empty directory under the build tree.
-inline std::filesystem::path scratch_dir(const std::string& name) {
-  const auto dir = std::filesystem::path(ASMC_BINARY_DIR) / "test-scratch" / name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
-inline std::string read_file(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
-inline std::filesystem::path source(const std::string& rel) {
-  return std::filesystem::path(ASMC_SOURCE_DIR) / rel;
+  return run_argv(split_words(args),
+                  env.empty() ? std::vector<std::string>{} : environment_with(split_words(env)));
 }
 
 }  // namespace asmc_test

@@ -13,9 +13,29 @@
 #include <string>
 #include <vector>
 
-#include "asmc_test/cli.hpp"
-
 namespace asmc_test {
+
+struct CliResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+inline std::string read_file(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+/// A fresh empty directory under the build tree.
+inline std::filesystem::path scratch_dir(const std::string& name) {
+  const auto dir = std::filesystem::path(ASMC_BINARY_DIR) / "test-scratch" / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+inline std::filesystem::path source(const std::string& rel) {
+  return std::filesystem::path(ASMC_SOURCE_DIR) / rel;
+}
 
 /// Runs the program all[0] (searched on PATH when it has no '/') with the arguments all[1..],
 /// environment `env` ("NAME=value"; empty: this process's), in `cwd` (empty: this

@@ -3,7 +3,8 @@
 /// \file
 /// One quoting function per output language (docs/trust.md). Every user string (a scenario's
 /// `name`, a property name, a path) that lands in a gnuplot script, a TOML file or a CSV file
-/// goes through these; JSON is written by nlohmann::json, which escapes by itself.
+/// goes through these (and a path shown in a command line, shell_quoted); JSON is written by
+/// nlohmann::json, which escapes by itself.
 #include <string>
 #include <string_view>
 
@@ -24,5 +25,11 @@ std::string toml_quoted(std::string_view text);
 /// A CSV field (RFC 4180): the text itself, or double-quoted with `"` doubled when it holds
 /// a comma, a quote, a newline or a carriage return.
 std::string csv_field(std::string_view text);
+
+/// A POSIX shell word for a command line shown to the user (report.json's replay command):
+/// the text itself when it holds only letters, digits and `_@%+=:,./-`, otherwise
+/// single-quoted with each `'` written '\'' ; the shell reads it back as the text and
+/// expands nothing of it.
+std::string shell_quoted(std::string_view text);
 
 }  // namespace asmc::app
