@@ -9,16 +9,24 @@
 # --set parsers (the TOML reader and printer). Any
 # sanitizer report fails the test that triggered it. CI (.ci/run) calls it after
 # scripts/test.sh.
+# `--libraries` builds every library module's tests (not the asmc binary) and runs them all:
+# the library tier under the sanitizers (about half an hour of CPU on 2 cores).
 # `--all` builds everything under the sanitizers and runs the whole suite (golden outputs
-# included; about an hour of CPU on 2 cores, so not in CI: docs/trust.md gives its last result).
-# Usage: scripts/sanitize.sh [--all] [extra ctest arguments]
+# included; about two hours of CPU on 2 cores). Neither is in CI: docs/trust.md gives their
+# last results.
+# Usage: scripts/sanitize.sh [--libraries | --all] [extra ctest arguments]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh
 TARGETS=(test_expr test_filippov test_control replay_formula replay_set_override)
 # ctest names "<module>: <case>" (docs/contributing.md); the subset, by value
 SUBSET='^(fuzz: replay (formula|set_override)|filippov: |expr: |control: )'
-if [ "${1:-}" = "--all" ]; then
+LIBRARIES=(exec model expr control filippov singularity sim lyapunov analysis)
+if [ "${1:-}" = "--libraries" ]; then
+  shift
+  TARGETS=("${LIBRARIES[@]/#/test_}" replay_formula replay_set_override)
+  SUBSET="^(($(IFS='|'; echo "${LIBRARIES[*]}")): |fuzz: replay (formula|set_override)$)"
+elif [ "${1:-}" = "--all" ]; then
   shift
   TARGETS=(all)
   SUBSET='.'
