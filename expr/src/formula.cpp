@@ -10,6 +10,7 @@
 #include <cctype>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
 #include "asmc/common/errors.hpp"
@@ -492,14 +493,91 @@ Expression Expression::sign_abs_normal_form() const {
   return Expression(impl);
 }
 
-bool Expression::is_zero() const {
+namespace {
+/// Bounds of the expressions that GiNaC's rational normalization is asked to decide zero for
+/// (docs/trust.md, "Bounded work and memory"): nested quotients make normal() exponential (a
+/// 132-character formula took 85 s, one more level over 2 minutes). Nodes of the expression
+/// tree, and the degree bound of rational_degree.
+constexpr std::size_t kNormalNodes = 1000;
+constexpr long kNormalDegree = 200;
+
+std::size_t node_count(const GiNaC::ex& e, std::size_t limit) {
+  std::size_t n = 0;
+  for (auto it = e.preorder_begin(); it != e.preorder_end() && n <= limit; ++it) ++n;
+  return n;
+}
+
+/// An upper bound of the degrees of numerator and denominator that normal() builds for e,
+/// other subexpressions (sin, abs, ...) counted as one symbol, saturated at `cap`.
+long rational_degree(const GiNaC::ex& e, long cap) {
+  if (GiNaC::is_a<GiNaC::numeric>(e)) return 0;
+  const bool sum = GiNaC::is_exactly_a<GiNaC::add>(e);
+  if (sum || GiNaC::is_exactly_a<GiNaC::mul>(e)) {
+    long d = 0;
+    for (const auto& op : e) d = std::min(d + rational_degree(op, cap), cap);
+    return d;
+  }
+  if (GiNaC::is_exactly_a<GiNaC::power>(e) && e.op(1).info(GiNaC::info_flags::integer)) {
+    const long n = std::abs(GiNaC::ex_to<GiNaC::numeric>(e.op(1)).to_long());
+    const long d = rational_degree(e.op(0), cap);
+    return d == 0 ? 0 : (n >= cap / d ? cap : n * d);
+  }
+  long inner = 0;  // an atom for normal(), whose arguments it normalizes too
+  for (const auto& op : e) inner = std::max(inner, rational_degree(op, cap));
+  return std::max(inner, 1L);
+}
+
+/// The degree of e as a polynomial in s whose coefficients are free of s, saturated at 2;
+/// -1 when s is inside a function, a denominator or an exponent. 0 or 1: e = a + b s.
+int degree_in(const GiNaC::ex& e, const GiNaC::ex& s) {
+  if (!e.has(s)) return 0;
+  if (e.is_equal(s)) return 1;
+  const bool sum = GiNaC::is_exactly_a<GiNaC::add>(e);
+  if (sum || GiNaC::is_exactly_a<GiNaC::mul>(e)) {
+    int d = 0;
+    for (const auto& op : e) {
+      const int k = degree_in(op, s);
+      if (k < 0) return -1;
+      d = std::min(sum ? std::max(d, k) : d + k, 2);
+    }
+    return d;
+  }
+  // GiNaC has already folded exponents 0 and 1: s in the base of a power n >= 2
+  if (GiNaC::is_exactly_a<GiNaC::power>(e) && e.op(1).info(GiNaC::info_flags::nonnegint))
+    return degree_in(e.op(0), s) < 0 ? -1 : 2;
+  return -1;
+}
+
+/// Whether e simplifies to 0 (structurally, else by normal() within the bounds); nullopt
+/// when it is beyond them.
+std::optional<bool> zero_within_bounds(const GiNaC::ex& e) {
+  if (e.is_zero()) return true;
+  if (node_count(e, kNormalNodes) > kNormalNodes ||
+      rational_degree(e, kNormalDegree + 1) > kNormalDegree)
+    return std::nullopt;
+  return GiNaC::normal(e).is_zero();
+}
+}  // namespace
+
+std::optional<bool> Expression::decide_zero() const {
   GinacLock lock(ginac_mutex());
-  return GiNaC::normal(impl_->e).is_zero();
+  return zero_within_bounds(impl_->e);
+}
+
+bool Expression::is_zero() const {
+  if (const auto zero = decide_zero()) return *zero;
+  throw InputError(impl_->where, "too large to simplify symbolically (over " +
+                                     std::to_string(kNormalNodes) + " terms or degree " +
+                                     std::to_string(kNormalDegree) +
+                                     " after differentiation): write it in a simpler form");
 }
 
 bool Expression::is_affine_in(const std::string& symbol) const {
   GinacLock lock(ginac_mutex());
-  return GiNaC::normal(impl_->e.diff(symbol_of(*impl_, symbol), 2)).is_zero();
+  const GiNaC::realsymbol& s = symbol_of(*impl_, symbol);
+  const int degree = degree_in(impl_->e, s);
+  if (degree == 0 || degree == 1) return true;  // a + b s, a and b free of s
+  return zero_within_bounds(impl_->e.diff(s, 2)).value_or(false);
 }
 
 bool Expression::depends_on(const std::string& symbol) const {
@@ -534,7 +612,7 @@ bool is_jointly_affine(const std::vector<Expression>& exprs,
   for (const auto& e : exprs)
     for (const auto& a : inputs)
       for (const auto& b : inputs)
-        if (!e.diff(a).diff(b).is_zero()) return false;
+        if (!e.diff(a).diff(b).decide_zero().value_or(false)) return false;
   return true;
 }
 

@@ -8,11 +8,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "asmc/common/errors.hpp"
 #include "asmc/expr/formula.hpp"
+#include "asmc_test/rc.hpp"
 
 using asmc::expr::Expression;
 
@@ -81,4 +83,59 @@ TEST_CASE("formula: exponents, exact powers and constants are bounded", "[formul
   const auto q = Expression::parse("x1^1000", kSymbols, w).compile();
   CHECK(q.eval<double>(std::vector<double>{1.0 + 1.0 / 1024, 0, 0, 0, 0}) ==
         Approx(std::exp(1000 * std::log1p(1.0 / 1024))).epsilon(1e-12));
+}
+
+namespace {
+/// `levels` nested quotients of squares around abs(v^2 + v/(x2 + 1)): GiNaC's normal() of
+/// the second derivative in v = u took 0.01 s, 0.3 s and 85 s for 1, 2 and 3 levels (a
+/// fuzz_formula finding of 2026-12-24 had the same shape, 120 characters).
+std::string nested_quotients(int levels, const std::string& v = "u") {
+  std::string f = "abs(" + v + "^2 + " + v + "/(x2 + 1))";
+  for (int k = 0; k < levels; ++k)
+    f = "exp(-t)*abs(" + v + "^2 + " + v + "/(" + f + " - (11 + x1^2))^2)";
+  return f;
+}
+}  // namespace
+
+TEST_CASE("formula: affinity is decided structurally, or symbolically within bounds",
+          "[formula][expr][trust]") {
+  const std::string w = "s.toml: system.field[0]";
+  const auto affine = [&](const std::string& text) {
+    return Expression::parse(text, kSymbols, w).is_affine_in("u");
+  };
+  // a + b u with a, b free of u: decided by the structure, whatever a and b are
+  CHECK(affine(nested_quotients(4, "k") + "*x1 + u*sin(" + nested_quotients(4, "k") + ")"));
+  CHECK(affine("u*(x1 + 1)^3/(x2^2 + 1) - 3*u + exp(x1)"));
+  // affine only after cancellation: GiNaC's normalization of the second derivative
+  CHECK(affine("(u + 1)^2 - u^2 + x1*u"));
+  CHECK(affine("u*(x1 + u)/(x1 + u)"));
+  CHECK_FALSE(affine("u^2 + x1"));
+  CHECK_FALSE(affine("x1/u"));
+  CHECK_FALSE(affine("x1*sin(u)"));
+  // beyond the bounds: not shown affine (the general construction is taken), at once
+  for (int levels : {3, 4, 8}) {
+    INFO(levels);
+    const auto e = Expression::parse(nested_quotients(levels), kSymbols, w);
+    CHECK_FALSE(e.is_affine_in("u"));
+    CHECK_FALSE(e.diff("u").diff("u").decide_zero().has_value());
+    CHECK_THROWS_WITH(e.diff("u").diff("u").is_zero(),
+                      Catch::Matchers::StartsWith(w + ": too large to simplify symbolically"));
+  }
+  CHECK(Expression::parse(nested_quotients(1), kSymbols, w).diff("u").decide_zero() ==
+        std::optional<bool>(false));
+}
+
+TEST_CASE("formula: (2.1) a random a + b u is affine in u, adding c u^2 makes it not",
+          "[formula][expr]") {
+  const std::vector<std::string> pieces = {
+      "x1", "sin(x2)", "exp(-t)*x1", "abs(x1 - k)", "1/(1 + x2^2)", "k^3", "sqrt(1 + x1^2)"};
+  rc::prop("any a, b, c != 0", [&] {
+    const auto piece = [&] { return pieces[*rc::gen::inRange<std::size_t>(0, pieces.size())]; };
+    const int c = *rc::gen::nonZero<int>();
+    const std::string a = piece() + " + " + piece(), b = piece() + "*" + piece();
+    const std::string lin = "(" + a + ") + (" + b + ")*u";
+    RC_ASSERT(Expression::parse(lin, kSymbols, "p").is_affine_in("u"));
+    RC_ASSERT(!Expression::parse(lin + " + " + std::to_string(c) + "*u^2", kSymbols, "p")
+                   .is_affine_in("u"));
+  });
 }

@@ -34,6 +34,7 @@
 /// interval.hpp first for intervals).
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -138,9 +139,16 @@ class Expression {
   /// |sigma| (rho - k + sign(sigma) xi), whose interval enclosure is <= 0 where k > rho + |xi|.
   /// A symbol that also appears inside sin, exp, ... is left as it is.
   Expression sign_abs_normal_form() const;
-  /// True when the expression simplifies to 0.
+  /// True when the expression simplifies to 0 (GiNaC's rational normalization decides);
+  /// InputError naming the formula's key when it is too large for that (decide_zero).
   bool is_zero() const;
-  /// True when the second derivative in `symbol` is identically zero (GiNaC decides).
+  /// Whether the expression simplifies to 0, or nullopt when it is beyond the bounds of
+  /// symbolic normalization (about 1000 nodes or degree 200: docs/trust.md, "Bounded work").
+  std::optional<bool> decide_zero() const;
+  /// True when shown affine in `symbol`: structurally a + b symbol with a, b free of it, or
+  /// its second derivative in `symbol` simplifies to 0 within decide_zero's bounds. False:
+  /// not affine, or not shown within the bounds (callers then take the general, non-affine
+  /// construction, which is valid for affine expressions too).
   bool is_affine_in(const std::string& symbol) const;
   /// True when the expression does not depend on `symbol`.
   bool depends_on(const std::string& symbol) const;
@@ -157,8 +165,9 @@ class Expression {
   std::shared_ptr<const Impl> impl_;
 };
 
-/// True when every formula of `exprs` has a zero second derivative with respect to each
-/// pair of the symbols `inputs` (jointly affine: f = a(x) + B(x) u).
+/// True when every formula of `exprs` is shown to have a zero second derivative with respect
+/// to each pair of the symbols `inputs` (jointly affine: f = a(x) + B(x) u); false when one
+/// is not, or is beyond decide_zero's bounds.
 bool is_jointly_affine(const std::vector<Expression>& exprs,
                        const std::vector<std::string>& inputs);
 
