@@ -3,7 +3,9 @@
 #include "asmc/lyapunov/problems.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <type_traits>
@@ -18,11 +20,64 @@
 namespace asmc::lyapunov {
 namespace {
 
+using SmallAD = IntervalAutoDiffN<kSmallGradient>;
+
+std::uint64_t next_factory_id() {
+  static std::atomic<std::uint64_t> last{0};
+  return ++last;
+}
+
+/// m as AutoDiff constants with `variables` zero derivatives (-1: none, Eigen's first
+/// operation with a variable sizes them).
+MatN<SmallAD> ad_constants(const MatN<double>& m, Eigen::Index variables) {
+  MatN<SmallAD> out = m.cast<SmallAD>();
+  if (variables >= 0)
+    for (Eigen::Index j = 0; j < out.cols(); ++j)
+      for (Eigen::Index i = 0; i < out.rows(); ++i) out(i, j).derivatives().setZero(variables);
+  return out;
+}
+
+/// The linear plant in the box's scalar, without casting its coefficients per call (a cast
+/// built three 6 x 6 MatN of the scalar; issue 17). The double and Interval plants are cast
+/// once and shared. Eigen's AutoDiff arithmetic writes into its operands (make_coherent
+/// resizes a constant's empty derivatives to the variables' number), so the in-place AutoDiff
+/// plant is kept per thread instead, for the box's number of variables, built with those zero
+/// derivatives already (the values the per-call cast took at its first operation, so nothing
+/// writes into it after); other AutoDiff scalars are cast per call.
 struct LinearFactory {
   MatN<double> K, B, G;
+  LinearAffinePlant plant{K, B, G};
+  LinearAffinePlantTpl<Interval> interval = plant.cast<Interval>();
+  // these coefficients (a copy shares them): the key of the per-thread AutoDiff plant
+  std::uint64_t id = next_factory_id();
+
   template <class S>
-  LinearAffinePlantTpl<S> operator()(const Eigen::Matrix<S, Eigen::Dynamic, 1>&) const {
-    return LinearAffinePlantTpl<S>(K.cast<S>(), B.cast<S>(), G.cast<S>());
+  decltype(auto) operator()(const Eigen::Matrix<S, Eigen::Dynamic, 1>& params) const {
+    if constexpr (std::is_same_v<S, double>)
+      return (plant);
+    else if constexpr (std::is_same_v<S, Interval>)
+      return (interval);
+    else if constexpr (std::is_same_v<S, SmallAD>)
+      return in_place_ad(params.size() > 0 ? params(0).derivatives().size() : -1);
+    else
+      return plant.cast<S>();
+  }
+
+  /// This thread's AutoDiff plant for boxes of `variables` variables.
+  const LinearAffinePlantTpl<SmallAD>& in_place_ad(Eigen::Index variables) const {
+    struct Slot {
+      std::uint64_t id = 0;
+      Eigen::Index variables = -1;
+      LinearAffinePlantTpl<SmallAD> plant{MatN<SmallAD>(), MatN<SmallAD>(), MatN<SmallAD>()};
+    };
+    thread_local Slot slot;
+    if (slot.id != id || slot.variables != variables) {
+      slot.plant = LinearAffinePlantTpl<SmallAD>(
+          ad_constants(K, variables), ad_constants(B, variables), ad_constants(G, variables));
+      slot.id = id;
+      slot.variables = variables;
+    }
+    return slot.plant;
   }
 };
 struct TssFactory {

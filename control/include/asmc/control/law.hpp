@@ -15,6 +15,7 @@
 /// runs is `LawController<Law>` (law_controller.hpp): the same member functions, nothing
 /// re-derived. The verifier (lyapunov/) instantiates the same structs with Interval and
 /// AutoDiff.
+#include <concepts>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -66,15 +67,42 @@ LawPoint<Scalar> make_law_point(const Law& law, const PlantModel& plant, VecN<Sc
   return p;
 }
 
-/// g^{-1} v, the solve of every law that inverts the input matrix. In double a diagonal g
-/// (every off-diagonal entry exactly 0, as the TSS's D^{-1} and a diagonal linear plant) is
-/// divided through, with no LU factorization per call (issue 17); otherwise, and in the
-/// verifier's scalars, PartialPivLU.
+/// Whether g^{-1} v is v divided through g's diagonal, exactly what PartialPivLU computes:
+/// g is square with every off-diagonal entry exactly 0 (`exactly_zero`: in double, an
+/// interval [0, 0], an AutoDiff over intervals of value [0, 0] with zero derivatives) and, in
+/// the verifier's scalars, every diagonal entry certainly non-zero (LU then pivots on the
+/// diagonal and eliminates nothing). Scalars without `exactly_zero` always go through LU.
+template <class Scalar>
+bool divides_through_diagonal(const MatN<Scalar>& g) {
+  if constexpr (!requires(const Scalar& x) {
+                  { exactly_zero(x) } -> std::convertible_to<bool>;
+                }) {
+    return false;
+  } else {
+    if (g.rows() != g.cols()) return false;
+    for (Eigen::Index j = 0; j < g.cols(); ++j)
+      for (Eigen::Index i = 0; i < g.rows(); ++i) {
+        const Scalar& x = g(i, j);
+        const bool pivot_ok = std::is_same_v<Scalar, double> || certainly(is_positive(x)) ||
+                              certainly(is_negative(x));
+        if (i != j ? !exactly_zero(x) : !pivot_ok) return false;
+      }
+    return true;
+  }
+}
+
+/// g^{-1} v, the solve of every law that inverts the input matrix. A diagonal g (the TSS's
+/// D^{-1}, a diagonal linear plant, every plant of one degree of freedom with g away from 0:
+/// `divides_through_diagonal`) is divided through, in every scalar, with no LU factorization
+/// and no copy of g per call (issue 17); otherwise PartialPivLU.
 template <class Scalar>
 VecN<Scalar> solve_input_matrix(const MatN<Scalar>& g, const VecN<Scalar>& v) {
-  if constexpr (std::is_same_v<Scalar, double>) {
-    const MatN<double> off = g - MatN<double>(g.diagonal().asDiagonal());
-    if (g.rows() == g.cols() && (off.array() == 0.0).all()) return v.cwiseQuotient(g.diagonal());
+  if (divides_through_diagonal(g)) {
+    VecN<Scalar> x = v;
+    // LU's back substitution; the pivot is copied because AutoDiff's division may resize
+    // a constant operand's empty derivatives in place (g stays untouched, as under LU)
+    for (Eigen::Index i = 0; i < x.size(); ++i) x(i) /= Scalar(g(i, i));
+    return x;
   }
   return g.partialPivLu().solve(v);
 }

@@ -61,7 +61,7 @@ struct AdaptiveConditionMargins {
   template <class S>
   VecN<S> uncancelled(const VecN<S>& x1, const VecN<S>& x2,
                       const Eigen::Matrix<S, Eigen::Dynamic, 1>& params) const {
-    const auto pl = plant(params);
+    const auto& pl = plant(params);
     return law<S>().uncancelled(LawPoint<S>{x1, x2, {}, S(0), pl.drift(x1, x2, S(0)), {}});
   }
 

@@ -55,7 +55,7 @@ struct ObserverStorageMargins {
     const VecN<S> x1 = x1h + e1, x2 = x2h + e2;
     VecZ<S> z(2 * n);
     z << x1h, x2h;
-    const auto pl = plant(Eigen::Matrix<S, Eigen::Dynamic, 1>());
+    const auto& pl = plant(Eigen::Matrix<S, Eigen::Dynamic, 1>());
     const S t(0);
     const LawPoint<S> p = make_law_point(l, pl, x1, x2, z, t);
     const VecN<S> u = l.control_at(p, l.switching(p), e1);  // e1: the variable (see the law)

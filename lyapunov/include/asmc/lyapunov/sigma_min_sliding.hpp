@@ -178,7 +178,7 @@ struct SigmaMinSlidingMargins {
 
   /// The law's model at the parameters P (the true plant unless the factory separates them).
   template <class S>
-  auto law_model(const Eigen::Matrix<S, Eigen::Dynamic, 1>& P) const {
+  decltype(auto) law_model(const Eigen::Matrix<S, Eigen::Dynamic, 1>& P) const {
     if constexpr (has_law_plant)
       return plant.template law_plant<S>();
     else
@@ -243,8 +243,10 @@ struct SigmaMinSlidingMargins {
   template <class S>
   void operator()(const Eigen::Matrix<S, Eigen::Dynamic, 1>& v, MarginSet<S>& out) const {
     using std::sqrt;
-    const auto [x1, x2, xi, P, f, g] = unpack_smc_point(v, n, plant);
-    const auto model0 = law_model<S>(P);
+    const auto& [at, xi, P] = unpack_smc_point(v, n, plant);
+    const VecN<S>&x1 = at.x1, &x2 = at.x2, &f = at.f;
+    const MatN<S>& g = at.g;
+    const auto& model0 = law_model<S>(P);
     const VecN<S> f0 = model0.drift(x1, x2, S(0));
     const MatN<S> g0 = model0.input_matrix(x1, S(0));
     const VecN<S> cc = smc.c.cast<S>();
@@ -316,7 +318,7 @@ struct SigmaMinSlidingMargins {
     bool invertible = false, poses_only = false;
     try {
       const IntervalVector P = box.tail(box.size() - 3 * n);
-      const auto pl = plant(P);
+      const auto& pl = plant(P);
       const VecN<Interval> x1 = box.head(n), x2 = box.segment(n, n);
       const Interval smin = law_sigma_min(box, sigma_min_enough(box));
       invertible = smin.lower() > 0.0;

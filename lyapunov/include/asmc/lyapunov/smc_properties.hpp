@@ -61,26 +61,28 @@ inline SplitHint sigma_sign_hint(const IntervalVector& box, int n, const Eigen::
   return {};
 }
 
-/// A point of an SMC box v = (x1, x2, xi, P) (n coordinates each, then the parameters) with
-/// the plant's drift f and input matrix g there (t = 0: the verified plants are autonomous).
+/// A point of an SMC box v = (x1, x2, xi, P) (n coordinates each, then the parameters): the
+/// law's point `at` (x1, x2 with the plant's drift f and input matrix g there; t = 0, the
+/// verified plants are autonomous; no internal state), built in place once per evaluation
+/// (a MatN of AutoDiff scalars is 36 of them to construct), the disturbance xi and P.
 /// P refers to a per-thread buffer of unpack_smc_point (valid until its next call on the
 /// thread): the parameters are copied without allocating once it has their size.
 template <class S>
 struct SmcBoxPoint {
-  VecN<S> x1, x2, xi;
+  LawPoint<S> at;
+  VecN<S> xi;
   const Eigen::Matrix<S, Eigen::Dynamic, 1>& P;
-  VecN<S> f;
-  MatN<S> g;
 };
 template <class S, class PlantFactory>
 SmcBoxPoint<S> unpack_smc_point(const Eigen::Matrix<S, Eigen::Dynamic, 1>& v, int n,
                                 const PlantFactory& plant) {
   thread_local Eigen::Matrix<S, Eigen::Dynamic, 1> params;
   params = v.tail(v.size() - 3 * n);
-  const auto pl = plant(params);
+  const auto& pl = plant(params);  // a reference when the factory keeps its plants
   const VecN<S> x1 = v.segment(0, n), x2 = v.segment(n, n);
-  // f and g built in place (a MatN of AutoDiff scalars is 36 of them to construct)
-  return {x1, x2, v.segment(2 * n, n), params, pl.drift(x1, x2, S(0)), pl.input_matrix(x1, S(0))};
+  return {{x1, x2, {}, S(0), pl.drift(x1, x2, S(0)), pl.input_matrix(x1, S(0))},
+          v.segment(2 * n, n),
+          params};
 }
 
 enum class SmcClaim { SlidingExistence, LyapunovDecrease };
@@ -108,7 +110,8 @@ struct SmcMargins {
   template <class S>
   void operator()(const Eigen::Matrix<S, Eigen::Dynamic, 1>& v, MarginSet<S>& out) const {
     using std::sqrt;
-    const auto [x1, x2, xi, P, f, g] = unpack_smc_point(v, n, plant);
+    const auto& [point, xi, P] = unpack_smc_point(v, n, plant);
+    const MatN<S>& g = point.g;
     ConventionalSmcLawTpl<S> smc;
     smc.c = law.c.cast<S>();
     smc.x1_target = law.x1_target.cast<S>();
@@ -117,9 +120,8 @@ struct SmcMargins {
     smc.bound_L = law.bound_param >= 0 ? P(law.bound_param) : S(0);
     smc.cancel_known = law.cancel_known;
     const S rho = law.rate_param >= 0 ? P(law.rate_param) : P(law.gain_param);
-    const LawPoint<S> point{x1, x2, {}, S(0), f, g};
     const VecN<S> sigma = smc.sigma(point);
-    const VecN<S> drift = smc.c.cwiseProduct(x2) + f + xi;
+    const VecN<S> drift = smc.c.cwiseProduct(point.x2) + point.f + xi;
 
     const int patterns = 1 << n;
     for (int m = 0; m < patterns; ++m) {
@@ -169,14 +171,13 @@ struct RegularizedSmcMargins {
 
   template <class S>
   void operator()(const Eigen::Matrix<S, Eigen::Dynamic, 1>& v, MarginSet<S>& out) const {
-    const auto [x1, x2, xi, P, f, g] = unpack_smc_point(v, n, plant);
+    const auto& [point, xi, P] = unpack_smc_point(v, n, plant);
     RegularizedSmcLawTpl<S> reg;
     reg.c = c.cast<S>();
     reg.x1_target = x1_target.cast<S>();
     reg.fixed_gain = true;
     reg.k = P(gain_param);
     reg.epsilon = constant_epsilon<S>(P(eps_param));
-    const LawPoint<S> point{x1, x2, {}, S(0), f, g};
     const VecN<S> known = reg.known(point);
     const VecN<S> sigma = reg.sigma(point);
     for (int m = 0; m < (1 << n); ++m) {
@@ -191,7 +192,7 @@ struct RegularizedSmcMargins {
         for (int i = 0; i < n; ++i) out.add(S(0), Tri::False);
         continue;
       }
-      const VecN<S> sigma_dot = known + g * reg.control(point, s) + xi;
+      const VecN<S> sigma_dot = known + point.g * reg.control(point, s) + xi;
       for (int i = 0; i < n; ++i) out.add(s(i) * sigma_dot(i), applies, Role::Both);
     }
   }

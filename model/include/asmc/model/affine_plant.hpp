@@ -50,6 +50,11 @@ class LinearAffinePlantTpl {
   using Scalar = Scalar_;
   LinearAffinePlantTpl(MatN<Scalar> stiffness, MatN<Scalar> damping, MatN<Scalar> g)
       : K_(std::move(stiffness)), B_(std::move(damping)), g_(std::move(g)) {}
+  /// From matrix expressions (cast<S>()), evaluated into the coefficients in place.
+  template <class DK, class DB, class DG>
+  LinearAffinePlantTpl(const Eigen::MatrixBase<DK>& stiffness, const Eigen::MatrixBase<DB>& damping,
+                       const Eigen::MatrixBase<DG>& g)
+      : K_(stiffness), B_(damping), g_(g) {}
 
   int dof() const { return static_cast<int>(g_.rows()); }
   VecN<Scalar> drift(const VecN<Scalar>& x1, const VecN<Scalar>& x2, const Scalar&) const {

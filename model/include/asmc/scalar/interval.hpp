@@ -266,6 +266,10 @@ inline Tri is_less(const Interval& a, const Interval& b) {
   if (a.lower() >= b.upper()) return Tri::False;
   return Tri::Unknown;
 }
+/// Is x the point [0, 0]?
+inline bool exactly_zero(const Interval& x) {
+  return x.lower() == 0.0 && x.upper() == 0.0;
+}
 /// The midpoint (rounded to nearest).
 inline double value_of(const Interval& x) {
   return boost::numeric::median(x);
@@ -410,6 +414,14 @@ IntervalAutoDiffOf<D> pos(const Eigen::AutoDiffScalar<D>& x) {
 template <IntervalDerivatives D>
 IntervalAutoDiffOf<D> abs(const Eigen::AutoDiffScalar<D>& x) {
   return IntervalAutoDiffOf<D>(boost::numeric::abs(x.value()), x.derivatives() * sign(x.value()));
+}
+/// Exactly 0 with zero derivatives (or none): a structural zero of the box's function.
+template <IntervalDerivatives D>
+bool exactly_zero(const Eigen::AutoDiffScalar<D>& x) {
+  if (!exactly_zero(x.value())) return false;
+  for (Eigen::Index i = 0; i < x.derivatives().size(); ++i)
+    if (!exactly_zero(x.derivatives()(i))) return false;
+  return true;
 }
 template <IntervalDerivatives D>
 Tri is_positive(const Eigen::AutoDiffScalar<D>& x) {

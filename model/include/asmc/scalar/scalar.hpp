@@ -49,6 +49,10 @@ inline Tri is_negative(double x) {
 inline Tri is_less(double a, double b) {
   return tri(a < b);
 }
+/// Is x exactly 0 (a structural zero, e.g. an off-diagonal entry of a diagonal matrix)?
+inline bool exactly_zero(double x) {
+  return x == 0.0;
+}
 /// The double value of a scalar (midpoint for sets, value for AutoDiff).
 inline double value_of(double x) {
   return x;
