@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "asmc/control/law.hpp"
+#include "asmc/scalar/autodiff.hpp"
 #include "asmc/scalar/interval.hpp"
 
 using namespace asmc;
@@ -16,6 +17,11 @@ using namespace asmc;
 namespace {
 
 using AD = IntervalAutoDiffN<kSmallGradient>;
+
+template <class T>
+constexpr bool has_exactly_zero = requires(const T& x) {
+  exactly_zero(x);
+};
 
 bool same(const Interval& a, const Interval& b) {
   return a.lower() == b.lower() && a.upper() == b.upper();
@@ -112,4 +118,22 @@ TEST_CASE("solve_input_matrix: what is not certainly diagonal goes through LU", 
   CHECK(solve_input_matrix(gd, vd) == VecN<double>(gd.partialPivLu().solve(vd)));
   gd(0, 1) = 1e-300;
   CHECK_FALSE(divides_through_diagonal(gd));
+}
+
+TEST_CASE("solve_input_matrix: AutoDiff over double keeps LU (no exactly_zero for it)",
+          "[lyapunov]") {
+  // Boost's converting constructor must not make the Interval overload take other scalars
+  STATIC_REQUIRE(has_exactly_zero<double>);
+  STATIC_REQUIRE(has_exactly_zero<Interval>);
+  STATIC_REQUIRE(has_exactly_zero<AD>);
+  STATIC_REQUIRE_FALSE(has_exactly_zero<AutoDiff>);
+  MatN<AutoDiff> g = MatN<AutoDiff>::Zero(2, 2);
+  g(0, 0) = AutoDiff(2.0), g(1, 1) = AutoDiff(-4.0);
+  CHECK_FALSE(divides_through_diagonal(g));
+  VecN<AutoDiff> v(2);
+  v << AutoDiff(1.0, Eigen::VectorXd::Unit(2, 0)), AutoDiff(3.0, Eigen::VectorXd::Unit(2, 1));
+  const VecN<AutoDiff> x = solve_input_matrix(g, v);
+  CHECK(x(0).value() == 0.5);
+  CHECK(x(1).value() == -0.75);
+  CHECK(x(1).derivatives()(1) == -0.25);
 }

@@ -36,6 +36,7 @@
 #include <boost/numeric/interval.hpp>
 #include <cfenv>
 #include <cmath>
+#include <concepts>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -266,8 +267,10 @@ inline Tri is_less(const Interval& a, const Interval& b) {
   if (a.lower() >= b.upper()) return Tri::False;
   return Tri::Unknown;
 }
-/// Is x the point [0, 0]?
-inline bool exactly_zero(const Interval& x) {
+/// Is x the point [0, 0]? (Interval itself only: Boost's unconstrained converting
+/// constructor would otherwise offer this overload to any scalar, e.g. AutoDiff over double.)
+template <std::same_as<Interval> T>
+bool exactly_zero(const T& x) {
   return x.lower() == 0.0 && x.upper() == 0.0;
 }
 /// The midpoint (rounded to nearest).
