@@ -20,17 +20,22 @@
 namespace asmc::lyapunov {
 namespace {
 
-using SmallAD = IntervalAutoDiffN<kSmallGradient>;
-
 std::uint64_t next_factory_id() {
   static std::atomic<std::uint64_t> last{0};
   return ++last;
 }
 
+/// AutoDiff over intervals with in-place gradients (MarginProperty's kTinyGradient and
+/// kSmallGradient).
+template <class S>
+constexpr bool in_place_ad = std::is_same_v<S, IntervalAutoDiffN<kTinyGradient>> ||
+                             std::is_same_v<S, IntervalAutoDiffN<kSmallGradient>>;
+
 /// m as AutoDiff constants with `variables` zero derivatives (-1: none, Eigen's first
 /// operation with a variable sizes them).
-MatN<SmallAD> ad_constants(const MatN<double>& m, Eigen::Index variables) {
-  MatN<SmallAD> out = m.cast<SmallAD>();
+template <class S>
+MatN<S> ad_constants(const MatN<double>& m, Eigen::Index variables) {
+  MatN<S> out = m.cast<S>();
   if (variables >= 0)
     for (Eigen::Index j = 0; j < out.cols(); ++j)
       for (Eigen::Index i = 0; i < out.rows(); ++i) out(i, j).derivatives().setZero(variables);
@@ -57,23 +62,25 @@ struct LinearFactory {
       return (plant);
     else if constexpr (std::is_same_v<S, Interval>)
       return (interval);
-    else if constexpr (std::is_same_v<S, SmallAD>)
-      return in_place_ad(params.size() > 0 ? params(0).derivatives().size() : -1);
+    else if constexpr (in_place_ad<S>)
+      return thread_plant<S>(params.size() > 0 ? params(0).derivatives().size() : -1);
     else
       return plant.cast<S>();
   }
 
   /// This thread's AutoDiff plant for boxes of `variables` variables.
-  const LinearAffinePlantTpl<SmallAD>& in_place_ad(Eigen::Index variables) const {
+  template <class S>
+  const LinearAffinePlantTpl<S>& thread_plant(Eigen::Index variables) const {
     struct Slot {
       std::uint64_t id = 0;
       Eigen::Index variables = -1;
-      LinearAffinePlantTpl<SmallAD> plant{MatN<SmallAD>(), MatN<SmallAD>(), MatN<SmallAD>()};
+      LinearAffinePlantTpl<S> plant{MatN<S>(), MatN<S>(), MatN<S>()};
     };
     thread_local Slot slot;
     if (slot.id != id || slot.variables != variables) {
-      slot.plant = LinearAffinePlantTpl<SmallAD>(
-          ad_constants(K, variables), ad_constants(B, variables), ad_constants(G, variables));
+      slot.plant =
+          LinearAffinePlantTpl<S>(ad_constants<S>(K, variables), ad_constants<S>(B, variables),
+                                  ad_constants<S>(G, variables));
       slot.id = id;
       slot.variables = variables;
     }

@@ -3,24 +3,14 @@
 #include "asmc/lyapunov/branch_and_bound.hpp"
 #include "asmc/lyapunov/smc_properties.hpp"
 #include "asmc_test/rc.hpp"
+#include "double_integrator.hpp"
 
 using namespace asmc;
 using namespace asmc::lyapunov;
 
 namespace {
 
-// Plant factory: a 1-dof linear plant x2' = -K x1 - B x2 + G u with fixed coefficients.
-struct LinearFactory {
-  double K = 0, B = 0, G = 1;
-  template <class S>
-  LinearAffinePlantTpl<S> operator()(const Eigen::Matrix<S, Eigen::Dynamic, 1>&) const {
-    MatN<S> k(1, 1), b(1, 1), g(1, 1);
-    k(0, 0) = S(K);
-    b(0, 0) = S(B);
-    g(0, 0) = S(G);
-    return LinearAffinePlantTpl<S>(k, b, g);
-  }
-};
+using LinearFactory = asmc_test::LinearFactory1;
 
 // Domain (x1, x2, xi, k) of the double integrator with the pure law u = -k sign(sigma).
 IntervalVector double_integrator_box(double a, double L, double k) {

@@ -101,6 +101,11 @@ class Property {
   virtual bool strict() const = 0;
 };
 
+/// The smaller in-place gradient capacity of MarginProperty (next to kSmallGradient): boxes of
+/// at most 4 variables (one degree of freedom with one parameter) carry 5 intervals per
+/// AutoDiff scalar instead of 9, and the laws' 6-capacity vectors construct that much less.
+inline constexpr int kTinyGradient = 4;
+
 /// Degenerate box [x, x], into b (no allocation when b has x's size already).
 inline void point_box_into(const Eigen::VectorXd& x, IntervalVector& b) {
   b.resize(x.size());
@@ -265,12 +270,14 @@ class MarginProperty : public Property {
 
   /// Per-thread buffers of check(), violated_at() and margin_at(): sized by the first box,
   /// reused after (no allocation per box). AutoDiff with in-place gradients for boxes of up
-  /// to kSmallGradient variables, heap-stored ones beyond.
+  /// to kTinyGradient and kSmallGradient variables, heap-stored ones beyond.
   struct Scratch {
     MarginSet<Interval> natural, center;
     MarginSet<double> at_double;
+    MarginSet<IntervalAutoDiffN<kTinyGradient>> ad_tiny;
     MarginSet<IntervalAutoDiffN<kSmallGradient>> ad_small;
     MarginSet<IntervalAutoDiff> ad_any;
+    Eigen::Matrix<IntervalAutoDiffN<kTinyGradient>, Eigen::Dynamic, 1> vars_tiny;
     Eigen::Matrix<IntervalAutoDiffN<kSmallGradient>, Eigen::Dynamic, 1> vars_small;
     Eigen::Matrix<IntervalAutoDiff, Eigen::Dynamic, 1> vars_any;
     std::vector<Interval> margins;
@@ -291,7 +298,9 @@ class MarginProperty : public Property {
       (void)box, (void)m, (void)replace, (void)helped;
     } else {
       Scratch& sc = scratch();
-      if (box.size() <= kSmallGradient)
+      if (box.size() <= kTinyGradient)
+        gradients(box, sc.vars_tiny, sc.ad_tiny, sc.grads);
+      else if (box.size() <= kSmallGradient)
         gradients(box, sc.vars_small, sc.ad_small, sc.grads);
       else
         gradients(box, sc.vars_any, sc.ad_any, sc.grads);
