@@ -628,7 +628,8 @@ std::vector<std::vector<double>> RankShares::all_gather(
     for (std::size_t k = 0; k < count; ++k) {
       if (owner_[k] != static_cast<int>(r)) continue;
       out[k].resize(static_cast<std::size_t>(read()));
-      std::memcpy(out[k].data(), at, out[k].size() * sizeof(double));
+      if (!out[k].empty())  // an empty vector's data() may be null: no memcpy from it
+        std::memcpy(out[k].data(), at, out[k].size() * sizeof(double));
       at += out[k].size() * sizeof(double);
       ++held;
     }
