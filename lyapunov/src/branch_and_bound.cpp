@@ -5,12 +5,15 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <deque>
 #include <exception>
 #include <functional>
+#include <map>
 #include <mutex>
 #include <string>
 #include <system_error>
 #include <thread>
+#include <utility>
 
 #include "asmc/common/errors.hpp"
 #include "asmc/exec/worker_pool.hpp"
@@ -66,13 +69,6 @@ double normalized_volume(const IntervalVector& box, const IntervalVector& domain
 namespace {
 
 using Node = BnbNode;  // key: largest normalized width
-struct NodeOrder {
-  bool operator()(const Node& a, const Node& b) const {
-    if (a.key != b.key) return a.key < b.key;  // larger key first
-    return a.id > b.id;                        // then older first
-  }
-};
-
 double largest_width(const IntervalVector& box, const IntervalVector& domain, int* index) {
   double best = -1;
   for (Eigen::Index i = 0; i < box.size(); ++i) {
@@ -102,6 +98,41 @@ struct Outcome {
   bool point_violated = false;
   Eigen::VectorXd point;
   double point_margin = 0;
+  // What merge does with the box, prepared on the worker (Search::prepare): finish it with
+  // its normalized volume, or split it into the node's own box (lower part) and `upper`.
+  bool splits = false;
+  double volume = 0;
+  IntervalVector upper;
+  double key_lower = 0, key_upper = 0;
+};
+
+/// The queue of boxes in NodeOrder (largest key first, then the smallest id): one FIFO per
+/// key, since boxes are pushed in increasing id (a split's two children get the next two) and
+/// keys repeat (widths halve). Pops what a binary heap in NodeOrder pops, in O(log keys).
+class NodeQueue {
+ public:
+  bool empty() const { return buckets_.empty(); }
+  void push(Node&& n) {
+    std::deque<Node>& q = buckets_[n.key];
+    if (q.empty() || q.back().id < n.id) {
+      q.push_back(std::move(n));
+      return;
+    }
+    // out of order (never from the search itself): keep the bucket sorted by id
+    const auto at = std::upper_bound(q.begin(), q.end(), n.id,
+                                     [](long id, const Node& m) { return id < m.id; });
+    q.insert(at, std::move(n));
+  }
+  Node pop() {
+    const auto first = buckets_.begin();
+    Node n = std::move(first->second.front());
+    first->second.pop_front();
+    if (first->second.empty()) buckets_.erase(first);
+    return n;
+  }
+
+ private:
+  std::map<double, std::deque<Node>, std::greater<double>> buckets_;
 };
 
 /// An outcome as doubles (bit for bit) for the processes' exchange, and back.
@@ -208,22 +239,12 @@ class Search {
     r_.budget_exhausted = r_.boxes >= s_.max_boxes;
     while (!queue_.empty()) {
       Node n = pop();
-      finish(n, BoxVerdict::Undecided);
+      finish(n, BoxVerdict::Undecided, normalized_volume(n.box, domain_));
     }
   }
 
-  /// The queue is a binary heap in a vector (the order of std::priority_queue with
-  /// NodeOrder), so that boxes can be moved out of it.
-  void push(Node&& n) {
-    queue_.push_back(std::move(n));
-    std::push_heap(queue_.begin(), queue_.end(), NodeOrder{});
-  }
-  Node pop() {
-    std::pop_heap(queue_.begin(), queue_.end(), NodeOrder{});
-    Node n = std::move(queue_.back());
-    queue_.pop_back();
-    return n;
-  }
+  void push(Node&& n) { queue_.push(std::move(n)); }
+  Node pop() { return queue_.pop(); }
 
   /// The next batch into work_ (its storage reused batch after batch).
   void take_batch() {
@@ -239,7 +260,7 @@ class Search {
     std::vector<Outcome>& out = out_;
     out.resize(work.size());
     if (size_ == 1) {
-      pool_.run(work.size(), job_);
+      pool_.run(work.size(), job_);  // check and prepare
       return;
     }
     std::vector<std::size_t> mine;
@@ -254,6 +275,7 @@ class Search {
     });
     const auto all = dist_.all_gather(work.size(), packets);
     for (std::size_t k = 0; k < work.size(); ++k) out[k] = unpack(all.at(k));
+    pool_.run(work.size(), [this](std::size_t k) { prepare(work_[k], out_[k]); });
   }
 
   /// The property on one box into o (overwritten, its storage reused); an undecided box has
@@ -270,9 +292,32 @@ class Search {
     }
   }
 
+  /// What merge will do with a checked box, computed where the box was checked (in
+  /// parallel): a decided box, or an undecided one at min_width, is finished with its
+  /// volume; another is split, its lower part written into n's box, its upper into o.upper.
+  void prepare(Node& n, Outcome& o) const {
+    o.splits = false;
+    int index = -1;
+    if (o.check.verdict == BoxVerdict::Undecided) {
+      const double widest = largest_width(n.box, domain_, &index);
+      o.splits = widest >= s_.min_width && index >= 0;
+    }
+    if (!o.splits) {
+      o.volume = normalized_volume(n.box, domain_);
+      return;
+    }
+    const auto [at, along] = split_point(n.box, o.check, index);
+    o.upper = n.box;  // no allocation once o.upper has the box's size
+    o.upper(along) = Interval(at, n.box(along).upper());
+    n.box(along) = Interval(n.box(along).lower(), at);
+    int d = 0;
+    o.key_lower = largest_width(n.box, domain_, &d);
+    o.key_upper = largest_width(o.upper, domain_, &d);
+  }
+
   /// One box's outcome into the result: counters, counterexample, and a decided box
-  /// finished or an undecided one split (or finished at min_width).
-  void merge(Node& n, const Outcome& o) {
+  /// finished or an undecided one split (or finished at min_width), as prepare() decided.
+  void merge(Node& n, Outcome& o) {
     ++r_.boxes;
     r_.max_depth = std::max(r_.max_depth, n.depth);
     if (o.check.mean_value_helped) ++r_.mean_value_helped;
@@ -287,69 +332,52 @@ class Search {
         const bool agrees = property_.strict() ? m >= 0.0 : m > 0.0;
         r_.counterexample = Counterexample{c, m, agrees};
       }
-      finish(n, o.check.verdict);
+      finish(n, o.check.verdict, o.volume);
       return;
     }
-    int index = -1;
-    const double widest = largest_width(n.box, domain_, &index);
-    if (widest < s_.min_width || index < 0) {
-      finish(n, BoxVerdict::Undecided);
+    if (!o.splits) {
+      finish(n, BoxVerdict::Undecided, o.volume);
       return;
     }
-    split(n, o.check, index);
+    // the lower part in n's own box, the upper one in o.upper, which takes a spare box back
+    const long lower_id = next_id_++, upper_id = next_id_++;
+    push({std::move(n.box), n.depth + 1, lower_id, o.key_lower});
+    push({std::move(o.upper), n.depth + 1, upper_id, o.key_upper});
+    if (!spare_.empty()) {
+      o.upper = std::move(spare_.back());
+      spare_.pop_back();
+    }
   }
 
-  /// Splits n in two: at the property's hint, else along the largest smear, else the
-  /// widest side (`widest`), at the midpoint.
-  void split(Node& n, const BoxCheck& check, int widest) {
-    int index = widest;
-    double at = 0;
-    bool have = false;
+  /// Where to split a box: {at, along} at the property's hint, else along the largest smear,
+  /// else the widest side (`widest`), at the midpoint.
+  std::pair<double, int> split_point(const IntervalVector& box, const BoxCheck& check,
+                                     int widest) const {
     if (s_.use_hints && check.hint.index >= 0) {
-      const Interval& xi = n.box(check.hint.index);
+      const Interval& xi = box(check.hint.index);
       const double W = boost::numeric::width(domain_(check.hint.index));
       const double lo = xi.lower(), hi = xi.upper(), v = check.hint.value;
       if (W > 0 && (hi - lo) / W >= s_.min_width && v > lo + 0.1 * (hi - lo) &&
-          v < hi - 0.1 * (hi - lo)) {
-        index = check.hint.index, at = v, have = true;
-      }
+          v < hi - 0.1 * (hi - lo))
+        return {v, check.hint.index};
     }
-    if (!have && s_.split == SplitRule::Smear && !check.smear.empty()) {
+    int index = widest;
+    if (s_.split == SplitRule::Smear && !check.smear.empty()) {
       double best = 0;
       int bi = -1;
-      for (Eigen::Index i = 0; i < n.box.size(); ++i) {
+      for (Eigen::Index i = 0; i < box.size(); ++i) {
         const double W = boost::numeric::width(domain_(i));
-        if (W <= 0 || boost::numeric::width(n.box(i)) / W < s_.min_width) continue;
+        if (W <= 0 || boost::numeric::width(box(i)) / W < s_.min_width) continue;
         if (check.smear[i] > best) best = check.smear[i], bi = static_cast<int>(i);
       }
       if (bi >= 0) index = bi;
     }
-    if (!have) at = value_of(n.box(index));
-    // b in a recycled box (no allocation once boxes are finished), a in n's own
-    Node b{spare_box(), n.depth + 1, 0, 0};
-    b.box = n.box;
-    b.box(index) = Interval(at, n.box(index).upper());
-    Node a{std::move(n.box), n.depth + 1, next_id_++, 0};
-    b.id = next_id_++;
-    a.box(index) = Interval(a.box(index).lower(), at);
-    int d = 0;
-    a.key = largest_width(a.box, domain_, &d);
-    b.key = largest_width(b.box, domain_, &d);
-    push(std::move(a));
-    push(std::move(b));
+    return {value_of(box(index)), index};
   }
 
-  IntervalVector spare_box() {
-    if (spare_.empty()) return IntervalVector(domain_.size());
-    IntervalVector box = std::move(spare_.back());
-    spare_.pop_back();
-    return box;
-  }
-
-  /// A final box: its volume to the verdict's fraction, and a leaf if leaves are kept.
+  /// A final box: its volume `vol` to the verdict's fraction, and a leaf if leaves are kept.
   /// n's box goes to the leaf, or back to the spare boxes.
-  void finish(Node& n, BoxVerdict v) {
-    const double vol = normalized_volume(n.box, domain_);
+  void finish(Node& n, BoxVerdict v, double vol) {
     if (v == BoxVerdict::Certified) r_.certified_fraction += vol;
     if (v == BoxVerdict::Refuted) r_.refuted_fraction += vol;
     if (v == BoxVerdict::Undecided) r_.undecided_fraction += vol;
@@ -368,13 +396,14 @@ class Search {
   const int batch_;
   const std::size_t size_, rank_;
   exec::WorkerPool pool_;
-  std::vector<Node> queue_;  // a heap (push, pop)
+  NodeQueue queue_;
   long next_id_ = 0;
   std::vector<Node> work_;             // the batch being checked
   std::vector<Outcome> out_;           // its outcomes
   std::vector<IntervalVector> spare_;  // boxes of finished nodes, for new ones
   const std::function<void(std::size_t)> job_ = [this](std::size_t k) {
     evaluate(work_[k], out_[k]);
+    prepare(work_[k], out_[k]);
   };
 };
 
