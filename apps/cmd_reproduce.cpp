@@ -28,6 +28,9 @@ const bool registered = asmc::app::register_command(
       sub.add_option("--manifest", o->manifest, "Study manifest (TOML)")->capture_default_str();
       sub.add_option("--only", o->only, "Run only these study ids (repeatable), e.g. 5.1.1");
       sub.add_flag("--quick", o->quick, "Cap every horizon at 2 s (smoke test, not the study)");
+      sub.add_option("--threads", o->threads,
+                     "Runs simulated at once, -1 all cores (the outputs do not depend on it)")
+          ->check(asmc::app::threads_rule());
       return [o] { return asmc::app::run_reproduce(*o); };
     });
 }  // namespace

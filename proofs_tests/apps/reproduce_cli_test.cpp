@@ -131,3 +131,44 @@ TEST_CASE("asmc reproduce refuses a bad manifest and writes nothing", "[apps][cl
                            (dir / "out").string());
   CHECK(r2.exit_code == 2);
 }
+
+namespace {
+
+/// `text` without its lines naming `key` (a run's wall time, the only value that differs
+/// from one run to the next).
+std::string without_lines_of(const std::string& text, const std::string& key) {
+  std::istringstream in(text);
+  std::string line, out;
+  while (std::getline(in, line))
+    if (line.find(key) == std::string::npos) out += line + "\n";
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("asmc reproduce --threads: the runs simulated at once do not change the outputs",
+          "[apps][cli][reproduce]") {
+  std::vector<fs::path> outs;
+  for (const char* threads : {"1", "3"}) {
+    outs.push_back(asmc_test::scratch_dir(std::string("reproduce-threads-") + threads));
+    const auto r = run_asmc("reproduce --quick --only 5.1.1 --only 5.1.2 --threads " +
+                            std::string(threads) + " --out " + outs.back().string());
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+  }
+  int compared = 0;
+  for (const auto& e : fs::recursive_directory_iterator(outs[0] / "runs")) {
+    if (!e.is_regular_file()) continue;
+    const fs::path rel = fs::relative(e.path(), outs[0]);
+    INFO(rel.string());
+    REQUIRE(fs::exists(outs[1] / rel));
+    CHECK(without_lines_of(asmc_test::read_file(e.path()), "wall_time_s") ==
+          without_lines_of(asmc_test::read_file(outs[1] / rel), "wall_time_s"));
+    ++compared;
+  }
+  CHECK(compared >= 10);  // trajectory.csv and summary.json of every run of two studies
+  const auto bad = run_asmc("reproduce --quick --only 5.1.1 --threads 0 --out " +
+                            asmc_test::scratch_dir("reproduce-threads-0").string());
+  CHECK(bad.exit_code == 2);
+  CHECK(bad.output.find("--threads") != std::string::npos);
+}

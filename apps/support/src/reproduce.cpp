@@ -4,13 +4,16 @@
 #include "asmc/app/check.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
+#include <utility>
 
 #include "asmc/app/claims.hpp"
 #include "asmc/app/command.hpp"
@@ -19,6 +22,8 @@
 #include "asmc/app/run_report.hpp"
 #include "asmc/common/errors.hpp"
 #include "asmc/control/pareto.hpp"
+#include "asmc/exec/executor.hpp"
+#include "asmc/exec/worker_pool.hpp"
 
 namespace fs = std::filesystem;
 
@@ -427,12 +432,11 @@ struct ClaimTally {
 
 /// Progress over the runs of every study, on a terminal only.
 struct RunProgress {
-  int total = 0, done = 0;
-  void next(const std::string& study, const std::string& run) {
-    ++done;
-    if (show_progress())
-      std::cerr << "\r[" << done << "/" << total << "] " << study << " " << run
-                << "                    " << std::flush;
+  int total = 0, shown = -1;
+  void show(int done) {
+    if (!show_progress() || done == shown) return;
+    shown = done;
+    std::cerr << "\r[" << done << "/" << total << "] runs simulated" << std::flush;
   }
 };
 
@@ -493,10 +497,38 @@ std::string claim_rows(const StudySpec& st, const std::map<std::string, RunData>
   return md.str();
 }
 
-/// Runs one study (its runs, figures and claims); returns its report section. `failures`
-/// counts diverged runs.
-std::string run_study(const StudySpec& st, const ReproduceOptions& opt, OutputDir& out,
-                      RunProgress& progress, int& failures, ClaimTally& tally,
+/// Every run of every study, simulated on the executor's workers: each run is its own
+/// scenario and result slot, so the results are those of one run after another. Indexed
+/// [study][run].
+std::vector<std::vector<RunData>> simulate_studies(const Manifest& m, int threads,
+                                                   RunProgress& progress) {
+  std::vector<std::pair<std::size_t, std::size_t>> index;  // (study, run) of each unit
+  for (std::size_t s = 0; s < m.studies.size(); ++s)
+    for (std::size_t r = 0; r < m.studies[s].runs.size(); ++r) index.emplace_back(s, r);
+  std::vector<std::optional<RunData>> slots(index.size());
+  // the workers simulate, the calling thread shows the progress
+  const int workers = std::min(exec::worker_threads(threads), static_cast<int>(index.size()));
+  exec::WorkerPool pool(std::max(1, workers));
+  pool.run(
+      index.size(),
+      [&](std::size_t k) {
+        const RunSpec& r = m.studies[index[k].first].runs[index[k].second];
+        RunData data{load_scenario(r.scenario, r.overrides), {}};
+        data.result = simulate_scenario(data.scenario);
+        slots[k] = std::move(data);
+      },
+      [&](std::size_t finished) { progress.show(static_cast<int>(finished)); },
+      std::chrono::milliseconds(200));
+  std::vector<std::vector<RunData>> out(m.studies.size());
+  for (std::size_t k = 0; k < index.size(); ++k)
+    out[index[k].first].push_back(std::move(*slots[k]));
+  return out;
+}
+
+/// Writes one study (its runs, figures and claims) from its simulated runs; returns its
+/// report section. `failures` counts diverged runs.
+std::string run_study(const StudySpec& st, std::vector<RunData>& simulated,
+                      const ReproduceOptions& opt, OutputDir& out, int& failures, ClaimTally& tally,
                       std::ostringstream& claims_md) {
   std::ostringstream md;
   std::map<std::string, RunData> runs;
@@ -511,10 +543,9 @@ std::string run_study(const StudySpec& st, const ReproduceOptions& opt, OutputDi
                 "| run | h [s] | stepper | reaching [s] | settling [s] | TV(u)/s | HF RMS(u) | "
                 "switches/s | RMS sigma | peak abs u | energy |\n"
                 "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
-  for (const auto& r : st.runs) {
-    progress.next(st.id, r.name);
-    RunData data{load_scenario(r.scenario, r.overrides), {}};
-    data.result = simulate_scenario(data.scenario);
+  for (std::size_t k = 0; k < st.runs.size(); ++k) {
+    const RunSpec& r = st.runs[k];
+    RunData& data = simulated[k];
     const auto summary =
         write_run(out, "runs/" + st.id + "/" + r.name + "/", data.scenario, data.result, false);
     if (data.result.diverged) ++failures;
@@ -563,9 +594,10 @@ int run_reproduce(const ReproduceOptions& opt) {
   ClaimTally tally;
   claims_md << "| study | claim | the seed says | asmc measures | verdict |\n| --- | --- | --- | "
                "--- | --- |\n";
-  for (const auto& st : m.studies)
-    md << run_study(st, opt, out, progress, failures, tally, claims_md);
+  std::vector<std::vector<RunData>> simulated = simulate_studies(m, opt.threads, progress);
   if (show_progress()) std::cerr << "\n";
+  for (std::size_t s = 0; s < m.studies.size(); ++s)
+    md << run_study(m.studies[s], simulated[s], opt, out, failures, tally, claims_md);
   VerificationTally vtally;
   md << run_verifications(m.verifications, out, vtally);
   md << run_singularity_maps(m.maps, out);

@@ -14,6 +14,7 @@ struct ReproduceOptions {
   std::filesystem::path out;
   std::vector<std::string> only;  // study ids; empty = all
   bool quick = false;             // cap every horizon at 2 s (smoke tests)
+  int threads = -1;               // runs simulated at once (-1: every core)
 };
 
 /// Returns the exit code: 0 when every run completed (claims may be "not reproduced":
