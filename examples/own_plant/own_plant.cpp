@@ -27,13 +27,8 @@ struct PendulumTpl {
   asmc::VecN<Scalar> drift(const asmc::VecN<Scalar>& x1, const asmc::VecN<Scalar>& x2,
                            const Scalar&) const {
     using std::sin;
-    // only named local Scalars meet the state: the verifier's AutoDiff gives a constant's
-    // empty derivatives the state's size in place, which a constant sub-expression such as
-    // (grav / l) cannot take (asmc's docs/verification.md, "Your own plant")
-    const Scalar stiffness = grav / l, damping = b / (m * l * l);
-    const Scalar pull = stiffness * sin(x1(0)), drag = damping * x2(0);
     asmc::VecN<Scalar> f(1);
-    f(0) = -pull - drag;
+    f(0) = -(grav / l) * sin(x1(0)) - b * x2(0) / (m * l * l);
     return f;
   }
   asmc::MatN<Scalar> input_matrix(const asmc::VecN<Scalar>&, const Scalar&) const {

@@ -25,30 +25,11 @@ std::uint64_t next_factory_id() {
   return ++last;
 }
 
-/// AutoDiff over intervals with in-place gradients (MarginProperty's kTinyGradient and
-/// kSmallGradient).
-template <class S>
-constexpr bool in_place_ad = std::is_same_v<S, IntervalAutoDiffN<kTinyGradient>> ||
-                             std::is_same_v<S, IntervalAutoDiffN<kSmallGradient>>;
-
-/// m as AutoDiff constants with `variables` zero derivatives (-1: none, Eigen's first
-/// operation with a variable sizes them).
-template <class S>
-MatN<S> ad_constants(const MatN<double>& m, Eigen::Index variables) {
-  MatN<S> out = m.cast<S>();
-  if (variables >= 0)
-    for (Eigen::Index j = 0; j < out.cols(); ++j)
-      for (Eigen::Index i = 0; i < out.rows(); ++i) out(i, j).derivatives().setZero(variables);
-  return out;
-}
-
 /// The linear plant in the box's scalar, without casting its coefficients per call (a cast
 /// built three 6 x 6 MatN of the scalar; issue 17). The double and Interval plants are cast
-/// once and shared. Eigen's AutoDiff arithmetic writes into its operands (make_coherent
-/// resizes a constant's empty derivatives to the variables' number), so the in-place AutoDiff
-/// plant is kept per thread instead, for the box's number of variables, built with those zero
-/// derivatives already (the values the per-call cast took at its first operation, so nothing
-/// writes into it after); other AutoDiff scalars are cast per call.
+/// once and shared. The AutoDiff plant of in-place gradients is cast once per thread (its
+/// constants carry zero derivatives of the gradient's fixed size, interval.hpp, so no
+/// operation writes into them); other AutoDiff scalars are cast per call.
 struct LinearFactory {
   MatN<double> K, B, G;
   LinearAffinePlant plant{K, B, G};
@@ -57,32 +38,28 @@ struct LinearFactory {
   std::uint64_t id = next_factory_id();
 
   template <class S>
-  decltype(auto) operator()(const Eigen::Matrix<S, Eigen::Dynamic, 1>& params) const {
+  decltype(auto) operator()(const Eigen::Matrix<S, Eigen::Dynamic, 1>&) const {
     if constexpr (std::is_same_v<S, double>)
       return (plant);
     else if constexpr (std::is_same_v<S, Interval>)
       return (interval);
-    else if constexpr (in_place_ad<S>)
-      return thread_plant<S>(params.size() > 0 ? params(0).derivatives().size() : -1);
+    else if constexpr (is_in_place_interval_ad<S>)
+      return thread_plant<S>();
     else
       return plant.cast<S>();
   }
 
-  /// This thread's AutoDiff plant for boxes of `variables` variables.
+  /// This thread's AutoDiff plant.
   template <class S>
-  const LinearAffinePlantTpl<S>& thread_plant(Eigen::Index variables) const {
+  const LinearAffinePlantTpl<S>& thread_plant() const {
     struct Slot {
       std::uint64_t id = 0;
-      Eigen::Index variables = -1;
       LinearAffinePlantTpl<S> plant{MatN<S>(), MatN<S>(), MatN<S>()};
     };
     thread_local Slot slot;
-    if (slot.id != id || slot.variables != variables) {
-      slot.plant =
-          LinearAffinePlantTpl<S>(ad_constants<S>(K, variables), ad_constants<S>(B, variables),
-                                  ad_constants<S>(G, variables));
+    if (slot.id != id) {
+      slot.plant = plant.cast<S>();
       slot.id = id;
-      slot.variables = variables;
     }
     return slot.plant;
   }

@@ -50,13 +50,13 @@ Interval rhs(int k, int i) {
   return Interval(c - 0.02 * (i + 1), c + 0.015 * (k % 4));
 }
 
-/// v as AutoDiff over the box of its own entries (derivative e_i), g constant (no
+/// v as AutoDiff over the box of its own entries (derivative e_i), g constant (zero
 /// derivatives, as a plant's cast coefficients).
 VecN<AD> seeded(const VecN<Interval>& v) {
   VecN<AD> out(v.size());
   for (Eigen::Index i = 0; i < v.size(); ++i) {
     out(i).value() = v(i);
-    out(i).derivatives() = IntervalGradient<kSmallGradient>::Zero(v.size());
+    out(i).derivatives().setZero();
     out(i).derivatives()(i) = Interval(1.0);
   }
   return out;
@@ -81,8 +81,8 @@ TEST_CASE("solve_input_matrix: a diagonal g is divided through, equal to LU bit 
       REQUIRE(divides_through_diagonal(ga));
       const VecN<AD> lu_ad = MatN<AD>(ga).partialPivLu().solve(va);
       CHECK(same(solve_input_matrix(ga, va), lu_ad));
-      for (int i = 0; i < n; ++i)  // g is left untouched: constants keep no derivatives
-        CHECK(ga(i, i).derivatives().size() == 0);
+      for (int i = 0; i < n; ++i)  // g is left untouched: constants keep zero derivatives
+        CHECK(same(ga(i, i), AD(g(i, i))));
     }
   }
 }
@@ -105,7 +105,7 @@ TEST_CASE("solve_input_matrix: what is not certainly diagonal goes through LU", 
 
   MatN<AD> ga = g.cast<AD>();
   CHECK(divides_through_diagonal(ga));
-  ga(0, 1).derivatives() = IntervalGradient<kSmallGradient>::Zero(2);
+  ga(0, 1).derivatives().setZero();
   CHECK(divides_through_diagonal(ga));  // value [0, 0] and zero derivatives: still 0
   ga(0, 1).derivatives()(1) = Interval(0.25);
   CHECK_FALSE(divides_through_diagonal(ga));  // 0 at a point but not on the box

@@ -44,9 +44,10 @@ TEST_CASE("interval AutoDiff: in-place gradients equal heap gradients bit for bi
     const IntervalAutoDiff b = margin_like(heap);
     if (sign(a.value()).lower() != sign(a.value()).upper()) ++straddling;
     REQUIRE(same(a.value(), b.value()));
-    REQUIRE(a.derivatives().size() == b.derivatives().size());
-    REQUIRE(a.derivatives().size() == 5);
+    REQUIRE(b.derivatives().size() == 5);
+    REQUIRE(a.derivatives().size() == kSmallGradient);  // the box's 5, then unused zeros
     for (Eigen::Index i = 0; i < 5; ++i) CHECK(same(a.derivatives()(i), b.derivatives()(i)));
+    for (Eigen::Index i = 5; i < kSmallGradient; ++i) CHECK(exactly_zero(a.derivatives()(i)));
   }
   CHECK(straddling > 0);  // some boxes met sigma = 0: whole-line derivatives compared too
 }

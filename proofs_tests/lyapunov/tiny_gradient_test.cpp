@@ -23,7 +23,8 @@ bool same(const Interval& a, const Interval& b) {
   return eq(a.lower(), b.lower()) && eq(a.upper(), b.upper());
 }
 
-/// The margins of f over box in AutoDiff with gradients of capacity Max (Eigen::Dynamic: heap).
+/// The margins of f over box in AutoDiff with gradients of size Max (Eigen::Dynamic: heap),
+/// the box's components only.
 template <int Max>
 std::vector<std::vector<Interval>> margins(const SmcMargins<Linear1>& f,
                                            const IntervalVector& box) {
@@ -34,8 +35,11 @@ std::vector<std::vector<Interval>> margins(const SmcMargins<Linear1>& f,
   std::vector<std::vector<Interval>> m;
   for (const auto& e : out.entries) {
     std::vector<Interval> row{e.margin.value()};
-    for (Eigen::Index i = 0; i < e.margin.derivatives().size(); ++i)
-      row.push_back(e.margin.derivatives()(i));
+    const auto& d = e.margin.derivatives();
+    for (Eigen::Index i = 0; i < box.size(); ++i)  // heap: a constant has no derivatives
+      row.push_back(i < d.size() ? d(i) : Interval(0.0));
+    for (Eigen::Index i = box.size(); i < d.size(); ++i)
+      CHECK(exactly_zero(d(i)));  // an in-place gradient's unused components stay zero
     m.push_back(row);
   }
   return m;

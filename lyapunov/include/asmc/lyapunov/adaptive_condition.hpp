@@ -79,10 +79,14 @@ struct AdaptiveConditionMargins {
   VecN<S> h_rate(const Eigen::Matrix<S, Eigen::Dynamic, 1>& v) const {
     const VecN<S> xi_rate = v.segment(3 * n, n);
     if (cancel_known) return xi_rate;
-    using D = std::conditional_t<std::is_same_v<S, double>, AutoDiff, IntervalAutoDiff>;
+    // one direction, stored in place: every constant of the plant carries it too (a heap
+    // derivative would leave a constant's empty, interval.hpp's IntervalGradient)
+    using D = std::conditional_t<std::is_same_v<S, double>,
+                                 Eigen::AutoDiffScalar<Eigen::Matrix<double, 1, 1>>,
+                                 IntervalAutoDiffN<1>>;
     using Der = typename D::DerType;
     Eigen::Matrix<D, Eigen::Dynamic, 1> w(v.size());
-    for (Eigen::Index i = 0; i < v.size(); ++i) w(i) = D(v(i), Der::Zero(1));
+    for (Eigen::Index i = 0; i < v.size(); ++i) w(i) = D(v(i), Der::Zero());
     for (int i = 0; i < n; ++i) {
       w(i).derivatives()(0) = v(n + i);                 // x1' = x2
       w(n + i).derivatives()(0) = S(-c(i)) * v(n + i);  // x2' = -C x2
@@ -91,8 +95,7 @@ struct AdaptiveConditionMargins {
     const VecN<D> known =
         uncancelled(x1, x2, Eigen::Matrix<D, Eigen::Dynamic, 1>(w.tail(w.size() - 4 * n)));
     VecN<S> out(n);
-    for (int i = 0; i < n; ++i)
-      out(i) = (known(i).derivatives().size() ? S(known(i).derivatives()(0)) : S(0)) + xi_rate(i);
+    for (int i = 0; i < n; ++i) out(i) = S(known(i).derivatives()(0)) + xi_rate(i);
     return out;
   }
 

@@ -22,7 +22,9 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "asmc/scalar/interval.hpp"
@@ -101,10 +103,14 @@ class Property {
   virtual bool strict() const = 0;
 };
 
-/// The smaller in-place gradient capacity of MarginProperty (next to kSmallGradient): boxes of
-/// at most 4 variables (one degree of freedom with one parameter) carry 5 intervals per
-/// AutoDiff scalar instead of 9, and the laws' 6-capacity vectors construct that much less.
+/// MarginProperty's in-place gradient sizes: a box of d variables is differentiated with
+/// the smallest that holds d (4: one degree of freedom with one parameter, 5 intervals a
+/// scalar instead of 9; kSmallGradient 8; 16 and 32: the hexapod's 12 to 21 variables). A box
+/// of more than kMaxGradient variables has no mean-value form (natural enclosures only, still
+/// sound): heap gradients would let a plant's unnamed constants break it (interval.hpp).
 inline constexpr int kTinyGradient = 4;
+inline constexpr int kMediumGradient = 16;
+inline constexpr int kMaxGradient = 32;
 
 /// Degenerate box [x, x], into b (no allocation when b has x's size already).
 inline void point_box_into(const Eigen::VectorXd& x, IntervalVector& b) {
@@ -201,8 +207,11 @@ class MarginProperty : public Property {
     std::vector<Interval> m(nat.entries.size());
     for (std::size_t j = 0; j < m.size(); ++j) m[j] = nat.entries[j].margin;
     bool helped = false;
-    if (form != EnclosureForm::Natural && has_mean_value_form)
+    if (form == EnclosureForm::Natural || !has_mean_value_form) return m;
+    if (box.size() <= kMaxGradient)
       mean_value(box, m, form == EnclosureForm::MeanValue, helped);
+    else if (form == EnclosureForm::MeanValue)
+      for (Interval& x : m) x = Interval::whole();  // too many variables: no information
     return m;
   }
 
@@ -268,18 +277,20 @@ class MarginProperty : public Property {
     return all_hold ? BoxVerdict::Certified : BoxVerdict::Undecided;
   }
 
+  /// The AutoDiff variables and margins of one in-place gradient size N.
+  template <int N>
+  struct GradientTier {
+    MarginSet<IntervalAutoDiffN<N>> margins;
+    Eigen::Matrix<IntervalAutoDiffN<N>, Eigen::Dynamic, 1> vars;
+  };
   /// Per-thread buffers of check(), violated_at() and margin_at(): sized by the first box,
-  /// reused after (no allocation per box). AutoDiff with in-place gradients for boxes of up
-  /// to kTinyGradient and kSmallGradient variables, heap-stored ones beyond.
+  /// reused after (no allocation per box).
   struct Scratch {
     MarginSet<Interval> natural, center;
     MarginSet<double> at_double;
-    MarginSet<IntervalAutoDiffN<kTinyGradient>> ad_tiny;
-    MarginSet<IntervalAutoDiffN<kSmallGradient>> ad_small;
-    MarginSet<IntervalAutoDiff> ad_any;
-    Eigen::Matrix<IntervalAutoDiffN<kTinyGradient>, Eigen::Dynamic, 1> vars_tiny;
-    Eigen::Matrix<IntervalAutoDiffN<kSmallGradient>, Eigen::Dynamic, 1> vars_small;
-    Eigen::Matrix<IntervalAutoDiff, Eigen::Dynamic, 1> vars_any;
+    std::tuple<GradientTier<kTinyGradient>, GradientTier<kSmallGradient>,
+               GradientTier<kMediumGradient>, GradientTier<kMaxGradient>>
+        tiers;
     std::vector<Interval> margins;
     std::vector<IntervalVector> grads;  // of every margin, as mean_value() leaves them
     Eigen::VectorXd centre;
@@ -291,19 +302,19 @@ class MarginProperty : public Property {
   }
 
   // Mean-value enclosures of every margin, intersected into m (replacing it when `replace`);
-  // the gradients in scratch().grads.
+  // the gradients in scratch().grads. Throws std::length_error for a box of more than
+  // kMaxGradient variables.
   void mean_value(const IntervalVector& box, std::vector<Interval>& m, bool replace,
                   bool& helped) const {
     if constexpr (!has_mean_value_form) {
       (void)box, (void)m, (void)replace, (void)helped;
     } else {
       Scratch& sc = scratch();
-      if (box.size() <= kTinyGradient)
-        gradients(box, sc.vars_tiny, sc.ad_tiny, sc.grads);
-      else if (box.size() <= kSmallGradient)
-        gradients(box, sc.vars_small, sc.ad_small, sc.grads);
-      else
-        gradients(box, sc.vars_any, sc.ad_any, sc.grads);
+      if (box.size() > kMaxGradient)
+        throw std::length_error("the mean-value form takes boxes of at most " +
+                                std::to_string(kMaxGradient) + " variables");
+      // the smallest tier that holds the box
+      std::apply([&](auto&... tier) { (void)(gradients(box, tier, sc.grads) || ...); }, sc.tiers);
       midpoint_into(box, sc.centre);
       point_box_into(sc.centre, sc.point);
       MarginSet<Interval>& at_center = sc.center;
@@ -316,21 +327,18 @@ class MarginProperty : public Property {
   }
 
   /// The gradient enclosure of every margin over `box` into grads (zero where a margin does
-  /// not depend on the variables).
-  template <int Max>
-  void gradients(const IntervalVector& box, Eigen::Matrix<IntervalAutoDiffN<Max>, -1, 1>& vars,
-                 MarginSet<IntervalAutoDiffN<Max>>& ad, std::vector<IntervalVector>& grads) const {
-    make_independent_into(box, vars);
-    ad.reset(false);
-    f_(vars, ad);
-    grads.resize(ad.entries.size());
-    for (std::size_t j = 0; j < grads.size(); ++j) {
-      const auto& d = ad.entries[j].margin.derivatives();
-      if (d.size() == 0)
-        grads[j].setZero(box.size());
-      else
-        grads[j] = d;
-    }
+  /// not depend on the variables) when the box fits gradients of N; false otherwise.
+  template <int N>
+  bool gradients(const IntervalVector& box, GradientTier<N>& tier,
+                 std::vector<IntervalVector>& grads) const {
+    if (box.size() > N) return false;
+    make_independent_into(box, tier.vars);
+    tier.margins.reset(false);
+    f_(tier.vars, tier.margins);
+    grads.resize(tier.margins.entries.size());
+    for (std::size_t j = 0; j < grads.size(); ++j)
+      grads[j] = tier.margins.entries[j].margin.derivatives().head(box.size());
+    return true;
   }
 
   /// m(c) + g (box - c) intersected into (or, `replace`, put in) margin; the whole line when

@@ -185,10 +185,9 @@ template <class T>
 struct asmc_interval_ad_promote<T, true> {
   using type = asmc::Interval;
 };
-template <class T, int Max>
-struct promote_scalar_arg<
-    Eigen::AutoDiffScalar<Eigen::Matrix<asmc::Interval, Eigen::Dynamic, 1, 0, Max, 1>>, T, false>
-    : asmc_interval_ad_promote<T> {};
+template <class T, int Size, int Max>
+struct promote_scalar_arg<Eigen::AutoDiffScalar<Eigen::Matrix<asmc::Interval, Size, 1, 0, Max, 1>>,
+                          T, false> : asmc_interval_ad_promote<T> {};
 }  // namespace internal
 }  // namespace Eigen
 
@@ -197,16 +196,26 @@ namespace asmc {
 /// Eigen vectors of intervals (boxes) and AutoDiff over intervals (gradient enclosures).
 using IntervalVector = Eigen::Matrix<Interval, Eigen::Dynamic, 1>;
 using IntervalAutoDiff = Eigen::AutoDiffScalar<IntervalVector>;
-/// Gradient vectors of at most Max components stored in place (Max = Eigen::Dynamic: on the
-/// heap, any number), and the AutoDiff over intervals with them: `IntervalAutoDiffN<Max>`
-/// allocates nothing, so the mean-value form of a box of at most Max variables runs without
-/// the heap (MarginProperty picks it by the box's size).
-template <int Max>
-using IntervalGradient = Eigen::Matrix<Interval, Eigen::Dynamic, 1, 0, Max, 1>;
-template <int Max>
-using IntervalAutoDiffN = Eigen::AutoDiffScalar<IntervalGradient<Max>>;
-/// The in-place capacity MarginProperty uses (boxes of up to 8 variables: the SMC properties
-/// of one or two degrees of freedom with their parameters).
+/// Gradient vectors of exactly N components stored in place (N = Eigen::Dynamic: on the
+/// heap, sized at run time), and the AutoDiff over intervals with them: `IntervalAutoDiffN<N>`
+/// allocates nothing, so the mean-value form of a box of at most N variables runs without
+/// the heap. A box of d < N variables uses the first d components; the others stay exactly
+/// zero. Fixed N is also what makes a plant's constants safe: a scalar built from a number
+/// (`S(9.81)`, `S(grav) / S(l)`) carries N zero derivatives, so every operand of every
+/// expression has gradients of one size. With heap gradients a constant has none, and an
+/// unnamed constant sub-expression meeting a variable (`-(grav / l) * sin(q)`) combined sizes
+/// 0 and n: an Eigen assertion, undefined values without asserts (docs/verification.md).
+template <int N>
+using IntervalGradient = Eigen::Matrix<Interval, N, 1>;
+template <int N>
+using IntervalAutoDiffN = Eigen::AutoDiffScalar<IntervalGradient<N>>;
+/// AutoDiff over intervals with in-place (fixed-size) gradients.
+template <class S>
+inline constexpr bool is_in_place_interval_ad = false;
+template <int N>
+inline constexpr bool is_in_place_interval_ad<IntervalAutoDiffN<N>> = N != Eigen::Dynamic;
+/// One of MarginProperty's in-place gradient sizes (boxes of up to 8 variables: the SMC
+/// properties of one or two degrees of freedom with their parameters).
 inline constexpr int kSmallGradient = 8;
 
 // ---- construction ---------------------------------------------------------------------
@@ -385,15 +394,19 @@ using IntervalAutoDiffOf =
     Eigen::AutoDiffScalar<typename Eigen::internal::remove_all<D>::type::PlainObject>;
 
 /// sign: zero derivative where the sign is certain; where the interval meets 0 the function
-/// jumps, so the derivative enclosure is the whole line (a mean-value form over such a box
-/// is then useless and the verifier drops it).
+/// jumps, so the derivative enclosure is the whole line in every variable x depends on (a
+/// mean-value form over such a box is then useless and the verifier drops it), and 0 in the
+/// others (exactly zero derivatives of x: the unused ones of an in-place gradient included).
 template <IntervalDerivatives D>
 IntervalAutoDiffOf<D> sign(const Eigen::AutoDiffScalar<D>& x) {
   using Der = typename IntervalAutoDiffOf<D>::DerType;
   const Eigen::Index n = x.derivatives().size();
   const Interval s = sign(x.value());
-  if (s.lower() == s.upper()) return IntervalAutoDiffOf<D>(s, Der::Zero(n));
-  return IntervalAutoDiffOf<D>(s, Der::Constant(n, Interval::whole()));
+  IntervalAutoDiffOf<D> out(s, Der::Zero(n));
+  if (s.lower() != s.upper())
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (!exactly_zero(x.derivatives()(i))) out.derivatives()(i) = Interval::whole();
+  return out;
 }
 /// sat: derivative 1 inside (-1, 1), 0 outside, [0, 1] across.
 template <IntervalDerivatives D>
@@ -440,18 +453,21 @@ double value_of(const Eigen::AutoDiffScalar<D>& x) {
 }
 
 /// Seeds the box as independent variables in `ad` (resized to the box): component i gets
-/// derivative e_i. With Max fixed and `ad` of the box's size already, nothing is allocated;
-/// a box of more than Max variables throws std::length_error.
-template <int Max>
+/// derivative e_i. With N fixed and `ad` of the box's size already, nothing is allocated;
+/// a box of more than N variables throws std::length_error.
+template <int N>
 void make_independent_into(const IntervalVector& box,
-                           Eigen::Matrix<IntervalAutoDiffN<Max>, Eigen::Dynamic, 1>& ad) {
+                           Eigen::Matrix<IntervalAutoDiffN<N>, Eigen::Dynamic, 1>& ad) {
   const Eigen::Index n = box.size();
-  if (Max != Eigen::Dynamic && n > Max)
+  if (N != Eigen::Dynamic && n > N)
     throw std::length_error("make_independent_into: more variables than the gradient holds");
   ad.resize(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     ad(i).value() = box(i);
-    ad(i).derivatives() = IntervalGradient<Max>::Zero(n);
+    if constexpr (N == Eigen::Dynamic)
+      ad(i).derivatives().setZero(n);
+    else
+      ad(i).derivatives().setZero();
     ad(i).derivatives()(i) = Interval(1.0);
   }
 }
