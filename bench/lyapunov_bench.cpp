@@ -7,7 +7,8 @@
 //    x2 in [-1, 1] (certified region k > x2 + 1/2: known area);
 //  - "tss_sliding": TSS (4.1)-(4.4), Table 1, sliding existence (2.4)-(2.6) over the 6-D box
 //    of scenarios/verify/tss_sliding_existence.toml, a fixed budget of 4096 boxes: boxes per
-//    second with 1 and 2 threads (the per-box work is large enough for threads to pay).
+//    second with 1 and 2 threads (the per-box work is large enough for threads to pay);
+//  - one box of "di_gain" checked alone in each enclosure form (BM_di_gain_box).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -131,8 +132,31 @@ void BM_tss_sliding_4096(benchmark::State& state) {
       static_cast<double>(boxes) * state.iterations(), benchmark::Counter::kIsRate);
 }
 
+/// One box of the double-integrator gain problem checked alone, without the search around
+/// it: the natural enclosure (one Interval evaluation of the law and plant), the mean-value
+/// form (AutoDiff over intervals plus the centre) and both (Best, what verify runs). Their
+/// times bound the search's boxes per second (docs/speed.md, "Interval branch and bound").
+void BM_di_gain_box(benchmark::State& state) {
+  const auto prop = di_gain();
+  const auto form = static_cast<EnclosureForm>(state.range(0));
+  IntervalVector box(4);  // undecided: k just above x2 + 1/2 on part of it
+  box << Interval(0.5), Interval(0.3, 0.32), Interval(0.5), Interval(0.81, 0.83);
+  BoxCheck out;
+  for (auto _ : state) {
+    prop.check_into(box, form, out);
+    benchmark::DoNotOptimize(out.verdict);
+  }
+  state.SetLabel(to_string(form));
+  state.counters["boxes_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
 }  // namespace
 
+BENCHMARK(BM_di_gain_box)
+    ->Arg(static_cast<int>(EnclosureForm::Natural))
+    ->Arg(static_cast<int>(EnclosureForm::MeanValue))
+    ->Arg(static_cast<int>(EnclosureForm::Best));
 BENCHMARK(BM_tss_sliding_4096)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_disc_99)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_di_gain_99)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -287,7 +287,8 @@ class Search {
     if (o.check.verdict == BoxVerdict::Undecided) {
       o.tried_point = true;
       midpoint_into(n.box, o.point);
-      o.point_violated = property_.violated_at(o.point);
+      o.point_violated =
+          o.check.midpoint_checked ? o.check.midpoint_violated : property_.violated_at(o.point);
       if (o.point_violated) o.point_margin = property_.margin_at(o.point);
     }
   }

@@ -78,6 +78,11 @@ struct BoxCheck {
   std::vector<double> smear;
   SplitHint hint;
   bool mean_value_helped = false;  // the mean-value form was strictly tighter somewhere
+  /// The mean-value form evaluated the box's midpoint (midpoint_into) on [c, c]: whether the
+  /// property certainly fails there, what violated_at(midpoint) answers, without evaluating
+  /// the point again (the search tries the midpoint of every undecided box).
+  bool midpoint_checked = false;
+  bool midpoint_violated = false;
 };
 
 class Property {
@@ -163,7 +168,7 @@ class MarginProperty : public Property {
     out.verdict = BoxVerdict::Undecided;
     out.smear.clear();
     out.hint = {};
-    out.mean_value_helped = false;
+    out.mean_value_helped = out.midpoint_checked = out.midpoint_violated = false;
     if constexpr (requires { f_.hint(box); }) out.hint = f_.hint(box);
     Scratch& sc = scratch();
     MarginSet<Interval>& nat = sc.natural;
@@ -181,6 +186,8 @@ class MarginProperty : public Property {
       try {
         mean_value(box, m, form == EnclosureForm::MeanValue, out.mean_value_helped);
         have_grads = true;
+        out.midpoint_checked = true;
+        out.midpoint_violated = violated(sc.center);
       } catch (const std::exception&) {
         if (form == EnclosureForm::MeanValue) return;
       }
@@ -234,11 +241,7 @@ class MarginProperty : public Property {
     } catch (const std::exception&) {
       return false;
     }
-    for (const auto& e : at.entries) {
-      if (e.role == Role::Certify || !certainly(e.applies)) continue;
-      if (strict_ ? e.margin.lower() >= 0.0 : e.margin.lower() > 0.0) return true;
-    }
-    return false;
+    return violated(at);
   }
 
   double margin_at(const Eigen::VectorXd& x) const override {
@@ -252,6 +255,17 @@ class MarginProperty : public Property {
   }
 
  private:
+  /// Whether the margins of `at` (a point [x, x]) certainly refute the claim there: a
+  /// refuting entry that certainly applies with a margin certainly > 0 (>= 0 when strict).
+  /// The same whether `at` evaluated every entry or only the applicable ones.
+  bool violated(const MarginSet<Interval>& at) const {
+    for (const auto& e : at.entries) {
+      if (e.role == Role::Certify || !certainly(e.applies)) continue;
+      if (strict_ ? e.margin.lower() >= 0.0 : e.margin.lower() > 0.0) return true;
+    }
+    return false;
+  }
+
   /// The verdict from the margins m of the entries of `set`; `worst`: the certifying entry
   /// with the largest upper bound among those that do not hold (-1: none).
   BoxVerdict judge(const MarginSet<Interval>& set, const std::vector<Interval>& m,
