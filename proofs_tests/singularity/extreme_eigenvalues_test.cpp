@@ -6,7 +6,10 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <Eigen/SVD>
+#include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "asmc/singularity/analyser.hpp"
@@ -118,4 +121,61 @@ TEST_CASE("SPEC 5: the map kernel certifies its extremes on almost every pose",
     INFO("axes " << axes[0] << "," << axes[1] << ": " << refused << " of " << poses);
     CHECK(refused <= poses / 100);
   }
+}
+
+namespace {
+
+/// The same double, bit for bit (two NaNs of either sign count as the same).
+bool same_bits(double a, double b) {
+  return (std::isnan(a) && std::isnan(b)) ||
+         std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+
+/// extreme_eigenvalues (Halley's steps side by side) against Boost's halley_iterate per extreme.
+bool same_as_boost(const Mat6& G) {
+  const auto e = sg::extreme_eigenvalues(G), b = sg::extreme_eigenvalues_by_boost(G);
+  return same_bits(e.min, b.min) && same_bits(e.max, b.max) && same_bits(e.margin, b.margin) &&
+         e.certified == b.certified;
+}
+
+}  // namespace
+
+TEST_CASE("SPEC 5: the side-by-side Halley steps give Boost's doubles", "[singularity][fast]") {
+  rc::prop("random spectra, clustered extremes, scaled", [] {
+    Eigen::VectorXd lambda = *asmc_test::vector_in(6, 0.01, 5);
+    const int exponent = *rc::gen::inRange(1, 17);
+    const int cluster = *rc::gen::inRange(1, 6);
+    for (int k = 0; k < cluster; ++k) lambda(k) = 0.2 * (1 + k * std::pow(10.0, -exponent));
+    if (*rc::gen::arbitrary<bool>()) lambda(5) = lambda(4) * (1 + std::pow(10.0, -exponent));
+    const double scale = std::pow(10.0, *rc::gen::inRange(-8, 9));
+    const Mat6 G = scale * with_spectrum(lambda, *asmc_test::vector_in(36, -1, 1));
+    RC_ASSERT(same_as_boost(G));
+  });
+  // the map's Gram matrices (an X-Y and a roll-yaw slice of the telescope hexapod), a
+  // diagonal one, a singular one and one with a NaN
+  const asmc::HexapodParameters p;
+  const asmc::Hexapod h(p);
+  const double L = p.geometry.characteristic_length();
+  long differ = 0;
+  for (const std::array<int, 2>& axes : {std::array<int, 2>{0, 1}, std::array<int, 2>{3, 5}}) {
+    asmc::VecN<double> q = asmc::VecN<double>::Zero(6);
+    q(2) = 0.4036;
+    q(5) = 0.35;
+    for (int j = 0; j < 80; ++j)
+      for (int i = 0; i < 80; ++i) {
+        q(axes[0]) = -0.3 + 0.6 * i / 79;
+        q(axes[1]) = -0.3 + 0.6 * j / 79;
+        const Mat6 W = sg::leg_line_matrix<double>(h, q, sg::LineForm::UnitConsistent, L);
+        differ += !same_as_boost(W.transpose() * W);
+      }
+  }
+  CHECK(differ == 0);
+  Mat6 G = Mat6::Zero();
+  G.diagonal() << 3, 1.5, 4, 0.25, 2, 1;
+  CHECK(same_as_boost(G));
+  G(0, 0) = 0;
+  CHECK(same_as_boost(G));
+  CHECK(same_as_boost(Mat6::Ones()));
+  G(2, 3) = G(3, 2) = std::numeric_limits<double>::quiet_NaN();
+  CHECK(same_as_boost(G));
 }

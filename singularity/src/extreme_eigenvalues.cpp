@@ -3,14 +3,20 @@
 #include "asmc/singularity/extreme_eigenvalues.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <array>
 #include <boost/math/tools/roots.hpp>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <tuple>
 #include <utility>
 
 namespace asmc::singularity {
 namespace {
+
+/// Boost's Halley iteration: digits of the stopping rule, most evaluations of det(T - x I).
+constexpr int kDigits = 50;
+constexpr std::uintmax_t kMaxIterations = 40;
 
 /// The symmetric tridiagonal T = Q^T G Q of G's Householder reduction: diagonal a,
 /// squared off-diagonal b2.
@@ -21,7 +27,8 @@ struct Tridiagonal {
 
 /// det(T - x I) and its first two x-derivatives, by the three-term recurrence of the leading
 /// minors.
-std::tuple<double, double, double> characteristic(const Tridiagonal& t, double x) {
+[[gnu::always_inline]] inline std::tuple<double, double, double> characteristic(
+    const Tridiagonal& t, double x) {
   double p0 = 1, p1 = t.a(0) - x, d0 = 0, d1 = -1, s0 = 0, s1 = 0;
   for (int k = 1; k < 6; ++k) {
     const double c = t.a(k) - x, b2 = t.b2(k - 1);
@@ -33,17 +40,20 @@ std::tuple<double, double, double> characteristic(const Tridiagonal& t, double x
   return {p1, d1, s1};
 }
 
-/// Number of eigenvalues of T below x: the negative pivots of T - x I = L D L^T (Sturm).
-/// -1 for a NaN x, which no certificate accepts.
-int eigenvalues_below(const Tridiagonal& t, double x) {
-  if (std::isnan(x)) return -1;
-  int count = 0;
-  double d = 1;
-  for (int k = 0; k < 6; ++k) {
-    d = t.a(k) - x - (k > 0 ? t.b2(k - 1) / d : 0.0);
-    if (d == 0) d = -std::numeric_limits<double>::min();  // x is an eigenvalue: count it
-    count += d < 0;
-  }
+/// Numbers of eigenvalues of T below each x[m]: the negative pivots of T - x[m] I = L D L^T
+/// (Sturm), the four pivot recurrences side by side (independent divisions overlap); -1 for a
+/// NaN x[m], which no certificate accepts.
+std::array<int, 4> eigenvalues_below(const Tridiagonal& t, const std::array<double, 4>& x) {
+  std::array<int, 4> count{};
+  std::array<double, 4> d{1, 1, 1, 1};
+  for (int k = 0; k < 6; ++k)
+    for (std::size_t m = 0; m < 4; ++m) {
+      d[m] = t.a(k) - x[m] - (k > 0 ? t.b2(k - 1) / d[m] : 0.0);
+      if (d[m] == 0) d[m] = -std::numeric_limits<double>::min();  // x is an eigenvalue: count it
+      count[m] += d[m] < 0;
+    }
+  for (std::size_t m = 0; m < 4; ++m)
+    if (std::isnan(x[m])) count[m] = -1;
   return count;
 }
 
@@ -62,22 +72,107 @@ double laguerre_bound(const Tridiagonal& t, double x, int towards) {
 /// det(T - x I), bracketed by `inside` (a diagonal entry of T: a Rayleigh quotient, so not
 /// beyond the extreme eigenvalue); NaN when it does not converge.
 double extreme_eigenvalue(const Tridiagonal& t, double outside, double inside) {
-  constexpr std::uintmax_t max_iterations = 40;
   if (!(outside != inside)) return inside;
-  std::uintmax_t iterations = max_iterations;
+  std::uintmax_t iterations = kMaxIterations;
   try {
     const auto f = [&](double x) { return characteristic(t, x); };
-    const double x = boost::math::tools::halley_iterate(f, outside, std::min(outside, inside),
-                                                        std::max(outside, inside), 50, iterations);
-    return iterations < max_iterations ? x : std::numeric_limits<double>::quiet_NaN();
+    const double x = boost::math::tools::halley_iterate(
+        f, outside, std::min(outside, inside), std::max(outside, inside), kDigits, iterations);
+    return iterations < kMaxIterations ? x : std::numeric_limits<double>::quiet_NaN();
   } catch (const boost::math::evaluation_error&) {
     return std::numeric_limits<double>::quiet_NaN();
   }
 }
 
-}  // namespace
+/// extreme_eigenvalue one Halley step at a time, so that the iterations towards lambda_min
+/// and lambda_max run side by side (their divisions overlap): the arithmetic and the stopping
+/// rule of Boost's halley_iterate (kDigits, kMaxIterations) in the cases every step of a map
+/// takes, hence the same doubles. A case it does not cover (a zero derivative, a step out of
+/// the bracket, a bracket without a sign change, a non-finite start) ends the run with
+/// `boost_needed`, and the caller runs extreme_eigenvalue from the start instead. The test
+/// "the side-by-side Halley steps give Boost's doubles" compares the two bit for bit.
+class HalleyRun {
+ public:
+  HalleyRun(double outside, double inside)
+      : outside_(outside),
+        inside_(inside),
+        result_(outside),
+        guess_(outside),
+        min_(std::min(outside, inside)),
+        max_(std::max(outside, inside)),
+        delta_(std::max(10000000 * outside, 10000000.0)),
+        delta1_(delta_) {
+    if (!(outside != inside))
+      finish(inside);
+    else if (!std::isfinite(outside) || !std::isfinite(inside))
+      state_ = State::BoostNeeded;
+  }
+  bool running() const { return state_ == State::Running; }
+  /// The eigenvalue (NaN: not converged), once the run has ended.
+  double value(const Tridiagonal& t) const {
+    return state_ == State::BoostNeeded ? extreme_eigenvalue(t, outside_, inside_) : result_;
+  }
+  [[gnu::always_inline]] void step(const Tridiagonal& t) {
+    const double delta2 = delta1_;
+    delta1_ = delta_;
+    const auto [f0, f1, f2] = characteristic(t, result_);
+    --count_;
+    if (f0 == 0) return finish(result_);
+    if (f1 == 0) return boost_needed();
+    double delta;
+    if (f2 == 0) {
+      delta = f0 / f1;  // Newton's step
+    } else {
+      const double denom = 2 * f0, num = 2 * f1 - f0 * (f2 / f1);
+      const bool overflow = std::fabs(num) < 1 &&
+                            std::fabs(denom) >= std::fabs(num) * std::numeric_limits<double>::max();
+      delta = overflow ? f0 / f1 : denom / num;
+      if (delta * f1 / f0 < 0) {  // Newton and Halley disagree: Newton's, at most 2 |guess|
+        delta = f0 / f1;
+        if (std::fabs(delta) > 2 * std::fabs(guess_))
+          delta = (delta < 0 ? -1 : 1) * 2 * std::fabs(guess_);
+      }
+    }
+    const double convergence = std::fabs(delta / delta2);
+    if (convergence > 0.8 && convergence < 2) {  // two slow steps: halve towards the bracket
+      delta = delta > 0 ? (result_ - min_) / 2 : (result_ - max_) / 2;
+      if (result_ != 0 && std::fabs(delta) > result_)
+        delta = (delta == 0 ? 0 : std::signbit(delta) ? -1 : 1) * std::fabs(result_) * 0.9f;
+      delta1_ = delta * 3;
+    }
+    delta_ = delta;
+    guess_ = result_;
+    result_ -= delta;
+    if (result_ < min_ || result_ > max_) return boost_needed();
+    if (delta > 0) {
+      max_ = guess_;
+      max_f_ = f0;
+    } else {
+      min_ = guess_;
+      min_f_ = f0;
+    }
+    if (max_f_ * min_f_ > 0) return boost_needed();
+    if (!(count_ != 0 && std::fabs(result_ * kFactor) < std::fabs(delta))) finish(result_);
+  }
 
-ExtremeEigenvalues extreme_eigenvalues(const Mat6<double>& G) {
+ private:
+  enum class State { Running, Done, BoostNeeded };
+  static constexpr double kFactor = 0x1p-49;  // 2^(1 - kDigits)
+  void finish(double x) {
+    state_ = State::Done;
+    result_ = count_ > 0 ? x : std::numeric_limits<double>::quiet_NaN();
+  }
+  void boost_needed() { state_ = State::BoostNeeded; }
+
+  double outside_, inside_, result_, guess_, min_, max_, delta_, delta1_;
+  double min_f_ = 0, max_f_ = 0;
+  std::uintmax_t count_ = kMaxIterations;
+  State state_ = State::Running;
+};
+
+/// The extremes of tridiagonal t and their certificate; `side_by_side`: HalleyRun, else
+/// extreme_eigenvalue for each.
+ExtremeEigenvalues extremes_of(const Mat6<double>& G, bool side_by_side) {
   const Eigen::Tridiagonalization<Mat6<double>> tri(G);
   const Tridiagonal t{tri.diagonal(), tri.subDiagonal().array().square()};
   const Eigen::Matrix<double, 5, 1> b = tri.subDiagonal().cwiseAbs();
@@ -85,16 +180,37 @@ ExtremeEigenvalues extreme_eigenvalues(const Mat6<double>& G) {
   radius.head<5>() += b;
   radius.tail<5>() += b;
   const double lower = (t.a - radius).minCoeff(), upper = (t.a + radius).maxCoeff();
+  const double below_min = laguerre_bound(t, lower, +1), above_max = laguerre_bound(t, upper, -1);
   ExtremeEigenvalues e;
-  e.min = extreme_eigenvalue(t, laguerre_bound(t, lower, +1), t.a.minCoeff());
-  e.max = extreme_eigenvalue(t, laguerre_bound(t, upper, -1), t.a.maxCoeff());
+  if (side_by_side) {
+    HalleyRun lo(below_min, t.a.minCoeff()), hi(above_max, t.a.maxCoeff());
+    while (lo.running() || hi.running()) {
+      if (lo.running()) lo.step(t);
+      if (hi.running()) hi.step(t);
+    }
+    e.min = lo.value(t);
+    e.max = hi.value(t);
+  } else {
+    e.min = extreme_eigenvalue(t, below_min, t.a.minCoeff());
+    e.max = extreme_eigenvalue(t, above_max, t.a.maxCoeff());
+  }
   // the counts are exact for a matrix within a few eps |T| of T (Kahan's backward analysis)
   e.margin =
       64 * std::numeric_limits<double>::epsilon() * std::max(std::abs(lower), std::abs(upper));
-  e.certified =
-      eigenvalues_below(t, e.min - e.margin) == 0 && eigenvalues_below(t, e.min + e.margin) >= 1 &&
-      eigenvalues_below(t, e.max - e.margin) <= 5 && eigenvalues_below(t, e.max + e.margin) == 6;
+  const std::array<int, 4> below = eigenvalues_below(
+      t, {e.min - e.margin, e.min + e.margin, e.max - e.margin, e.max + e.margin});
+  e.certified = below[0] == 0 && below[1] >= 1 && below[2] <= 5 && below[3] == 6;
   return e;
+}
+
+}  // namespace
+
+ExtremeEigenvalues extreme_eigenvalues(const Mat6<double>& G) {
+  return extremes_of(G, true);
+}
+
+ExtremeEigenvalues extreme_eigenvalues_by_boost(const Mat6<double>& G) {
+  return extremes_of(G, false);
 }
 
 }  // namespace asmc::singularity

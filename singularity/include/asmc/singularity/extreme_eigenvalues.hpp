@@ -18,8 +18,13 @@ struct ExtremeEigenvalues {
 };
 
 /// Householder tridiagonalization (Eigen), Laguerre's bound beyond each Gershgorin end,
-/// Halley's iteration (Boost.Math) on the characteristic polynomial from there, four Sturm
-/// counts. margin = 64 eps max(|Gershgorin ends|).
+/// Halley's iteration on the characteristic polynomial from there (the steps of Boost.Math's
+/// halley_iterate, towards lambda_min and lambda_max side by side), four Sturm counts.
+/// margin = 64 eps max(|Gershgorin ends|).
 ExtremeEigenvalues extreme_eigenvalues(const Mat6<double>& G);
+
+/// The same with each extreme by Boost.Math's halley_iterate itself, one after the other:
+/// extreme_eigenvalues gives these doubles bit for bit (tests).
+ExtremeEigenvalues extreme_eigenvalues_by_boost(const Mat6<double>& G);
 
 }  // namespace asmc::singularity
