@@ -86,18 +86,19 @@ double extreme_eigenvalue(const Tridiagonal& t, double outside, double inside) {
 
 /// extreme_eigenvalue one Halley step at a time, so that the iterations towards lambda_min
 /// and lambda_max run side by side (their divisions overlap): the arithmetic and the stopping
-/// rule of Boost's halley_iterate (kDigits, kMaxIterations) in the cases every step of a map
-/// takes, hence the same doubles. A case it does not cover (a zero derivative, a step out of
-/// the bracket, a bracket without a sign change, a non-finite start) ends the run with
-/// `boost_needed`, and the caller runs extreme_eigenvalue from the start instead. The test
-/// "the side-by-side Halley steps give Boost's doubles" compares the two bit for bit.
+/// rule of Boost's halley_iterate (kDigits, kMaxIterations) for its plain Halley step, the
+/// only one the map's poses take, hence the same doubles. Any case where Boost would do
+/// something else (a zero derivative, Newton's step, its safeguards against a step in the
+/// wrong direction, slow steps or a step out of the bracket, a bracket without a sign
+/// change, a non-finite start) ends the run with `boost_needed`, and the caller runs
+/// extreme_eigenvalue from the start instead. The test "the side-by-side Halley steps give
+/// Boost's doubles" compares the two bit for bit.
 class HalleyRun {
  public:
   HalleyRun(double outside, double inside)
       : outside_(outside),
         inside_(inside),
         result_(outside),
-        guess_(outside),
         min_(std::min(outside, inside)),
         max_(std::max(outside, inside)),
         delta_(std::max(10000000 * outside, 10000000.0)),
@@ -118,37 +119,26 @@ class HalleyRun {
     const auto [f0, f1, f2] = characteristic(t, result_);
     --count_;
     if (f0 == 0) return finish(result_);
-    if (f1 == 0) return boost_needed();
-    double delta;
-    if (f2 == 0) {
-      delta = f0 / f1;  // Newton's step
-    } else {
-      const double denom = 2 * f0, num = 2 * f1 - f0 * (f2 / f1);
-      const bool overflow = std::fabs(num) < 1 &&
-                            std::fabs(denom) >= std::fabs(num) * std::numeric_limits<double>::max();
-      delta = overflow ? f0 / f1 : denom / num;
-      if (delta * f1 / f0 < 0) {  // Newton and Halley disagree: Newton's, at most 2 |guess|
-        delta = f0 / f1;
-        if (std::fabs(delta) > 2 * std::fabs(guess_))
-          delta = (delta < 0 ? -1 : 1) * 2 * std::fabs(guess_);
-      }
-    }
+    if (f1 == 0 || f2 == 0) return boost_needed();  // Boost: a zero derivative, Newton's step
+    const double denom = 2 * f0, num = 2 * f1 - f0 * (f2 / f1);
+    if (std::fabs(num) < 1 &&
+        std::fabs(denom) >= std::fabs(num) * std::numeric_limits<double>::max())
+      return boost_needed();  // Boost takes Newton's step (Halley's would overflow)
+    const double delta = denom / num;
+    if (!std::isfinite(delta)) return boost_needed();
+    // Newton and Halley disagree on the direction, or two slow steps: Boost's safeguards
+    if (delta * f1 / f0 < 0) return boost_needed();
     const double convergence = std::fabs(delta / delta2);
-    if (convergence > 0.8 && convergence < 2) {  // two slow steps: halve towards the bracket
-      delta = delta > 0 ? (result_ - min_) / 2 : (result_ - max_) / 2;
-      if (result_ != 0 && std::fabs(delta) > result_)
-        delta = (delta == 0 ? 0 : std::signbit(delta) ? -1 : 1) * std::fabs(result_) * 0.9f;
-      delta1_ = delta * 3;
-    }
+    if (convergence > 0.8 && convergence < 2) return boost_needed();
     delta_ = delta;
-    guess_ = result_;
+    const double guess = result_;
     result_ -= delta;
     if (result_ < min_ || result_ > max_) return boost_needed();
     if (delta > 0) {
-      max_ = guess_;
+      max_ = guess;
       max_f_ = f0;
     } else {
-      min_ = guess_;
+      min_ = guess;
       min_f_ = f0;
     }
     if (max_f_ * min_f_ > 0) return boost_needed();
@@ -164,7 +154,7 @@ class HalleyRun {
   }
   void boost_needed() { state_ = State::BoostNeeded; }
 
-  double outside_, inside_, result_, guess_, min_, max_, delta_, delta1_;
+  double outside_, inside_, result_, min_, max_, delta_, delta1_;
   double min_f_ = 0, max_f_ = 0;
   std::uintmax_t count_ = kMaxIterations;
   State state_ = State::Running;
