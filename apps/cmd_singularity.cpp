@@ -285,6 +285,7 @@ int run_map(const CommonOptions& o, int threads, bool resume) {
   summary["fixed_pose"] = vec(j.map.pose);
   summary["kernel"] = {{"qr_solves", t.qr_solves}, {"svd_fallbacks", t.svd_fallbacks}};
   std::ofstream(out.file("summary.json")) << summary.dump(2) << "\n";
+  if (!complete) asmc::app::drop_map_npy_rows(results);  // the checkpoint keeps the CSV text
   const int rc = asmc::app::commit_resumable(out, complete, fp, results, "singularity map");
   std::cout << "asmc singularity map: " << t.rows_done * static_cast<std::size_t>(j.map.points[0])
             << " poses, " << t.locus_cells << " singular cells, sigma_min in [" << smin << ", "

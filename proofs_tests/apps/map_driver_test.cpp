@@ -167,3 +167,35 @@ TEST_CASE("map driver: a partial map holds exactly its finished blocks, in grid 
   }
   CHECK(npy_rows(dir / "map.npy", rows.size()) == rows);  // the finished rows only, like map.csv
 }
+
+TEST_CASE("map driver: map.npy is the same from the blocks' bytes and from their CSV text",
+          "[apps][singularity][map][resume]") {
+  const Fixture f;
+  auto blocks = all_blocks(f);
+  const auto rows = static_cast<std::size_t>(asmc::app::map_block_rows(f.spec));
+  for (const auto& b : blocks) {
+    REQUIRE(b["npy"].is_binary());
+    CHECK(b["npy"].get_binary().size() == rows * f.spec.points[0] * 7 * sizeof(double));
+  }
+  // without the bytes (a checkpoint's blocks), with them, and every other block without
+  auto text_only = blocks, mixed = blocks;
+  asmc::app::drop_map_npy_rows(text_only);
+  for (const auto& b : text_only) CHECK_FALSE(b.contains("npy"));
+  for (std::size_t b = 0; b < mixed.size(); b += 2) mixed[b].erase("npy");
+  std::vector<std::string> npy, csv;
+  for (const auto* variant : {&blocks, &text_only, &mixed}) {
+    const auto dir = asmc_test::scratch_dir("map-driver-npy-" + std::to_string(npy.size()));
+    {
+      asmc::app::OutputDir out(dir);
+      asmc::app::write_map_tables(out, f.spec, {"Z", "phi3"}, *variant, true);
+      out.commit();
+    }
+    npy.push_back(asmc_test::read_file(dir / "map.npy"));
+    csv.push_back(asmc_test::read_file(dir / "map.csv"));
+  }
+  CHECK(npy[0].size() > 7 * sizeof(double) * blocks.size());
+  CHECK(npy[1] == npy[0]);
+  CHECK(npy[2] == npy[0]);
+  CHECK(csv[1] == csv[0]);
+  CHECK(csv[2] == csv[0]);
+}

@@ -2,8 +2,12 @@
 // The map's fast kernel (Gram matrix + Eigen's SelfAdjointEigenSolver, JacobiSVD below
 // fast_gram_ratio) against the full analysis (JacobiSVD of W), on well-conditioned and
 // near-singular poses.
+#include <Eigen/LU>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
+#include <vector>
 
 #include "asmc/singularity/analyser.hpp"
 #include "asmc/singularity/map.hpp"
@@ -111,4 +115,47 @@ TEST_CASE("SPEC 5: map points equal the cold kernel of each pose", "[singularity
       CHECK(pt.rate_map_det == cold.rate_map_det);
     }
   }
+}
+
+namespace {
+
+/// lu_determinant(W) and Eigen's PartialPivLU determinant: the same bits (or both NaN).
+bool same_determinant(const sg::Mat6<double>& W) {
+  const double mine = sg::lu_determinant(W), eigen = W.partialPivLu().determinant();
+  return (std::isnan(mine) && std::isnan(eigen)) ||
+         std::bit_cast<std::uint64_t>(mine) == std::bit_cast<std::uint64_t>(eigen);
+}
+
+}  // namespace
+
+TEST_CASE("SPEC 5: the kernel's LU determinant is Eigen's PartialPivLU determinant bit for bit",
+          "[singularity][fast]") {
+  rc::prop("random entries, scaled", [] {
+    const Eigen::VectorXd e = *asmc_test::vector_in(36, -1, 1);
+    const double scale = std::pow(10.0, *rc::gen::inRange(-6, 7));
+    RC_ASSERT(same_determinant(scale * Eigen::Map<const sg::Mat6<double>>(e.data())));
+  });
+  rc::prop("small integers: equal pivots, zero pivots, singular matrices", [] {
+    const auto e = *rc::gen::container<std::vector<int>>(36, rc::gen::inRange(-2, 3));
+    sg::Mat6<double> W;
+    for (int k = 0; k < 36; ++k) W(k % 6, k / 6) = e[static_cast<std::size_t>(k)];
+    RC_ASSERT(same_determinant(W));
+  });
+  // the map's line matrices: an X-Y slice of the telescope hexapod through its home pose
+  const HexapodParameters p;
+  const Hexapod h(p);
+  const double L = p.geometry.characteristic_length();
+  long differ = 0;
+  VecN<double> q = pose(Eigen::VectorXd::Zero(6));
+  q(5) = 0.35;
+  for (int j = 0; j < 60; ++j)
+    for (int i = 0; i < 60; ++i) {
+      q(0) = -0.3 + 0.6 * i / 59;
+      q(1) = -0.3 + 0.6 * j / 59;
+      differ +=
+          !same_determinant(sg::leg_line_matrix<double>(h, q, sg::LineForm::UnitConsistent, L));
+    }
+  CHECK(differ == 0);
+  CHECK(sg::lu_determinant(sg::Mat6<double>::Identity()) == 1);
+  CHECK(sg::lu_determinant(sg::Mat6<double>::Ones()) == 0);
 }

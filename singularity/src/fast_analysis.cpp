@@ -2,7 +2,6 @@
 // The map's per-pose kernel: det W, sigma_min and sigma_max of the unit-consistent line
 // matrix, without allocation (docs/singularity.md, "The fast kernel").
 #include <Eigen/Eigenvalues>
-#include <Eigen/LU>
 #include <Eigen/SVD>
 #include <cmath>
 
@@ -30,9 +29,34 @@ bool gram_extremes(const Mat6<double>& G, double& lmin, double& lmax, FastWorksp
 
 }  // namespace
 
+double lu_determinant(const Mat6<double>& W) {
+  Mat6<double> m = W;
+  int swaps = 0;
+  for (int k = 0; k < 5; ++k) {
+    int pivot = k;
+    double largest = std::abs(m(k, k));
+    for (int i = k + 1; i < 6; ++i)
+      if (std::abs(m(i, k)) > largest) {
+        largest = std::abs(m(i, k));
+        pivot = i;
+      }
+    if (largest != 0) {
+      if (pivot != k) {
+        m.row(k).swap(m.row(pivot));
+        ++swaps;
+      }
+      for (int i = k + 1; i < 6; ++i) m(i, k) /= m(k, k);
+    }
+    for (int j = k + 1; j < 6; ++j)
+      for (int i = k + 1; i < 6; ++i) m(i, j) -= m(i, k) * m(k, j);
+  }
+  const double product = (m(0, 0) * (m(1, 1) * m(2, 2))) * (m(3, 3) * (m(4, 4) * m(5, 5)));
+  return (swaps % 2 != 0 ? -1.0 : 1.0) * product;
+}
+
 FastAnalysis analyse_fast_lines(const Mat6<double>& W, FastWorkspace& ws) {
   FastAnalysis r{};
-  r.det = W.partialPivLu().determinant();
+  r.det = lu_determinant(W);
   double lmin = 0, lmax = 0;
   const bool ok = gram_extremes(W.transpose() * W, lmin, lmax, ws);
   r.sigma_min = std::sqrt(std::max(lmin, 0.0));

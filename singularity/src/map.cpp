@@ -71,12 +71,14 @@ std::vector<MapPoint> compute_map_rows(const Hexapod& h, double length, const Ma
   // constant-orientation slices: R once for the whole block
   const bool fixed_orientation = s.axes[0] < 3 && s.axes[1] < 3;
   const Eigen::Matrix3d R = h.rotation(s.pose);
+  // hexapod_joint_positions' R P once: B = R P + p at each pose, the same doubles
+  const Eigen::Matrix<double, 3, 6> rotated = R * h.platform_joints();
   const double fixed_rate_map_det =
       hexapod_rate_map_determinant<double>(h.orientation(), s.pose.tail<3>());
   auto analyse = [&](const VecN<double>& q, FastWorkspace& ws) {
     if (!fixed_orientation) return analyse_fast(h, q, length, ws);
-    const Eigen::Matrix<double, 3, 6> B =
-        hexapod_joint_positions<double>(R, Eigen::Vector3d(q.head<3>()), h.platform_joints());
+    Eigen::Matrix<double, 3, 6> B = rotated;
+    B.colwise() += Eigen::Vector3d(q.head<3>());
     FastAnalysis a = analyse_fast_lines(
         line_matrix_of_joints<double>(h.base_joints(), B, LineForm::UnitConsistent, length), ws);
     a.rate_map_det = fixed_rate_map_det;

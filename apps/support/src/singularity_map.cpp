@@ -4,11 +4,15 @@
 #include "asmc/common/shortest.hpp"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <exception>
 #include <fstream>
+#include <limits>
 #include <thread>
 
 #include "asmc/common/errors.hpp"
@@ -30,11 +34,50 @@ void append_pixel(std::string& hex, double sigma_min) {
   unsigned char b[sizeof f];
   std::memcpy(b, &f, sizeof f);
   static const char* digits = "0123456789abcdef";
-  for (unsigned char c : b) {
-    hex += digits[c >> 4];
-    hex += digits[c & 15];
+  char text[2 * sizeof f];
+  for (std::size_t k = 0; k < sizeof f; ++k) {
+    text[2 * k] = digits[b[k] >> 4];
+    text[2 * k + 1] = digits[b[k] & 15];
   }
+  hex.append(text, sizeof text);
 }
+
+/// The columns of map.csv and map.npy: u, v, det, sigma_min, condition, rank, rate_map_det.
+constexpr std::size_t kMapColumns = 7;
+
+/// One map.csv line: the shortest round-trip text of each column (rank: an integer), each
+/// written into its own 32 bytes (enough for any double) and moved up behind the previous one.
+void append_csv_line(std::string& csv, const std::array<double, kMapColumns>& row) {
+  constexpr std::size_t kCell = 32;
+  char line[kMapColumns * kCell];
+  std::size_t n = 0;
+  for (std::size_t c = 0; c < kMapColumns; ++c) {
+    char* const cell = line + c * kCell;  // at or after line + n
+    char* const last = cell + kCell - 1;  // room for the separator
+    char* const end = c == 5 ? std::to_chars(cell, last, static_cast<int>(row[c])).ptr
+                             : std::to_chars(cell, last, row[c]).ptr;
+    *end = c + 1 < kMapColumns ? ',' : '\n';
+    const auto length = static_cast<std::size_t>(end + 1 - cell);
+    std::memmove(line + n, cell, length);
+    n += length;
+  }
+  csv.append(line, n);
+}
+
+/// One map.npy row as little-endian float64 bytes: the doubles map.csv's text reads back as
+/// (every finite or infinite value itself; a NaN as the "nan" or "-nan" of its sign reads).
+void append_npy_row(json::binary_t& bytes, const std::array<double, kMapColumns>& row) {
+  std::array<std::uint8_t, kMapColumns * sizeof(double)> out;
+  for (std::size_t c = 0; c < kMapColumns; ++c) {
+    double v = row[c];
+    if (std::isnan(v)) v = std::copysign(std::numeric_limits<double>::quiet_NaN(), v);
+    const auto bits = std::bit_cast<std::uint64_t>(v);
+    for (std::size_t k = 0; k < sizeof(double); ++k)
+      out[c * sizeof(double) + k] = static_cast<std::uint8_t>(bits >> (8 * k));
+  }
+  bytes.insert(bytes.end(), out.begin(), out.end());
+}
+
 int hex_value(char c) {
   return c <= '9' ? c - '0' : c - 'a' + 10;
 }
@@ -166,22 +209,30 @@ void parse_map_csv(const std::string& csv, std::vector<double>& values) {
 }
 
 /// map.npy: the finished blocks' rows (u, v, det, sigma_min, condition, rank, rate_map_det) as
-/// a (poses, 7) float64 array, the same doubles as map.csv (read back from its text).
+/// a (poses, 7) float64 array, the same doubles as map.csv: a block's "npy" bytes, or (a block
+/// of a checkpoint, which carries none) the numbers read back from its CSV text.
 void write_map_npy(const std::filesystem::path& file, const std::vector<json>& blocks,
                    std::size_t poses) {
-  constexpr std::size_t kColumns = 7;
   std::ofstream f(file, std::ios::binary);
-  f << npy_header(poses, kColumns);
+  f << npy_header(poses, kMapColumns);
   std::vector<double> values;
   std::size_t written = 0;
   for (const auto& b : blocks) {
     if (b.is_null()) continue;
+    const auto npy = b.find("npy");
+    if (npy != b.end() && npy->is_binary()) {
+      const auto& bytes = npy->get_binary();
+      f.write(reinterpret_cast<const char*>(bytes.data()),
+              static_cast<std::streamsize>(bytes.size()));
+      written += bytes.size() / sizeof(double);
+      continue;
+    }
     parse_map_csv(b["csv"].get_ref<const std::string&>(), values);
     write_npy_values(f, values);
     written += values.size();
   }
   f.close();
-  if (written != poses * kColumns)
+  if (written != poses * kMapColumns)
     throw NumericalFailure("map.npy: " + std::to_string(written) + " numbers for " +
                            std::to_string(poses) + " poses");
   if (!f) throw NumericalFailure("cannot write " + file.string());
@@ -194,16 +245,16 @@ json map_block(const Hexapod& h, double length, const sg::MapSpec& s, std::size_
   sg::FastWorkspace kernel;
   const auto points = sg::compute_map_rows(h, length, s, begin, end, &kernel);
   std::string csv, det, rate, image;
-  csv.reserve(points.size() * 140);
+  csv.reserve(points.size() * 112);
+  image.reserve(points.size() * 8);
+  json::binary_t values;
+  values.reserve(points.size() * kMapColumns * sizeof(double));
   double lo = INFINITY, hi = 0;
   for (const auto& p : points) {
-    for (double v : {p.u, p.v, p.det, p.sigma_min, p.condition}) {
-      append_number(csv, v);
-      csv += ',';
-    }
-    csv += std::to_string(p.rank) + ',';
-    append_number(csv, p.rate_map_det);
-    csv += '\n';
+    const std::array<double, kMapColumns> row{
+        p.u, p.v, p.det, p.sigma_min, p.condition, static_cast<double>(p.rank), p.rate_map_det};
+    append_csv_line(csv, row);
+    append_npy_row(values, row);
     append_pixel(image, p.sigma_min);
     det += sign_char(p.det);
     rate += sign_char(p.rate_map_det);
@@ -212,12 +263,18 @@ json map_block(const Hexapod& h, double length, const sg::MapSpec& s, std::size_
   }
   json j;  // moved in: an initializer list would copy the ~100 KB strings
   j["csv"] = std::move(csv);
+  j["npy"] = std::move(values);
   j["det"] = std::move(det);
   j["rate"] = std::move(rate);
   j["image"] = std::move(image);
   j["sigma_min"] = {lo, hi};
   j["kernel"] = {kernel.qr_solves, kernel.fallbacks};
   return j;
+}
+
+void drop_map_npy_rows(std::vector<json>& blocks) {
+  for (auto& b : blocks)
+    if (b.is_object()) b.erase("npy");
 }
 
 MapTables write_map_tables(OutputDir& out, const sg::MapSpec& s,

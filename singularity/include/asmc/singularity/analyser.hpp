@@ -102,6 +102,13 @@ struct FastWorkspace {
 /// rate_map_det is left 0.
 FastAnalysis analyse_fast_lines(const Mat6<double>& W, FastWorkspace& ws);
 
+/// det W by Gaussian elimination with partial pivoting, written out for 6x6: the operations of
+/// Eigen's PartialPivLU (the first largest |pivot|, whole rows swapped, the column below divided
+/// by the pivot, the rank-1 update of the rest) and of its determinant (the permutation's sign
+/// times the pivots' product as (u0 (u1 u2)) (u3 (u4 u5))), so the same double as
+/// W.partialPivLu().determinant() (tested bit for bit) without its permutation and norm.
+double lu_determinant(const Mat6<double>& W);
+
 /// Below this sigma_min / sigma_max the fast kernel uses JacobiSVD.
 inline constexpr double fast_gram_ratio = 1e-3;
 

@@ -23,11 +23,16 @@ namespace asmc::app {
 using singularity::map_block_rows;
 using singularity::map_blocks;
 
-/// Block `b`: its map.csv lines, the signs of det W and det E per pose ("n" < 0, "z" = 0,
-/// "p" > 0), the figure's pixels (hex float32) and the range of sigma_min, as JSON (the unit
-/// run_distributed gathers).
+/// Block `b`: its map.csv lines ("csv"), its map.npy rows ("npy": binary, little-endian
+/// float64, the doubles the CSV text reads back as), the signs of det W and det E per pose
+/// ("n" < 0, "z" = 0, "p" > 0), the figure's pixels (hex float32) and the range of sigma_min,
+/// as JSON (the unit run_distributed gathers; CBOR carries the bytes between ranks as they are).
 nlohmann::json map_block(const Hexapod& h, double length, const singularity::MapSpec& spec,
                          std::size_t b);
+
+/// Removes the blocks' "npy" bytes (before a checkpoint: JSON text would spell every byte
+/// out; write_map_tables reads a block without them back from its CSV text, the same doubles).
+void drop_map_npy_rows(std::vector<nlohmann::json>& blocks);
 
 /// The most pixels per axis of the map figure's image (docs/singularity.md, map.png).
 inline constexpr int kFigurePixels = 600;
@@ -48,12 +53,12 @@ struct MapTables {
 };
 
 /// Writes <prefix>map.csv (the finished blocks, in grid order), <prefix>map.npy (the same rows
-/// and columns as a (poses, 7) float64 array in NumPy's .npy format, the doubles read back from
-/// the CSV text) and, for a complete map, locus.csv (det W changes sign) and
-/// coordinate_locus.csv (det E changes sign). `names`: the axes. `figure` (complete maps; may
-/// be empty) is called with the tables once the loci and the pixel file are written, while
-/// map.csv (the bulk: ~100 bytes a pose) and map.npy are still being written by two other
-/// threads: the figure (gnuplot) and the two tables overlap.
+/// and columns as a (poses, 7) float64 array in NumPy's .npy format: the blocks' "npy" bytes,
+/// or the doubles read back from the CSV text of a block without them) and, for a complete map,
+/// locus.csv (det W changes sign) and coordinate_locus.csv (det E changes sign). `names`: the axes.
+/// `figure` (complete maps; may be empty) is called with the tables once the loci and the pixel
+/// file are written, while map.csv (the bulk: ~100 bytes a pose) and map.npy are still being
+/// written by two other threads: the figure (gnuplot) and the two tables overlap.
 MapTables write_map_tables(OutputDir& out, const singularity::MapSpec& spec,
                            const std::array<std::string, 2>& names,
                            const std::vector<nlohmann::json>& blocks, bool complete,
