@@ -59,7 +59,7 @@ std::array<int, 4> eigenvalues_below(const Tridiagonal& t, const std::array<doub
 
 /// Laguerre's bound: from x beyond every eigenvalue of T (below them all when towards = +1,
 /// above when -1), a point nearer to the extreme eigenvalue and still not past it.
-double laguerre_bound(const Tridiagonal& t, double x, int towards) {
+[[gnu::always_inline]] inline double laguerre_bound(const Tridiagonal& t, double x, int towards) {
   constexpr double n = 6;
   const auto [p, d, s] = characteristic(t, x);
   if (p == 0) return x;

@@ -29,27 +29,41 @@ bool gram_extremes(const Mat6<double>& G, double& lmin, double& lmax, FastWorksp
 
 }  // namespace
 
+namespace {
+
+/// Step k of lu_determinant's elimination on m (k and the trip counts known at compile time,
+/// so the loops unroll).
+template <int k>
+void eliminate(Mat6<double>& m, int& swaps) {
+  int pivot = k;
+  double largest = std::abs(m(k, k));
+#pragma GCC unroll 6
+  for (int i = k + 1; i < 6; ++i) {
+    const double a = std::abs(m(i, k));
+    pivot = a > largest ? i : pivot;
+    largest = a > largest ? a : largest;
+  }
+  if (largest != 0) {
+    if (pivot != k) {
+      m.row(k).swap(m.row(pivot));
+      ++swaps;
+    }
+#pragma GCC unroll 6
+    for (int i = k + 1; i < 6; ++i) m(i, k) /= m(k, k);
+  }
+#pragma GCC unroll 6
+  for (int j = k + 1; j < 6; ++j)
+#pragma GCC unroll 6
+    for (int i = k + 1; i < 6; ++i) m(i, j) -= m(i, k) * m(k, j);
+  if constexpr (k < 4) eliminate<k + 1>(m, swaps);
+}
+
+}  // namespace
+
 double lu_determinant(const Mat6<double>& W) {
   Mat6<double> m = W;
   int swaps = 0;
-  for (int k = 0; k < 5; ++k) {
-    int pivot = k;
-    double largest = std::abs(m(k, k));
-    for (int i = k + 1; i < 6; ++i)
-      if (std::abs(m(i, k)) > largest) {
-        largest = std::abs(m(i, k));
-        pivot = i;
-      }
-    if (largest != 0) {
-      if (pivot != k) {
-        m.row(k).swap(m.row(pivot));
-        ++swaps;
-      }
-      for (int i = k + 1; i < 6; ++i) m(i, k) /= m(k, k);
-    }
-    for (int j = k + 1; j < 6; ++j)
-      for (int i = k + 1; i < 6; ++i) m(i, j) -= m(i, k) * m(k, j);
-  }
+  eliminate<0>(m, swaps);
   const double product = (m(0, 0) * (m(1, 1) * m(2, 2))) * (m(3, 3) * (m(4, 4) * m(5, 5)));
   return (swaps % 2 != 0 ? -1.0 : 1.0) * product;
 }

@@ -45,21 +45,16 @@ void append_pixel(std::string& hex, double sigma_min) {
 /// The columns of map.csv and map.npy: u, v, det, sigma_min, condition, rank, rate_map_det.
 constexpr std::size_t kMapColumns = 7;
 
-/// One map.csv line: the shortest round-trip text of each column (rank: an integer), each
-/// written into its own 32 bytes (enough for any double) and moved up behind the previous one.
+/// One map.csv line: the shortest round-trip text of each column (rank: an integer).
 void append_csv_line(std::string& csv, const std::array<double, kMapColumns>& row) {
-  constexpr std::size_t kCell = 32;
-  char line[kMapColumns * kCell];
+  char line[kMapColumns * 32];  // 32 bytes a column: more than any double's text needs
   std::size_t n = 0;
   for (std::size_t c = 0; c < kMapColumns; ++c) {
-    char* const cell = line + c * kCell;  // at or after line + n
-    char* const last = cell + kCell - 1;  // room for the separator
-    char* const end = c == 5 ? std::to_chars(cell, last, static_cast<int>(row[c])).ptr
-                             : std::to_chars(cell, last, row[c]).ptr;
-    *end = c + 1 < kMapColumns ? ',' : '\n';
-    const auto length = static_cast<std::size_t>(end + 1 - cell);
-    std::memmove(line + n, cell, length);
-    n += length;
+    char* const last = line + sizeof line - 1;  // room for the separator
+    const auto r = c == 5 ? std::to_chars(line + n, last, static_cast<int>(row[c]))
+                          : std::to_chars(line + n, last, row[c]);
+    n = static_cast<std::size_t>(r.ptr - line);
+    line[n++] = c + 1 < kMapColumns ? ',' : '\n';
   }
   csv.append(line, n);
 }
