@@ -98,28 +98,45 @@ TEST_CASE("SPEC 5: extreme eigenvalues of a matrix with a NaN are not certified"
   CHECK_FALSE(sg::extreme_eigenvalues(G).certified);
 }
 
+namespace {
+
+/// visit(slice, G) for the Gram matrix W^T W of the telescope hexapod's line matrix at each
+/// of n x n poses of two map slices (0: X-Y, 1: roll-yaw; +-0.3 about Z = 0.4036, yaw 0.35).
+template <class Visit>
+void for_each_slice_gram(int n, Visit&& visit) {
+  const asmc::HexapodParameters p;
+  const asmc::Hexapod h(p);
+  const double L = p.geometry.characteristic_length();
+  const std::array<std::array<int, 2>, 2> slices{{{0, 1}, {3, 5}}};
+  for (int slice = 0; slice < 2; ++slice) {
+    const auto& axes = slices[static_cast<std::size_t>(slice)];
+    asmc::VecN<double> q = asmc::VecN<double>::Zero(6);
+    q(2) = 0.4036;
+    q(5) = 0.35;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        q(axes[0]) = -0.3 + 0.6 * i / (n - 1);
+        q(axes[1]) = -0.3 + 0.6 * j / (n - 1);
+        const Mat6 W = sg::leg_line_matrix<double>(h, q, sg::LineForm::UnitConsistent, L);
+        visit(slice, Mat6(W.transpose() * W));
+      }
+  }
+}
+
+}  // namespace
+
 TEST_CASE("SPEC 5: the map kernel certifies its extremes on almost every pose",
           "[singularity][fast]") {
   // the telescope hexapod is nearly 3-fold symmetric, so lambda_1 ~ lambda_2 on much of the
   // workspace: the Laguerre start keeps Halley's iteration on the smallest one
-  const asmc::HexapodParameters p;
-  const asmc::Hexapod h(p);
-  const double L = p.geometry.characteristic_length();
-  for (const std::array<int, 2>& axes : {std::array<int, 2>{0, 1}, std::array<int, 2>{3, 5}}) {
-    long refused = 0, poses = 0;
-    asmc::VecN<double> q = asmc::VecN<double>::Zero(6);
-    q(2) = 0.4036;
-    q(5) = 0.35;
-    for (int j = 0; j < 60; ++j)
-      for (int i = 0; i < 60; ++i) {
-        q(axes[0]) = -0.3 + 0.6 * i / 59;
-        q(axes[1]) = -0.3 + 0.6 * j / 59;
-        const Mat6 W = sg::leg_line_matrix<double>(h, q, sg::LineForm::UnitConsistent, L);
-        refused += !sg::extreme_eigenvalues(W.transpose() * W).certified;
-        ++poses;
-      }
-    INFO("axes " << axes[0] << "," << axes[1] << ": " << refused << " of " << poses);
-    CHECK(refused <= poses / 100);
+  std::array<long, 2> refused{0, 0}, poses{0, 0};
+  for_each_slice_gram(60, [&](int slice, const Mat6& G) {
+    refused[static_cast<std::size_t>(slice)] += !sg::extreme_eigenvalues(G).certified;
+    ++poses[static_cast<std::size_t>(slice)];
+  });
+  for (std::size_t slice = 0; slice < 2; ++slice) {
+    INFO("slice " << slice << ": " << refused[slice] << " of " << poses[slice]);
+    CHECK(refused[slice] <= poses[slice] / 100);
   }
 }
 
@@ -153,22 +170,8 @@ TEST_CASE("SPEC 5: the side-by-side Halley steps give Boost's doubles", "[singul
   });
   // the map's Gram matrices (an X-Y and a roll-yaw slice of the telescope hexapod), a
   // diagonal one, a singular one and one with a NaN
-  const asmc::HexapodParameters p;
-  const asmc::Hexapod h(p);
-  const double L = p.geometry.characteristic_length();
   long differ = 0;
-  for (const std::array<int, 2>& axes : {std::array<int, 2>{0, 1}, std::array<int, 2>{3, 5}}) {
-    asmc::VecN<double> q = asmc::VecN<double>::Zero(6);
-    q(2) = 0.4036;
-    q(5) = 0.35;
-    for (int j = 0; j < 80; ++j)
-      for (int i = 0; i < 80; ++i) {
-        q(axes[0]) = -0.3 + 0.6 * i / 79;
-        q(axes[1]) = -0.3 + 0.6 * j / 79;
-        const Mat6 W = sg::leg_line_matrix<double>(h, q, sg::LineForm::UnitConsistent, L);
-        differ += !same_as_boost(W.transpose() * W);
-      }
-  }
+  for_each_slice_gram(80, [&](int, const Mat6& G) { differ += !same_as_boost(G); });
   CHECK(differ == 0);
   Mat6 G = Mat6::Zero();
   G.diagonal() << 3, 1.5, 4, 0.25, 2, 1;
