@@ -51,7 +51,7 @@ void validate_map(const MapSpec& s, const std::string& where) {
   }
   if (static_cast<double>(s.points[0]) * s.points[1] > kMaxMapPoints)
     throw InputError(where + ".points",
-                     "more than 1.6e7 poses in one map (memory: about 90 bytes a pose)");
+                     "more than 1.6e7 poses in one map (memory: about 170 bytes a pose)");
   if (s.axes[0] == s.axes[1]) throw InputError(where + ".axes", "two different coordinates");
   if (s.threads < 1 || s.threads > 256) throw InputError(where + ".threads", "1 to 256");
   if (!(s.rank_tolerance > 0 && s.rank_tolerance < 1))
