@@ -78,34 +78,46 @@ void BM_KernelRow(benchmark::State& state) {
 }
 BENCHMARK(BM_KernelRow);
 
-/// The parts of the kernel on the same row: arg 0 = det W by LU, 1 = W^T W and its
-/// Householder tridiagonalization (Eigen::Tridiagonalization), 2 = W^T W and
-/// SelfAdjointEigenSolver, eigenvalues only (tridiagonalization + implicit symmetric QR: the
-/// kernel's fallback), 3 = W^T W and extreme_eigenvalues (the kernel's first choice).
+/// The parts of the kernel on the same row: arg 0 = det W by LU (lu_determinant, the
+/// kernel's), 1 = W^T W and its Householder tridiagonalization (Eigen::Tridiagonalization),
+/// 2 = W^T W and SelfAdjointEigenSolver, eigenvalues only (tridiagonalization + implicit
+/// symmetric QR: the kernel's fallback), 3 = W^T W and extreme_eigenvalues (the kernel's
+/// first choice); the same doubles the slower way: 4 = Eigen's PartialPivLU determinant,
+/// 5 = W^T W and extreme_eigenvalues_by_boost (Boost's halley_iterate per extreme).
 void BM_KernelRowPart(benchmark::State& state) {
   const auto row = kernel_row();
   const auto part = state.range(0);
   for (auto _ : state) {
     for (const auto& W : row) {
-      if (part == 0) {
-        const double det = W.partialPivLu().determinant();
-        benchmark::DoNotOptimize(det);
-      } else if (part == 1) {
-        const Eigen::Tridiagonalization<sg::Mat6<double>> tri(W.transpose() * W);
-        benchmark::DoNotOptimize(tri.packedMatrix().data());
-      } else if (part == 2) {
-        const Eigen::SelfAdjointEigenSolver<sg::Mat6<double>> eig(W.transpose() * W,
-                                                                  Eigen::EigenvaluesOnly);
-        benchmark::DoNotOptimize(eig.eigenvalues().data());
-      } else {
-        const auto e = sg::extreme_eigenvalues(W.transpose() * W);
-        benchmark::DoNotOptimize(e);
+      switch (part) {
+        case 0:
+          benchmark::DoNotOptimize(sg::lu_determinant(W));
+          break;
+        case 1: {
+          const Eigen::Tridiagonalization<sg::Mat6<double>> tri(W.transpose() * W);
+          benchmark::DoNotOptimize(tri.packedMatrix().data());
+          break;
+        }
+        case 2: {
+          const Eigen::SelfAdjointEigenSolver<sg::Mat6<double>> eig(W.transpose() * W,
+                                                                    Eigen::EigenvaluesOnly);
+          benchmark::DoNotOptimize(eig.eigenvalues().data());
+          break;
+        }
+        case 3:
+          benchmark::DoNotOptimize(sg::extreme_eigenvalues(W.transpose() * W));
+          break;
+        case 4:
+          benchmark::DoNotOptimize(W.partialPivLu().determinant());
+          break;
+        default:
+          benchmark::DoNotOptimize(sg::extreme_eigenvalues_by_boost(W.transpose() * W));
       }
     }
   }
   state.SetItemsProcessed(state.iterations() * 400);
 }
-BENCHMARK(BM_KernelRowPart)->Arg(0)->Arg(1)->Arg(2)->Arg(3);
+BENCHMARK(BM_KernelRowPart)->DenseRange(0, 5);
 
 void BM_AnalyseFast(benchmark::State& state) {
   const asmc::HexapodParameters p;
