@@ -51,7 +51,7 @@ void validate_map(const MapSpec& s, const std::string& where) {
   }
   if (static_cast<double>(s.points[0]) * s.points[1] > kMaxMapPoints)
     throw InputError(where + ".points",
-                     "more than 1.6e7 poses in one map (memory: about 90 bytes a pose)");
+                     "more than 1.6e7 poses in one map (memory: about 170 bytes a pose)");
   if (s.axes[0] == s.axes[1]) throw InputError(where + ".axes", "two different coordinates");
   if (s.threads < 1 || s.threads > 256) throw InputError(where + ".threads", "1 to 256");
   if (!(s.rank_tolerance > 0 && s.rank_tolerance < 1))
@@ -71,12 +71,14 @@ std::vector<MapPoint> compute_map_rows(const Hexapod& h, double length, const Ma
   // constant-orientation slices: R once for the whole block
   const bool fixed_orientation = s.axes[0] < 3 && s.axes[1] < 3;
   const Eigen::Matrix3d R = h.rotation(s.pose);
+  // hexapod_joint_positions' R P once: B = R P + p at each pose, the same doubles
+  const Eigen::Matrix<double, 3, 6> rotated = R * h.platform_joints();
   const double fixed_rate_map_det =
       hexapod_rate_map_determinant<double>(h.orientation(), s.pose.tail<3>());
   auto analyse = [&](const VecN<double>& q, FastWorkspace& ws) {
     if (!fixed_orientation) return analyse_fast(h, q, length, ws);
-    const Eigen::Matrix<double, 3, 6> B =
-        hexapod_joint_positions<double>(R, Eigen::Vector3d(q.head<3>()), h.platform_joints());
+    Eigen::Matrix<double, 3, 6> B = rotated;
+    B.colwise() += Eigen::Vector3d(q.head<3>());
     FastAnalysis a = analyse_fast_lines(
         line_matrix_of_joints<double>(h.base_joints(), B, LineForm::UnitConsistent, length), ws);
     a.rate_map_det = fixed_rate_map_det;
