@@ -108,11 +108,14 @@ class Property {
   virtual bool strict() const = 0;
 };
 
-/// MarginProperty's in-place gradient sizes: a box of d variables is differentiated with
-/// the smallest that holds d (4: one degree of freedom with one parameter, 5 intervals a
-/// scalar instead of 9; kSmallGradient 8; 16 and 32: the hexapod's 12 to 21 variables). A box
-/// of more than kMaxGradient variables has no mean-value form (natural enclosures only, still
-/// sound): heap gradients would let a plant's unnamed constants break it (interval.hpp).
+/// MarginProperty's in-place gradient sizes: the mean-value form differentiates a box in its
+/// d variables of non-zero width (a point variable's term g_i (x_i - c_i) is exactly 0) with
+/// the smallest size that holds d (2: a gain against one state; 4: one degree of freedom with
+/// one parameter, 5 intervals a scalar instead of 9; kSmallGradient 8; 16 and 32: the
+/// hexapod's 12 to 21 variables). A box of more than kMaxGradient such variables has no
+/// mean-value form (natural enclosures only, still sound): heap gradients would let a plant's
+/// unnamed constants break it (interval.hpp).
+inline constexpr int kPairGradient = 2;
 inline constexpr int kTinyGradient = 4;
 inline constexpr int kMediumGradient = 16;
 inline constexpr int kMaxGradient = 32;
@@ -215,7 +218,9 @@ class MarginProperty : public Property {
     for (std::size_t j = 0; j < m.size(); ++j) m[j] = nat.entries[j].margin;
     bool helped = false;
     if (form == EnclosureForm::Natural || !has_mean_value_form) return m;
-    if (box.size() <= kMaxGradient)
+    std::vector<Eigen::Index> active;
+    active_variables(box, active);
+    if (active.size() <= static_cast<std::size_t>(kMaxGradient))
       mean_value(box, m, form == EnclosureForm::MeanValue, helped);
     else if (form == EnclosureForm::MeanValue)
       for (Interval& x : m) x = Interval::whole();  // too many variables: no information
@@ -302,9 +307,11 @@ class MarginProperty : public Property {
   struct Scratch {
     MarginSet<Interval> natural, center;
     MarginSet<double> at_double;
-    std::tuple<GradientTier<kTinyGradient>, GradientTier<kSmallGradient>,
-               GradientTier<kMediumGradient>, GradientTier<kMaxGradient>>
+    std::tuple<GradientTier<kPairGradient>, GradientTier<kTinyGradient>,
+               GradientTier<kSmallGradient>, GradientTier<kMediumGradient>,
+               GradientTier<kMaxGradient>>
         tiers;
+    std::vector<Eigen::Index> active;  // the box's variables of non-zero width
     std::vector<Interval> margins;
     std::vector<IntervalVector> grads;  // of every margin, as mean_value() leaves them
     Eigen::VectorXd centre;
@@ -315,20 +322,29 @@ class MarginProperty : public Property {
     return s;
   }
 
+  /// The variables of non-zero width of `box`, into `active`.
+  static void active_variables(const IntervalVector& box, std::vector<Eigen::Index>& active) {
+    active.clear();
+    for (Eigen::Index i = 0; i < box.size(); ++i)
+      if (box(i).lower() < box(i).upper()) active.push_back(i);
+  }
+
   // Mean-value enclosures of every margin, intersected into m (replacing it when `replace`);
   // the gradients in scratch().grads. Throws std::length_error for a box of more than
-  // kMaxGradient variables.
+  // kMaxGradient variables of non-zero width.
   void mean_value(const IntervalVector& box, std::vector<Interval>& m, bool replace,
                   bool& helped) const {
     if constexpr (!has_mean_value_form) {
       (void)box, (void)m, (void)replace, (void)helped;
     } else {
       Scratch& sc = scratch();
-      if (box.size() > kMaxGradient)
+      active_variables(box, sc.active);
+      if (sc.active.size() > static_cast<std::size_t>(kMaxGradient))
         throw std::length_error("the mean-value form takes boxes of at most " +
-                                std::to_string(kMaxGradient) + " variables");
-      // the smallest tier that holds the box
-      std::apply([&](auto&... tier) { (void)(gradients(box, tier, sc.grads) || ...); }, sc.tiers);
+                                std::to_string(kMaxGradient) + " variables of non-zero width");
+      // the smallest tier that holds the box's variables of non-zero width
+      std::apply([&](auto&... tier) { (void)(gradients(box, sc.active, tier, sc.grads) || ...); },
+                 sc.tiers);
       midpoint_into(box, sc.centre);
       point_box_into(sc.centre, sc.point);
       MarginSet<Interval>& at_center = sc.center;
@@ -341,17 +357,29 @@ class MarginProperty : public Property {
   }
 
   /// The gradient enclosure of every margin over `box` into grads (zero where a margin does
-  /// not depend on the variables) when the box fits gradients of N; false otherwise.
+  /// not depend on a variable, and for the point variables) when the `active` variables fit
+  /// gradients of N; false otherwise. Active variable r gets derivative e_r.
   template <int N>
-  bool gradients(const IntervalVector& box, GradientTier<N>& tier,
-                 std::vector<IntervalVector>& grads) const {
-    if (box.size() > N) return false;
-    make_independent_into(box, tier.vars);
+  bool gradients(const IntervalVector& box, const std::vector<Eigen::Index>& active,
+                 GradientTier<N>& tier, std::vector<IntervalVector>& grads) const {
+    if (active.size() > static_cast<std::size_t>(N)) return false;
+    tier.vars.resize(box.size());
+    for (Eigen::Index i = 0; i < box.size(); ++i) {
+      tier.vars(i).value() = box(i);
+      tier.vars(i).derivatives().setZero();
+    }
+    for (std::size_t r = 0; r < active.size(); ++r)
+      tier.vars(active[r]).derivatives()(static_cast<Eigen::Index>(r)) = Interval(1.0);
     tier.margins.reset(false);
     f_(tier.vars, tier.margins);
     grads.resize(tier.margins.entries.size());
-    for (std::size_t j = 0; j < grads.size(); ++j)
-      grads[j] = tier.margins.entries[j].margin.derivatives().head(box.size());
+    for (std::size_t j = 0; j < grads.size(); ++j) {
+      const auto& d = tier.margins.entries[j].margin.derivatives();
+      grads[j].resize(box.size());
+      grads[j].setZero();
+      for (std::size_t r = 0; r < active.size(); ++r)
+        grads[j](active[r]) = d(static_cast<Eigen::Index>(r));
+    }
     return true;
   }
 
