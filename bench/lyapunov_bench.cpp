@@ -8,11 +8,13 @@
 //  - "tss_sliding": TSS (4.1)-(4.4), Table 1, sliding existence (2.4)-(2.6) over the 6-D box
 //    of scenarios/verify/tss_sliding_existence.toml, a fixed budget of 4096 boxes: boxes per
 //    second with 1 and 2 threads (the per-box work is large enough for threads to pay);
-//  - one box of "di_gain" checked alone in each enclosure form (BM_di_gain_box).
+//  - one box of "di_gain" checked alone in each enclosure form (BM_di_gain_box), and the
+//    synchronization of one 64-box batch on 2 threads (BM_pool_batch).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 
+#include "asmc/exec/worker_pool.hpp"
 #include "asmc/lyapunov/branch_and_bound.hpp"
 #include "asmc/lyapunov/formula_property.hpp"
 #include "asmc/lyapunov/smc_properties.hpp"
@@ -151,8 +153,19 @@ void BM_di_gain_box(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
+/// The synchronization of one batch of the search on 2 threads: WorkerPool::run of 64
+/// trivial jobs with one worker besides the caller (the search's batches are 64 boxes).
+void BM_pool_batch(benchmark::State& state) {
+  exec::WorkerPool pool(1);
+  std::vector<double> slot(64);
+  const std::function<void(std::size_t)> job = [&slot](std::size_t k) { slot[k] += 1.0; };
+  for (auto _ : state) pool.run(slot.size(), job);
+  benchmark::DoNotOptimize(slot.data());
+}
+
 }  // namespace
 
+BENCHMARK(BM_pool_batch)->UseRealTime();
 BENCHMARK(BM_di_gain_box)
     ->Arg(static_cast<int>(EnclosureForm::Natural))
     ->Arg(static_cast<int>(EnclosureForm::MeanValue))
